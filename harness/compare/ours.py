@@ -1,0 +1,166 @@
+"""Adapters for our own library (``incremesh``), behind the same interface as the others.
+
+2D: ``incremesh.mesh2d`` (issue 4). 3D: the library has, so far, only ``delaunay3d`` (the
+Delaunay tetrahedralization of a point set, not a PLC mesher); the 3D adapter reports itself
+unavailable with that reason until ``incremesh.mesh3d`` exists, and then calls it the same way.
+
+The exact positions of our Steiner points are rebuilt from what the library reports (segment
+vertices: input segment id and parameter ``t``, exactly ``a + t (b - a)``), so the checks can
+use exact coordinates rather than the rounded doubles.
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from harness.compare.base import Bounds, Engine, EngineUnavailable
+from harness.mesh import Mesh
+from harness.plc import PLC
+
+
+def _import_incremesh() -> Any:
+    try:
+        import incremesh
+    except ImportError as exc:
+        raise EngineUnavailable(f"incremesh is not built/installed ({exc})") from exc
+    return incremesh
+
+
+def _first_attr(obj: Any, *names: str) -> Any:
+    for n in names:
+        if isinstance(obj, dict) and n in obj:
+            return obj[n]
+        if hasattr(obj, n):
+            return getattr(obj, n)
+    return None
+
+
+def _exact_2d(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] | None:
+    """Exact vertex positions from the result's segment ids / parameters, when reported."""
+    seg = _first_attr(res, "vertex_segment", "segment_id", "vertex_segment_id")
+    t = _first_attr(res, "vertex_t", "segment_t", "vertex_param", "t")
+    if seg is None or t is None:
+        return None
+    seg = np.asarray(seg).ravel()
+    t = np.asarray(t, dtype=np.float64).ravel()
+    verts = np.asarray(_first_attr(res, "vertices"), dtype=np.float64)
+    if len(seg) != n or len(t) != n:
+        return None
+    out: list[tuple[Fraction, ...]] = []
+    for i in range(n):
+        s = int(seg[i])
+        if s >= 0:
+            a, b = plc.vertices[plc.segments[s, 0]], plc.vertices[plc.segments[s, 1]]
+            ti = Fraction(float(t[i]))
+            out.append(tuple(Fraction(float(a[k])) + ti * (Fraction(float(b[k])) - Fraction(float(a[k]))) for k in range(2)))
+        else:
+            out.append(tuple(Fraction(float(x)) for x in verts[i]))
+    return out
+
+
+class Ours2DEngine(Engine):
+    name = "incremesh"
+    dims = (2,)
+    promises = (
+        "incremesh.mesh2d (this project, Section 3 of Miller-Pav-Walkington): conforming "
+        "Delaunay triangulation with exact predicates; Steiner points exactly on their "
+        "segments; radius-edge bound except where a small input angle justifies it."
+    )
+    promised = frozenset({"validity", "conformity", "delaunay", "constrained_delaunay", "quality"})
+
+    def available(self) -> tuple[bool, str]:
+        try:
+            im = _import_incremesh()
+        except EngineUnavailable as exc:
+            return False, str(exc)
+        if not hasattr(im, "mesh2d"):
+            return False, "incremesh.mesh2d not implemented yet"
+        return True, f"incremesh {getattr(im, '__version__', '(dev)')}"
+
+    def mesh(self, plc: PLC, bounds: Bounds, budget: float) -> Mesh:
+        im = _import_incremesh()
+        if not hasattr(im, "mesh2d"):
+            raise EngineUnavailable("incremesh.mesh2d not implemented yet")
+        kw: dict[str, Any] = {"time_limit": float(budget)}
+        if plc.holes is not None and len(plc.holes):
+            kw["holes"] = plc.holes
+        if bounds.radius_edge is not None:
+            kw["max_radius_edge"] = float(bounds.radius_edge)
+        if bounds.max_size is not None:
+            kw["max_area"] = float(bounds.max_size)
+        t0 = time.perf_counter()
+        res = im.mesh2d(plc.vertices, plc.segments, **kw)
+        dt = time.perf_counter() - t0
+        V = np.asarray(_first_attr(res, "vertices"), dtype=np.float64)
+        T = np.asarray(_first_attr(res, "triangles"), dtype=np.int64)
+        sub = _first_attr(res, "subsegments", "edges")
+        sub_id = _first_attr(res, "subsegment_ids", "subsegment_segment", "edge_markers")
+        stats = _first_attr(res, "stats")
+        info: dict[str, Any] = {
+            "time_s": dt,
+            "switches": " ".join(f"{k}={v if np.isscalar(v) else '<array>'}" for k, v in kw.items()),
+            "promise": "conforming_delaunay",
+            "complete": bool(_first_attr(res, "complete")) if _first_attr(res, "complete") is not None else None,
+            "stop_reason": str(_first_attr(res, "stop_reason") or ""),
+        }
+        if stats is not None:
+            try:
+                info["stats"] = {str(k): (v if np.isscalar(v) else str(v)) for k, v in dict(stats).items()}
+            except (TypeError, ValueError):
+                info["stats"] = str(stats)
+        return Mesh(
+            vertices=V,
+            cells=T,
+            dim=2,
+            edges=None if sub is None else np.asarray(sub, dtype=np.int64).reshape(-1, 2),
+            edge_markers=None if sub_id is None else np.asarray(sub_id, dtype=np.int64).ravel(),
+            exact_vertices=_exact_2d(plc, res, len(V)),
+            engine=self.name,
+            info=info,
+        )
+
+
+class Ours3DEngine(Engine):
+    name = "incremesh3d"
+    dims = (3,)
+    promises = (
+        "incremesh 3D mesher (Section 4 of Miller-Pav-Walkington): conforming Delaunay "
+        "tetrahedralization, exact, Steiner points exactly on their segments and facets."
+    )
+    promised = frozenset({"validity", "conformity", "delaunay", "constrained_delaunay", "quality"})
+
+    def available(self) -> tuple[bool, str]:
+        try:
+            im = _import_incremesh()
+        except EngineUnavailable as exc:
+            return False, str(exc)
+        if not hasattr(im, "mesh3d"):
+            return False, (
+                "incremesh 3D PLC mesher not implemented yet (only delaunay3d of point sets exists)"
+            )
+        return True, f"incremesh {getattr(im, '__version__', '(dev)')}"
+
+    def mesh(self, plc: PLC, bounds: Bounds, budget: float) -> Mesh:
+        ok, why = self.available()
+        if not ok:
+            raise EngineUnavailable(why)
+        im = _import_incremesh()
+        kw: dict[str, Any] = {"time_limit": float(budget)}
+        if bounds.radius_edge is not None:
+            kw["max_radius_edge"] = float(bounds.radius_edge)
+        if bounds.max_size is not None:
+            kw["max_volume"] = float(bounds.max_size)
+        t0 = time.perf_counter()
+        res = im.mesh3d(plc, **kw)
+        dt = time.perf_counter() - t0
+        return Mesh(
+            vertices=np.asarray(_first_attr(res, "vertices"), dtype=np.float64),
+            cells=np.asarray(_first_attr(res, "tetrahedra", "cells"), dtype=np.int64),
+            dim=3,
+            engine=self.name,
+            info={"time_s": dt, "switches": str(kw), "promise": "conforming_delaunay"},
+        )
