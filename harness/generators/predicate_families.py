@@ -144,17 +144,21 @@ def _int_vec(src: Source, dim: int, bound: int) -> list[int]:
     return [src.integer(-bound, bound) for _ in range(dim)]
 
 
-def random_float(src: Source, wide: bool = False) -> float:
-    """A random double: uniform in [-1, 1), or (``wide``) a 53-bit mantissa times 2^e,
-    e in [-100, 99], so magnitudes stay below incremesh.predicates.MAX_ABS = 2^100."""
+def random_float(src: Source, wide: bool = False, tiny: bool = False) -> float:
+    """A random double: uniform in [-1, 1); or (``wide``) a 53-bit mantissa times 2^e,
+    e in [-100, 99], so magnitudes stay below incremesh.predicates.MAX_ABS = 2^100; or
+    (``tiny``) near the bottom of the double range, e in [-1074, -950] (subnormals included),
+    where products underflow and a filter needs an absolute error term."""
+    if tiny:
+        return _sign(src) * math.ldexp(src.unit() + 0.5, src.integer(-1074, -950))
     if not wide:
         return 2.0 * src.unit() - 1.0
     m = src.unit() + 0.5  # [0.5, 1.5)
     return _sign(src) * math.ldexp(m, src.integer(-100, 99))
 
 
-def random_point(src: Source, dim: int, wide: bool = False) -> Point:
-    return tuple(random_float(src, wide) for _ in range(dim))
+def random_point(src: Source, dim: int, wide: bool = False, tiny: bool = False) -> Point:
+    return tuple(random_float(src, wide, tiny) for _ in range(dim))
 
 
 # --------------------------------------------------------------------------- point sets
@@ -609,6 +613,45 @@ def _families() -> list[Family]:
         ),
         F("orient2d_projected", "grid", lambda s: (*_grid_sample(s, 3, 3), s.integer(0, 2))),
     ]
+    # tiny magnitudes (underflow in the filter): one family per predicate
+    tiny = [
+        F(
+            "orient2d",
+            "random_tiny",
+            lambda s: tuple(random_point(s, 2, tiny=True) for _ in range(3)),
+        ),
+        F(
+            "orient3d",
+            "random_tiny",
+            lambda s: tuple(random_point(s, 3, tiny=True) for _ in range(4)),
+        ),
+        F(
+            "incircle",
+            "random_tiny",
+            lambda s: tuple(random_point(s, 2, tiny=True) for _ in range(4)),
+        ),
+        F(
+            "insphere",
+            "random_tiny",
+            lambda s: tuple(random_point(s, 3, tiny=True) for _ in range(5)),
+        ),
+        F(
+            "encroaches_segment",
+            "random_tiny",
+            lambda s: tuple(random_point(s, 3, tiny=True) for _ in range(3)),
+        ),
+        F(
+            "encroaches_triangle",
+            "random_tiny",
+            lambda s: tuple(random_point(s, 3, tiny=True) for _ in range(4)),
+        ),
+        F(
+            "orient2d_projected",
+            "random_tiny",
+            lambda s: (*(random_point(s, 3, tiny=True) for _ in range(3)), s.integer(0, 2)),
+        ),
+    ]
+    fams += tiny
     # near-degenerate twins of every exactly degenerate family made of plain points
     near = []
     for f in fams:
