@@ -20,6 +20,7 @@ Conventions
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -49,6 +50,11 @@ class PLC:
     vertex_markers: np.ndarray | None = None  # (n,) int
     segment_markers: np.ndarray | None = None  # (k,) int
     name: str = ""
+    # Added by harness.io: per-vertex attributes (Triangle/TetGen), shape (n, a); None = none.
+    vertex_attributes: np.ndarray | None = None
+    # Reader provenance: source path, format, and e.g. the vertex map of a weld
+    # (``info["vertex_map"][i]`` = new index of original vertex i when merge_duplicates=True).
+    info: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.vertices = np.asarray(self.vertices, dtype=np.float64).reshape(-1, self.dim)
@@ -84,3 +90,62 @@ class PLC:
         if len(both) == 0:
             return np.zeros((0, 2), dtype=np.int64)
         return np.unique(both, axis=0)
+
+    def same_model(self, other: PLC) -> bool:
+        """True if ``other`` describes exactly the same model (coordinates bit for bit).
+
+        Compares dim, vertices, segments, facets (polygons, holes, markers), holes, regions and
+        the optional marker/attribute arrays (None and all-zero markers are treated as equal).
+        ``name`` and ``info`` are provenance and are not compared.
+        """
+        return not self.differences(other)
+
+    def differences(self, other: PLC) -> list[str]:
+        """Human-readable list of the ways ``other`` differs from this model (empty if none)."""
+        out: list[str] = []
+
+        def arr_eq(a: np.ndarray | None, b: np.ndarray | None, zero_is_none: bool) -> bool:
+            if zero_is_none:
+                a = None if a is None or not np.any(a) else a
+                b = None if b is None or not np.any(b) else b
+            if a is None or b is None:
+                return a is None and b is None
+            a, b = np.asarray(a), np.asarray(b)
+            return a.shape == b.shape and bool(np.array_equal(a, b))
+
+        if self.dim != other.dim:
+            return [f"dim {self.dim} != {other.dim}"]
+        if not arr_eq(self.vertices, other.vertices, False):
+            out.append("vertices differ")
+        if not arr_eq(self.segments, other.segments, False):
+            out.append("segments differ")
+        if not arr_eq(self.holes, other.holes, False):
+            out.append("holes differ")
+        for nm in ("vertex_markers", "segment_markers"):
+            if not arr_eq(getattr(self, nm), getattr(other, nm), True):
+                out.append(f"{nm} differ")
+        va, vb = self.vertex_attributes, other.vertex_attributes
+        has_attrs = (va is not None and va.size) or (vb is not None and vb.size)
+        if has_attrs and not arr_eq(va, vb, False):
+            out.append("vertex_attributes differ")
+        if len(self.facets) != len(other.facets):
+            out.append(f"{len(self.facets)} facets != {len(other.facets)}")
+        else:
+            for i, (f, g) in enumerate(zip(self.facets, other.facets)):
+                if f.marker != g.marker or len(f.polygons) != len(g.polygons):
+                    out.append(f"facet {i} differs (marker or polygon count)")
+                    continue
+                if any(not np.array_equal(np.asarray(p), np.asarray(q))
+                       for p, q in zip(f.polygons, g.polygons)):
+                    out.append(f"facet {i} polygons differ")
+                if not arr_eq(np.asarray(f.holes).reshape(-1, 3),
+                              np.asarray(g.holes).reshape(-1, 3), False):
+                    out.append(f"facet {i} holes differ")
+        if len(self.regions) != len(other.regions):
+            out.append(f"{len(self.regions)} regions != {len(other.regions)}")
+        else:
+            for i, (r, s) in enumerate(zip(self.regions, other.regions)):
+                if (not np.array_equal(np.asarray(r.point), np.asarray(s.point))
+                        or r.attribute != s.attribute or r.max_size != s.max_size):
+                    out.append(f"region {i} differs")
+        return out

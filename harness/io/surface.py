@@ -1,0 +1,261 @@
+"""Surface meshes (OFF, STL, OBJ, PLY, Medit) to 3D PLCs: welding and exact coplanar merging.
+
+A surface reader returns :class:`SurfaceData` (vertices plus polygonal faces); :func:`to_plc`
+makes a 3D :class:`harness.plc.PLC` with one facet per polygon, optionally
+
+- ``merge_duplicates=True``: weld vertices with exactly equal coordinates (no tolerance); the
+  map old index -> new index is ``plc.info["vertex_map"]``;
+- ``merge_coplanar=True``: merge edge-adjacent triangles that are *exactly* coplanar (decided
+  with :func:`harness.checks.exact.orient3d` on Fractions) and lie on opposite sides of their
+  shared edge into one polygonal facet. A merged facet's polygons are its boundary loops (the
+  outer loop first, then inner loops, each of which gets a hole point inside it, found by exact
+  ear search) and its interior vertices as one-vertex polygons, so no input vertex is lost.
+  An edge used by more than two triangles is never merged across. A component whose boundary
+  touches itself at a vertex (a vertex of boundary degree > 2) is left as separate triangles,
+  since its loops are not unique. ``plc.info["facet_faces"][f]`` lists the input faces of
+  facet ``f``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from harness.checks import exact
+from harness.plc import PLC, Facet
+
+MAX_ABS = 2.0**100
+
+
+@dataclass
+class SurfaceData:
+    vertices: np.ndarray  # (n, 3) float64
+    faces: list[np.ndarray]  # polygons, 1-D int64 arrays of vertex ids
+    markers: np.ndarray | None = None  # (len(faces),) int facet markers (solid/group/ref)
+    path: str = ""
+    fmt: str = ""
+    face_lines: list[int] | None = None  # 1-based source line of each face, when known
+    segments: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
+
+
+def weld_exact(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unique rows (bit-exact equality, -0.0 == 0.0) in first-occurrence order, and the map."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if len(pts) == 0:
+        return pts.copy(), np.zeros(0, dtype=np.int64)
+    key = pts + 0.0  # turns -0.0 into +0.0 so equal coordinates weld
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    order = np.argsort(first, kind="stable")  # unique rows by first occurrence
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return pts[first[order]], rank[inverse].astype(np.int64)
+
+
+def to_plc(surf: SurfaceData, *, merge_duplicates: bool = False,
+           merge_coplanar: bool = False) -> PLC:
+    verts = np.asarray(surf.vertices, dtype=np.float64).reshape(-1, 3)
+    faces = [np.asarray(f, dtype=np.int64) for f in surf.faces]
+    segs = np.asarray(surf.segments, dtype=np.int64).reshape(-1, 2)
+    markers = (np.zeros(len(faces), dtype=np.int64) if surf.markers is None
+               else np.asarray(surf.markers, dtype=np.int64))
+    info: dict = {"path": surf.path, "format": surf.fmt}
+    if surf.face_lines is not None:
+        info["face_lines"] = list(surf.face_lines)
+    if merge_duplicates:
+        verts, vmap = weld_exact(verts)
+        faces = [vmap[f] for f in faces]
+        segs = vmap[segs] if len(segs) else segs
+        info["vertex_map"] = vmap
+    groups: list[list[int]] = [[i] for i in range(len(faces))]
+    facets = [Facet(polygons=[f], marker=int(markers[i])) for i, f in enumerate(faces)]
+    finite = bool(np.all(np.isfinite(verts)) and np.all(np.abs(verts) <= MAX_ABS))
+    if merge_coplanar and finite and faces:
+        facets, groups = _merge_coplanar(verts, faces, markers)
+    info["facet_faces"] = groups
+    name = surf.path.rsplit("/", 1)[-1].rsplit(".", 1)[0] if surf.path else ""
+    return PLC(dim=3, vertices=verts, segments=segs, facets=facets, name=name, info=info)
+
+
+# ----------------------------------------------------------------------------- merging
+
+
+class _DSU:
+    def __init__(self, n: int) -> None:
+        self.p = list(range(n))
+
+    def find(self, x: int) -> int:
+        while self.p[x] != x:
+            self.p[x] = self.p[self.p[x]]
+            x = self.p[x]
+        return x
+
+    def union(self, a: int, b: int) -> None:
+        ra, rb = self.find(a), self.find(b)
+        if ra != rb:
+            self.p[max(ra, rb)] = min(ra, rb)
+
+
+def _axis(v: np.ndarray, t: tuple[int, int, int]) -> int | None:
+    """A projection axis along which triangle t projects non-degenerately (exact), or None."""
+    a, b, c = (v[i] for i in t)
+    n = np.cross(b - a, c - a)
+    for ax in np.argsort(-np.abs(n), kind="stable"):
+        if exact.orient2d_projected(tuple(a), tuple(b), tuple(c), int(ax)) != 0:
+            return int(ax)
+    return None
+
+
+def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
+                    markers: np.ndarray) -> tuple[list[Facet], list[list[int]]]:
+    n = len(faces)
+    tri = [i for i, f in enumerate(faces) if len(f) == 3 and len(set(f.tolist())) == 3]
+    axis: dict[int, int | None] = {i: _axis(v, tuple(faces[i].tolist())) for i in tri}
+    edge_faces: dict[tuple[int, int], list[int]] = {}
+    for i in tri:
+        if axis[i] is None:
+            continue
+        f = faces[i].tolist()
+        for k in range(3):
+            a, b = f[k], f[(k + 1) % 3]
+            edge_faces.setdefault((min(a, b), max(a, b)), []).append(i)
+    dsu = _DSU(n)
+    for (a, b), fs in edge_faces.items():
+        if len(fs) != 2 or markers[fs[0]] != markers[fs[1]]:
+            continue
+        t0, t1 = fs
+        c = next(x for x in faces[t0].tolist() if x not in (a, b))
+        d = next(x for x in faces[t1].tolist() if x not in (a, b))
+        pa, pb, pc, pd = (tuple(v[x]) for x in (a, b, c, d))
+        if exact.orient3d(pa, pb, pc, pd) != 0:
+            continue
+        ax = axis[t0]
+        assert ax is not None
+        s1 = exact.orient2d_projected(pa, pb, pc, ax)
+        s2 = exact.orient2d_projected(pa, pb, pd, ax)
+        if s1 * s2 < 0:  # opposite sides of the shared edge: a flat fold-free pair
+            dsu.union(t0, t1)
+    comps: dict[int, list[int]] = {}
+    for i in range(n):
+        comps.setdefault(dsu.find(i), []).append(i)
+    facets: list[Facet] = []
+    groups: list[list[int]] = []
+    for root in sorted(comps):
+        members = comps[root]
+        merged = _component_facet(v, faces, members, axis.get(members[0]))
+        if merged is None:
+            for i in members:
+                facets.append(Facet(polygons=[faces[i]], marker=int(markers[i])))
+                groups.append([i])
+        else:
+            merged.marker = int(markers[members[0]])
+            facets.append(merged)
+            groups.append(members)
+    return facets, groups
+
+
+def _component_facet(v: np.ndarray, faces: list[np.ndarray], members: list[int],
+                     ax: int | None) -> Facet | None:
+    if len(members) == 1:
+        return Facet(polygons=[faces[members[0]]])
+    assert ax is not None
+    count: dict[tuple[int, int], int] = {}
+    used: set[int] = set()
+    for i in members:
+        f = faces[i].tolist()
+        used.update(f)
+        for k in range(3):
+            a, b = f[k], f[(k + 1) % 3]
+            e = (min(a, b), max(a, b))
+            count[e] = count.get(e, 0) + 1
+    bnd = [e for e, c in count.items() if c == 1]
+    adj: dict[int, list[int]] = {}
+    for a, b in bnd:
+        adj.setdefault(a, []).append(b)
+        adj.setdefault(b, []).append(a)
+    if any(len(nb) != 2 for nb in adj.values()):
+        return None  # boundary pinched at a vertex: loops not unique, keep the triangles
+    loops: list[list[int]] = []
+    seen: set[int] = set()
+    for start in sorted(adj):
+        if start in seen:
+            continue
+        loop = [start]
+        seen.add(start)
+        prev, cur = start, min(adj[start])
+        while cur != start:
+            loop.append(cur)
+            seen.add(cur)
+            a, b = adj[cur]
+            prev, cur = cur, (b if a == prev else a)
+        loops.append(loop)
+    areas = [abs(_area2(v, lp, ax)) for lp in loops]
+    outer = max(range(len(loops)), key=lambda k: (areas[k], -k))
+    ordered = [loops[outer]] + [lp for k, lp in enumerate(loops) if k != outer]
+    holes = []
+    for lp in ordered[1:]:
+        hp = _point_inside(v, lp, ax)
+        if hp is None:
+            return None
+        holes.append(hp)
+    interior = sorted(used - set(adj))
+    polys = [np.asarray(lp, dtype=np.int64) for lp in ordered]
+    polys += [np.asarray([x], dtype=np.int64) for x in interior]
+    return Facet(polygons=polys, holes=np.asarray(holes, dtype=np.float64).reshape(-1, 3))
+
+
+def _proj(p: np.ndarray, ax: int) -> tuple[Fraction, Fraction]:
+    q = [Fraction(float(x)) for k, x in enumerate(p) if k != ax]
+    return q[0], q[1]
+
+
+def _area2(v: np.ndarray, loop: list[int], ax: int) -> Fraction:
+    pts = [_proj(v[i], ax) for i in loop]
+    s = Fraction(0)
+    for k in range(len(pts)):
+        (x0, y0), (x1, y1) = pts[k], pts[(k + 1) % len(pts)]
+        s += x0 * y1 - x1 * y0
+    return s
+
+
+def _o2(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction],
+        c: tuple[Fraction, Fraction]) -> int:
+    d = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    return (d > 0) - (d < 0)
+
+
+def _point_inside(v: np.ndarray, loop: list[int], ax: int) -> list[float] | None:
+    """A point strictly inside the simple polygon ``loop``: the centroid of an exact ear.
+
+    An ear is a corner turning with the loop's orientation whose triangle contains no other
+    loop vertex (closed test, exact); among ears the one of largest area is used, so the
+    rounded centroid stays well inside. None if no ear exists (a non-simple loop).
+    """
+    pts = [_proj(v[i], ax) for i in loop]
+    orient = 1 if _area2(v, loop, ax) > 0 else -1
+    m = len(pts)
+    best: tuple[Fraction, int] | None = None
+    for k in range(m):
+        a, b, c = pts[k - 1], pts[k], pts[(k + 1) % m]
+        if _o2(a, b, c) != orient:
+            continue
+        ok = True
+        for j in range(m):
+            if j in (k - 1 if k else m - 1, k, (k + 1) % m):
+                continue
+            p = pts[j]
+            if _o2(a, b, p) * orient >= 0 and _o2(b, c, p) * orient >= 0 \
+                    and _o2(c, a, p) * orient >= 0:
+                ok = False
+                break
+        if ok:
+            ar = abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+            if best is None or ar > best[0]:
+                best = (ar, k)
+    if best is None:
+        return None
+    k = best[1]
+    i0, i1, i2 = loop[k - 1], loop[k], loop[(k + 1) % m]
+    return [float(x) for x in (v[i0] + v[i1] + v[i2]) / 3.0]
