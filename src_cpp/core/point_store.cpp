@@ -1,0 +1,102 @@
+// point_store.cpp: the vertex store (point_store.hpp).
+#include "core/point_store.hpp"
+
+#include <cmath>
+
+namespace incremesh {
+
+void PointStore::reserve(int n) {
+  xyz_.reserve(static_cast<size_t>(n) * 3);
+  kind_.reserve(static_cast<size_t>(n));
+  ref_.reserve(static_cast<size_t>(n));
+}
+
+StoreStatus PointStore::check_value(double x) {
+  if (!std::isfinite(x)) return StoreStatus::NonFinite;
+  if (std::fabs(x) > kMaxAbs) return StoreStatus::OutOfRange;
+  return StoreStatus::Ok;
+}
+
+StoreStatus PointStore::check_input(const double* x) const {
+  for (int i = 0; i < dim_; ++i) {
+    const StoreStatus s = check_value(x[i]);
+    if (s != StoreStatus::Ok) return s;
+  }
+  return StoreStatus::Ok;
+}
+
+int PointStore::add_input(const double* x) {
+  const int id = size();
+  for (int i = 0; i < 3; ++i) xyz_.push_back(i < dim_ ? x[i] : 0.0);
+  kind_.push_back(PointKind::Input);
+  ref_.push_back(-1);
+  return id;
+}
+
+int PointStore::add_segment_point(int a, int b, double t) {
+  const int id = size();
+  segs_.push_back({a, b, t});
+  const double* A = coords(a);
+  const double* B = coords(b);
+  for (int i = 0; i < 3; ++i) xyz_.push_back(i < dim_ ? A[i] + t * (B[i] - A[i]) : 0.0);
+  kind_.push_back(PointKind::Segment);
+  ref_.push_back(static_cast<int32_t>(segs_.size() - 1));
+  return id;
+}
+
+int PointStore::add_face_point(int o, int p, int q, double u, double v) {
+  const int id = size();
+  faces_.push_back({o, p, q, u, v});
+  const double* O = coords(o);
+  const double* P = coords(p);
+  const double* Q = coords(q);
+  for (int i = 0; i < 3; ++i)
+    xyz_.push_back(i < dim_ ? O[i] + u * (P[i] - O[i]) + v * (Q[i] - O[i]) : 0.0);
+  kind_.push_back(PointKind::Face);
+  ref_.push_back(static_cast<int32_t>(faces_.size() - 1));
+  return id;
+}
+
+void PointStore::segment_def(int i, int* a, int* b, double* t) const {
+  const SegmentRef& s = segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+  *a = s.a;
+  *b = s.b;
+  *t = s.t;
+}
+
+void PointStore::face_def(int i, int* o, int* p, int* q, double* u, double* v) const {
+  const FaceRef& f = faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+  *o = f.o;
+  *p = f.p;
+  *q = f.q;
+  *u = f.u;
+  *v = f.v;
+}
+
+PointDef PointStore::def(int i) const {
+  switch (kind(i)) {
+    case PointKind::Input: return PointDef::input(coords(i), dim_);
+    case PointKind::Segment: {
+      const SegmentRef& s = segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+      return PointDef::segment(coords(s.a), coords(s.b), s.t, dim_);
+    }
+    case PointKind::Face: {
+      const FaceRef& f = faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+      return PointDef::face(coords(f.o), coords(f.p), coords(f.q), f.u, f.v, dim_);
+    }
+  }
+  return PointDef{};
+}
+
+void PointStore::truncate(int n) {
+  while (size() > n) {
+    const PointKind k = kind_.back();
+    if (k == PointKind::Segment) segs_.pop_back();
+    if (k == PointKind::Face) faces_.pop_back();
+    kind_.pop_back();
+    ref_.pop_back();
+    xyz_.resize(xyz_.size() - 3);
+  }
+}
+
+}  // namespace incremesh

@@ -1,0 +1,117 @@
+// point_store.hpp: every vertex of a mesh, by id, with its exact definition.
+//
+// The combinatorial structures (triangulations, the mesher) only move vertex ids; this store
+// knows what each id is (DESIGN.md section 2, STYLE.md point 2):
+//   Input    the user's doubles (exact);
+//   Segment  A + t (B - A), with A, B ids of input vertices (the end points of an input edge)
+//            and t a double: exactly on the segment, hence on every face containing it;
+//   Face     O + u (P - O) + v (Q - O), with O, P, Q ids of three fixed input vertices of a
+//            face (its exact frame) and u, v doubles: exactly on the face's plane.
+// coords(i) holds rounded coordinates of every vertex (exact for inputs) for output, point
+// location hints and constructions; predicates never use the rounded coordinates of an
+// implicit point.
+//
+// The id-based predicates at the bottom take the fast inlined path when every argument is an
+// input point, and build PointDefs otherwise.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "predicates/predicates.hpp"
+
+namespace incremesh {
+
+enum class StoreStatus { Ok, NonFinite, OutOfRange, BadReference };
+
+class PointStore {
+ public:
+  explicit PointStore(int dim) : dim_(dim) {}
+
+  int dim() const { return dim_; }
+  int size() const { return static_cast<int>(kind_.size()); }
+  void reserve(int n);
+
+  // Each add returns the new id; check_* tells whether a value is accepted (finite, |x| <= 2^100).
+  int add_input(const double* x);
+  int add_segment_point(int a, int b, double t);
+  int add_face_point(int o, int p, int q, double u, double v);
+  static StoreStatus check_value(double x);
+  StoreStatus check_input(const double* x) const;
+
+  PointKind kind(int i) const { return kind_[static_cast<size_t>(i)]; }
+  const double* coords(int i) const { return &xyz_[static_cast<size_t>(i) * 3]; }
+  // Segment points: (a, b, t); face points: (o, p, q, u, v). Undefined for other kinds.
+  void segment_def(int i, int* a, int* b, double* t) const;
+  void face_def(int i, int* o, int* p, int* q, double* u, double* v) const;
+  PointDef def(int i) const;
+  bool is_input(int i) const { return kind(i) == PointKind::Input; }
+
+  // Remove the most recently added points down to size n (abandoned Provisional insertions).
+  void truncate(int n);
+
+ private:
+  struct SegmentRef {
+    int32_t a, b;
+    double t;
+  };
+  struct FaceRef {
+    int32_t o, p, q;
+    double u, v;
+  };
+  int dim_;
+  std::vector<double> xyz_;  // 3 doubles per point (z = 0 in 2D)
+  std::vector<PointKind> kind_;
+  std::vector<int32_t> ref_;  // index into segs_ / faces_ (or -1)
+  std::vector<SegmentRef> segs_;
+  std::vector<FaceRef> faces_;
+};
+
+// ---- predicates on vertex ids -------------------------------------------------------------
+inline int orient2d(const PointStore& s, int a, int b, int c) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c)) return orient2d(s.coords(a), s.coords(b), s.coords(c));
+  return orient2d(s.def(a), s.def(b), s.def(c));
+}
+inline int orient3d(const PointStore& s, int a, int b, int c, int d) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c) && s.is_input(d))
+    return orient3d(s.coords(a), s.coords(b), s.coords(c), s.coords(d));
+  return orient3d(s.def(a), s.def(b), s.def(c), s.def(d));
+}
+inline int incircle(const PointStore& s, int a, int b, int c, int d) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c) && s.is_input(d))
+    return incircle(s.coords(a), s.coords(b), s.coords(c), s.coords(d));
+  return incircle(s.def(a), s.def(b), s.def(c), s.def(d));
+}
+inline int incircle_ccw(const PointStore& s, int a, int b, int c, int d) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c) && s.is_input(d))
+    return incircle_ccw(s.coords(a), s.coords(b), s.coords(c), s.coords(d));
+  return incircle_ccw(s.def(a), s.def(b), s.def(c), s.def(d));
+}
+inline int insphere(const PointStore& s, int a, int b, int c, int d, int e) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c) && s.is_input(d) && s.is_input(e))
+    return insphere(s.coords(a), s.coords(b), s.coords(c), s.coords(d), s.coords(e));
+  return insphere(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e));
+}
+inline int insphere_pos(const PointStore& s, int a, int b, int c, int d, int e) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c) && s.is_input(d) && s.is_input(e))
+    return insphere_pos(s.coords(a), s.coords(b), s.coords(c), s.coords(d), s.coords(e));
+  return insphere_pos(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e));
+}
+inline int encroaches_segment(const PointStore& s, int a, int b, int p) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(p))
+    return encroaches_segment(s.dim(), s.coords(a), s.coords(b), s.coords(p));
+  return encroaches_segment(s.dim(), s.def(a), s.def(b), s.def(p));
+}
+inline int encroaches_triangle(const PointStore& s, int a, int b, int c, int p) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c) && s.is_input(p))
+    return encroaches_triangle(s.coords(a), s.coords(b), s.coords(c), s.coords(p));
+  return encroaches_triangle(s.def(a), s.def(b), s.def(c), s.def(p));
+}
+inline int orient2d_projected(const PointStore& s, int a, int b, int c, int axis) {
+  if (s.is_input(a) && s.is_input(b) && s.is_input(c))
+    return orient2d_projected(s.coords(a), s.coords(b), s.coords(c), axis);
+  return orient2d_projected(s.def(a), s.def(b), s.def(c), axis);
+}
+
+}  // namespace incremesh

@@ -1,0 +1,140 @@
+// constructions.cpp: Steiner point constructions with ErrF error bounds (constructions.hpp).
+#include "predicates/constructions.hpp"
+
+#include <cmath>
+
+#include "predicates/point_eval.hpp"
+
+namespace incremesh {
+
+namespace {
+using detail::load_def;
+
+inline ErrF E(double x) { return ef_input(x); }
+inline double inflate(double e) { return e * (1.0 + 0x1p-40); }
+
+// Circumcentre offset from a of triangle (a, b, c) in 3D, in ErrF.
+void tri_circumcenter_offset(const ErrF* A, const ErrF* B, const ErrF* C, ErrF* X) {
+  const ErrF bx = B[0] - A[0], by = B[1] - A[1], bz = B[2] - A[2];
+  const ErrF cx = C[0] - A[0], cy = C[1] - A[1], cz = C[2] - A[2];
+  const ErrF nx = by * cz - bz * cy, ny = bz * cx - bx * cz, nz = bx * cy - by * cx;
+  const ErrF b2 = bx * bx + by * by + bz * bz;
+  const ErrF c2 = cx * cx + cy * cy + cz * cz;
+  const ErrF n2 = nx * nx + ny * ny + nz * nz;
+  const ErrF den = E(2.0) * n2;
+  X[0] = (b2 * (cy * nz - cz * ny) + c2 * (ny * bz - nz * by)) / den;
+  X[1] = (b2 * (cz * nx - cx * nz) + c2 * (nz * bx - nx * bz)) / den;
+  X[2] = (b2 * (cx * ny - cy * nx) + c2 * (nx * by - ny * bx)) / den;
+}
+}  // namespace
+
+double segment_midpoint_param(double t0, double t1, double* err) {
+  // two-sum: s + r == t0 + t1 exactly (Knuth), then halve (exact unless subnormal).
+  const double s = t0 + t1;
+  const double bv = s - t0;
+  const double av = s - bv;
+  const double r = (t0 - av) + (t1 - bv);
+  const double t = s * 0.5;
+  // |t - (t0+t1)/2| = |s/2 - t + r/2| <= |s/2 - t| + |r|/2; the halving is exact for normal s.
+  const double halving = (std::fabs(s) < 0x1p-1021) ? 0x1p-1074 : 0.0;
+  if (err) *err = std::fabs(r) * 0.5 + halving;
+  return t;
+}
+
+bool circumcenter_2d(const PointDef& a, const PointDef& b, const PointDef& c, double* out, double* err) {
+  ErrF A[2], B[2], C[2];
+  load_def(a, 2, A);
+  load_def(b, 2, B);
+  load_def(c, 2, C);
+  const ErrF bx = B[0] - A[0], by = B[1] - A[1];
+  const ErrF cx = C[0] - A[0], cy = C[1] - A[1];
+  const ErrF b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+  const ErrF den = E(2.0) * (bx * cy - by * cx);
+  const ErrF X[2] = {A[0] + (cy * b2 - by * c2) / den, A[1] + (bx * c2 - cx * b2) / den};
+  out[0] = X[0].v;
+  out[1] = X[1].v;
+  const double e = inflate(X[0].e + X[1].e);
+  if (err) *err = e;
+  return std::isfinite(e) && std::isfinite(out[0]) && std::isfinite(out[1]);
+}
+
+bool circumcenter_3d(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double* out,
+                     double* err) {
+  ErrF A[3], B[3], C[3], D[3];
+  load_def(a, 3, A);
+  load_def(b, 3, B);
+  load_def(c, 3, C);
+  load_def(d, 3, D);
+  ErrF bv[3], cv[3], dv[3];
+  for (int i = 0; i < 3; ++i) {
+    bv[i] = B[i] - A[i];
+    cv[i] = C[i] - A[i];
+    dv[i] = D[i] - A[i];
+  }
+  auto cross = [](const ErrF* u, const ErrF* w, ErrF* r) {
+    r[0] = u[1] * w[2] - u[2] * w[1];
+    r[1] = u[2] * w[0] - u[0] * w[2];
+    r[2] = u[0] * w[1] - u[1] * w[0];
+  };
+  ErrF cd[3], db[3], bc[3];
+  cross(cv, dv, cd);
+  cross(dv, bv, db);
+  cross(bv, cv, bc);
+  const ErrF b2 = bv[0] * bv[0] + bv[1] * bv[1] + bv[2] * bv[2];
+  const ErrF c2 = cv[0] * cv[0] + cv[1] * cv[1] + cv[2] * cv[2];
+  const ErrF d2 = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+  const ErrF den = E(2.0) * (bv[0] * cd[0] + bv[1] * cd[1] + bv[2] * cd[2]);
+  double e = 0.0;
+  bool ok = true;
+  for (int i = 0; i < 3; ++i) {
+    const ErrF X = A[i] + (b2 * cd[i] + c2 * db[i] + d2 * bc[i]) / den;
+    out[i] = X.v;
+    e += X.e;
+    ok = ok && std::isfinite(X.v);
+  }
+  e = inflate(e);
+  if (err) *err = e;
+  return ok && std::isfinite(e);
+}
+
+bool facet_circumcenter(const PointDef& a, const PointDef& b, const PointDef& c, const double* o, const double* p,
+                        const double* q, double* u, double* v, double* err) {
+  ErrF A[3], B[3], C[3], X[3];
+  load_def(a, 3, A);
+  load_def(b, 3, B);
+  load_def(c, 3, C);
+  tri_circumcenter_offset(A, B, C, X);
+  // Position relative to the frame origin o: (a - o) + X.
+  ErrF R[3], e1[3], e2[3];
+  for (int i = 0; i < 3; ++i) {
+    R[i] = (A[i] - E(o[i])) + X[i];
+    e1[i] = E(p[i]) - E(o[i]);
+    e2[i] = E(q[i]) - E(o[i]);
+  }
+  // Solve R = u e1 + v e2 in the coordinate plane most parallel to the face (drop the axis
+  // of the largest normal component). The choice of axis only affects accuracy, never
+  // correctness: the bound below is computed for whichever axis is chosen.
+  const double n[3] = {e1[1].v * e2[2].v - e1[2].v * e2[1].v, e1[2].v * e2[0].v - e1[0].v * e2[2].v,
+                       e1[0].v * e2[1].v - e1[1].v * e2[0].v};
+  int axis = 0;
+  if (std::fabs(n[1]) > std::fabs(n[axis])) axis = 1;
+  if (std::fabs(n[2]) > std::fabs(n[axis])) axis = 2;
+  const int i = axis == 0 ? 1 : 0, j = axis == 2 ? 1 : 2;
+  const ErrF det = e1[i] * e2[j] - e1[j] * e2[i];
+  const ErrF U = (R[i] * e2[j] - R[j] * e2[i]) / det;
+  const ErrF V = (e1[i] * R[j] - e1[j] * R[i]) / det;
+  *u = U.v;
+  *v = V.v;
+  // |face point - circumcentre| <= |u - u*| |e1| + |v - v*| |e2|, with |e_k| bounded by the
+  // sum of absolute components (plus their own error bounds).
+  double n1 = 0.0, n2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    n1 += std::fabs(e1[k].v) + e1[k].e;
+    n2 += std::fabs(e2[k].v) + e2[k].e;
+  }
+  const double e = inflate(U.e * n1 + V.e * n2);
+  if (err) *err = e;
+  return std::isfinite(e) && std::isfinite(*u) && std::isfinite(*v);
+}
+
+}  // namespace incremesh

@@ -1,0 +1,123 @@
+// filters.hpp: the two floating-point filter number types of the predicate layer.
+//
+// Both evaluate a predicate's polynomial in binary64 (round to nearest, every operation
+// rounded once: the library is compiled with -ffp-contract=off, see CMakeLists.txt) and
+// carry what is needed to bound the rounding error, so that the sign of the computed value
+// is certified whenever |value| exceeds the bound. When it does not, the caller falls back
+// to the exact stage (bigfloat.hpp).
+//
+// StaticF: the semi-static filter for predicates on input points (plain doubles).
+// ---------------------------------------------------------------------------------
+// Carries the computed value v, the computed "permanent" p (the same expression tree
+// evaluated with every leaf replaced by its absolute value and every subtraction by an
+// addition) and k, the largest number of rounded operations that any monomial of the
+// expanded expression passes through. Leaves are differences of two inputs (one rounding,
+// k = 1); a product has k = k_a + k_b + 1, a sum k = max(k_a, k_b) + 1. k is a
+// compile-time constant after inlining.
+//
+// Bound (forward error analysis, Higham's gamma notation, u = 2^-53): every monomial of the
+// computed value equals the exact monomial times a product of at most k factors (1 + d_i),
+// |d_i| <= u, so |fl(E) - E| <= gamma_k P, with P the exact permanent and
+// gamma_k = k u / (1 - k u). The computed permanent satisfies p >= (1 - gamma_k) P (sums
+// and products of non-negative numbers), hence |fl(E) - E| <= gamma_k / (1 - gamma_k) p
+// <= (k + 1) u p for k <= 1000; one more u covers the rounding of the bound product and one
+// more its sum with the underflow term. Underflow: with gradual underflow a sum or difference
+// is exact when its result is subnormal, and a product errs by at most 2^-1075 beyond u|v|.
+// For inputs of magnitude <= MAX_ABS = 2^100 and polynomials of degree <= 6 in input
+// differences (the highest is encroaches_triangle), such an error is multiplied on its way to
+// the root by cofactors of magnitude at most 2^(4 * 101 + 12) and there are fewer than 2^9
+// product nodes, so all underflow contributions together are below 2^-650 < kUnderflowBound.
+// The certified test is therefore  |v| > (k + 3) u p + 2^-600.
+//
+// ErrF: the dynamic filter for predicates on implicit points (segment and face points).
+// ---------------------------------------------------------------------------------
+// Carries v and an upper bound e on |v - exact| that each operation updates:
+//   x +- y : e = e_x + e_y + u |v|                      (exact rounding bound of a sum)
+//   x * y  : e = |x| e_y + |y| e_x + e_x e_y + u |v|   (+ 2^-1075 for an underflowed product)
+//   x / y  : e = (e_x + |v| e_y) / (|y| - e_y) + u |v|  (only when |y| > e_y)
+// and every node adds kTiny = 2^-1070 so that the (at most four) roundings of its own bound
+// computation that may underflow are covered where they happen. The bound computations are
+// rounded too, each underestimating by a factor of at most (1 - u); a predicate's tree has
+// far fewer than 2^12 of them in a chain, so the final test inflates e by (1 + 2^-40):
+//   |v| > e (1 + 2^-40).
+// Infinite or NaN values (overflow) never certify a sign and go to the exact stage.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace incremesh {
+
+constexpr double kUnitRoundoff = 0x1p-53;  // u
+constexpr double kUnderflowBound = 0x1p-600;
+constexpr double kMaxAbs = 0x1p100;  // largest accepted |coordinate| and |parameter|
+
+struct StaticF {
+  double v;  // computed value
+  double p;  // computed permanent
+  int k;     // max rounded operations per monomial
+};
+
+inline StaticF sf_input(double x) { return {x, std::fabs(x), 0}; }
+inline StaticF operator-(const StaticF& a, const StaticF& b) {
+  const double d = a.v - b.v;
+  if (a.k == 0 && b.k == 0) return {d, std::fabs(d), 1};  // a leaf: difference of inputs
+  return {d, a.p + b.p, std::max(a.k, b.k) + 1};
+}
+inline StaticF operator+(const StaticF& a, const StaticF& b) {
+  return {a.v + b.v, a.p + b.p, std::max(a.k, b.k) + 1};
+}
+inline StaticF operator*(const StaticF& a, const StaticF& b) {
+  return {a.v * b.v, a.p * b.p, a.k + b.k + 1};
+}
+inline StaticF operator-(const StaticF& a) { return {-a.v, a.p, a.k}; }
+
+// +1/-1 when certified, 0 when the filter cannot decide.
+inline int certified_sign(const StaticF& r) {
+  const double bound = r.p * (static_cast<double>(r.k + 3) * kUnitRoundoff) + kUnderflowBound;
+  if (r.v > bound) return 1;
+  if (-r.v > bound) return -1;
+  return 0;
+}
+
+struct ErrF {
+  double v;  // computed value
+  double e;  // bound on |v - exact value|
+};
+
+constexpr double kTinyAbs = 0x1p-1070;  // 16 times the least subnormal
+
+inline ErrF ef_input(double x) { return {x, 0.0}; }
+inline ErrF operator+(const ErrF& a, const ErrF& b) {
+  const double v = a.v + b.v;
+  return {v, a.e + b.e + kUnitRoundoff * std::fabs(v) + kTinyAbs};
+}
+inline ErrF operator-(const ErrF& a, const ErrF& b) {
+  const double v = a.v - b.v;
+  return {v, a.e + b.e + kUnitRoundoff * std::fabs(v) + kTinyAbs};
+}
+inline ErrF operator*(const ErrF& a, const ErrF& b) {
+  const double v = a.v * b.v;
+  return {v, std::fabs(a.v) * b.e + std::fabs(b.v) * a.e + a.e * b.e + kUnitRoundoff * std::fabs(v) +
+                 kTinyAbs};
+}
+inline ErrF operator-(const ErrF& a) { return {-a.v, a.e}; }
+// Division (constructions only). Returns an infinite bound when the divisor's interval holds 0.
+inline ErrF operator/(const ErrF& a, const ErrF& b) {
+  const double v = a.v / b.v;
+  const double room = std::fabs(b.v) - b.e;
+  if (!(room > 0.0)) return {v, HUGE_VAL};
+  return {v, (a.e + std::fabs(v) * b.e) / room * (1.0 + 4 * kUnitRoundoff) + kUnitRoundoff * std::fabs(v) +
+                 kTinyAbs};
+}
+
+inline double final_bound(const ErrF& r) { return r.e * (1.0 + 0x1p-40); }
+
+inline int certified_sign(const ErrF& r) {
+  const double bound = final_bound(r);
+  if (r.v > bound) return 1;  // false for NaN and for an infinite bound
+  if (-r.v > bound) return -1;
+  return 0;
+}
+
+}  // namespace incremesh

@@ -1,0 +1,332 @@
+// predicates.cpp: staged evaluation of every predicate (filter, then exact) and the counters.
+//
+// The staging is generic: a predicate is a polynomial from formulas.hpp, evaluated first in
+// a filter type (StaticF for input points, ErrF when any argument is an implicit point) and,
+// only when the filter cannot certify its sign, exactly in BigFloat. Implicit points enter
+// the exact stage through their definitions (A + t (B - A), O + u (P - O) + v (Q - O)),
+// which BigFloat evaluates without rounding.
+#include "predicates/predicates.hpp"
+
+#include "predicates/bigfloat.hpp"
+#include "predicates/point_eval.hpp"
+
+namespace incremesh {
+
+PredStats g_pred_stats[static_cast<int>(Pred::Count)];
+
+void reset_pred_stats() {
+  for (auto& s : g_pred_stats) s = PredStats{};
+}
+
+const char* pred_name(Pred p) {
+  switch (p) {
+    case Pred::Orient2d: return "orient2d";
+    case Pred::Orient3d: return "orient3d";
+    case Pred::Incircle: return "incircle";
+    case Pred::Insphere: return "insphere";
+    case Pred::EncroachesSegment: return "encroaches_segment";
+    case Pred::EncroachesTriangle: return "encroaches_triangle";
+    case Pred::Orient2dProjected: return "orient2d_projected";
+    default: return "?";
+  }
+}
+
+PointDef PointDef::input(const double* xyz, int dim) {
+  PointDef d;
+  d.kind = PointKind::Input;
+  for (int i = 0; i < dim; ++i) d.x[i] = xyz[i];
+  return d;
+}
+
+PointDef PointDef::segment(const double* a, const double* b, double t, int dim) {
+  PointDef d;
+  d.kind = PointKind::Segment;
+  for (int i = 0; i < dim; ++i) {
+    d.a[i] = a[i];
+    d.b[i] = b[i];
+  }
+  d.t = t;
+  d.approx(dim, d.x);
+  return d;
+}
+
+PointDef PointDef::face(const double* o, const double* p, const double* q, double u, double v, int dim) {
+  PointDef d;
+  d.kind = PointKind::Face;
+  for (int i = 0; i < dim; ++i) {
+    d.o[i] = o[i];
+    d.p[i] = p[i];
+    d.q[i] = q[i];
+  }
+  d.u = u;
+  d.v = v;
+  d.approx(dim, d.x);
+  return d;
+}
+
+void PointDef::approx(int dim, double* out) const {
+  for (int i = 0; i < dim; ++i) {
+    switch (kind) {
+      case PointKind::Input: out[i] = x[i]; break;
+      case PointKind::Segment: out[i] = a[i] + t * (b[i] - a[i]); break;
+      case PointKind::Face: out[i] = o[i] + u * (p[i] - o[i]) + v * (q[i] - o[i]); break;
+    }
+  }
+}
+
+namespace {
+using detail::filter_sign;
+using detail::load_def;
+
+struct Staged {
+  int sign;
+  bool exact;  // whether the exact stage ran
+};
+
+// Input points only: StaticF filter, then BigFloat.
+template <int N, class F>
+Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
+  {
+    StaticF P[N][3];
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < dim; ++i) P[j][i] = sf_input(pts[j][i]);
+    const int s = filter_sign(f(P));
+    if (s != 0) return {s, false};
+  }
+  BigFloat P[N][3];
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < dim; ++i) P[j][i] = BigFloat(pts[j][i]);
+  return {f(P).sign(), true};
+}
+
+// Any point kinds: StaticF when all are input points, ErrF otherwise, then BigFloat.
+template <int N, class F>
+Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
+  bool all_input = true;
+  for (int j = 0; j < N; ++j) all_input = all_input && pts[j]->kind == PointKind::Input;
+  if (all_input) {
+    const double* raw[N];
+    for (int j = 0; j < N; ++j) raw[j] = pts[j]->x;
+    return staged_raw<N>(raw, dim, f);
+  }
+  {
+    ErrF P[N][3];
+    for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+    const int s = filter_sign(f(P));
+    if (s != 0) return {s, false};
+  }
+  BigFloat P[N][3];
+  for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+  return {f(P).sign(), true};
+}
+
+const auto kOrient2d = [](const auto& P) { return formulas::orient2d_expr(P[0], P[1], P[2]); };
+const auto kOrient3d = [](const auto& P) { return formulas::orient3d_expr(P[0], P[1], P[2], P[3]); };
+const auto kIncircle = [](const auto& P) { return formulas::incircle_expr(P[0], P[1], P[2], P[3]); };
+const auto kInsphere = [](const auto& P) { return formulas::insphere_expr(P[0], P[1], P[2], P[3], P[4]); };
+const auto kTriangleBall = [](const auto& P) { return formulas::triangle_ball_expr(P[0], P[1], P[2], P[3]); };
+
+inline void count(Pred id, bool exact) {
+  PredStats& s = pred_stats(id);
+  ++s.calls;
+  if (exact) ++s.exact;
+}
+
+// The drop-one-coordinate projection of a point definition (projection is linear, so the
+// projected definition is exactly the projection of the point).
+PointDef project(const PointDef& P, int axis) {
+  PointDef d;
+  d.kind = P.kind;
+  d.t = P.t;
+  d.u = P.u;
+  d.v = P.v;
+  for (int i = 0, j = 0; i < 3; ++i) {
+    if (i == axis) continue;
+    d.x[j] = P.x[i];
+    d.a[j] = P.a[i];
+    d.b[j] = P.b[i];
+    d.o[j] = P.o[i];
+    d.p[j] = P.p[i];
+    d.q[j] = P.q[i];
+    ++j;
+  }
+  return d;
+}
+
+// encroaches_triangle's polynomial vanishes when a, b, c are collinear, so a certified
+// nonzero filter sign already implies a proper triangle; the exact stage tests the normal.
+template <class T>
+int triangle_ball_exact_sign(const T (&P)[4][3]) {
+  T n[3];
+  formulas::triangle_normal(P[0], P[1], P[2], n);
+  if (n[0].is_zero() && n[1].is_zero() && n[2].is_zero()) return 0;
+  return -kTriangleBall(P).sign();
+}
+
+Staged encroaches_triangle_staged(const PointDef* const (&pts)[4]) {
+  bool all_input = true;
+  for (const PointDef* p : pts) all_input = all_input && p->kind == PointKind::Input;
+  if (all_input) {
+    StaticF P[4][3];
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) P[j][i] = sf_input(pts[j]->x[i]);
+    const int s = filter_sign(kTriangleBall(P));
+    if (s != 0) return {-s, false};
+  } else {
+    ErrF P[4][3];
+    for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+    const int s = filter_sign(kTriangleBall(P));
+    if (s != 0) return {-s, false};
+  }
+  BigFloat P[4][3];
+  for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+  return {triangle_ball_exact_sign(P), true};
+}
+
+}  // namespace
+
+// ---- exact stages for the inlined raw fast paths ---------------------------------------
+namespace detail {
+int orient2d_exact(const double* a, const double* b, const double* c) {
+  BigFloat P[3][2] = {{BigFloat(a[0]), BigFloat(a[1])}, {BigFloat(b[0]), BigFloat(b[1])}, {BigFloat(c[0]), BigFloat(c[1])}};
+  return kOrient2d(P).sign();
+}
+int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
+  const double* pts[4] = {a, b, c, d};
+  BigFloat P[4][3];
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 3; ++i) P[j][i] = BigFloat(pts[j][i]);
+  return kOrient3d(P).sign();
+}
+int incircle_raw_exact(const double* a, const double* b, const double* c, const double* d) {
+  const double* pts[4] = {a, b, c, d};
+  BigFloat P[4][2];
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 2; ++i) P[j][i] = BigFloat(pts[j][i]);
+  return kIncircle(P).sign();
+}
+int insphere_raw_exact(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  const double* pts[5] = {a, b, c, d, e};
+  BigFloat P[5][3];
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 3; ++i) P[j][i] = BigFloat(pts[j][i]);
+  return kInsphere(P).sign();
+}
+}  // namespace detail
+
+// ---- raw-coordinate predicates ----------------------------------------------------------
+int incircle(const double* a, const double* b, const double* c, const double* d) {
+  const Staged o = staged_raw<3>({a, b, c}, 2, kOrient2d);
+  if (o.sign == 0) {
+    count(Pred::Incircle, o.exact);
+    return 0;
+  }
+  const Staged r = staged_raw<4>({a, b, c, d}, 2, kIncircle);
+  count(Pred::Incircle, o.exact || r.exact);
+  return r.sign * o.sign;
+}
+
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  const Staged o = staged_raw<4>({a, b, c, d}, 3, kOrient3d);
+  if (o.sign == 0) {
+    count(Pred::Insphere, o.exact);
+    return 0;
+  }
+  const Staged r = staged_raw<5>({a, b, c, d, e}, 3, kInsphere);
+  count(Pred::Insphere, o.exact || r.exact);
+  return -r.sign * o.sign;
+}
+
+int encroaches_segment(int dim, const double* a, const double* b, const double* p) {
+  const Staged r = staged_raw<3>({a, b, p}, dim, [dim](const auto& P) {
+    return formulas::segment_ball_expr(dim, P[0], P[1], P[2]);
+  });
+  count(Pred::EncroachesSegment, r.exact);
+  return -r.sign;
+}
+
+int encroaches_triangle(const double* a, const double* b, const double* c, const double* p) {
+  const PointDef A = PointDef::input(a, 3), B = PointDef::input(b, 3), C = PointDef::input(c, 3),
+                 Q = PointDef::input(p, 3);
+  const Staged r = encroaches_triangle_staged({&A, &B, &C, &Q});
+  count(Pred::EncroachesTriangle, r.exact);
+  return r.sign;
+}
+
+int orient2d_projected(const double* a, const double* b, const double* c, int axis) {
+  const int i = axis == 0 ? 1 : 0, j = axis == 2 ? 1 : 2;
+  const double A[2] = {a[i], a[j]}, B[2] = {b[i], b[j]}, C[2] = {c[i], c[j]};
+  const Staged r = staged_raw<3>({A, B, C}, 2, kOrient2d);
+  count(Pred::Orient2dProjected, r.exact);
+  return r.sign;
+}
+
+// ---- predicates on point definitions ------------------------------------------------------
+int orient2d(const PointDef& a, const PointDef& b, const PointDef& c) {
+  const Staged r = staged_def<3>({&a, &b, &c}, 2, kOrient2d);
+  count(Pred::Orient2d, r.exact);
+  return r.sign;
+}
+
+int orient3d(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
+  const Staged r = staged_def<4>({&a, &b, &c, &d}, 3, kOrient3d);
+  count(Pred::Orient3d, r.exact);
+  return r.sign;
+}
+
+int incircle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
+  const Staged o = staged_def<3>({&a, &b, &c}, 2, kOrient2d);
+  if (o.sign == 0) {
+    count(Pred::Incircle, o.exact);
+    return 0;
+  }
+  const Staged r = staged_def<4>({&a, &b, &c, &d}, 2, kIncircle);
+  count(Pred::Incircle, o.exact || r.exact);
+  return r.sign * o.sign;
+}
+
+int incircle_ccw(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
+  const Staged r = staged_def<4>({&a, &b, &c, &d}, 2, kIncircle);
+  count(Pred::Incircle, r.exact);
+  return r.sign;
+}
+
+int insphere(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e) {
+  const Staged o = staged_def<4>({&a, &b, &c, &d}, 3, kOrient3d);
+  if (o.sign == 0) {
+    count(Pred::Insphere, o.exact);
+    return 0;
+  }
+  const Staged r = staged_def<5>({&a, &b, &c, &d, &e}, 3, kInsphere);
+  count(Pred::Insphere, o.exact || r.exact);
+  return -r.sign * o.sign;
+}
+
+int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e) {
+  const Staged r = staged_def<5>({&a, &b, &c, &d, &e}, 3, kInsphere);
+  count(Pred::Insphere, r.exact);
+  return -r.sign;
+}
+
+int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {
+  const Staged r = staged_def<3>({&a, &b, &p}, dim, [dim](const auto& P) {
+    return formulas::segment_ball_expr(dim, P[0], P[1], P[2]);
+  });
+  count(Pred::EncroachesSegment, r.exact);
+  return -r.sign;
+}
+
+int encroaches_triangle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p) {
+  const Staged r = encroaches_triangle_staged({&a, &b, &c, &p});
+  count(Pred::EncroachesTriangle, r.exact);
+  return r.sign;
+}
+
+int orient2d_projected(const PointDef& a, const PointDef& b, const PointDef& c, int axis) {
+  const PointDef A = project(a, axis), B = project(b, axis), C = project(c, axis);
+  const Staged r = staged_def<3>({&A, &B, &C}, 2, kOrient2d);
+  count(Pred::Orient2dProjected, r.exact);
+  return r.sign;
+}
+
+}  // namespace incremesh

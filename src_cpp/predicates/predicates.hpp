@@ -1,0 +1,174 @@
+// predicates.hpp: the sealed predicate layer. Every geometric decision of the library is one
+// of these functions; each returns a sign in {-1, 0, +1} that is exact for the exact
+// positions of its arguments (DESIGN.md section 2).
+//
+// Arguments are points of three kinds (PointDef): input points (their doubles), segment
+// points A + t (B - A) and face points O + u (P - O) + v (Q - O), with A, B, O, P, Q input
+// points and t, u, v doubles. These positions are exact dyadic rationals; no predicate ever
+// looks at a rounded position of an implicit point.
+//
+// Evaluation is staged (Geogram/Shewchuk style, our own code):
+//   1. a floating-point filter with a proven error bound (filters.hpp): the semi-static
+//      StaticF filter when all arguments are input points, the dynamic ErrF filter otherwise;
+//   2. the exact stage (bigfloat.hpp) when the filter cannot certify the sign.
+// Each public predicate counts its calls and its exact-stage evaluations (stats()).
+//
+// Accepted range: every coordinate and every parameter t, u, v must be finite with
+// magnitude at most kMaxAbs = 2^100 (filters.hpp states why). The exact stage itself is
+// exact for every finite double; the bound exists for the filter's underflow analysis.
+// Range checks happen at the doors (bindings, PointStore), not here.
+//
+// Meanings (balls and circles are open: a point on the sphere is not inside):
+//   orient2d(a, b, c)            +1: a, b, c counterclockwise (det[b-a; c-a] > 0)
+//   orient3d(a, b, c, d)         +1: det[b-a; c-a; d-a] > 0
+//   incircle(a, b, c, d)         +1: d strictly inside the circle through a, b, c, for either
+//                                orientation of a, b, c; 0 if a, b, c are collinear
+//   insphere(a, b, c, d, e)      +1: e strictly inside the sphere through a, b, c, d; 0 if
+//                                they are coplanar
+//   encroaches_segment(a, b, p)  +1: p strictly inside the diametral ball of ab
+//                                ((p-a).(p-b) < 0), 0 on its sphere, -1 outside
+//   encroaches_triangle(a,b,c,p) +1: p strictly inside the smallest ball whose sphere passes
+//                                through a, b, c (centred at their circumcentre); 0 on that
+//                                sphere or when a, b, c are collinear; 3D only. For p in the
+//                                plane of abc this is the in-circle test inside the plane.
+//   orient2d_projected(a,b,c,k)  orient2d of the 3D points with coordinate k dropped, the
+//                                other two kept in order (k = 0: (y,z); 1: (x,z); 2: (x,y)).
+//   incircle_ccw / insphere_pos  fast variants for callers that know the orientation of the
+//                                first arguments is +1 (triangulations); their result for other
+//                                orientations is the raw determinant sign, not the ball test.
+#pragma once
+
+#include <cstdint>
+
+#include "predicates/filters.hpp"
+#include "predicates/formulas.hpp"
+
+namespace incremesh {
+
+enum class PointKind : uint8_t { Input = 0, Segment = 1, Face = 2 };
+
+// The exact definition of a point, by value. Only the fields of its kind are meaningful.
+struct PointDef {
+  PointKind kind = PointKind::Input;
+  double x[3] = {0, 0, 0};  // Input: the point (exact). Implicit kinds: not read by predicates.
+  double a[3] = {0, 0, 0}, b[3] = {0, 0, 0};
+  double t = 0;  // Segment: a + t (b - a)
+  double o[3] = {0, 0, 0}, p[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+  double u = 0, v = 0;  // Face: o + u (p - o) + v (q - o)
+
+  static PointDef input(const double* xyz, int dim);
+  static PointDef segment(const double* a, const double* b, double t, int dim);
+  static PointDef face(const double* o, const double* p, const double* q, double u, double v, int dim);
+  // The position evaluated in doubles (rounded; for output and diagnostics only).
+  void approx(int dim, double* out) const;
+};
+
+enum class Pred : int {
+  Orient2d = 0,
+  Orient3d,
+  Incircle,
+  Insphere,
+  EncroachesSegment,
+  EncroachesTriangle,
+  Orient2dProjected,
+  Count
+};
+const char* pred_name(Pred p);
+
+struct PredStats {
+  uint64_t calls = 0;
+  uint64_t exact = 0;
+};
+// Global counters (the library is single-threaded per mesh; Python holds the GIL).
+extern PredStats g_pred_stats[static_cast<int>(Pred::Count)];
+inline PredStats& pred_stats(Pred p) { return g_pred_stats[static_cast<int>(p)]; }
+void reset_pred_stats();
+
+// ---- exact-stage entry points for raw input points (out of line; counted by the callers) ----
+namespace detail {
+int orient2d_exact(const double* a, const double* b, const double* c);
+int orient3d_exact(const double* a, const double* b, const double* c, const double* d);
+int incircle_raw_exact(const double* a, const double* b, const double* c, const double* d);
+int insphere_raw_exact(const double* a, const double* b, const double* c, const double* d, const double* e);
+
+inline int orient2d_input(const double* a, const double* b, const double* c) {
+  const StaticF A[2] = {sf_input(a[0]), sf_input(a[1])};
+  const StaticF B[2] = {sf_input(b[0]), sf_input(b[1])};
+  const StaticF C[2] = {sf_input(c[0]), sf_input(c[1])};
+  const int s = certified_sign(formulas::orient2d_expr(A, B, C));
+  if (s != 0) return s;
+  ++pred_stats(Pred::Orient2d).exact;
+  return orient2d_exact(a, b, c);
+}
+inline int orient3d_input(const double* a, const double* b, const double* c, const double* d) {
+  const StaticF A[3] = {sf_input(a[0]), sf_input(a[1]), sf_input(a[2])};
+  const StaticF B[3] = {sf_input(b[0]), sf_input(b[1]), sf_input(b[2])};
+  const StaticF C[3] = {sf_input(c[0]), sf_input(c[1]), sf_input(c[2])};
+  const StaticF D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
+  const int s = certified_sign(formulas::orient3d_expr(A, B, C, D));
+  if (s != 0) return s;
+  ++pred_stats(Pred::Orient3d).exact;
+  return orient3d_exact(a, b, c, d);
+}
+// Sign of incircle_expr (d inside iff > 0 for ccw a, b, c).
+inline int incircle_raw(const double* a, const double* b, const double* c, const double* d) {
+  const StaticF A[2] = {sf_input(a[0]), sf_input(a[1])};
+  const StaticF B[2] = {sf_input(b[0]), sf_input(b[1])};
+  const StaticF C[2] = {sf_input(c[0]), sf_input(c[1])};
+  const StaticF D[2] = {sf_input(d[0]), sf_input(d[1])};
+  const int s = certified_sign(formulas::incircle_expr(A, B, C, D));
+  if (s != 0) return s;
+  ++pred_stats(Pred::Incircle).exact;
+  return incircle_raw_exact(a, b, c, d);
+}
+// Sign of insphere_expr (e inside iff < 0 for positively oriented a, b, c, d).
+inline int insphere_raw(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  const StaticF A[3] = {sf_input(a[0]), sf_input(a[1]), sf_input(a[2])};
+  const StaticF B[3] = {sf_input(b[0]), sf_input(b[1]), sf_input(b[2])};
+  const StaticF C[3] = {sf_input(c[0]), sf_input(c[1]), sf_input(c[2])};
+  const StaticF D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
+  const StaticF E[3] = {sf_input(e[0]), sf_input(e[1]), sf_input(e[2])};
+  const int s = certified_sign(formulas::insphere_expr(A, B, C, D, E));
+  if (s != 0) return s;
+  ++pred_stats(Pred::Insphere).exact;
+  return insphere_raw_exact(a, b, c, d, e);
+}
+}  // namespace detail
+
+// ---- raw-coordinate predicates on input points (hot paths, inlined filters) ----
+inline int orient2d(const double* a, const double* b, const double* c) {
+  ++pred_stats(Pred::Orient2d).calls;
+  return detail::orient2d_input(a, b, c);
+}
+inline int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  ++pred_stats(Pred::Orient3d).calls;
+  return detail::orient3d_input(a, b, c, d);
+}
+int incircle(const double* a, const double* b, const double* c, const double* d);
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
+// Requires orient2d(a, b, c) == +1: then +1 iff d strictly inside the circle.
+inline int incircle_ccw(const double* a, const double* b, const double* c, const double* d) {
+  ++pred_stats(Pred::Incircle).calls;
+  return detail::incircle_raw(a, b, c, d);
+}
+// Requires orient3d(a, b, c, d) == +1: then +1 iff e strictly inside the sphere.
+inline int insphere_pos(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  ++pred_stats(Pred::Insphere).calls;
+  return -detail::insphere_raw(a, b, c, d, e);
+}
+int encroaches_segment(int dim, const double* a, const double* b, const double* p);
+int encroaches_triangle(const double* a, const double* b, const double* c, const double* p);
+int orient2d_projected(const double* a, const double* b, const double* c, int axis);
+
+// ---- predicates on point definitions (any kinds) ----
+int orient2d(const PointDef& a, const PointDef& b, const PointDef& c);
+int orient3d(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d);
+int incircle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d);
+int insphere(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e);
+int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p);
+int encroaches_triangle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p);
+int orient2d_projected(const PointDef& a, const PointDef& b, const PointDef& c, int axis);
+int incircle_ccw(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d);
+int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e);
+
+}  // namespace incremesh
