@@ -30,6 +30,14 @@ DEFAULT_CASES = 3000
 MAX_REPORTED_DISAGREEMENTS = 20
 
 
+def _rate(exact: int | None, calls: int | None) -> float | None:
+    return None if exact is None or not calls else exact / calls
+
+
+def _pct(x: float | None) -> str:
+    return "n/a" if x is None else f"{100.0 * x:.1f}%"
+
+
 @dataclass
 class Disagreement:
     """One case on which the library and the oracle differ (or the library raised)."""
@@ -47,6 +55,12 @@ class FamilyResult:
     cases: int = 0
     agree: int = 0
     degenerate: int = 0  # oracle returned 0
+    calls: int | None = None  # from stats(), counted for this family alone
+    exact: int | None = None
+
+    @property
+    def exact_rate(self) -> float | None:
+        return _rate(self.exact, self.calls)
 
 
 @dataclass
@@ -63,9 +77,7 @@ class PredicateResult:
 
     @property
     def exact_rate(self) -> float | None:
-        if self.calls is None or self.exact is None or self.calls == 0:
-            return None
-        return self.exact / self.calls
+        return _rate(self.exact, self.calls)
 
     @property
     def agree_pct(self) -> float:
@@ -89,6 +101,8 @@ class SelfcertResult:
             d = asdict(p)
             d["exact_rate"] = p.exact_rate
             d["agree_pct"] = p.agree_pct
+            for fd, f in zip(d["families"], p.families):
+                fd["exact_rate"] = f.exact_rate
             preds.append(d)
         return {
             "schema": SCHEMA,
@@ -115,35 +129,39 @@ def certify_predicate(
     lib_fn = getattr(lib, predicate)
     oracle_fn = getattr(exact, predicate)
     res = PredicateResult(predicate)
-    by_family: dict[str, FamilyResult] = {}
-    drawn = fams.deterministic_cases(predicate, cases, seed)
-    args = [(name, case, convert(case)) for name, case in drawn]
-    lib.reset_stats()
+    groups: dict[str, list[fams.Case]] = {}
+    for name, case in fams.deterministic_cases(predicate, cases, seed):
+        groups.setdefault(name, []).append(case)
     t0 = time.perf_counter()
-    lib_signs: list[int | str] = []
-    for _, _, lib_case in args:
-        try:
-            lib_signs.append(int(lib_fn(*lib_case)))
-        except Exception as exc:  # noqa: BLE001 - a raise on valid input is a disagreement
-            lib_signs.append(f"{type(exc).__name__}: {exc}")
-    stats = lib.stats().get(predicate)
-    for (name, case, _), got in zip(args, lib_signs):
-        want = oracle_fn(*case)
-        fr = by_family.setdefault(name, FamilyResult(name))
-        fr.cases += 1
-        res.cases += 1
-        if want == 0:
-            fr.degenerate += 1
-            res.degenerate += 1
-        if got == want:
-            fr.agree += 1
-            res.agree += 1
-        elif len(res.disagreements) < MAX_REPORTED_DISAGREEMENTS:
-            res.disagreements.append(Disagreement(predicate, name, repr(case), got, want))
+    for name, group in groups.items():
+        fr = FamilyResult(name)
+        lib_args = [convert(case) for case in group]
+        lib.reset_stats()  # one family at a time, so that each gets its own exact-stage rate
+        lib_signs: list[int | str] = []
+        for lib_case in lib_args:
+            try:
+                lib_signs.append(int(lib_fn(*lib_case)))
+            except Exception as exc:  # noqa: BLE001 - a raise on valid input is a disagreement
+                lib_signs.append(f"{type(exc).__name__}: {exc}")
+        stats = lib.stats().get(predicate)
+        if stats is not None:
+            fr.calls, fr.exact = int(stats["calls"]), int(stats["exact"])
+            res.calls = (res.calls or 0) + fr.calls
+            res.exact = (res.exact or 0) + fr.exact
+        for case, got in zip(group, lib_signs):
+            want = oracle_fn(*case)
+            fr.cases += 1
+            if want == 0:
+                fr.degenerate += 1
+            if got == want:
+                fr.agree += 1
+            elif len(res.disagreements) < MAX_REPORTED_DISAGREEMENTS:
+                res.disagreements.append(Disagreement(predicate, name, repr(case), got, want))
+        res.cases += fr.cases
+        res.agree += fr.agree
+        res.degenerate += fr.degenerate
+        res.families.append(fr)
     res.seconds = time.perf_counter() - t0
-    if stats is not None:
-        res.calls, res.exact = int(stats["calls"]), int(stats["exact"])
-    res.families = list(by_family.values())
     return res
 
 
@@ -156,30 +174,30 @@ def run_selfcert(cases: int = DEFAULT_CASES, seed: int = 0) -> SelfcertResult:
 
 
 def format_table(result: SelfcertResult, by_family: bool = False) -> str:
-    head = f"{'predicate':<22}{'cases':>7}{'degen':>7}{'exact-stage':>13}{'agree':>8}{'agree%':>9}"
+    w = 32 if by_family else 22
+    head = f"{'predicate':<{w}}{'cases':>7}{'degen':>7}{'exact-stage':>13}{'agree':>8}{'agree%':>9}"
     lines = [head, "-" * len(head)]
     for p in result.predicates:
-        rate = "n/a" if p.exact_rate is None else f"{100.0 * p.exact_rate:.1f}%"
         lines.append(
-            f"{p.predicate:<22}{p.cases:>7}{p.degenerate:>7}{rate:>13}{p.agree:>8}"
-            f"{p.agree_pct:>8.2f}%"
+            f"{p.predicate:<{w}}{p.cases:>7}{p.degenerate:>7}{_pct(p.exact_rate):>13}"
+            f"{p.agree:>8}{p.agree_pct:>8.2f}%"
         )
         if by_family:
             for f in p.families:
                 lines.append(
-                    f"  {f.family:<20}{f.cases:>7}{f.degenerate:>7}{'':>13}{f.agree:>8}"
-                    f"{100.0 * f.agree / f.cases:>8.2f}%"
+                    f"  {f.family:<{w - 2}}{f.cases:>7}{f.degenerate:>7}{_pct(f.exact_rate):>13}"
+                    f"{f.agree:>8}{100.0 * f.agree / f.cases:>8.2f}%"
                 )
     total = sum(p.cases for p in result.predicates)
     agree = sum(p.agree for p in result.predicates)
     lines.append("-" * len(head))
     lines.append(
-        f"{'all':<22}{total:>7}{sum(p.degenerate for p in result.predicates):>7}{'':>13}"
+        f"{'all':<{w}}{total:>7}{sum(p.degenerate for p in result.predicates):>7}{'':>13}"
         f"{agree:>8}{100.0 * agree / max(total, 1):>8.2f}%"
     )
     lines.append(
-        f"seed {result.seed}, {result.seconds:.1f} s; exact-stage = share of calls decided by "
-        "the exact stage (stats()); degen = cases on which the oracle returned 0"
+        f"seed {result.seed}, {result.seconds:.1f} s. exact-stage: share of library calls that"
+        " reached the exact stage (stats()); degen: cases on which the oracle returned 0"
     )
     for p in result.predicates:
         for d in p.disagreements:
