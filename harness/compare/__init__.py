@@ -17,7 +17,14 @@ from harness.compare.ours import Ours2DEngine, Ours3DEngine
 
 ENGINES: dict[str, type[Engine]] = {
     e.name: e
-    for e in (Ours2DEngine, Ours3DEngine, TriangleEngine, CgalMesh2Engine, TetGenEngine, CgalMesh3Engine)
+    for e in (
+        Ours2DEngine,
+        Ours3DEngine,
+        TriangleEngine,
+        CgalMesh2Engine,
+        TetGenEngine,
+        CgalMesh3Engine,
+    )
 }
 
 

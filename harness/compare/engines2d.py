@@ -63,7 +63,9 @@ class TriangleEngine(Engine):
             cells=np.asarray(out["triangles"], dtype=np.int64),
             dim=2,
             edges=None if edges is None else np.asarray(edges, dtype=np.int64),
-            edge_markers=None if markers is None else np.asarray(markers, dtype=np.int64).ravel() - 1,
+            edge_markers=None
+            if markers is None
+            else np.asarray(markers, dtype=np.int64).ravel() - 1,
             engine=self.name,
             info={"time_s": dt, "switches": sw, "promise": "conforming_delaunay", "complete": True},
         )
@@ -105,7 +107,9 @@ class CgalMesh2Engine(Engine):
         handles = [cdt.insert(Point_2(float(x), float(y))) for x, y in plc.vertices]
         for a, b in plc.segments:
             cdt.insert_constraint(handles[int(a)], handles[int(b)])
-        seeds = [Point_2(float(x), float(y)) for x, y in (plc.holes if plc.holes is not None else [])]
+        seeds = [
+            Point_2(float(x), float(y)) for x, y in (plc.holes if plc.holes is not None else [])
+        ]
         criteria = M2.Delaunay_mesh_size_criteria_2(shape, size)
         M2.refine_Delaunay_mesh_2(cdt, seeds, criteria, False)  # seeds mark holes (outside)
         dt = time.perf_counter() - t0

@@ -83,8 +83,13 @@ class TetGenEngine(Engine):
             mi = tet.MeshInfo()
             mi.set_points([tuple(map(float, p)) for p in plc.vertices])
             facets = [[[int(x) for x in poly] for poly in f.polygons] for f in plc.facets]
-            holestarts = [[tuple(map(float, h)) for h in np.asarray(f.holes).reshape(-1, 3)] for f in plc.facets]
-            mi.set_facets_ex(facets, facet_holestarts=holestarts, markers=list(range(1, len(facets) + 1)))
+            holestarts = [
+                [tuple(map(float, h)) for h in np.asarray(f.holes).reshape(-1, 3)]
+                for f in plc.facets
+            ]
+            mi.set_facets_ex(
+                facets, facet_holestarts=holestarts, markers=list(range(1, len(facets) + 1))
+            )
             if plc.holes is not None and len(plc.holes):
                 mi.set_holes([tuple(map(float, h)) for h in plc.holes])
             t0 = time.perf_counter()
@@ -120,7 +125,12 @@ class TetGenEngine(Engine):
             engine=self.name,
             info={
                 "time_s": dt,
-                "switches": sw + (" (meshpy.tet)" if backend == "meshpy" else " (tetgen pkg, triangulated surface)"),
+                "switches": sw
+                + (
+                    " (meshpy.tet)"
+                    if backend == "meshpy"
+                    else " (tetgen pkg, triangulated surface)"
+                ),
                 "promise": "constrained_delaunay",
                 "complete": True,
             },
@@ -173,7 +183,9 @@ class CgalMesh3Engine(Engine):
             t0 = time.perf_counter()
             poly = Polyhedron_3(off)
             if poly.size_of_facets() != len(st):
-                raise ValueError(f"CGAL read {poly.size_of_facets()} of {len(st)} facets (not a valid polyhedron)")
+                raise ValueError(
+                    f"CGAL read {poly.size_of_facets()} of {len(st)} facets (not a valid polyhedron)"
+                )
             domain = M3.Polyhedral_mesh_domain_3(poly)
             crit = M3.Default_mesh_criteria()
             crit.facet_angle(25).facet_size(h).facet_distance(diag / 200.0).cell_size(h)
@@ -187,7 +199,9 @@ class CgalMesh3Engine(Engine):
             c3t3.output_to_medit(med)
             m = meshio.read(med)
         V = np.asarray(m.points, dtype=np.float64)
-        C = np.concatenate([b.data for b in m.cells if b.type == "tetra"] or [np.zeros((0, 4))]).astype(np.int64)
+        C = np.concatenate(
+            [b.data for b in m.cells if b.type == "tetra"] or [np.zeros((0, 4))]
+        ).astype(np.int64)
         V, C = _drop_unreferenced(V, C)
         if len(C):
             a, b, c, d = (V[C[:, k]] for k in range(4))

@@ -56,7 +56,12 @@ def _exact_2d(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] | None:
         if s >= 0:
             a, b = plc.vertices[plc.segments[s, 0]], plc.vertices[plc.segments[s, 1]]
             ti = Fraction(float(t[i]))
-            out.append(tuple(Fraction(float(a[k])) + ti * (Fraction(float(b[k])) - Fraction(float(a[k]))) for k in range(2)))
+            out.append(
+                tuple(
+                    Fraction(float(a[k])) + ti * (Fraction(float(b[k])) - Fraction(float(a[k])))
+                    for k in range(2)
+                )
+            )
         else:
             out.append(tuple(Fraction(float(x)) for x in verts[i]))
     return out
@@ -102,14 +107,20 @@ class Ours2DEngine(Engine):
         stats = _first_attr(res, "stats")
         info: dict[str, Any] = {
             "time_s": dt,
-            "switches": " ".join(f"{k}={v if np.isscalar(v) else '<array>'}" for k, v in kw.items()),
+            "switches": " ".join(
+                f"{k}={v if np.isscalar(v) else '<array>'}" for k, v in kw.items()
+            ),
             "promise": "conforming_delaunay",
-            "complete": bool(_first_attr(res, "complete")) if _first_attr(res, "complete") is not None else None,
+            "complete": bool(_first_attr(res, "complete"))
+            if _first_attr(res, "complete") is not None
+            else None,
             "stop_reason": str(_first_attr(res, "stop_reason") or ""),
         }
         if stats is not None:
             try:
-                info["stats"] = {str(k): (v if np.isscalar(v) else str(v)) for k, v in dict(stats).items()}
+                info["stats"] = {
+                    str(k): (v if np.isscalar(v) else str(v)) for k, v in dict(stats).items()
+                }
             except (TypeError, ValueError):
                 info["stats"] = str(stats)
         return Mesh(

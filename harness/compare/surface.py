@@ -34,12 +34,16 @@ def _drop_axis(points: np.ndarray) -> int:
     return int(np.argmax(np.abs(n)))
 
 
-def _orient(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction], c: tuple[Fraction, Fraction]) -> int:
+def _orient(
+    a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction], c: tuple[Fraction, Fraction]
+) -> int:
     d = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
     return (d > 0) - (d < 0)
 
 
-def ear_clip(loop: list[int], pts2: dict[int, tuple[Fraction, Fraction]]) -> list[tuple[int, int, int]]:
+def ear_clip(
+    loop: list[int], pts2: dict[int, tuple[Fraction, Fraction]]
+) -> list[tuple[int, int, int]]:
     """Triangulate a simple polygon (vertex ids, either orientation) by exact ear clipping.
 
     Raises ValueError naming the polygon's first vertex if no ear exists (self-intersecting
@@ -83,11 +87,15 @@ def ear_clip(loop: list[int], pts2: dict[int, tuple[Fraction, Fraction]]) -> lis
     return tris
 
 
-def _triangle_facet(facet_polys: list[np.ndarray], holes: np.ndarray, v2: np.ndarray, ids: list[int]) -> list[tuple[int, int, int]]:
+def _triangle_facet(
+    facet_polys: list[np.ndarray], holes: np.ndarray, v2: np.ndarray, ids: list[int]
+) -> list[tuple[int, int, int]]:
     try:
         import triangle
     except ImportError as exc:
-        raise EngineUnavailable(f"facet with holes/several polygons needs 'triangle': {exc}") from exc
+        raise EngineUnavailable(
+            f"facet with holes/several polygons needs 'triangle': {exc}"
+        ) from exc
     local = {g: i for i, g in enumerate(ids)}
     segs = []
     for poly in facet_polys:
@@ -176,12 +184,16 @@ def plc_surface(plc: PLC, *, oriented: bool = False) -> tuple[np.ndarray, np.nda
         ids = sorted({int(x) for p in loops for x in p})
         if len(ids) < 3:
             continue
-        axis = _drop_axis(V[np.asarray([int(x) for x in loops[0]])] if len(loops[0]) >= 3 else V[ids])
+        axis = _drop_axis(
+            V[np.asarray([int(x) for x in loops[0]])] if len(loops[0]) >= 3 else V[ids]
+        )
         keep = [k for k in range(3) if k != axis]
         holes = np.asarray(facet.holes, dtype=np.float64).reshape(-1, 3)
         try:
             if len(loops) == 1 and len(loops[0]) >= 3 and len(holes) == 0:
-                pts2 = {i: (Fraction(float(V[i, keep[0]])), Fraction(float(V[i, keep[1]]))) for i in ids}
+                pts2 = {
+                    i: (Fraction(float(V[i, keep[0]])), Fraction(float(V[i, keep[1]]))) for i in ids
+                }
                 tris += ear_clip([int(x) for x in loops[0]], pts2)
             else:
                 v2 = V[ids][:, keep]
@@ -205,6 +217,11 @@ def boundary_triangles(mesh: Mesh) -> np.ndarray:
     return faces[counts[inv.ravel()] == 1]
 
 
+def _compact(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    used, inv = np.unique(F.ravel(), return_inverse=True)
+    return V[used], inv.reshape(F.shape)
+
+
 def hausdorff(mesh: Mesh, plc: PLC, samples: int = 20000) -> dict[str, float]:
     """Symmetric Hausdorff distance between ``mesh``'s boundary and ``plc``'s surface.
 
@@ -223,8 +240,12 @@ def hausdorff(mesh: Mesh, plc: PLC, samples: int = 20000) -> dict[str, float]:
     if len(ot) == 0 or len(it) == 0:
         raise ValueError("empty surface")
     ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(np.ascontiguousarray(mesh.vertices), np.ascontiguousarray(ot.astype(np.int32))))
-    ms.add_mesh(pymeshlab.Mesh(np.ascontiguousarray(iv), np.ascontiguousarray(it.astype(np.int32))))
+    # Only the surfaces' own vertices: pymeshlab samples every vertex it is given, and an
+    # interior vertex of the volume mesh is not on its boundary.
+    for verts, tris in (_compact(mesh.vertices, ot), _compact(iv, it)):
+        ms.add_mesh(
+            pymeshlab.Mesh(np.ascontiguousarray(verts), np.ascontiguousarray(tris.astype(np.int32)))
+        )
     kw = {"samplevert": True, "sampleedge": True, "sampleface": True, "samplenum": samples}
     a = ms.get_hausdorff_distance(sampledmesh=0, targetmesh=1, **kw)
     b = ms.get_hausdorff_distance(sampledmesh=1, targetmesh=0, **kw)

@@ -1,0 +1,260 @@
+"""The cases a run meshes: the embedded default set and the corpus manifests.
+
+Owns: :class:`Case` (an input with its bounds, expected outcome and provenance), the embedded
+default cases (small dyadic inputs built here, so ``harness run`` works with nothing else
+present), the ``--quick`` subset, and the parser of ``MANIFEST.tsv`` files (columns ``file``,
+``dim``, ``options``, ``expected``, ``reason``; the file is read by ``harness.io.read``).
+
+Options column: whitespace/comma/semicolon separated ``key=value`` tokens (``radius_edge``,
+``min_angle`` in degrees, ``max_area``, ``max_volume``, ``max_size``), or Triangle/TetGen-style
+switches ``q<number>`` (2D: minimum angle in degrees; 3D: radius-edge ratio) and ``a<number>``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from harness.compare.base import Bounds
+from harness.plc import PLC, Facet
+
+
+@dataclass
+class Case:
+    name: str
+    dim: int
+    bounds: Bounds
+    source: str  # "embedded" or the manifest path + file
+    expected: str = "meshes"
+    reason: str = ""
+    plc: PLC | None = None
+    load_error: str = ""  # why the input could not be loaded (then plc is None)
+    load_status: str = ""  # "skipped" (reader unavailable) or "error" (reader raised)
+    tags: list[str] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        d: dict[str, Any] = {
+            "name": self.name,
+            "dim": self.dim,
+            "source": self.source,
+            "bounds": self.bounds.to_json(),
+            "expected": self.expected,
+            "reason": self.reason,
+            "load_error": self.load_error,
+        }
+        if self.plc is not None:
+            d["input"] = {
+                "vertices": self.plc.n_vertices,
+                "segments": len(self.plc.segments),
+                "facets": len(self.plc.facets),
+                "holes": len(self.plc.holes) if self.plc.holes is not None else 0,
+            }
+        return d
+
+
+# --- embedded inputs (dyadic coordinates: every degeneracy is exact in binary) -------------
+
+
+def _loop(n0: int, n: int) -> list[tuple[int, int]]:
+    return [(n0 + i, n0 + (i + 1) % n) for i in range(n)]
+
+
+def square() -> PLC:
+    return PLC(
+        dim=2, vertices=[(0, 0), (1, 0), (1, 1), (0, 1)], segments=_loop(0, 4), name="square"
+    )
+
+
+def square_hole() -> PLC:
+    v = [(0, 0), (1, 0), (1, 1), (0, 1), (0.25, 0.25), (0.75, 0.25), (0.75, 0.75), (0.25, 0.75)]
+    return PLC(
+        dim=2,
+        vertices=v,
+        segments=_loop(0, 4) + _loop(4, 4),
+        holes=[(0.5, 0.5)],
+        name="square_hole",
+    )
+
+
+def l_shape() -> PLC:
+    v = [(0, 0), (1, 0), (1, 0.5), (0.5, 0.5), (0.5, 1), (0, 1)]
+    return PLC(dim=2, vertices=v, segments=_loop(0, 6), name="l_shape")
+
+
+def wedge_2d(angle_deg: float = 15.0) -> PLC:
+    """A triangle with a small apex angle (rounded apex direction; the input is what it is)."""
+    t = math.radians(angle_deg)
+    v = [(0, 0), (1, 0), (math.cos(t), math.sin(t))]
+    return PLC(dim=2, vertices=v, segments=_loop(0, 3), name=f"wedge_{angle_deg:g}deg")
+
+
+def _box_facets(
+    lo: tuple[float, float, float], hi: tuple[float, float, float]
+) -> tuple[list, list]:
+    x0, y0, z0 = lo
+    x1, y1, z1 = hi
+    v = [
+        (x0, y0, z0),
+        (x1, y0, z0),
+        (x1, y1, z0),
+        (x0, y1, z0),
+        (x0, y0, z1),
+        (x1, y0, z1),
+        (x1, y1, z1),
+        (x0, y1, z1),
+    ]
+    f = [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]]
+    return v, f
+
+
+def cube() -> PLC:
+    v, f = _box_facets((0, 0, 0), (1, 1, 1))
+    return PLC(dim=3, vertices=v, facets=[Facet([np.array(p)]) for p in f], name="cube")
+
+
+def l_prism() -> PLC:
+    """The 2D L-shape extruded to height 1/2: a non-convex polyhedron with a reflex edge."""
+    base = [(0, 0), (1, 0), (1, 0.5), (0.5, 0.5), (0.5, 1), (0, 1)]
+    v = [(x, y, 0.0) for x, y in base] + [(x, y, 0.5) for x, y in base]
+    n = len(base)
+    facets = [Facet([np.arange(n)[::-1].copy()]), Facet([np.arange(n, 2 * n)])]
+    for i in range(n):
+        j = (i + 1) % n
+        facets.append(Facet([np.array([i, j, n + j, n + i])]))
+    return PLC(dim=3, vertices=v, facets=facets, name="l_prism")
+
+
+def slab_annulus() -> PLC:
+    """A slab with a square through-hole: its top and bottom faces are square annuli."""
+    outer = [(0, 0), (1, 0), (1, 1), (0, 1)]
+    inner = [(0.25, 0.25), (0.75, 0.25), (0.75, 0.75), (0.25, 0.75)]
+    h = 0.25
+    v = [(x, y, 0.0) for x, y in outer + inner] + [(x, y, h) for x, y in outer + inner]
+    facets = [
+        Facet([np.array([0, 1, 2, 3]), np.array([4, 5, 6, 7])], holes=np.array([[0.5, 0.5, 0.0]])),
+        Facet(
+            [np.array([8, 9, 10, 11]), np.array([12, 13, 14, 15])], holes=np.array([[0.5, 0.5, h]])
+        ),
+    ]
+    for ring in (0, 4):
+        for i in range(4):
+            a, b = ring + i, ring + (i + 1) % 4
+            facets.append(Facet([np.array([a, b, b + 8, a + 8])]))
+    return PLC(dim=3, vertices=v, facets=facets, name="slab_annulus")
+
+
+def default_cases(quick: bool = False) -> list[Case]:
+    """The embedded cases; ``quick`` keeps a CI-sized subset."""
+    b2 = Bounds(radius_edge=math.sqrt(2.0), max_size=0.01)
+    b3 = Bounds(radius_edge=2.0, max_size=0.005)
+    items: list[tuple[PLC, Bounds, bool]] = [
+        (square(), b2, True),
+        (square_hole(), b2, True),
+        (l_shape(), b2, False),
+        (wedge_2d(15.0), Bounds(radius_edge=math.sqrt(2.0), max_size=0.005), False),
+        (cube(), Bounds(radius_edge=2.0, max_size=0.01), True),
+        (l_prism(), b3, False),
+        (slab_annulus(), b3, False),
+    ]
+    return [
+        Case(name=p.name, dim=p.dim, bounds=b, source="embedded", plc=p)
+        for p, b, in_quick in items
+        if in_quick or not quick
+    ]
+
+
+# --- manifests ---------------------------------------------------------------------------
+
+_NUM = r"([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)"
+
+
+def parse_options(text: str, dim: int) -> Bounds:
+    """Bounds from a manifest's options column (see the module docstring)."""
+    radius_edge: float | None = math.sqrt(2.0) if dim == 2 else 2.0
+    max_size: float | None = None
+    for tok in re.split(r"[\s,;]+", (text or "").strip()):
+        if not tok or tok == "-":
+            continue
+        if "=" in tok:
+            k, v = tok.split("=", 1)
+            k = k.strip().lower()
+            if k in ("radius_edge", "max_radius_edge", "q3"):
+                radius_edge = float(v)
+            elif k == "min_angle":
+                radius_edge = 1.0 / (2.0 * math.sin(math.radians(float(v))))
+            elif k in ("max_area", "max_volume", "max_size", "a"):
+                max_size = float(v)
+            elif k in ("quality",) and v.lower() in ("none", "off", "0"):
+                radius_edge = None
+            continue
+        for sw, num in re.findall(r"([qa])" + _NUM, tok.lstrip("-")):
+            if sw == "q":
+                val = float(num)
+                radius_edge = 1.0 / (2.0 * math.sin(math.radians(val))) if dim == 2 else val
+            else:
+                max_size = float(num)
+    return Bounds(radius_edge=radius_edge, max_size=max_size)
+
+
+def _read_input(path: str) -> tuple[PLC | None, str, str]:
+    try:
+        from harness.io import read
+    except ImportError as exc:
+        return None, "skipped", f"harness.io.read unavailable ({exc})"
+    try:
+        return read(path), "", ""
+    except Exception as exc:  # noqa: BLE001 - a named reader error is the case's outcome
+        return None, "error", f"{type(exc).__name__}: {exc}"
+
+
+def read_manifest(path: str) -> list[Case]:
+    """The cases listed in one ``MANIFEST.tsv`` (paths relative to the manifest's folder)."""
+    base = os.path.dirname(os.path.abspath(path))
+    cases: list[Case] = []
+    with open(path, newline="") as fh:
+        rows = [r for r in fh if r.strip() and not r.lstrip().startswith("#")]
+    for row in csv.DictReader(rows, delimiter="\t"):
+        fname = (row.get("file") or "").strip()
+        if not fname:
+            continue
+        try:
+            dim = int((row.get("dim") or "0").strip() or 0)
+        except ValueError:
+            dim = 0
+        full = os.path.join(base, fname)
+        plc, status, err = _read_input(full)
+        if plc is not None:
+            dim = plc.dim
+        name = os.path.splitext(os.path.basename(fname))[0]
+        cases.append(
+            Case(
+                name=name,
+                dim=dim,
+                bounds=parse_options(row.get("options") or "", dim or 2),
+                source=os.path.relpath(full),
+                expected=(row.get("expected") or "meshes").strip() or "meshes",
+                reason=(row.get("reason") or "").strip(),
+                plc=plc,
+                load_error=err,
+                load_status=status,
+            )
+        )
+    return cases
+
+
+def corpus_cases(corpus: str) -> tuple[list[Case], list[str]]:
+    """Cases of the manifests under ``corpus`` (its MANIFEST.tsv and families/MANIFEST.tsv)."""
+    found = []
+    cases: list[Case] = []
+    for rel in ("MANIFEST.tsv", os.path.join("families", "MANIFEST.tsv")):
+        p = os.path.join(corpus, rel)
+        if os.path.isfile(p):
+            found.append(p)
+            cases += read_manifest(p)
+    return cases, found

@@ -1,0 +1,160 @@
+"""Running the independent checks (:mod:`harness.checks`) on one mesh, for reports and commands.
+
+Owns: the call into ``harness.checks.run_all`` (in this process, or isolated in a child
+process with a time budget so that an exact check on a large mesh cannot stall a run), the
+classification of each check against what the engine promises, and the extraction of the
+local-feature-size ratio from the checks' metrics. Nothing here decides geometry: the checks
+do. When ``harness.checks.run_all`` is not importable the result is *unavailable* with the
+import error as the reason, never a made-up pass.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass, field
+from typing import Any
+
+from harness.compare.base import Bounds, run_child
+from harness.mesh import Mesh
+from harness.plc import PLC
+
+
+class ChecksUnavailable(RuntimeError):
+    """``harness.checks.run_all`` cannot be imported; the message says why."""
+
+
+def _run_all() -> Any:
+    try:
+        from harness.checks import run_all
+    except ImportError as exc:
+        raise ChecksUnavailable(f"harness.checks.run_all unavailable ({exc})") from exc
+    return run_all
+
+
+def checks_available() -> tuple[bool, str]:
+    try:
+        _run_all()
+    except ChecksUnavailable as exc:
+        return False, str(exc)
+    return True, "harness.checks.run_all"
+
+
+def _to_json(r: Any) -> dict[str, Any]:
+    d = r.to_json() if hasattr(r, "to_json") else dict(r)
+    return {
+        "name": str(d.get("name")),
+        "passed": bool(d.get("passed")),
+        "applicable": bool(d.get("applicable", True)),
+        "message": str(d.get("message", "")),
+        "witness": d.get("witness"),
+        "metrics": d.get("metrics") or {},
+    }
+
+
+def run_checks_inprocess(
+    mesh: Mesh, plc: PLC | None, bounds: Bounds | None
+) -> list[dict[str, Any]]:
+    """Every check of ``harness.checks.run_all`` on ``mesh``, as JSON dicts."""
+    run_all = _run_all()
+    kw: dict[str, Any] = {}
+    if bounds is not None and "bounds" in inspect.signature(run_all).parameters:
+        kw["bounds"] = bounds.to_json()
+    return [_to_json(r) for r in run_all(mesh, plc, **kw)]
+
+
+@dataclass
+class CheckRun:
+    status: str  # ok | unavailable | error | crash | timeout
+    message: str = ""
+    results: list[dict[str, Any]] = field(default_factory=list)
+    wall_s: float = 0.0
+
+
+def run_checks_isolated(
+    mesh: Mesh, plc: PLC | None, bounds: Bounds | None, budget: float
+) -> CheckRun:
+    ok, why = checks_available()
+    if not ok:
+        return CheckRun("unavailable", why)
+    status, result, message, wall = run_child(
+        {"kind": "check", "mesh": mesh, "plc": plc, "bounds": bounds}, budget
+    )
+    if status != "ok":
+        return CheckRun(status, message, wall_s=wall)
+    return CheckRun("ok", "", result["checks"], wall_s=wall)
+
+
+# Which property a check certifies, from its name (checks are named by the checks module).
+_PROPERTY_WORDS: tuple[tuple[str, str], ...] = (
+    ("constrained", "constrained_delaunay"),
+    ("delaunay", "delaunay"),
+    ("conform", "conformity"),
+    ("agreement", "conformity"),
+    ("coverage", "conformity"),
+    ("quality", "quality"),
+    ("radius", "quality"),
+    ("angle", "quality"),
+    ("valid", "validity"),
+    ("orient", "validity"),
+    ("manifold", "validity"),
+    ("volume", "validity"),
+    ("area", "validity"),
+)
+
+
+def check_property(name: str) -> str | None:
+    """The promised property a check of this name certifies, or None (informational checks)."""
+    low = name.lower()
+    for word, prop in _PROPERTY_WORDS:
+        if word in low:
+            return prop
+    return None
+
+
+def classify(
+    results: list[dict[str, Any]], promised: frozenset[str] | set[str]
+) -> list[dict[str, Any]]:
+    """Add ``outcome`` to each check: pass | fail | not-promised | n/a.
+
+    A failed check of a property the engine does not promise (e.g. conformity for CGAL Mesh_3,
+    which approximates the boundary; conforming Delaunay for TetGen, which is constrained
+    Delaunay) is *not-promised*: reported, but not counted as a defect of the engine.
+    """
+    out = []
+    for r in results:
+        prop = check_property(r["name"])
+        if not r["applicable"]:
+            outcome = "n/a"
+        elif r["passed"]:
+            outcome = "pass"
+        elif prop is not None and prop not in promised:
+            outcome = "not-promised"
+        else:
+            outcome = "fail"
+        out.append({**r, "property": prop, "outcome": outcome})
+    return out
+
+
+def lfs_ratio(results: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The lfs/lfs_0 ratio reported by the local-feature-size check, if any.
+
+    Looks for a check whose name mentions ``lfs`` and takes from its metrics the maximum ratio
+    (a key containing ``max`` and ``ratio``) and, when present, the per-vertex ratios (a list
+    under a key containing ``ratio``) for the distribution plot.
+    """
+    for r in results:
+        if "lfs" not in r["name"].lower() and "feature" not in r["name"].lower():
+            continue
+        m = r.get("metrics") or {}
+        out: dict[str, Any] = {"check": r["name"]}
+        for k, v in m.items():
+            kl = k.lower()
+            if "ratio" in kl and isinstance(v, (int, float)) and "max" in kl:
+                out["max"] = float(v)
+            elif "ratio" in kl and isinstance(v, list) and v and isinstance(v[0], (int, float)):
+                out["values"] = [float(x) for x in v]
+        if "max" in out or "values" in out:
+            if "max" not in out and out.get("values"):
+                out["max"] = max(out["values"])
+            return out
+    return None

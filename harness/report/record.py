@@ -1,0 +1,157 @@
+"""One record of a run: one case meshed by one engine, checked, measured and pictured.
+
+Owns :func:`make_record`, the unit of work the runner maps over its workers (a Dask task, or
+a plain call with ``--workers 0``). The engine runs isolated with the meshing budget; the
+checks run isolated with their own budget; metrics, the Hausdorff distance (3D) and the
+picture are computed here. Every failure along the way is a field of the record, never an
+exception out of the task.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from typing import Any
+
+from harness.compare import get_engine, run_isolated
+from harness.compare.base import EngineUnavailable
+from harness.report.cases import Case
+from harness.report.checking import classify, lfs_ratio, run_checks_isolated
+from harness.report.metrics import LFS_RATIO_BINS, histogram, mesh_metrics
+
+
+def _slug(s: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", s)
+
+
+def _verdict(status: str, checks: dict[str, Any]) -> str:
+    if status == "skipped":
+        return "skipped"
+    if status != "ok":
+        return "error"
+    if checks["status"] != "ok":
+        return "unchecked"
+    return "fail" if checks["summary"]["fail"] else "pass"
+
+
+def _as_expected(case: Case, status: str, verdict: str, message: str) -> bool | None:
+    exp = case.expected.strip().lower()
+    if status == "skipped":
+        return None
+    if exp in ("meshes", "passes", "ok", "mesh"):
+        if exp == "passes":
+            return verdict == "pass"
+        return status == "ok"
+    # a named error is expected: the run must fail with that exception name
+    name = exp.split(":", 1)[-1].strip() if ":" in exp else exp
+    return status == "error" and name.lower() in message.lower()
+
+
+def make_record(
+    case: Case, engine_name: str, out_dir: str, budget: float, check_budget: float
+) -> dict[str, Any]:
+    """Mesh ``case`` with the engine, check and measure the output; a JSON-ready record."""
+    engine = get_engine(engine_name)
+    rec: dict[str, Any] = {
+        "case": case.name,
+        "engine": engine_name,
+        "dim": case.dim,
+        "status": "skipped",
+        "message": "",
+        "wall_s": 0.0,
+        "time_s": None,
+        "switches": None,
+        "promise": engine.promises,
+        "counts": None,
+        "quality": None,
+        "histograms": None,
+        "measure": None,
+        "checks": {"status": "not-run", "message": "", "results": [], "summary": {}},
+        "lfs_ratio": None,
+        "hausdorff": {"status": "not-run"},
+        "picture": None,
+        "info": {},
+    }
+    if case.plc is None:
+        rec["status"] = "skipped" if case.load_status != "error" else "error"
+        rec["message"] = f"input not loaded: {case.load_error}"
+    else:
+        run = run_isolated(engine, case.plc, case.bounds, budget)
+        rec["status"], rec["message"], rec["wall_s"] = run.status, run.message, run.wall_s
+        mesh = run.mesh
+        if mesh is not None:
+            rec["time_s"] = float(mesh.info.get("time_s", run.wall_s))
+            rec["switches"] = mesh.info.get("switches")
+            rec["info"] = {
+                k: v
+                for k, v in mesh.info.items()
+                if k not in ("time_s", "switches") and _jsonable(v)
+            }
+            rec.update(mesh_metrics(mesh))
+            cr = run_checks_isolated(mesh, case.plc, case.bounds, check_budget)
+            results = classify(cr.results, engine.promised)
+            summ = {
+                o: sum(1 for r in results if r["outcome"] == o)
+                for o in ("pass", "fail", "not-promised", "n/a")
+            }
+            summ["not_promised"] = summ.pop("not-promised")
+            rec["checks"] = {
+                "status": cr.status,
+                "message": cr.message,
+                "wall_s": cr.wall_s,
+                "results": results,
+                "summary": {**summ, "na": summ.pop("n/a")},
+            }
+            lr = lfs_ratio(results)
+            if lr is not None:
+                rec["lfs_ratio"] = {
+                    "max": lr.get("max"),
+                    "check": lr["check"],
+                    "histogram": histogram(lr["values"], LFS_RATIO_BINS)
+                    if lr.get("values")
+                    else None,
+                }
+            if case.dim == 3:
+                rec["hausdorff"] = _hausdorff(mesh, case)
+            else:
+                rec["hausdorff"] = {
+                    "status": "n/a",
+                    "reason": "measured on 3D boundary surfaces only",
+                }
+            if len(mesh.cells):
+                img = os.path.join(out_dir, "img")
+                os.makedirs(img, exist_ok=True)
+                fname = f"{_slug(case.name)}__{_slug(engine_name)}.png"
+                try:
+                    from harness.report.pictures import draw_mesh
+
+                    draw_mesh(
+                        mesh, os.path.join(img, fname), case.plc, f"{case.name} / {engine_name}"
+                    )
+                    rec["picture"] = f"img/{fname}"
+                except Exception as exc:  # noqa: BLE001 - a picture failure is not a run failure
+                    rec["picture_error"] = f"{type(exc).__name__}: {exc}"
+    rec["verdict"] = _verdict(rec["status"], rec["checks"])
+    rec["as_expected"] = _as_expected(case, rec["status"], rec["verdict"], rec["message"])
+    return rec
+
+
+def _hausdorff(mesh: Any, case: Case) -> dict[str, Any]:
+    from harness.compare.surface import hausdorff
+
+    try:
+        return {"status": "ok", **hausdorff(mesh, case.plc)}
+    except EngineUnavailable as exc:
+        return {"status": "unavailable", "reason": str(exc)}
+    except Exception as exc:  # noqa: BLE001 - a measurement failure is recorded
+        return {"status": "error", "reason": f"{type(exc).__name__}: {exc}"}
+
+
+def _jsonable(v: Any) -> bool:
+    import json
+
+    try:
+        json.dumps(v)
+    except (TypeError, ValueError):
+        return False
+    return True

@@ -1,0 +1,245 @@
+"""``harness run``: mesh every case with every available engine, check, compare, report.
+
+Owns the subcommand: collecting cases (corpus manifests plus the embedded default set),
+mapping (case, engine) records over workers -- a Dask ``LocalCluster`` by default, an
+existing Dask cluster given ``--scheduler``, or serially in this process with
+``--workers 0`` -- printing progress per record, and writing ``OUT/summary.json``
+(schema ``incremesh-report/1``, see ``harness/report/SCHEMA.md``) and ``OUT/index.html``.
+
+Exit code: 1 when a record of our own engine fails a promised check or is not as expected
+(third-party engines' findings are reported, not fatal), or the summary does not validate;
+2 on bad arguments; 0 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import os
+import platform
+import sys
+import time
+from collections.abc import Iterator
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from harness.compare import ENGINES, get_engine
+from harness.report.cases import Case, corpus_cases, default_cases
+from harness.report.checking import checks_available
+from harness.report.record import make_record
+from harness.report.schema import SCHEMA_ID, validate_summary
+
+DEFAULT_OUT = os.path.join("reports", "latest")
+
+
+def add_parser(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "run", help="mesh every case with every engine; write summary.json + index.html"
+    )
+    p.add_argument(
+        "--corpus",
+        default=None,
+        help="corpus folder with MANIFEST.tsv (default: ./corpus if present)",
+    )
+    p.add_argument("--out", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})")
+    p.add_argument("--budget", type=float, default=60.0, help="seconds per engine run (default 60)")
+    p.add_argument(
+        "--check-budget",
+        type=float,
+        default=None,
+        help="seconds for the checks of one mesh (default 4x budget)",
+    )
+    g = p.add_mutually_exclusive_group()
+    g.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="Dask LocalCluster workers (0 = serial in-process)",
+    )
+    g.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
+    p.add_argument("--engines", nargs="+", default=None, help=f"subset of: {' '.join(ENGINES)}")
+    p.add_argument(
+        "--quick", action="store_true", help="a small CI set (embedded quick cases, short budgets)"
+    )
+    p.add_argument("--no-embedded", action="store_true", help="only the corpus manifests' cases")
+    p.add_argument("--cases", nargs="+", default=None, help="only cases with these names")
+    p.set_defaults(func=run)
+
+
+def _jsonify(o: Any) -> Any:
+    if isinstance(o, Fraction):
+        return str(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, (set, frozenset, tuple)):
+        return list(o)
+    return repr(o)
+
+
+def collect_cases(ns: argparse.Namespace) -> tuple[list[Case], list[str]]:
+    cases: list[Case] = []
+    manifests: list[str] = []
+    corpus = ns.corpus if ns.corpus is not None else ("corpus" if os.path.isdir("corpus") else None)
+    if corpus is not None and not ns.quick:
+        cases, manifests = corpus_cases(corpus)
+    if not ns.no_embedded:
+        names = {c.name for c in cases}
+        cases += [c for c in default_cases(quick=ns.quick) if c.name not in names]
+    if ns.cases:
+        cases = [c for c in cases if c.name in set(ns.cases)]
+    return cases, manifests
+
+
+def _iter_records(
+    tasks: list[tuple[Case, str]],
+    ns: argparse.Namespace,
+    out: str,
+    budget: float,
+    check_budget: float,
+) -> Iterator[dict[str, Any]]:
+    if ns.scheduler is None and ns.workers == 0:
+        for case, eng in tasks:
+            yield make_record(case, eng, out, budget, check_budget)
+        return
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if ns.scheduler is not None:
+        client = Client(ns.scheduler)
+    else:
+        n = ns.workers if ns.workers is not None else max(1, min(2, os.cpu_count() or 1))
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=40,
+        )
+        client = Client(cluster)
+    try:
+        futs = [
+            client.submit(make_record, c, e, os.path.abspath(out), budget, check_budget, pure=False)
+            for c, e in tasks
+        ]
+        for fut in as_completed(futs):
+            try:
+                yield fut.result()
+            except Exception as exc:  # noqa: BLE001 - a lost worker is recorded, not fatal
+                i = futs.index(fut)
+                c, e = tasks[i]
+                yield _lost_record(c, e, f"{type(exc).__name__}: {exc}")
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _lost_record(case: Case, eng: str, msg: str) -> dict[str, Any]:
+    return {
+        "case": case.name, "engine": eng, "dim": case.dim, "status": "crash",
+        "message": f"task lost: {msg}", "wall_s": 0.0, "time_s": None, "switches": None,
+        "promise": get_engine(eng).promises, "counts": None, "quality": None, "histograms": None,
+        "measure": None, "checks": {"status": "not-run", "message": "", "results": [], "summary": {}},
+        "lfs_ratio": None, "hausdorff": {"status": "not-run"}, "picture": None, "info": {},
+        "verdict": "error", "as_expected": False,
+    }  # fmt: skip
+
+
+def totals(records: list[dict[str, Any]]) -> dict[str, Any]:
+    by: dict[str, dict[str, int]] = {}
+    for r in records:
+        d = by.setdefault(r["engine"], {})
+        d[r["verdict"]] = d.get(r["verdict"], 0) + 1
+    return {
+        "records": len(records),
+        "by_verdict": {
+            v: sum(1 for r in records if r["verdict"] == v)
+            for v in ("pass", "fail", "error", "unchecked", "skipped")
+        },
+        "by_engine": by,
+        "unexpected": [
+            f"{r['case']}/{r['engine']}" for r in records if r.get("as_expected") is False
+        ],
+    }
+
+
+def run(ns: argparse.Namespace) -> int:
+    engines = ns.engines or list(ENGINES)
+    for e in engines:
+        if e not in ENGINES:
+            print(
+                f"harness run: unknown engine {e!r}; known: {', '.join(ENGINES)}", file=sys.stderr
+            )
+            return 2
+    budget = min(ns.budget, 20.0) if ns.quick else ns.budget
+    check_budget = ns.check_budget if ns.check_budget is not None else 4.0 * budget
+    out = ns.out
+    os.makedirs(out, exist_ok=True)
+    cases, manifests = collect_cases(ns)
+    described = [get_engine(e).describe() for e in engines]
+    for d in described:
+        print(
+            f"engine {d['name']:12s} {'available' if d['available'] else 'SKIPPED':9s} {d['detail']}"
+        )
+    chk_ok, chk_why = checks_available()
+    print(f"checks: {chk_why}")
+    tasks = [(c, e) for c in cases for e in engines if c.dim in get_engine(e).dims]
+    print(f"{len(cases)} cases x engines = {len(tasks)} records; budget {budget:g} s, out {out}")
+    t0 = time.perf_counter()
+    records: list[dict[str, Any]] = []
+    for rec in _iter_records(tasks, ns, out, budget, check_budget):
+        records.append(rec)
+        cnt = rec["counts"] or {}
+        t = f"{rec['time_s']:.3f}s" if rec["time_s"] is not None else "-"
+        print(
+            f"[{len(records)}/{len(tasks)}] {rec['case']:18s} {rec['engine']:12s} {rec['status']:8s} "
+            f"{rec['verdict']:9s} cells={cnt.get('cells', '-'):<8} t={t} {rec['message'][:70]}",
+            flush=True,
+        )
+    order = {(c.name, e): i for i, (c, e) in enumerate(tasks)}
+    records.sort(key=lambda r: order.get((r["case"], r["engine"]), 1 << 30))
+    summary = {
+        "schema": SCHEMA_ID,
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "run": {
+            "budget_s": budget,
+            "check_budget_s": check_budget,
+            "quick": bool(ns.quick),
+            "workers": ns.workers,
+            "scheduler": ns.scheduler,
+            "manifests": manifests,
+            "engines": described,
+            "checks": {"available": chk_ok, "detail": chk_why},
+            "host": {
+                "python": platform.python_version(),
+                "machine": platform.machine(),
+                "cpus": os.cpu_count(),
+            },
+            "wall_s": time.perf_counter() - t0,
+        },
+        "cases": [c.to_json() for c in cases],
+        "records": records,
+        "totals": totals(records),
+    }
+    problems = validate_summary(json.loads(json.dumps(summary, default=_jsonify)))
+    if problems:  # our own bug: say so loudly, but still write what we have
+        print("summary.json does not validate:\n  " + "\n  ".join(problems[:20]), file=sys.stderr)
+    with open(os.path.join(out, "summary.json"), "w") as fh:
+        json.dump(summary, fh, indent=1, default=_jsonify)
+    from harness.report.html import write_html
+
+    index = write_html(summary, out)
+    tot = summary["totals"]
+    print(f"wrote {os.path.join(out, 'summary.json')} and {index}")
+    print("verdicts: " + ", ".join(f"{k} {v}" for k, v in tot["by_verdict"].items()))
+    if tot["unexpected"]:
+        print("not as expected: " + ", ".join(tot["unexpected"]))
+    # Third-party engines' findings are reported, not fatal; ours must pass and be as expected.
+    ours = [r for r in records if r["engine"].startswith("incremesh")]
+    bad = any(r["verdict"] == "fail" or r.get("as_expected") is False for r in ours)
+    return 1 if bad or problems else 0
