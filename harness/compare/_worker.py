@@ -8,7 +8,9 @@ Task kinds:
 
 * ``mesh``:  ``engine`` (name), ``plc``, ``bounds``, ``budget`` -> ``{"mesh": Mesh}``
   (or ``{"unavailable": reason}`` when an optional dependency is missing at run time);
-* ``check``: ``mesh``, ``plc``, ``bounds`` -> ``{"checks": [CheckResult.to_json(), ...]}``.
+* ``check``: ``mesh``, ``plc``, ``bounds`` -> ``{"checks": [CheckResult.to_json(), ...]}``;
+* ``probe``: ``action`` among ``return`` / ``raise`` / ``sleep`` / ``abort``, to test that
+  the isolation turns each behaviour of a child into the right status.
 """
 
 from __future__ import annotations
@@ -34,6 +36,19 @@ def _run(task: dict[str, Any]) -> dict[str, Any]:
         from harness.report.checking import run_checks_inprocess
 
         return {"checks": run_checks_inprocess(task["mesh"], task["plc"], task["bounds"])}
+    if kind == "probe":
+        action = task["action"]
+        if action == "raise":
+            raise ArithmeticError("probe asked to raise")
+        if action == "sleep":
+            import time
+
+            time.sleep(float(task.get("seconds", 60)))
+        if action == "abort":
+            import os
+
+            os.abort()  # SIGABRT, as a failed assertion in a C++ extension would
+        return {"echo": task.get("value")}
     raise ValueError(f"unknown task kind {kind!r}")
 
 

@@ -378,7 +378,7 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
         parts.append(
             f"<p class=muted>input: {_e(desc) or _e(c.get('load_error') or '-')} &middot; bounds: radius-edge "
             f"{_fmt(b['radius_edge'])} (min angle {_fmt(b['min_angle_deg'], 1)}&deg;), max {'area' if c['dim'] == 2 else 'volume'} "
-            f"{_fmt(b['max_size'])} &middot; expected: {_e(c['expected'])}{(' &mdash; ' + _e(c['reason'])) if c['reason'] else ''}</p>"
+            f"{_fmt(b['max_size'])} &middot; expected: {_e(c['expected'])}{(' &mdash; ' + _e(c['reason'])) if c.get('reason') else ''}</p>"
         )
         parts.append(_case_table(crs, c["dim"]))
         for r in crs:

@@ -1,0 +1,203 @@
+"""Tests of harness.report: quality metrics on cells with known values, histograms, the
+summary schema validator (fed broken summaries), check classification against promises,
+manifest/option parsing, pictures and the HTML writer."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+from harness.compare.base import Bounds
+from harness.mesh import Mesh
+from harness.report.cases import default_cases, parse_options, read_manifest
+from harness.report.checking import classify, lfs_ratio
+from harness.report.metrics import (
+    RADIUS_EDGE_BINS,
+    dihedral_angles,
+    histogram,
+    measure,
+    mesh_metrics,
+    radius_edge,
+    triangle_angles,
+)
+from harness.report.schema import SCHEMA_ID, validate_summary
+
+EQUI = Mesh(np.array([[0, 0], [1, 0], [0.5, math.sqrt(3) / 2]]), np.array([[0, 1, 2]]), dim=2)
+REG_TET = Mesh(
+    np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], float),
+    np.array([[0, 1, 2, 3]]),
+    dim=3,
+)
+
+
+def test_radius_edge_known_cells():
+    assert math.isclose(radius_edge(EQUI)[0], 1 / math.sqrt(3))
+    assert math.isclose(radius_edge(REG_TET)[0], math.sqrt(6) / 4)
+    right = Mesh(np.array([[0, 0], [1, 0], [0, 1]], float), np.array([[0, 1, 2]]), dim=2)
+    assert math.isclose(radius_edge(right)[0], math.sqrt(2) / 2)
+
+
+def test_degenerate_cell_has_infinite_ratio():
+    flat = Mesh(np.array([[0, 0], [1, 0], [2, 0]], float), np.array([[0, 1, 2]]), dim=2)
+    assert radius_edge(flat)[0] == np.inf
+
+
+def test_angles_known_cells():
+    assert np.allclose(triangle_angles(EQUI), 60.0)
+    assert np.allclose(dihedral_angles(REG_TET), math.degrees(math.acos(1 / 3)))
+
+
+def test_measure_and_metrics():
+    assert math.isclose(measure(EQUI), math.sqrt(3) / 4)
+    assert math.isclose(measure(REG_TET), 8 / 3)
+    m = mesh_metrics(REG_TET)
+    assert m["counts"] == {"vertices": 4, "cells": 1, "boundary_triangles": 4, "unused_vertices": 0}
+    assert math.isclose(m["quality"]["min_dihedral_deg"]["min"], 70.528779, abs_tol=1e-5)
+    assert sum(m["histograms"]["radius_edge"]["counts"]) == 1
+
+
+def test_histogram_counts_everything_in_fixed_bins():
+    vals = np.array([0.1, 0.52, 1.0, 3.99, 100.0, np.inf])
+    h = histogram(vals, RADIUS_EDGE_BINS)
+    assert h["n"] == 6 and sum(h["counts"]) == 6
+    assert h["counts"][0] == 1 + 1  # 0.1 clipped into the first bin, 0.52 in it too
+    assert h["counts"][-1] == 3  # 3.99, 100 and inf in the last bin
+
+
+def _minimal_summary():
+    case = {
+        "name": "c",
+        "dim": 2,
+        "source": "embedded",
+        "bounds": Bounds().to_json(),
+        "expected": "meshes",
+    }
+    rec = {
+        "case": "c", "engine": "triangle", "dim": 2, "status": "ok", "message": "", "wall_s": 0.1,
+        "time_s": 0.01, "counts": {"vertices": 3, "cells": 1}, "quality": {}, "lfs_ratio": None,
+        "checks": {"status": "ok", "results": [{"name": "validity", "passed": True, "applicable": True,
+                                                "message": "", "outcome": "pass"}]},
+        "hausdorff": {"status": "n/a"}, "picture": None, "verdict": "pass",
+    }  # fmt: skip
+    return {"schema": SCHEMA_ID, "run": {}, "cases": [case], "records": [rec], "totals": {}}
+
+
+def test_schema_accepts_minimal_summary():
+    assert validate_summary(_minimal_summary()) == []
+
+
+@pytest.mark.parametrize(
+    "breakage,needle",
+    [
+        (lambda d: d.update(schema="incremesh-report/0"), "schema"),
+        (lambda d: d["records"][0].pop("verdict"), "verdict"),
+        (lambda d: d["records"][0].update(status="fine"), "status"),
+        (lambda d: d["records"][0].update(case="nope"), "not listed"),
+        (lambda d: d["records"][0].update(counts=None), "without counts"),
+        (lambda d: d["records"][0]["checks"]["results"][0].update(outcome="maybe"), "outcome"),
+        (lambda d: d["records"][0].update(dim=True), "dim"),
+        (lambda d: d.pop("records"), "records"),
+    ],
+)
+def test_schema_rejects_broken_summary(breakage, needle):
+    d = _minimal_summary()
+    breakage(d)
+    errs = validate_summary(d)
+    assert errs and any(needle in e for e in errs), errs
+
+
+def test_classify_respects_promises():
+    res = [
+        {"name": "conformity", "passed": False, "applicable": True, "message": ""},
+        {"name": "delaunay", "passed": False, "applicable": True, "message": ""},
+        {"name": "validity", "passed": True, "applicable": True, "message": ""},
+        {"name": "termination", "passed": False, "applicable": False, "message": ""},
+    ]
+    approx = {r["name"]: r["outcome"] for r in classify(res, frozenset({"validity", "quality"}))}
+    assert approx == {
+        "conformity": "not-promised",
+        "delaunay": "not-promised",
+        "validity": "pass",
+        "termination": "n/a",
+    }
+    full = {
+        r["name"]: r["outcome"]
+        for r in classify(res, frozenset({"validity", "conformity", "delaunay"}))
+    }
+    assert full["conformity"] == "fail" and full["delaunay"] == "fail"
+
+
+def test_lfs_ratio_extraction():
+    res = [{"name": "lfs", "passed": True, "applicable": True, "message": "",
+            "metrics": {"max_ratio": 2.5, "ratios": [1.0, 2.5]}}]  # fmt: skip
+    assert lfs_ratio(res) == {"check": "lfs", "max": 2.5, "values": [1.0, 2.5]}
+    assert lfs_ratio([{"name": "validity", "metrics": {}}]) is None
+
+
+def test_parse_options():
+    b = parse_options("q30 a0.01", 2)
+    assert math.isclose(b.radius_edge, 1.0) and b.max_size == 0.01
+    b = parse_options("radius_edge=2.5;max_volume=0.001", 3)
+    assert b.radius_edge == 2.5 and b.max_size == 0.001
+    b = parse_options("-pq1.5", 3)
+    assert b.radius_edge == 1.5
+    assert parse_options("", 2).radius_edge == math.sqrt(2)
+
+
+def test_read_manifest_with_poly_file(tmp_path):
+    (tmp_path / "sq.poly").write_text(
+        "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n"
+    )
+    (tmp_path / "MANIFEST.tsv").write_text(
+        "file\tdim\toptions\texpected\treason\nsq.poly\t2\tq25 a0.05\tmeshes\tunit square\nmissing.poly\t2\t\tmeshes\t\n"
+    )
+    cases = read_manifest(str(tmp_path / "MANIFEST.tsv"))
+    assert [c.name for c in cases] == ["sq", "missing"]
+    sq, missing = cases
+    if sq.load_status == "skipped":
+        pytest.skip(sq.load_error)
+    assert sq.plc is not None and sq.plc.n_vertices == 4 and len(sq.plc.segments) == 4
+    assert sq.bounds.max_size == 0.05 and sq.reason == "unit square"
+    assert (
+        missing.plc is None
+        and missing.load_status == "error"
+        and "missing.poly" in missing.load_error
+    )
+
+
+def test_default_cases_quick_subset():
+    full, quick = default_cases(), default_cases(quick=True)
+    assert {c.name for c in quick} < {c.name for c in full}
+    assert {c.dim for c in quick} == {2, 3}
+
+
+def test_pictures_and_html(tmp_path):
+    from harness.report.html import write_html
+    from harness.report.pictures import draw_mesh
+
+    p2 = draw_mesh(EQUI, str(tmp_path / "a.png"), title="equi")
+    p3 = draw_mesh(REG_TET, str(tmp_path / "b.png"), title="tet")
+    for p in (p2, p3):
+        with open(p, "rb") as fh:
+            assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
+    d = _minimal_summary()
+    d["created"] = "now"
+    d["run"] = {"engines": [{"name": "triangle", "available": True, "detail": "x", "promises": "p", "promised": []}],
+                "checks": {"available": True, "detail": ""}, "budget_s": 1.0, "wall_s": 1.0,
+                "host": {"python": "3", "cpus": 2}}  # fmt: skip
+    d["totals"] = {
+        "records": 1,
+        "by_verdict": {"pass": 1, "fail": 0, "error": 0, "unchecked": 0, "skipped": 0},
+        "unexpected": [],
+    }
+    d["records"][0].update(
+        histograms=mesh_metrics(EQUI)["histograms"], picture="a.png", switches="pq"
+    )
+    path = write_html(json.loads(json.dumps(d)), str(tmp_path))
+    text = open(path).read()
+    assert "<table>" in text and "a.png" in text and "triangle" in text
+    assert os.path.exists(tmp_path / "plots" / "quality_2d.png")

@@ -1,0 +1,76 @@
+"""Tests of ``harness run``: a tiny serial run (``--workers 0``) writes a schema-valid
+summary.json and an index.html with pictures; the Dask path gives the same records; a bad
+engine name is refused."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+from harness.cli import main
+from harness.report.schema import SCHEMA_ID, validate_summary
+
+
+def _expected_rc(summary):
+    ours = [r for r in summary["records"] if r["engine"].startswith("incremesh")]
+    return 1 if any(r["verdict"] == "fail" or r.get("as_expected") is False for r in ours) else 0
+
+
+def _run(tmp_path, *extra):
+    out = tmp_path / "rep"
+    empty = tmp_path / "nocorpus"
+    empty.mkdir(exist_ok=True)
+    rc = main(["run", "--corpus", str(empty), "--out", str(out), "--budget", "30", *extra])
+    with open(out / "summary.json") as fh:
+        summary = json.load(fh)
+    return rc, out, summary
+
+
+def test_tiny_serial_run_writes_valid_summary_and_html(tmp_path, capsys):
+    rc, out, summary = _run(
+        tmp_path, "--workers", "0", "--cases", "square", "square_hole", "cube",
+        "--engines", "incremesh", "triangle", "tetgen", "cgal-mesh3",
+    )  # fmt: skip
+    assert summary["schema"] == SCHEMA_ID
+    assert validate_summary(summary) == []
+    assert rc == _expected_rc(summary)
+    pairs = {(r["case"], r["engine"]) for r in summary["records"]}
+    # engines only get the cases of their dimension
+    assert pairs == {
+        ("square", "incremesh"), ("square", "triangle"), ("square_hole", "incremesh"),
+        ("square_hole", "triangle"), ("cube", "tetgen"), ("cube", "cgal-mesh3"),
+    }  # fmt: skip
+    for r in summary["records"]:
+        if r["status"] == "ok":
+            assert r["counts"]["cells"] > 0
+            assert r["picture"] and os.path.exists(out / r["picture"])
+            assert sum(r["histograms"]["radius_edge"]["counts"]) == r["counts"]["cells"]
+        else:
+            assert r["message"], r  # every non-ok status says why
+    html = (out / "index.html").read_text()
+    assert "<table>" in html and "Overview" in html
+    for r in summary["records"]:
+        if r["picture"]:
+            assert r["picture"] in html
+    printed = capsys.readouterr().out
+    assert (
+        f"[{len(summary['records'])}/{len(summary['records'])}]" in printed
+    )  # progress per record
+
+
+def test_dask_local_cluster_run(tmp_path):
+    pytest.importorskip("dask.distributed")
+    rc, out, summary = _run(
+        tmp_path, "--workers", "1", "--cases", "square", "--engines", "triangle"
+    )
+    assert validate_summary(summary) == []
+    assert [r["engine"] for r in summary["records"]] == ["triangle"]
+    assert rc == _expected_rc(summary)
+
+
+def test_unknown_engine_is_refused(tmp_path, capsys):
+    rc = main(["run", "--workers", "0", "--out", str(tmp_path), "--engines", "nosuch"])
+    assert rc == 2
+    assert "nosuch" in capsys.readouterr().err
