@@ -302,6 +302,23 @@ def _components(squares: set[tuple[int, int]]) -> list[set[tuple[int, int]]]:
     return comps
 
 
+def block_layers(corner: Cell) -> list[list[Cell]]:
+    """The six 2x2 layers (two per axis) of the 2x2x2 block of cubes at ``corner``, each
+    listed in cyclic order around the grid edge at its centre."""
+    out = []
+    for axis in range(3):
+        for layer in (0, 1):
+            quad = []
+            for du, dv in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                d = [0, 0, 0]
+                d[axis] = layer
+                d[(axis + 1) % 3] = du
+                d[(axis + 2) % 3] = dv
+                quad.append((corner[0] + d[0], corner[1] + d[1], corner[2] + d[2]))
+            out.append(quad)
+    return out
+
+
 def critical_configurations(cells: Iterable[Cell]) -> list[tuple[str, Cell]]:
     """Where a union of unit cubes fails to have a 2-manifold boundary.
 
@@ -319,19 +336,12 @@ def critical_configurations(cells: Iterable[Cell]) -> list[tuple[str, Cell]]:
     for x in range(lo[0], hi[0]):
         for y in range(lo[1], hi[1]):
             for z in range(lo[2], hi[2]):
+                for quad in block_layers((x, y, z)):
+                    q = [c in cs for c in quad]
+                    if q[0] == q[2] and q[1] == q[3] and q[0] != q[1]:
+                        bad.append(("edge", (x, y, z)))
                 blk = {(dx, dy, dz): (x + dx, y + dy, z + dz) in cs
                        for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)}
-                for axis in range(3):  # 2x2 around an edge parallel to `axis`, in layer 0
-                    for layer in (0, 1):
-                        q = []
-                        for du, dv in ((0, 0), (1, 0), (1, 1), (0, 1)):
-                            d = [0, 0, 0]
-                            d[axis] = layer
-                            d[(axis + 1) % 3] = du
-                            d[(axis + 2) % 3] = dv
-                            q.append(blk[tuple(d)])
-                        if q[0] == q[2] and q[1] == q[3] and q[0] != q[1]:
-                            bad.append(("edge", (x, y, z)))
                 n_in = sum(blk.values())
                 for odd in (True, False):
                     want = 2 if odd else 6
@@ -649,15 +659,16 @@ def catalogue() -> list[FamilyCase]:
                    reason="needle tetrahedron: tiny face angles at the apex"),
         FamilyCase("sliver", 3, sliver, F(2, 3 * 1024), options=q,
                    reason="sliver tetrahedron of height 2^-10"),
-        FamilyCase("octahedron_nudged", 3, lambda: perturb.nudge(octahedron(), 4, 2, 1),
+        FamilyCase("octahedron_nudged", 3, lambda: perturb.nudge_at(octahedron(), (0, 0, 1), 2, 1),
                    None, options=q,
                    reason="octahedron apex moved up one ulp: near-cospherical, still valid"),
         FamilyCase("cospherical_9_nudged", 3,
-                   lambda: perturb.nudge(cospherical_points(9), 8, 0, 1), None, options=q,
+                   lambda: perturb.nudge_at(cospherical_points(9), (0.125, 0.125, 0.0625), 0, 1),
+                   None, options=q,
                    reason="one of 30 cospherical points moved one ulp off the sphere"),
-        FamilyCase("cube_nudged", 3, lambda: perturb.nudge(unit_cube(), 7, 0, 1), None,
-                   expected="error:NonPlanarFacetError", options="-p",
-                   reason="a cube corner moved one ulp: its three facets are not planar"),
+        FamilyCase("cube_nudged", 3, lambda: perturb.nudge_at(unit_cube(), (1, 1, 1), 0, 1),
+                   None, expected="error:NonPlanarFacetError", options="-p",
+                   reason="corner (1,1,1) moved one ulp in x: the facet x = 1 is not planar"),
     ]
     for k in (2, 4):
         cases.append(FamilyCase(f"cube_grid_{k}", 3, lambda k=k: cube_grid(k), F(1), options=q,

@@ -41,6 +41,19 @@ def nudge(plc: PLC, vertex: int, axis: int, ulps: int = 1) -> PLC:
     return out
 
 
+def vertex_at(plc: PLC, point: tuple[float, ...]) -> int:
+    """The index of the vertex with exactly these coordinates (KeyError if none)."""
+    hits = np.flatnonzero((plc.vertices == np.asarray(point, dtype=np.float64)).all(axis=1))
+    if len(hits) == 0:
+        raise KeyError(f"no vertex at {point} in {plc.name or 'the PLC'}")
+    return int(hits[0])
+
+
+def nudge_at(plc: PLC, point: tuple[float, ...], axis: int, ulps: int = 1) -> PLC:
+    """:func:`nudge` the vertex found at ``point``."""
+    return nudge(plc, vertex_at(plc, point), axis, ulps)
+
+
 def jitter(plc: PLC, seed: int, n_moves: int = 1, max_ulps: int = 1,
            vertices: list[int] | None = None) -> PLC:
     """A copy of ``plc`` with ``n_moves`` seeded single-coordinate moves of 1..max_ulps ulps,
