@@ -25,3 +25,5 @@ __all__ = [
 ]
 
 # Kernels and meshers register below (one import per module).
+from .delaunay2d import delaunay2d, triangulate_in_plane  # noqa: E402
+from .delaunay3d import delaunay3d  # noqa: E402

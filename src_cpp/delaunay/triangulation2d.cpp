@@ -1,0 +1,429 @@
+// incremesh: Triangulation2D implementation (see triangulation2d.hpp for the numbering).
+//
+// Bowyer-Watson (Section 2.2 of Miller-Pav-Walkington 2002) with open circumcircles: locate by
+// a remembering visibility walk, grow the cavity by a depth-first search over triangles whose
+// open circumcircle holds p (ghost rule for the hull), and fill it with the fan from p.
+#include "delaunay/triangulation2d.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+
+namespace incremesh {
+
+namespace {
+inline int nxt(int e) { return e == 2 ? 0 : e + 1; }
+inline int prv(int e) { return e == 0 ? 2 : e - 1; }
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// PlaneGeometry
+
+PlaneGeometry PlaneGeometry::planar(const PointStore& store) {
+  PlaneGeometry g;
+  g.store_ = &store;
+  g.axis_ = -1;
+  g.sign_ = 1;
+  return g;
+}
+
+PlaneGeometry PlaneGeometry::in_face(const PointStore& store, int axis, int sign) {
+  PlaneGeometry g;
+  g.store_ = &store;
+  g.axis_ = axis;
+  g.sign_ = sign >= 0 ? 1 : -1;
+  return g;
+}
+
+int PlaneGeometry::orient(int a, int b, int c) const {
+  if (axis_ < 0) return orient2d(*store_, a, b, c);
+  return sign_ * orient2d_projected(*store_, a, b, c, axis_);
+}
+
+int PlaneGeometry::in_circle(int a, int b, int c, int p) const {
+  if (axis_ < 0) return incircle_ccw(*store_, a, b, c, p);  // real triangles are ccw
+  return encroaches_triangle(*store_, a, b, c, p);
+}
+
+int PlaneGeometry::in_diametral(int a, int b, int p) const {
+  return encroaches_segment(*store_, a, b, p);
+}
+
+// ---------------------------------------------------------------------------------------
+// storage
+
+Triangulation2D::Triangulation2D(PlaneGeometry geometry) : geom_(geometry) {}
+
+void Triangulation2D::ensure_vertex(int v) {
+  if (v >= static_cast<int>(vert_tri_.size())) {
+    size_t n = std::max<size_t>(static_cast<size_t>(v) + 1, vert_tri_.size() * 2);
+    vert_tri_.resize(n, -1);
+    link_.resize(n + 1, -1);
+  }
+}
+
+int Triangulation2D::new_triangle(int a, int b, int c) {
+  int t;
+  if (!free_.empty()) {
+    t = free_.back();
+    free_.pop_back();
+  } else {
+    t = static_cast<int>(tri_gen_.size());
+    tri_v_.resize(3 * (t + 1));
+    tri_adj_.resize(3 * (t + 1), -1);
+    tri_gen_.push_back(0);
+    tri_cons_.push_back(0);
+    stamp_.push_back(0);
+  }
+  tri_v_[3 * t] = a;
+  tri_v_[3 * t + 1] = b;
+  tri_v_[3 * t + 2] = c;
+  tri_cons_[t] = 0;
+  return t;
+}
+
+void Triangulation2D::free_triangle(int t) {
+  tri_v_[3 * t] = DEAD;
+  ++tri_gen_[t];
+  free_.push_back(t);
+}
+
+bool Triangulation2D::init(int a, int b, int c) {
+  int o = geom_.orient(a, b, c);
+  if (o == 0) return false;
+  if (o < 0) std::swap(b, c);
+  ensure_vertex(std::max(a, std::max(b, c)));
+  const int I = INFINITE_VERTEX;
+  int r = new_triangle(a, b, c);
+  int g0 = new_triangle(c, b, I);  // across edge 0 (b, c)
+  int g1 = new_triangle(a, c, I);  // across edge 1 (c, a)
+  int g2 = new_triangle(b, a, I);  // across edge 2 (a, b)
+  auto link = [&](int t, int e, int u, int f) {
+    tri_adj_[3 * t + e] = 3 * u + f;
+    tri_adj_[3 * u + f] = 3 * t + e;
+  };
+  link(r, 0, g0, 2);
+  link(r, 1, g1, 2);
+  link(r, 2, g2, 2);
+  // ghost (x, y, I): e0 = (y, I), e1 = (I, x)
+  link(g0, 0, g2, 1);  // (b, I) ~ (I, b)
+  link(g0, 1, g1, 0);  // (I, c) ~ (c, I)
+  link(g1, 1, g2, 0);  // (I, a) ~ (a, I)
+  vert_tri_[a] = vert_tri_[b] = vert_tri_[c] = r;
+  last_ = r;
+  num_vertices_ = 3;
+  return true;
+}
+
+int Triangulation2D::num_real_triangles() const {
+  int n = 0;
+  for (int t = 0; t < capacity(); ++t)
+    if (alive(t) && !is_ghost(t)) ++n;
+  return n;
+}
+
+std::vector<int32_t> Triangulation2D::real_triangles() const {
+  std::vector<int32_t> out;
+  for (int t = 0; t < capacity(); ++t) {
+    if (!alive(t) || is_ghost(t)) continue;
+    out.push_back(tri_v_[3 * t]);
+    out.push_back(tri_v_[3 * t + 1]);
+    out.push_back(tri_v_[3 * t + 2]);
+  }
+  return out;
+}
+
+int Triangulation2D::vertex_triangle(int v) const {
+  if (v < 0 || v >= static_cast<int>(vert_tri_.size())) return -1;
+  return vert_tri_[v];
+}
+
+int Triangulation2D::find_edge(int a, int b) const {
+  int t0 = vertex_triangle(a);
+  if (t0 < 0) return -1;
+  // rotate around a: in t, a = v[i]; the edge a -> v[i+1] is edge i+2 (prv(i)).
+  int t = t0;
+  for (int guard = 0; guard < 1 << 20; ++guard) {
+    int i = tri_v_[3 * t] == a ? 0 : (tri_v_[3 * t + 1] == a ? 1 : 2);
+    if (tri_v_[3 * t + nxt(i)] == b) return 3 * t + prv(i);
+    // next triangle around a (clockwise): across edge a -> v[i+1] (edge prv(i))
+    t = tri_adj_[3 * t + prv(i)] / 3;
+    if (t == t0) break;
+  }
+  return -1;
+}
+
+bool Triangulation2D::set_constraint(int a, int b, bool on) {
+  int s = find_edge(a, b);
+  if (s < 0) return false;
+  int o = tri_adj_[s];
+  uint8_t m1 = static_cast<uint8_t>(1u << (s % 3)), m2 = static_cast<uint8_t>(1u << (o % 3));
+  if (on) {
+    tri_cons_[s / 3] |= m1;
+    tri_cons_[o / 3] |= m2;
+  } else {
+    tri_cons_[s / 3] &= static_cast<uint8_t>(~m1);
+    tri_cons_[o / 3] &= static_cast<uint8_t>(~m2);
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// geometry of conflicts
+
+bool Triangulation2D::conflict(int t, int p) const {
+  const int32_t* v = &tri_v_[3 * t];
+  for (int i = 0; i < 3; ++i) {
+    if (v[i] == INFINITE_VERTEX) {
+      int a = v[nxt(i)], b = v[prv(i)];
+      int o = geom_.orient(a, b, p);
+      if (o != 0) return o > 0;
+      return geom_.in_diametral(a, b, p) > 0;
+    }
+  }
+  return geom_.in_circle(v[0], v[1], v[2], p) > 0;
+}
+
+int Triangulation2D::locate(int p, int hint) {
+  int t = hint;
+  if (t < 0 || t >= capacity() || !alive(t)) t = last_;
+  if (t < 0 || !alive(t)) {
+    for (t = 0; t < capacity(); ++t)
+      if (alive(t)) break;
+  }
+  if (is_ghost(t)) {
+    int i = tri_v_[3 * t] == INFINITE_VERTEX ? 0 : (tri_v_[3 * t + 1] == INFINITE_VERTEX ? 1 : 2);
+    t = tri_adj_[3 * t + i] / 3;
+  }
+  int from = -1;
+  // Visibility walk. Each step crosses an edge whose line separates t from p; in a Delaunay
+  // triangulation this terminates. The starting edge rotates to avoid systematic bias.
+  for (;;) {
+    const int32_t* v = &tri_v_[3 * t];
+    int start = walk_rot_;
+    walk_rot_ = walk_rot_ == 2 ? 0 : walk_rot_ + 1;
+    int next = -1;
+    for (int k = 0; k < 3; ++k) {
+      int e = (start + k) % 3;
+      int n = tri_adj_[3 * t + e] / 3;
+      if (n == from) continue;
+      if (geom_.orient(v[nxt(e)], v[prv(e)], p) < 0) {
+        next = n;
+        break;
+      }
+    }
+    if (next < 0) {
+      // Also the edge we came through (skipped above) cannot separate: p was on its far side.
+      return t;
+    }
+    if (is_ghost(next)) return next;
+    from = t;
+    t = next;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// insertion
+
+CavityStatus Triangulation2D::find_cavity(int p, int hint, bool stop_at_constraints) {
+  cav_ok_ = false;
+  cav_p_ = p;
+  dup_of_ = -1;
+  cavity_.clear();
+  boundary_.clear();
+  crossed_.clear();
+  bconstr_.clear();
+  if (last_ < 0) return CavityStatus::NotInitialized;
+  int t = locate(p, hint);
+  if (!conflict(t, p)) {
+    // p is in the closure of real triangle t and not strictly inside its circumcircle: it is
+    // one of t's vertices (every other point of a closed triangle is inside the open disk).
+    const int32_t* v = &tri_v_[3 * t];
+    for (int i = 0; i < 3; ++i) {
+      if (geom_.orient(v[i], v[nxt(i)], p) == 0 && geom_.orient(v[prv(i)], v[i], p) == 0) {
+        dup_of_ = v[i];
+        break;
+      }
+    }
+    return CavityStatus::Duplicate;
+  }
+  if (++epoch_ >= 0x7fffffffu) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    epoch_ = 1;
+  }
+  const uint32_t IN = 2 * epoch_, OUT = 2 * epoch_ + 1;
+  stamp_[t] = IN;
+  cavity_.push_back(t);
+  stack_.clear();
+  stack_.push_back(t);
+  while (!stack_.empty()) {
+    int c = stack_.back();
+    stack_.pop_back();
+    for (int e = 0; e < 3; ++e) {
+      int n = tri_adj_[3 * c + e] / 3;
+      uint32_t s = stamp_[n];
+      if (s == IN || s == OUT) continue;
+      if (stop_at_constraints && is_constraint(c, e)) continue;
+      if (conflict(n, p)) {
+        stamp_[n] = IN;
+        cavity_.push_back(n);
+        stack_.push_back(n);
+      } else {
+        stamp_[n] = OUT;
+      }
+    }
+  }
+  for (int c : cavity_) {
+    for (int e = 0; e < 3; ++e) {
+      int slot = 3 * c + e;
+      int o = tri_adj_[slot];
+      if (stamp_[o / 3] == IN) {
+        if (is_constraint(c, e) && slot < o) crossed_.push_back(slot);
+      } else {
+        boundary_.push_back(slot);
+        if (is_constraint(c, e)) bconstr_.push_back(slot);
+      }
+    }
+  }
+  cav_ok_ = true;
+  return CavityStatus::Ok;
+}
+
+void Triangulation2D::commit_cavity() {
+  if (!cav_ok_) return;
+  cav_ok_ = false;
+  const int p = cav_p_;
+  ensure_vertex(p);
+  bedges_.clear();
+  for (int slot : boundary_) {
+    int c = slot / 3, e = slot % 3;
+    bedges_.push_back({tri_v_[3 * c + nxt(e)], tri_v_[3 * c + prv(e)], tri_adj_[slot],
+                       static_cast<uint8_t>(is_constraint(c, e) ? 1 : 0)});
+  }
+  for (int c : cavity_) free_triangle(c);
+  created_.clear();
+  auto lk = [&](int v) -> int32_t& { return link_[v == INFINITE_VERTEX ? link_.size() - 1 : v]; };
+  // link_ holds stale values from earlier calls; it is written for every boundary start vertex
+  // before being read, since the boundary is one closed cycle.
+  for (const BEdge& be : bedges_) {
+    int n = new_triangle(p, be.a, be.b);
+    created_.push_back(n);
+    tri_adj_[3 * n] = be.outside;
+    tri_adj_[be.outside] = 3 * n;
+    if (be.cons) {
+      tri_cons_[n] |= 1u;
+      tri_cons_[be.outside / 3] |= static_cast<uint8_t>(1u << (be.outside % 3));
+    }
+    lk(be.a) = n;
+  }
+  for (size_t i = 0; i < created_.size(); ++i) {
+    int n = created_[i];
+    int b = bedges_[i].b;
+    int m = lk(b);  // the new triangle (p, b, .)
+    // edge 1 of n is (b, p); edge 2 of m is (p, b)
+    tri_adj_[3 * n + 1] = 3 * m + 2;
+    tri_adj_[3 * m + 2] = 3 * n + 1;
+    if (bedges_[i].a != INFINITE_VERTEX && b != INFINITE_VERTEX) {
+      vert_tri_[p] = n;
+      vert_tri_[bedges_[i].a] = n;
+      vert_tri_[b] = n;
+      last_ = n;
+    }
+  }
+  ++num_vertices_;
+}
+
+CavityStatus Triangulation2D::insert(int p, int hint) {
+  CavityStatus s = find_cavity(p, hint, false);
+  if (s == CavityStatus::Ok) commit_cavity();
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// self-check
+
+bool Triangulation2D::is_valid(int level, std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  int ghosts = 0, reals = 0;
+  for (int t = 0; t < capacity(); ++t) {
+    if (!alive(t)) continue;
+    const int32_t* v = &tri_v_[3 * t];
+    int inf = 0;
+    for (int i = 0; i < 3; ++i) inf += v[i] == INFINITE_VERTEX;
+    if (inf > 1) return fail("triangle " + std::to_string(t) + " has two infinite vertices");
+    if (inf) ++ghosts; else ++reals;
+    for (int e = 0; e < 3; ++e) {
+      int o = tri_adj_[3 * t + e];
+      if (o < 0 || o / 3 >= capacity() || !alive(o / 3))
+        return fail("triangle " + std::to_string(t) + " edge " + std::to_string(e) +
+                    " has a dead or missing neighbour");
+      if (tri_adj_[o] != 3 * t + e)
+        return fail("adjacency not symmetric at triangle " + std::to_string(t));
+      int u = o / 3, f = o % 3;
+      if (tri_v_[3 * u + nxt(f)] != v[prv(e)] || tri_v_[3 * u + prv(f)] != v[nxt(e)])
+        return fail("neighbours " + std::to_string(t) + ", " + std::to_string(u) +
+                    " disagree on their shared edge");
+      if (is_constraint(t, e) != is_constraint(u, f))
+        return fail("constraint flag differs across an edge of triangle " + std::to_string(t));
+    }
+    if (!inf && geom_.orient(v[0], v[1], v[2]) <= 0)
+      return fail("triangle " + std::to_string(t) + " is not counterclockwise (or flat)");
+  }
+  if (reals == 0) return fail("no real triangle");
+  if (level >= 1) {
+    for (int t = 0; t < capacity(); ++t) {
+      if (!alive(t)) continue;
+      for (int e = 0; e < 3; ++e) {
+        int o = tri_adj_[3 * t + e];
+        int q = tri_v_[o];  // apex of the neighbour, opposite the shared edge
+        if (q == INFINITE_VERTEX) continue;
+        if (conflict(t, q))
+          return fail("vertex " + std::to_string(q) + " is strictly inside the open circle of "
+                      "triangle " + std::to_string(t) + " (not locally Delaunay)");
+      }
+    }
+  }
+  return true;
+}
+
+bool Triangulation2D::debug_corrupt(int mode) {
+  for (int t = 0; t < capacity(); ++t) {
+    if (!alive(t) || is_ghost(t)) continue;
+    if (mode == 1) {
+      std::swap(tri_v_[3 * t + 1], tri_v_[3 * t + 2]);
+      return true;
+    }
+    for (int e = 0; e < 3; ++e) {
+      const int o = tri_adj_[3 * t + e], u = o / 3, f = o % 3;
+      if (is_ghost(u)) continue;
+      const int a = tri_v_[3 * t + e], b = tri_v_[3 * t + nxt(e)], c = tri_v_[3 * t + prv(e)];
+      const int d = tri_v_[3 * u + f];
+      if (geom_.orient(a, b, d) <= 0 || geom_.orient(d, c, a) <= 0) continue;
+      const int n_ca = tri_adj_[3 * t + nxt(e)], n_ab = tri_adj_[3 * t + prv(e)];
+      const int n_bd = tri_adj_[3 * u + nxt(f)], n_dc = tri_adj_[3 * u + prv(f)];
+      auto set = [&](int x, int i, int v, int nb) {
+        tri_v_[3 * x + i] = v;
+        tri_adj_[3 * x + i] = nb;
+        if (nb >= 0) tri_adj_[nb] = 3 * x + i;
+      };
+      tri_cons_[t] = tri_cons_[u] = 0;
+      set(t, 0, a, n_bd);
+      set(t, 1, b, -1);
+      set(t, 2, d, n_ab);
+      set(u, 0, d, n_ca);
+      set(u, 1, c, -1);
+      set(u, 2, a, n_dc);
+      tri_adj_[3 * t + 1] = 3 * u + 1;
+      tri_adj_[3 * u + 1] = 3 * t + 1;
+      vert_tri_[a] = vert_tri_[b] = vert_tri_[d] = t;
+      vert_tri_[c] = u;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace incremesh
