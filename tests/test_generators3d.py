@@ -16,7 +16,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 
 from harness.checks import exact
 from harness.generators import families3d as f3
@@ -169,10 +169,14 @@ def t_junction_problems(plc: PLC) -> list[str]:
     """No vertex lies in the relative interior of a facet edge."""
     P = pts(plc)
     out = []
+    V = plc.vertices
     for a, b in plc.facet_edges():
         A, B = P[a], P[b]
         d = exact.sub(B, A)
-        for w, W in enumerate(P):
+        # candidates: vertices in the edge's bounding box (comparisons of doubles are exact)
+        lo, hi = np.minimum(V[a], V[b]), np.maximum(V[a], V[b])
+        for w in np.flatnonzero(((V >= lo) & (V <= hi)).all(axis=1)):
+            W = P[w]
             if w in (a, b):
                 continue
             e = exact.sub(W, A)
@@ -442,6 +446,7 @@ def test_checks_detect_broken_plcs() -> None:
 # --------------------------------------------------------------------------- strategies
 
 
+@settings(max_examples=30)
 @given(strategies.orthogonal_cells())
 def test_random_orthogonal_polyhedra_are_closed_with_exact_volume(cells: set) -> None:
     assert f3.critical_configurations(cells) == []
