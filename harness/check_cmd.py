@@ -74,7 +74,7 @@ def read_mesh(path: str, dim: int | None = None) -> Mesh:
         raise RuntimeError(f"neither harness.io.read_mesh nor meshio is available ({exc})") from exc
     try:
         m = meshio.read(path)
-    except Exception as exc:
+    except (Exception, SystemExit) as exc:  # meshio calls sys.exit on an unreadable file
         raise MeshReadError(f"{path}: cannot read mesh ({type(exc).__name__}: {exc})") from exc
     tets = [b.data for b in m.cells if b.type == "tetra"]
     tris = [b.data for b in m.cells if b.type == "triangle"]

@@ -50,7 +50,7 @@ def test_child_abort_is_crash():
 
 
 def test_child_over_budget_is_timeout():
-    status, _, msg, wall = run_child({"kind": "probe", "action": "sleep", "seconds": 30}, 1.0)
+    status, _, _msg, wall = run_child({"kind": "probe", "action": "sleep", "seconds": 30}, 1.0)
     assert status == "timeout"
     assert wall < 15
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -198,6 +199,20 @@ def test_pictures_and_html(tmp_path):
         histograms=mesh_metrics(EQUI)["histograms"], picture="a.png", switches="pq"
     )
     path = write_html(json.loads(json.dumps(d)), str(tmp_path))
-    text = open(path).read()
+    text = Path(path).read_text()
     assert "<table>" in text and "a.png" in text and "triangle" in text
     assert os.path.exists(tmp_path / "plots" / "quality_2d.png")
+
+
+def test_classify_approximating_engine_domain_only_failures():
+    res = [
+        {"name": "validity", "passed": False, "applicable": True, "message": "volume != domain",
+         "passes_without_plc": True},
+        {"name": "validity", "passed": False, "applicable": True, "message": "inverted tet",
+         "passes_without_plc": False},
+    ]  # fmt: skip
+    promised = frozenset({"validity", "quality"})
+    out = [r["outcome"] for r in classify(res, promised, approximates_boundary=True)]
+    assert out == ["not-promised", "fail"]
+    # an engine that promises to mesh the domain exactly gets no such allowance
+    assert [r["outcome"] for r in classify(res, promised)] == ["fail", "fail"]

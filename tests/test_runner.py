@@ -62,7 +62,7 @@ def test_tiny_serial_run_writes_valid_summary_and_html(tmp_path, capsys):
 
 def test_dask_local_cluster_run(tmp_path):
     pytest.importorskip("dask.distributed")
-    rc, out, summary = _run(
+    rc, _out, summary = _run(
         tmp_path, "--workers", "1", "--cases", "square", "--engines", "triangle"
     )
     assert validate_summary(summary) == []

@@ -35,7 +35,13 @@ def _run(task: dict[str, Any]) -> dict[str, Any]:
     if kind == "check":
         from harness.report.checking import run_checks_inprocess
 
-        return {"checks": run_checks_inprocess(task["mesh"], task["plc"], task["bounds"])}
+        res = run_checks_inprocess(
+            task["mesh"],
+            task["plc"],
+            task["bounds"],
+            recheck_without_plc=bool(task.get("recheck_without_plc")),
+        )
+        return {"checks": res}
     if kind == "probe":
         action = task["action"]
         if action == "raise":

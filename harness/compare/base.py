@@ -88,6 +88,9 @@ class Engine:
     dims: tuple[int, ...] = ()
     promises: str = ""
     promised: frozenset[str] = frozenset()
+    # True for engines whose boundary only approximates the input (CGAL Mesh_3): checks that
+    # fail only when measured against the input domain are then not counted against them.
+    approximates_boundary: bool = False
 
     def available(self) -> tuple[bool, str]:
         """(True, version text) if the engine can run here, else (False, the reason)."""
@@ -109,6 +112,7 @@ class Engine:
             "dims": list(self.dims),
             "promises": self.promises,
             "promised": sorted(self.promised),
+            "approximates_boundary": self.approximates_boundary,
             "available": ok,
             "detail": why,
         }

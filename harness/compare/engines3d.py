@@ -146,6 +146,7 @@ class CgalMesh3Engine(Engine):
         "not conforming to input edges or facets; judged by Hausdorff distance."
     )
     promised = frozenset({"validity", "quality"})
+    approximates_boundary = True
 
     def available(self) -> tuple[bool, str]:
         try:

@@ -52,14 +52,29 @@ def _to_json(r: Any) -> dict[str, Any]:
 
 
 def run_checks_inprocess(
-    mesh: Mesh, plc: PLC | None, bounds: Bounds | None
+    mesh: Mesh, plc: PLC | None, bounds: Bounds | None, *, recheck_without_plc: bool = False
 ) -> list[dict[str, Any]]:
-    """Every check of ``harness.checks.run_all`` on ``mesh``, as JSON dicts."""
+    """Every check of ``harness.checks.run_all`` on ``mesh``, as JSON dicts.
+
+    With ``recheck_without_plc`` (engines that approximate the boundary), the checks that
+    failed against the input are run again without it, and each result gets
+    ``passes_without_plc`` (True/False; None when it did not fail): a failure that vanishes
+    without the input (e.g. "volume != domain volume") is about the boundary approximation,
+    one that persists (an inverted tet) is not.
+    """
     run_all = _run_all()
     kw: dict[str, Any] = {}
     if bounds is not None and "bounds" in inspect.signature(run_all).parameters:
         kw["bounds"] = bounds.to_json()
-    return [_to_json(r) for r in run_all(mesh, plc, **kw)]
+    results = [_to_json(r) for r in run_all(mesh, plc, **kw)]
+    failed = {r["name"] for r in results if r["applicable"] and not r["passed"]}
+    if recheck_without_plc and plc is not None and failed:
+        alone = {r["name"]: r for r in (_to_json(x) for x in run_all(mesh, None, **kw))}
+        for r in results:
+            if r["name"] in failed:
+                a = alone.get(r["name"])
+                r["passes_without_plc"] = bool(a and a["applicable"] and a["passed"])
+    return results
 
 
 @dataclass
@@ -71,14 +86,19 @@ class CheckRun:
 
 
 def run_checks_isolated(
-    mesh: Mesh, plc: PLC | None, bounds: Bounds | None, budget: float
+    mesh: Mesh,
+    plc: PLC | None,
+    bounds: Bounds | None,
+    budget: float,
+    *,
+    recheck_without_plc: bool = False,
 ) -> CheckRun:
     ok, why = checks_available()
     if not ok:
         return CheckRun("unavailable", why)
-    status, result, message, wall = run_child(
-        {"kind": "check", "mesh": mesh, "plc": plc, "bounds": bounds}, budget
-    )
+    task = {"kind": "check", "mesh": mesh, "plc": plc, "bounds": bounds}
+    task["recheck_without_plc"] = recheck_without_plc
+    status, result, message, wall = run_child(task, budget)
     if status != "ok":
         return CheckRun(status, message, wall_s=wall)
     return CheckRun("ok", "", result["checks"], wall_s=wall)
@@ -112,13 +132,18 @@ def check_property(name: str) -> str | None:
 
 
 def classify(
-    results: list[dict[str, Any]], promised: frozenset[str] | set[str]
+    results: list[dict[str, Any]],
+    promised: frozenset[str] | set[str],
+    *,
+    approximates_boundary: bool = False,
 ) -> list[dict[str, Any]]:
     """Add ``outcome`` to each check: pass | fail | not-promised | n/a.
 
     A failed check of a property the engine does not promise (e.g. conformity for CGAL Mesh_3,
     which approximates the boundary; conforming Delaunay for TetGen, which is constrained
-    Delaunay) is *not-promised*: reported, but not counted as a defect of the engine.
+    Delaunay) is *not-promised*: reported, but not counted as a defect of the engine. So is,
+    for an engine that approximates the boundary, a failure that disappears when the check
+    is run without the input (``passes_without_plc``).
     """
     out = []
     for r in results:
@@ -129,6 +154,8 @@ def classify(
             outcome = "pass"
         elif prop is not None and prop not in promised:
             outcome = "not-promised"
+        elif approximates_boundary and r.get("passes_without_plc"):
+            outcome = "not-promised"  # fails only against the input's exact domain
         else:
             outcome = "fail"
         out.append({**r, "property": prop, "outcome": outcome})

@@ -88,8 +88,16 @@ def make_record(
                 if k not in ("time_s", "switches") and _jsonable(v)
             }
             rec.update(mesh_metrics(mesh))
-            cr = run_checks_isolated(mesh, case.plc, case.bounds, check_budget)
-            results = classify(cr.results, engine.promised)
+            cr = run_checks_isolated(
+                mesh,
+                case.plc,
+                case.bounds,
+                check_budget,
+                recheck_without_plc=engine.approximates_boundary,
+            )
+            results = classify(
+                cr.results, engine.promised, approximates_boundary=engine.approximates_boundary
+            )
             summ = {
                 o: sum(1 for r in results if r["outcome"] == o)
                 for o in ("pass", "fail", "not-promised", "n/a")

@@ -1,0 +1,131 @@
+"""Tests of ``harness check``: exit 0 on a good mesh of an input, 1 on meshes broken on
+purpose (a flipped triangle, a missing triangle, a 3D mesh with a tet removed), 2 when a file
+cannot be read or the checks are unavailable; the JSON it writes lists every check."""
+
+from __future__ import annotations
+
+import json
+
+import meshio
+import numpy as np
+import pytest
+
+from harness.check_cmd import MeshReadError, read_mesh
+from harness.cli import main
+from harness.report import checking
+
+SQUARE_POLY = "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n"
+SQ_PTS = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 0]], float)
+# the square fanned around its centre: conforming, Delaunay (cocircular, none strictly inside)
+SQ_GOOD = np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]])
+
+
+def _checks_or_skip():
+    ok, why = checking.checks_available()
+    if not ok:
+        pytest.skip(why)
+
+
+def _write(tmp_path, cells, name="m.vtu", pts=SQ_PTS, kind="triangle"):
+    path = tmp_path / name
+    meshio.write(str(path), meshio.Mesh(pts, [(kind, np.asarray(cells))]))
+    return str(path)
+
+
+def _input(tmp_path):
+    p = tmp_path / "sq.poly"
+    p.write_text(SQUARE_POLY)
+    return str(p)
+
+
+def test_good_mesh_exits_0_and_writes_json(tmp_path, capsys):
+    _checks_or_skip()
+    out = tmp_path / "r.json"
+    rc = main(
+        [
+            "check",
+            "--input",
+            _input(tmp_path),
+            "--mesh",
+            _write(tmp_path, SQ_GOOD),
+            "--json",
+            str(out),
+        ]
+    )
+    text = capsys.readouterr().out
+    assert rc == 0, text
+    doc = json.loads(out.read_text())
+    assert doc["passed"] is True and doc["results"]
+    assert all(r["passed"] for r in doc["results"] if r["applicable"])
+    assert "PASS" in text
+
+
+@pytest.mark.parametrize(
+    "cells",
+    [
+        SQ_GOOD[[0, 1, 2]],  # a triangle missing: the area is not the domain's
+        np.array([[0, 4, 1], [1, 2, 4], [2, 3, 4], [3, 0, 4]]),  # one triangle flipped
+    ],
+    ids=["missing-triangle", "flipped-triangle"],
+)
+def test_broken_mesh_exits_1(tmp_path, capsys, cells):
+    _checks_or_skip()
+    out = tmp_path / "r.json"
+    rc = main(
+        [
+            "check",
+            "--input",
+            _input(tmp_path),
+            "--mesh",
+            _write(tmp_path, cells),
+            "--json",
+            str(out),
+        ]
+    )
+    text = capsys.readouterr().out
+    assert rc == 1, text
+    assert "FAIL" in text
+    assert json.loads(out.read_text())["passed"] is False
+
+
+def test_broken_3d_mesh_exits_1(tmp_path, capsys):
+    _checks_or_skip()
+    pytest.importorskip("meshpy.tet")
+    from harness.compare import Bounds, get_engine
+    from harness.io import write_plc
+    from harness.report.cases import cube
+
+    plc = cube()
+    inp = tmp_path / "cube.poly"
+    write_plc(plc, str(inp))
+    m = get_engine("tetgen").mesh(plc, Bounds(radius_edge=2.0, max_size=0.05), 30)
+    good = _write(tmp_path, m.cells, "good.vtu", m.vertices, "tetra")
+    bad = _write(tmp_path, m.cells[1:], "bad.vtu", m.vertices, "tetra")
+    assert main(["check", "--input", str(inp), "--mesh", good]) == 0, capsys.readouterr().out
+    assert main(["check", "--input", str(inp), "--mesh", bad]) == 1, capsys.readouterr().out
+
+
+def test_checks_unavailable_exits_2_not_pass(tmp_path, monkeypatch, capsys):
+    def gone():
+        raise checking.ChecksUnavailable("harness.checks.run_all unavailable (test)")
+
+    monkeypatch.setattr(checking, "_run_all", gone)
+    rc = main(["check", "--input", _input(tmp_path), "--mesh", _write(tmp_path, SQ_GOOD)])
+    assert rc == 2
+    assert "unavailable" in capsys.readouterr().err
+
+
+def test_unreadable_files_exit_2(tmp_path, capsys):
+    garbage = tmp_path / "junk.vtu"
+    garbage.write_text("not a mesh")
+    assert main(["check", "--input", _input(tmp_path), "--mesh", str(garbage)]) == 2
+    assert "junk.vtu" in capsys.readouterr().err
+    assert main(["check", "--input", str(tmp_path / "none.poly"), "--mesh", str(garbage)]) == 2
+
+
+def test_read_mesh_names_wrong_cell_kind(tmp_path):
+    path = _write(tmp_path, SQ_GOOD)
+    with pytest.raises(MeshReadError, match="tetrahedron"):
+        read_mesh(path, 3)
+    m = read_mesh(path, 2)
+    assert m.dim == 2 and m.vertices.shape == (5, 2) and len(m.cells) == 4
