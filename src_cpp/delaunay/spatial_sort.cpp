@@ -83,27 +83,22 @@ void sort_by_key(std::vector<int32_t>& idx, size_t begin, size_t end,
 uint64_t hilbert_index(const uint32_t* q, int dim, int bits) {
   uint32_t x[3] = {0, 0, 0};
   for (int k = 0; k < dim; ++k) x[k] = q[k];
-  const uint32_t top_bit = uint32_t{1} << (bits - 1);
   // Undo the excess work: for each bit plane from the top, invert or exchange the
   // low bits so that every sub-cube is visited in the curve's orientation.
-  for (uint32_t bit = top_bit; bit > 1; bit >>= 1) {
-    const uint32_t low = bit - 1;
+  // Branch-free: `set` is all ones when bit b of axis k is set.
+  for (int b = bits - 1; b > 0; --b) {
+    const uint32_t low = (uint32_t{1} << b) - 1;
     for (int k = 0; k < dim; ++k) {
-      if (x[k] & bit) {
-        x[0] ^= low;  // invert the low bits of the first axis
-      } else {        // exchange the low bits of axis 0 and axis k
-        const uint32_t t = (x[0] ^ x[k]) & low;
-        x[0] ^= t;
-        x[k] ^= t;
-      }
+      const uint32_t set = 0u - ((x[k] >> b) & 1u);
+      const uint32_t swap = (x[0] ^ x[k]) & low & ~set;  // exchange when clear
+      x[0] ^= (low & set) | swap;                        // invert when set
+      x[k] ^= swap;
     }
   }
   // Gray encoding of the transposed index.
   for (int k = 1; k < dim; ++k) x[k] ^= x[k - 1];
   uint32_t flip = 0;
-  for (uint32_t bit = top_bit; bit > 1; bit >>= 1) {
-    if (x[dim - 1] & bit) flip ^= bit - 1;
-  }
+  for (int b = bits - 1; b > 0; --b) flip ^= (0u - ((x[dim - 1] >> b) & 1u)) & ((uint32_t{1} << b) - 1);
   for (int k = 0; k < dim; ++k) x[k] ^= flip;
   // Interleave: the most significant bit of the index is the top bit of axis 0.
   uint64_t h = 0;

@@ -1,0 +1,211 @@
+// triangulation3d.hpp — the 3D Delaunay tetrahedralization kernel (Bowyer–Watson).
+//
+// Owns: the tetrahedra of a Delaunay tetrahedralization of vertices of a PointStore, and
+// its incremental update by Bowyer–Watson insertion (paper Section 2.2): locate the new
+// point, collect the cavity (every tetrahedron whose OPEN circumball holds the point),
+// remove it and fill it with the "tent" of new tetrahedra joining the point to the cavity's
+// boundary triangles. Balls are open (paper Section 2.3, Definition 4.1): a point on a
+// circumsphere is not in conflict, so for degenerate (cospherical) sets the result depends
+// on the insertion order, and never contains a flat tetrahedron.
+//
+// Combinatorics and geometry stay apart: this class moves vertex ids; every sign comes
+// from the predicate layer (predicates/predicates.hpp) over the PointStore.
+//
+// Storage (DESIGN.md section 3): flat structure of arrays over tetrahedron slots t,
+//   tet_v_[4t+i]   vertex i of t (INFINITE_VERTEX for the vertex at infinity),
+//   tet_adj_[4t+f] = 4t'+f' : t' is the neighbour across face f of t (face f is opposite
+//                  vertex f) and f' is the same face seen from t',
+//   tet_gen_[t]    generation of the slot, bumped whenever the slot dies, so that
+//                  (slot, generation) handles queued elsewhere can be dropped lazily,
+// and a free list threaded through dead slots (tet_v_[4t] = DEAD, tet_v_[4t+1] = next).
+//
+// The convex hull is closed by "ghost" tetrahedra (a, b, c, INFINITE_VERTEX), one per hull
+// triangle, with the infinite vertex always at local index 3. The ghosts are invisible
+// outside: callers see finite tetrahedra only (is_finite(t)).
+//
+// Local numbering and orientation (the table is FACE_VERTEX, checked by the tests):
+//
+//              v3                  A tetrahedron (v0, v1, v2, v3) is positive when
+//             /|`.                 orient3d(v0, v1, v2, v3) = +1, i.e. det[v1-v0; v2-v0;
+//            / |  `.               v3-v0] > 0: seen from v3, v0 -> v1 -> v2 turns
+//           /  |    `.             counterclockwise. Every finite tetrahedron is stored
+//          /   |      `.           positive.
+//         / f2 |  f0    `.
+//        /     |          `.       Face f is the triangle opposite vertex f. FACE_VERTEX[f]
+//      v0 -----|----------- v2     lists its vertices in the order that puts vertex f on
+//        `.    |  f3     .'        the positive side:
+//          `.  |      .'             orient3d(v[FV[f][0]], v[FV[f][1]], v[FV[f][2]], v[f]) = +1
+//       f1   `.|   .'                f0 = (1,3,2)  f1 = (0,2,3)  f2 = (0,3,1)  f3 = (0,1,2)
+//              v1                  (f1 is the face v0 v2 v3 at the back.) Seen from outside
+//                                  the tetrahedron, each list turns clockwise.
+//
+// Replacing vertex f of a positive tetrahedron by a point p gives orient3d = the side of
+// face f on which p lies (+1: the side of vertex f). Bowyer-Watson fills the cavity this
+// way: each boundary face (t, f) becomes the tetrahedron t with vertex f replaced by the
+// new point, which keeps the orientation.
+//
+// A ghost (a, b, c, INF): face 3 = (a, b, c) is a hull triangle, oriented so that the
+// infinite vertex is on its positive side: orient3d(a, b, c, p) = +1 for p strictly outside
+// the hull across that triangle.
+//
+// Ghost conflicts (the limit of the open ball as one vertex goes to infinity): p conflicts
+// with (a, b, c, INF) when orient3d(a, b, c, p) = +1, or when p is on the plane of abc and
+// strictly inside the circumcircle of abc (the open diametral ball of the triangle). With
+// this rule no new tetrahedron is ever flat: a cavity boundary triangle coplanar with p
+// would have p strictly inside the circumdisc and hence in conflict on both sides.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/point_store.hpp"
+
+namespace incremesh {
+
+// The vertices of face f (opposite vertex f), ordered so that vertex f is on the positive
+// side (see the drawing above).
+extern const int8_t FACE_VERTEX[4][3];
+
+enum class InsertStatus : int8_t {
+  Inserted = 0,   // the vertex is now in the triangulation
+  Duplicate = 1,  // the point coincides with an existing vertex (InsertResult::duplicate_of)
+  NotInitialized = 2,
+};
+
+// What one insertion did (or, after find_cavity, would do).
+struct InsertResult {
+  InsertStatus status = InsertStatus::NotInitialized;
+  int32_t duplicate_of = -1;      // for Duplicate: the vertex at the same position
+  std::vector<int32_t> removed;   // slots of the cavity tetrahedra (ghosts included)
+  std::vector<int32_t> created;   // slots of the new tetrahedra (ghosts included)
+};
+
+struct Triangulation3DStats {
+  uint64_t inserted = 0;
+  uint64_t walk_steps = 0;
+  uint64_t walk_fallbacks = 0;  // walks that hit the step limit and scanned all slots
+  uint64_t cavity_tets = 0;
+  uint64_t created_tets = 0;
+};
+
+class Triangulation3D {
+ public:
+  static constexpr int32_t INFINITE_VERTEX = -1;
+  static constexpr int32_t DEAD = -2;
+  static constexpr int32_t NO_TET = -1;
+
+  // The triangulation keeps a reference to the store; vertices are store ids.
+  explicit Triangulation3D(const PointStore& points);
+
+  // Reserves storage for about n vertices (about 6.7 n tetrahedra for random points).
+  void reserve_vertices(int64_t n);
+
+  // Starts with the single tetrahedron a, b, c, d (any orientation). Returns false if the
+  // four points are coplanar (nothing is changed then).
+  bool init(int32_t a, int32_t b, int32_t c, int32_t d);
+  bool initialized() const { return initialized_; }
+
+  // Bowyer–Watson insertion of store vertex v, in two steps so that a caller can inspect
+  // the cavity and abandon the insertion without any change:
+  //   find_cavity(v) locates v and collects the cavity (no change to the triangulation);
+  //   commit() then replaces the cavity by the tent of new tetrahedra.
+  // Any other mutation between the two invalidates the cavity. hint: a live slot to start
+  // the walk from (NO_TET: the last tetrahedron created).
+  InsertStatus find_cavity(int32_t v, int32_t hint = NO_TET, int32_t* duplicate_of = nullptr);
+  void commit(InsertResult* out = nullptr);
+  // Both steps; a Duplicate is reported and nothing changes.
+  InsertStatus insert(int32_t v, InsertResult* out = nullptr, int32_t hint = NO_TET);
+
+  // The cavity found by the last find_cavity: its tetrahedra, and its boundary as packed
+  // faces 4t+f (t in the cavity, the neighbour across face f is not).
+  const std::vector<int32_t>& cavity_tets() const { return cavity_; }
+  const std::vector<int32_t>& cavity_boundary() const { return boundary_; }
+
+  // Point location: a live slot whose closed tetrahedron holds v's point, or a ghost whose
+  // hull triangle has the point strictly on its outer side.
+  int32_t locate(int32_t v, int32_t hint = NO_TET);
+
+  // Self-check. level 0: combinatorics (live slots, adjacency symmetric and on the same
+  // three vertices, ghosts well formed) and orientation (every finite tetrahedron
+  // positive, every hull triangle facing outwards). level 1: also Delaunay, exactly: no
+  // interior face has the opposite vertex of its neighbour strictly inside the
+  // circumsphere, and the hull is convex and locally Delaunay where two hull triangles are
+  // coplanar. On failure returns false and, if why != nullptr, describes the witness.
+  bool is_valid(int level, std::string* why = nullptr) const;
+
+  // Slots and their contents.
+  int32_t num_slots() const { return static_cast<int32_t>(tet_gen_.size()); }
+  bool is_alive(int32_t t) const { return tet_v_[4 * static_cast<size_t>(t)] != DEAD; }
+  bool is_finite(int32_t t) const {
+    return is_alive(t) && tet_v_[4 * static_cast<size_t>(t) + 3] != INFINITE_VERTEX;
+  }
+  int32_t vertex(int32_t t, int i) const { return tet_v_[4 * static_cast<size_t>(t) + i]; }
+  int32_t neighbor(int32_t t, int f) const { return tet_adj_[4 * static_cast<size_t>(t) + f] >> 2; }
+  int neighbor_face(int32_t t, int f) const { return tet_adj_[4 * static_cast<size_t>(t) + f] & 3; }
+  uint32_t generation(int32_t t) const { return tet_gen_[static_cast<size_t>(t)]; }
+  int64_t num_finite_tets() const { return num_alive_ - num_ghosts_; }
+  int64_t num_ghost_tets() const { return num_ghosts_; }
+  int64_t num_vertices() const { return num_vertices_; }
+  const Triangulation3DStats& stats() const { return stats_; }
+
+  // Writes the finite tetrahedra, 4 vertex ids each, in slot order (num_finite_tets()
+  // rows). Deterministic.
+  void finite_tets(int64_t* out) const;
+  // Frees the adjacency, generations and marks (keeps the vertices) to lower peak
+  // memory before the caller copies out the tetrahedra; the triangulation is then
+  // read-only (only vertex(), is_alive(), is_finite(), finite_tets() remain valid).
+  void release_topology();
+
+ private:
+  template <class Geom>
+  int32_t locate_with(const Geom& g, int32_t v, int32_t hint);
+  template <class Geom>
+  bool conflict_with(const Geom& g, int32_t t, int32_t v) const;
+  template <class Geom>
+  InsertStatus find_cavity_with(const Geom& g, int32_t v, int32_t hint, int32_t* duplicate_of);
+  bool conflict(int32_t t, int32_t v) const;
+  int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
+  int32_t new_slot();
+  void kill_slot(int32_t t);
+  void pair_new_faces();
+  int32_t locate_by_scan(int32_t v);
+  uint32_t next_stamp();
+
+  const PointStore& ps_;
+  bool all_input_ = true;  // every vertex so far is an input point: raw-coordinate predicates
+  bool initialized_ = false;
+
+  std::vector<int32_t> tet_v_;
+  std::vector<int32_t> tet_adj_;
+  std::vector<uint32_t> tet_gen_;
+  std::vector<uint32_t> tet_mark_;  // cavity-search marks: stamp_ in cavity, stamp_+1 tested out
+  int32_t free_head_ = NO_TET;
+  int64_t num_alive_ = 0;
+  int64_t num_ghosts_ = 0;
+  int64_t num_vertices_ = 0;
+  int32_t last_ = NO_TET;    // walk start: a tetrahedron created by the last insertion
+  uint32_t stamp_ = 0;
+  uint32_t walk_rot_ = 0;    // rotates the first face tested by the walk (no cycling)
+
+  // The pending cavity (find_cavity -> commit).
+  int32_t cavity_vertex_ = -1;
+  std::vector<int32_t> cavity_;
+  std::vector<int32_t> boundary_;
+  std::vector<int32_t> stack_;
+  // commit() scratch: the position of the new vertex in each new tetrahedron, and the
+  // pairing of the new faces through the directed edges they share (see pair_new_faces).
+  std::vector<int32_t> created_;
+  std::vector<int8_t> created_f_;
+  std::vector<uint32_t> vert_stamp_;  // per vertex: vert_round_ when it has a local id
+  std::vector<int32_t> vert_local_;   // per vertex: its local id on the cavity boundary
+  uint32_t vert_round_ = 0;
+  std::vector<int32_t> local_;        // 4 per new tetrahedron: local ids of its vertices
+  std::vector<int32_t> edge_table_;   // dense MAX_LOCAL x MAX_LOCAL directed-edge table
+  std::vector<std::pair<uint64_t, int32_t>> edge_list_;  // fallback for large cavities
+
+  Triangulation3DStats stats_;
+};
+
+}  // namespace incremesh
