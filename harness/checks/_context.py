@@ -38,7 +38,7 @@ def _unique_rows(rows: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.n
         key = np.zeros(len(rows), dtype=np.int64)
         for j in range(k):
             key = (key << bits) | rows[:, j]
-        uk, first, inv, cnt = np.unique(key, return_index=True, return_inverse=True, return_counts=True)
+        _, first, inv, cnt = np.unique(key, return_index=True, return_inverse=True, return_counts=True)
         return rows[first], inv.ravel(), cnt
     u, inv, cnt = np.unique(rows, axis=0, return_inverse=True, return_counts=True)
     return u, inv.ravel(), cnt
@@ -54,6 +54,22 @@ class Topology:
     adj_ptr: np.ndarray  # CSR vertex adjacency over ``edges``
     adj_idx: np.ndarray
     facet_cells: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
+
+    def facet_ids(self, rows: np.ndarray) -> np.ndarray:
+        """Id of each sorted vertex row among ``facets`` (-1 where it is not a facet)."""
+        rows = np.asarray(rows, dtype=np.int64).reshape(-1, self.facets.shape[1])
+        if len(rows) == 0 or len(self.facets) == 0:
+            return np.full(len(rows), -1, dtype=np.int64)
+        f = np.ascontiguousarray(self.facets)
+        r = np.ascontiguousarray(rows)
+        vt = np.dtype((np.void, f.dtype.itemsize * f.shape[1]))
+        fk = f.view(vt).ravel()
+        rk = r.view(vt).ravel()
+        order = np.argsort(fk)
+        pos = np.searchsorted(fk[order], rk)
+        pos = np.minimum(pos, len(fk) - 1)
+        hit = fk[order][pos] == rk
+        return np.where(hit, order[pos], -1)
 
     def neighbours(self, v: int) -> np.ndarray:
         return self.adj_idx[self.adj_ptr[v] : self.adj_ptr[v + 1]]
@@ -112,6 +128,7 @@ class CheckContext:
         self._plc_to_mesh: np.ndarray | None = None
         self._segment_cover: dict[int, Any] | None = None
         self._facet_tris: dict[int, Any] | None = None
+        self.cache: dict[str, Any] = {}  # other checks' shared intermediate results
 
     # ----------------------------------------------------------------- topology
 

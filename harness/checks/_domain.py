@@ -311,9 +311,9 @@ class PLCGeometry:
         for k, members in enumerate(self.components):
             if k == exclude:
                 continue
-            if self._winding(p, s, members) != 0:
-                if best_v is None or self.component_vol6[k] < best_v:
-                    best, best_v = k, self.component_vol6[k]
+            smaller = best_v is None or self.component_vol6[k] < best_v
+            if smaller and self._winding(p, s, members) != 0:
+                best, best_v = k, self.component_vol6[k]
         return best
 
     def _winding(self, p: np.ndarray, s: int, members: list[int]) -> int:

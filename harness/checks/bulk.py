@@ -31,6 +31,7 @@ __all__ = [
     "orient2d_dets",
     "orient3d_dets",
     "signs",
+    "to_float",
 ]
 
 
@@ -135,6 +136,26 @@ def mesh_source(mesh: Any) -> Any:
             )
         return mesh.exact_vertices
     return np.asarray(mesh.vertices, dtype=np.float64)
+
+
+def to_float(obj: np.ndarray, denom: int) -> np.ndarray:
+    """Correctly rounded float of each numerator / denom (for measures and prefilters).
+
+    Fast path when ``denom`` is a power of two: int -> float is correctly rounded and the
+    scaling by 2^-k is exact (barring underflow, which the slow path handles)."""
+    if obj.size == 0:
+        return np.zeros(obj.shape)
+    k = denom.bit_length() - 1
+    if denom == 1 << k and k < 900:
+        try:
+            out = obj.astype(np.float64)
+            if np.all(np.isfinite(out)):
+                out = out * 2.0**-k
+                if not np.any((out != 0) & (np.abs(out) < 2.0**-1000)):
+                    return out
+        except OverflowError:
+            pass
+    return np.asarray(obj / denom, dtype=np.float64)
 
 
 def signs(x: np.ndarray) -> np.ndarray:

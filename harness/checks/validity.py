@@ -51,7 +51,7 @@ def check_validity(
     # distinct vertices per cell
     srt = np.sort(cells, axis=1)
     rep = np.nonzero((srt[:, 1:] == srt[:, :-1]).any(axis=1))[0]
-    metrics["cells_with_repeated_vertex"] = int(len(rep))
+    metrics["cells_with_repeated_vertex"] = len(rep)
     if len(rep):
         problems.append(f"{len(rep)} cells repeat a vertex")
         witness["repeated_vertex"] = _cell_witness(ctx, int(rep[0]))
@@ -59,8 +59,8 @@ def check_validity(
     o = ctx.orientation
     neg = np.nonzero(o < 0)[0]
     flat = np.nonzero(o == 0)[0]
-    metrics["negative_cells"] = int(len(neg))
-    metrics["degenerate_cells"] = int(len(flat))
+    metrics["negative_cells"] = len(neg)
+    metrics["degenerate_cells"] = len(flat)
     if len(neg):
         problems.append(f"{len(neg)} cells negatively oriented")
         witness["negative"] = _cell_witness(ctx, int(neg[0]))
@@ -70,15 +70,15 @@ def check_validity(
     # duplicates
     _, inv, cnt = np.unique(srt, axis=0, return_inverse=True, return_counts=True)
     dup = np.nonzero(cnt[inv.ravel()] > 1)[0]
-    metrics["duplicated_cells"] = int(len(dup))
+    metrics["duplicated_cells"] = len(dup)
     if len(dup):
         problems.append(f"{len(dup)} cells share their vertex set with another cell")
         witness["duplicate"] = [_cell_witness(ctx, int(c)) for c in dup[:2]]
     # facet sharing
     topo = ctx.topology
     over = np.nonzero(topo.facet_count > 2)[0]
-    metrics["facets"] = int(len(topo.facets))
-    metrics["facets_on_more_than_two_cells"] = int(len(over))
+    metrics["facets"] = len(topo.facets)
+    metrics["facets_on_more_than_two_cells"] = len(over)
     if len(over):
         problems.append(f"{len(over)} facets lie on more than two cells")
         f = int(over[0])
@@ -93,7 +93,7 @@ def check_validity(
         return signed[c, loc]
 
     same = np.nonzero(sign_in(c0, two) * sign_in(c1, two) > 0)[0]
-    metrics["facets_with_cells_on_one_side"] = int(len(same))
+    metrics["facets_with_cells_on_one_side"] = len(same)
     if len(same):
         k = int(same[0])
         problems.append(f"{len(same)} facets have both their cells on the same side (overlap)")
@@ -103,7 +103,7 @@ def check_validity(
         }
     # boundary: closed and manifold
     bnd = np.nonzero(topo.facet_count == 1)[0]
-    metrics["boundary_facets"] = int(len(bnd))
+    metrics["boundary_facets"] = len(bnd)
     ridge_count: dict[tuple[int, ...], int] = defaultdict(int)
     ridge_sum: dict[tuple[int, ...], int] = defaultdict(int)
     bcells = topo.facet_cells[bnd, 0]

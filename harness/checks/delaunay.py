@@ -1,0 +1,253 @@
+"""Delaunay: conforming (no vertex strictly inside any open circumball) and constrained.
+
+Owns: :func:`check_delaunay` and :func:`check_constrained_delaunay`.
+
+Conforming: for every cell, every mesh vertex other than its own is tested exactly (insphere /
+incircle on integer numerators) if it can be strictly inside the cell's circumball. Which
+vertices can be is decided by a cKDTree ball query around a float circumcentre with a proven
+safety margin: the centre is computed from the exact edge vectors rounded once, and a
+forward error bound (each numerator/denominator term's absolute sum times 32u, u = 2^-53;
+the terms are of degree <= 4 in correctly rounded inputs, so 32u bounds their relative error
+with room to spare) bounds the centre's error; cells for which that bound is not small
+(nearly flat cells) get their centre exactly with :mod:`harness.checks.exact`. The margin
+only widens the query, so a vertex outside it is provably outside the ball: floats skip work,
+they never decide a sign.
+
+Constrained (for engines that promise a constrained Delaunay mesh, e.g. TetGen): every
+interior facet (edge in 2D, triangle in 3D) that is not on a constraint (an input segment /
+facet, known exactly from the PLC, else from ``mesh.edges`` / ``mesh.faces``) is locally
+Delaunay: the vertex across it is not strictly inside the cell's circumball (exact). By the
+constrained Delaunay lemma this is equivalent to the global constrained property.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from . import exact
+from ._context import CheckContext, MeshFormatError, get_context
+from ._domain import DomainError
+from .bulk import incircle_signs, insphere_signs, to_float
+from .result import CheckResult, not_applicable
+
+U = 2.0**-53
+GAMMA = 32 * U
+
+__all__ = ["check_constrained_delaunay", "check_delaunay", "circumballs"]
+
+
+def _exact_floats(ctx: CheckContext, obj: np.ndarray) -> np.ndarray:
+    """Correctly rounded value of numerators / D."""
+    return to_float(obj, ctx.D)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+                     a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
+
+
+def _cross_abs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    a, b = np.abs(a), np.abs(b)
+    return np.stack([a[:, 1] * b[:, 2] + a[:, 2] * b[:, 1],
+                     a[:, 2] * b[:, 0] + a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] + a[:, 1] * b[:, 0]], axis=1)
+
+
+def circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(centre (m, d), radius (m,), radius error bound (m,), flat mask) of every cell.
+
+    Centres are floats; ``radius + error`` bounds the distance from the float centre to any
+    point of the exact closed circumball, up to the rounding of the centre itself, which
+    :func:`_query_radius` covers. Exactly flat cells have ``flat`` set and radius inf.
+    Cached in ``ctx.cache``.
+    """
+    if "circumballs" not in ctx.cache:
+        ctx.cache["circumballs"] = _circumballs(ctx)
+    return ctx.cache["circumballs"]
+
+
+def _circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    d, c, P = ctx.dim, ctx.cells, ctx.M.ints
+    m = len(c)
+    A = _exact_floats(ctx, P[c[:, 0]])
+    e = [_exact_floats(ctx, P[c[:, i]] - P[c[:, 0]]) for i in range(1, d + 1)]
+    if d == 2:
+        u, v = e
+        nu, nv = (u * u).sum(1), (v * v).sum(1)
+        det = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+        dabs = np.abs(u[:, 0] * v[:, 1]) + np.abs(u[:, 1] * v[:, 0])
+        N = np.stack([v[:, 1] * nu - u[:, 1] * nv, u[:, 0] * nv - v[:, 0] * nu], axis=1)
+        Nabs = np.stack([np.abs(v[:, 1]) * nu + np.abs(u[:, 1]) * nv,
+                         np.abs(u[:, 0]) * nv + np.abs(v[:, 0]) * nu], axis=1)
+    else:
+        u, v, w = e
+        nu, nv, nw = (u * u).sum(1), (v * v).sum(1), (w * w).sum(1)
+        cvw, cwu, cuv = _cross(v, w), _cross(w, u), _cross(u, v)
+        det = (u * cvw).sum(1)
+        dabs = (np.abs(u) * _cross_abs(v, w)).sum(1)
+        N = nu[:, None] * cvw + nv[:, None] * cwu + nw[:, None] * cuv
+        Nabs = (nu[:, None] * _cross_abs(v, w) + nv[:, None] * _cross_abs(w, u)
+                + nw[:, None] * _cross_abs(u, v))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ok = np.abs(det) > 4 * GAMMA * dabs
+        o = N / (2 * det[:, None])
+        err = (GAMMA * Nabs + 2 * np.abs(o) * GAMMA * dabs[:, None]) / (
+            2 * (np.abs(det) - GAMMA * dabs)[:, None]
+        ) + 2 * U * np.abs(o)
+        ok &= np.all(np.isfinite(o), axis=1) & np.all(np.isfinite(err), axis=1)
+    centre = np.zeros((m, d))
+    radius = np.full(m, np.inf)
+    rerr = np.zeros(m)
+    flat = np.zeros(m, dtype=bool)
+    centre[ok] = A[ok] + o[ok]
+    radius[ok] = np.linalg.norm(o[ok], axis=1)
+    rerr[ok] = np.linalg.norm(err[ok], axis=1) + 2 * U * radius[ok]
+    cc = exact.circumcenter2d if d == 2 else exact.circumcenter3d
+    for k in np.nonzero(~ok)[0]:
+        pts = [ctx.M.fraction(int(i)) for i in c[k]]
+        x = cc(*pts)
+        if x is None:
+            flat[k] = True
+            continue
+        centre[k] = [float(t) for t in x]
+        radius[k] = float(exact.squared_distance(x, pts[0])) ** 0.5
+        rerr[k] = 4 * U * radius[k]
+    return centre, radius, rerr, flat
+
+
+def _query_radius(centre: np.ndarray, radius: np.ndarray, rerr: np.ndarray, approx: np.ndarray,
+                  dim: int) -> np.ndarray:
+    """A radius around the float centre that provably contains every point (as rounded) of
+    the exact closed circumball: radius + its error bound, widened by 1e-12 relative to the
+    coordinates' magnitude, which covers the rounding of the centre, of the vertices and of
+    the distance computation (each a few units of 2^-53)."""
+    scale = np.abs(centre).max(axis=1) + float(np.abs(approx).max())
+    return (radius + rerr) * (1 + 1e-12) + 1e-12 * scale * np.sqrt(dim)
+
+
+def _in_ball(ctx: CheckContext, cells: np.ndarray, q: np.ndarray) -> np.ndarray:
+    P = ctx.M.ints
+    cols = [cells[:, i] for i in range(ctx.dim + 1)]
+    if ctx.dim == 2:
+        return incircle_signs(P, *cols, q)
+    return insphere_signs(P, *cols, q)
+
+
+def _witness(ctx: CheckContext, cell: int, q: int) -> dict[str, Any]:
+    vs = ctx.cells[cell].tolist()
+    return {"cell": int(cell), "cell_vertices": vs, "vertex": int(q),
+            "cell_points": [ctx.approx[v].tolist() for v in vs], "point": ctx.approx[q].tolist()}
+
+
+def check_delaunay(
+    mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, max_witnesses: int = 5,
+    **_: Any,
+) -> CheckResult:
+    name = "delaunay"
+    try:
+        ctx = get_context(mesh, plc, ctx)
+    except MeshFormatError as exc:
+        return CheckResult(name, False, message=f"malformed mesh: {exc}")
+    if len(ctx.cells) == 0:
+        return not_applicable(name, "the mesh has no cells")
+    centre, radius, rerr, flat = circumballs(ctx)
+    approx = _exact_floats(ctx, ctx.M.ints)
+    tree = cKDTree(approx)
+    rq = _query_radius(centre, radius, rerr, approx, ctx.dim)
+    live = np.nonzero(~flat)[0]
+    lists = tree.query_ball_point(centre[live], rq[live], return_sorted=False)
+    lens = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
+    cell_of = np.repeat(live, lens)
+    q = np.fromiter((i for x in lists for i in x), dtype=np.int64, count=int(lens.sum()))
+    own = (ctx.cells[cell_of] == q[:, None]).any(axis=1)
+    cell_of, q = cell_of[~own], q[~own]
+    s = _in_ball(ctx, ctx.cells[cell_of], q) if len(q) else np.zeros(0, np.int8)
+    bad = np.nonzero(s > 0)[0]
+    metrics = {
+        "cells": len(ctx.cells), "exact_tests": len(q),
+        "cospherical_vertices": int((s == 0).sum()), "violations": len(bad),
+        "flat_cells": int(flat.sum()),
+        "cells_with_exact_centre": int(np.count_nonzero(rerr == 4 * U * radius) - flat.sum()),
+    }
+    problems = []
+    witness: dict[str, Any] = {}
+    if len(bad):
+        problems.append(f"{len(bad)} (cell, vertex) pairs with the vertex strictly inside the "
+                        "cell's circumball")
+        witness["violations"] = [_witness(ctx, int(cell_of[k]), int(q[k])) for k in bad[:max_witnesses]]
+    if flat.any():
+        problems.append(f"{int(flat.sum())} flat cells have no circumball")
+        witness["flat"] = [{"cell": int(k), "cell_vertices": ctx.cells[k].tolist()}
+                           for k in np.nonzero(flat)[0][:max_witnesses]]
+    if problems:
+        return CheckResult(name, False, message="; ".join(problems), witness=witness, metrics=metrics)
+    return CheckResult(name, True, message=f"{len(ctx.cells)} empty open circumballs "
+                       f"({len(q)} exact tests)", metrics=metrics)
+
+
+def _constraint_facets(ctx: CheckContext) -> tuple[np.ndarray, str]:
+    """Topology facet ids that lie on constraints, and where the constraints came from."""
+    topo = ctx.topology
+    if ctx.plc is not None:
+        if ctx.dim == 2:
+            e = np.asarray(sorted(ctx.constraint_edges()), dtype=np.int64).reshape(-1, 2)
+            ids = [int(k) for k in topo.facet_ids(e) if k >= 0]
+        else:
+            ids = [int(t) for info in ctx.facet_triangles().values() for t in info["triangles"]]
+        return np.asarray(sorted(set(ids)), dtype=np.int64), "plc"
+    given = ctx.mesh.edges if ctx.dim == 2 else ctx.mesh.faces
+    if given is None or len(given) == 0:
+        return np.zeros(0, dtype=np.int64), "none"
+    rows = np.sort(np.asarray(given, dtype=np.int64).reshape(-1, ctx.dim), axis=1)
+    ids = [int(k) for k in topo.facet_ids(rows) if k >= 0]
+    return np.asarray(sorted(set(ids)), dtype=np.int64), "mesh.edges" if ctx.dim == 2 else "mesh.faces"
+
+
+def check_constrained_delaunay(
+    mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, max_witnesses: int = 5,
+    **_: Any,
+) -> CheckResult:
+    name = "constrained_delaunay"
+    try:
+        ctx = get_context(mesh, plc, ctx)
+        cons, source = _constraint_facets(ctx)
+    except (MeshFormatError, DomainError) as exc:
+        return CheckResult(name, False, message=str(exc))
+    if len(ctx.cells) == 0:
+        return not_applicable(name, "the mesh has no cells")
+    topo = ctx.topology
+    inner = np.nonzero(topo.facet_count == 2)[0]
+    inner = np.setdiff1d(inner, cons)
+    c0, c1 = topo.facet_cells[inner, 0], topo.facet_cells[inner, 1]
+    loc1 = np.argmax(topo.cell_facet[c1] == inner[:, None], axis=1)
+    opp = ctx.cells[c1, loc1]
+    # skip (never decide) the pairs whose opposite vertex is provably outside the ball
+    centre, radius, rerr, flatc = circumballs(ctx)
+    approx = _exact_floats(ctx, ctx.M.ints)
+    rq = _query_radius(centre, radius, rerr, approx, ctx.dim)
+    with np.errstate(invalid="ignore"):
+        dist = np.linalg.norm(approx[opp] - centre[c0], axis=1)
+    need = ~(dist > rq[c0]) | flatc[c0]
+    s = np.full(len(inner), -1, dtype=np.int8)
+    if need.any():
+        s[need] = _in_ball(ctx, ctx.cells[c0[need]], opp[need])
+    flat = ctx.orientation[c0] == 0
+    bad = np.nonzero((s > 0) & ~flat)[0]
+    metrics = {"interior_facets_tested": len(inner), "constraint_facets": len(cons),
+               "constraints_from": source, "violations": len(bad),
+               "cocircular_pairs": int(((s == 0) & ~flat).sum()), "exact_tests": int(need.sum())}
+    if len(bad):
+        wit = []
+        for k in bad[:max_witnesses]:
+            w = _witness(ctx, int(c0[k]), int(opp[k]))
+            w["facet"] = topo.facets[inner[k]].tolist()
+            w["other_cell"] = int(c1[k])
+            wit.append(w)
+        return CheckResult(name, False, message=f"{len(bad)} interior non-constraint facets are "
+                           "not locally Delaunay", witness={"violations": wit}, metrics=metrics)
+    return CheckResult(name, True, message=f"{len(inner)} non-constraint interior facets locally "
+                       f"Delaunay ({len(cons)} constraint facets from {source})", metrics=metrics)

@@ -1,0 +1,265 @@
+"""Local feature size (Definition 5.1) against the output's lfs_0 (Corollary 5.3).
+
+Owns: :func:`check_lfs`, :func:`plc_features` and :func:`lfs_at`.
+
+Definition 5.1: ``lfs(x)`` is the radius of the smallest closed ball centred at ``x`` that
+meets two *disjoint* features of the input, i.e. ``min over disjoint pairs (F, G) of
+max(d(x, F), d(x, G))``. Features are the PLC's vertices, its edges (2D: segments; 3D:
+segments and facet polygon edges, split at the input vertices lying on them) and (3D) its
+facets (closed planar regions, holes removed). Whether two features intersect is decided
+exactly: for a PLC (closed under intersection, Definition 2.1) two features meet iff they
+share an input vertex, where a feature's vertices are all input vertices lying exactly on it
+(found with exact tests, so a vertex lying inside a facet without being listed counts).
+Validating that the PLC is closed under intersection is :mod:`harness.validate`'s job.
+
+Distances are floats (this is a measure, not a decision). Sorting the features by distance
+from ``x``, ``lfs(x)`` is the distance of the first feature disjoint from a nearer one. Only
+features within the distance to the second nearest input vertex can matter (two distinct
+vertices are disjoint), which a kd-tree over feature bounding spheres exploits.
+
+Reported: ``lfs(p) / lfs_0(p)`` for every output vertex ``p`` (``lfs_0(p)``: distance to the
+nearest other mesh vertex), its maximum (the empirical ``1 + C_1`` of Corollary 5.3), and a
+Monte Carlo estimate of ``I = integral over the domain of lfs^-d`` (points drawn uniformly
+in the mesh's cells, ``numpy.random.default_rng(seed)``, default seed 0 and 4096 samples)
+with its standard error and the ratio (mesh vertices) / I.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ._context import CheckContext, MeshFormatError, get_context
+from ._domain import DomainError
+from .result import CheckResult, not_applicable
+
+NAME = "lfs"
+
+__all__ = ["Features", "check_lfs", "lfs_at", "plc_features"]
+
+
+@dataclass
+class Features:
+    kind: np.ndarray  # (F,) 0 vertex, 1 edge, 2 facet
+    ref: np.ndarray  # (F,) vertex id / edge row / facet index
+    verts: list[frozenset[int]]  # input vertices lying on each feature (exact)
+    centre: np.ndarray  # (F, d) bounding sphere
+    radius: np.ndarray  # (F,)
+    edges: np.ndarray  # (k, 2) edge pieces (refs of kind 1)
+    vertices: np.ndarray  # (n, d) input vertex coordinates
+    facet_data: list[dict[str, Any]]
+
+
+def plc_features(ctx: CheckContext) -> Features:
+    """The features of ``ctx.plc`` with their exact vertex sets (cached on ``ctx``)."""
+    if "lfs_features" in ctx.cache:
+        return ctx.cache["lfs_features"]
+    geom = ctx.geom
+    V = geom.approx
+    n = len(V)
+    pieces = sorted({(min(u, v), max(u, v)) for ch in geom.chains.values()
+                     for u, v in zip(ch[:-1], ch[1:])})
+    E = np.asarray(pieces, dtype=np.int64).reshape(-1, 2)
+    kind = [0] * n + [1] * len(E)
+    ref = list(range(n)) + list(range(len(E)))
+    verts: list[frozenset[int]] = [frozenset([i]) for i in range(n)]
+    verts += [frozenset((int(u), int(v))) for u, v in E]
+    centre = [V[i] for i in range(n)] + [(V[u] + V[v]) / 2 for u, v in E]
+    radius = [0.0] * n + [float(np.linalg.norm(V[u] - V[v])) / 2 for u, v in E]
+    facet_data: list[dict[str, Any]] = []
+    if ctx.dim == 3:
+        margin = 2.0**-40 * max(float(np.abs(V).max()), 1e-300)
+        for f in geom.facets:
+            fv = V[f.verts]
+            lo, hi = fv.min(0) - margin, fv.max(0) + margin
+            nrm = np.asarray([float(x) for x in f.normal])
+            nrm /= np.linalg.norm(nrm)
+            o = V[f.origin]
+            near = np.all((V >= lo) & (V <= hi), axis=1) & (np.abs((V - o) @ nrm) <= 4 * margin)
+            cand = np.setdiff1d(np.nonzero(near)[0], f.verts)
+            on = {int(v) for v in f.verts}
+            if len(cand):
+                inside = f.contains(geom.pts.ints[cand], 1, closed=True)
+                on |= {int(v) for v in cand[inside]}
+            c = (fv.min(0) + fv.max(0)) / 2
+            kind.append(2)
+            ref.append(f.index)
+            verts.append(frozenset(on))
+            centre.append(c)
+            radius.append(float(np.linalg.norm(fv - c, axis=1).max()))
+            reg = f.region
+            p2 = fv[:, f.keep]
+            cyc = []
+            for ci in reg.positive:
+                hs = np.asarray(reg.cycles[ci], dtype=np.int64)
+                cyc.append((p2[reg.src[hs]], p2[reg.dst[hs]], float(reg.cycle_area2[ci]),
+                            bool(reg.face_in[ci])))
+            ev = f.verts[reg.edges] if len(reg.edges) else np.zeros((0, 2), np.int64)
+            facet_data.append({"normal": nrm, "origin": o, "keep": f.keep, "cycles": cyc,
+                               "edges": ev})
+    feats = Features(np.asarray(kind), np.asarray(ref), verts, np.asarray(centre, float).reshape(-1, ctx.dim),
+                     np.asarray(radius, float), E, V, facet_data)
+    ctx.cache["lfs_features"] = feats
+    return feats
+
+
+def _seg_dist(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    ab = b - a
+    L = (ab * ab).sum(1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(((x - a) * ab).sum(1) / L, 0.0, 1.0)
+    t = np.where(L > 0, t, 0.0)
+    return np.linalg.norm(x - (a + t[:, None] * ab), axis=1)
+
+
+def _in_region_float(q: np.ndarray, cycles: list) -> np.ndarray:
+    best = np.full(len(q), np.inf)
+    inside = np.zeros(len(q), dtype=bool)
+    for a, b, area, face_in in cycles:
+        qx, qy = q[:, 0:1], q[:, 1:2]
+        ax, ay, bx, by = a[None, :, 0], a[None, :, 1], b[None, :, 0], b[None, :, 1]
+        o = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
+        w = (((ay <= qy) & (by > qy) & (o > 0)).astype(int)
+             - ((by <= qy) & (ay > qy) & (o < 0)).astype(int)).sum(1)
+        hit = (w != 0) & (area < best)
+        best[hit] = area
+        inside[hit] = face_in
+    return inside
+
+
+def _facet_dist(x: np.ndarray, F: Features, fi: int) -> np.ndarray:
+    fd = F.facet_data[fi]
+    nrm, o = fd["normal"], fd["origin"]
+    h = (x - o) @ nrm
+    proj = x - h[:, None] * nrm[None, :]
+    inside = _in_region_float(proj[:, fd["keep"]], fd["cycles"])
+    out = np.abs(h)
+    rest = np.nonzero(~inside)[0]
+    if len(rest):
+        best = np.full(len(rest), np.inf)
+        for u, v in fd["edges"]:
+            best = np.minimum(best, _seg_dist(x[rest], F.vertices[u][None], F.vertices[v][None]))
+        out[rest] = best
+    return out
+
+
+def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
+    """lfs of the PLC at each point of ``x`` ((k, d) floats), per Definition 5.1."""
+    F = plc_features(ctx)
+    x = np.asarray(x, dtype=np.float64).reshape(-1, ctx.dim)
+    k = len(x)
+    vt = cKDTree(F.vertices)
+    dd, _ = vt.query(x, k=2)
+    d2 = dd[:, 1]
+    # candidate pairs (point, feature) by bounding spheres, bucketed by radius
+    pairs_p: list[np.ndarray] = []
+    pairs_f: list[np.ndarray] = []
+    r = F.radius
+    bucket = np.where(r > 0, np.floor(np.log2(np.maximum(r, 1e-300))), -2000).astype(np.int64)
+    for bkt in np.unique(bucket):
+        ids = np.nonzero(bucket == bkt)[0]
+        tree = cKDTree(F.centre[ids])
+        rad = d2 * (1 + 1e-9) + r[ids].max() + 1e-300
+        lists = tree.query_ball_point(x, rad, return_sorted=False)
+        lens = np.fromiter((len(t) for t in lists), dtype=np.int64, count=k)
+        pairs_p.append(np.repeat(np.arange(k), lens))
+        pairs_f.append(ids[np.fromiter((i for t in lists for i in t), dtype=np.int64,
+                                       count=int(lens.sum()))])
+    pp = np.concatenate(pairs_p)
+    pf = np.concatenate(pairs_f)
+    dist = np.full(len(pp), np.inf)
+    kinds = F.kind[pf]
+    sel = kinds == 0
+    dist[sel] = np.linalg.norm(x[pp[sel]] - F.vertices[F.ref[pf[sel]]], axis=1)
+    sel = np.nonzero(kinds == 1)[0]
+    if len(sel):
+        e = F.edges[F.ref[pf[sel]]]
+        dist[sel] = _seg_dist(x[pp[sel]], F.vertices[e[:, 0]], F.vertices[e[:, 1]])
+    sel = np.nonzero(kinds == 2)[0]
+    if len(sel):
+        fis = F.ref[pf[sel]]
+        for fi in np.unique(fis):
+            s = sel[fis == fi]
+            dist[s] = _facet_dist(x[pp[s]], F, int(fi))
+    keep = dist <= d2[pp] * (1 + 1e-9)
+    pp, pf, dist = pp[keep], pf[keep], dist[keep]
+    order = np.lexsort((dist, pp))
+    pp, pf, dist = pp[order], pf[order], dist[order]
+    starts = np.searchsorted(pp, np.arange(k + 1))
+    out = d2.copy()
+    verts = F.verts
+    for i in range(k):
+        seen: list[frozenset[int]] = []
+        for j in range(starts[i], starts[i + 1]):
+            vs = verts[pf[j]]
+            if any(vs.isdisjoint(s) for s in seen):
+                out[i] = dist[j]
+                break
+            seen.append(vs)
+    return out
+
+
+def _sample_cells(ctx: CheckContext, count: int, seed: int) -> tuple[np.ndarray, float]:
+    V = ctx.approx
+    c = ctx.cells
+    vol = np.abs(np.asarray([float(v) for v in ctx.dets.tolist()])) / (2 if ctx.dim == 2 else 6)
+    vol /= float(ctx.D) ** ctx.dim
+    total = float(vol.sum())
+    rng = np.random.default_rng(seed)
+    pick = rng.choice(len(c), size=count, p=vol / total)
+    bary = rng.dirichlet(np.ones(ctx.dim + 1), size=count)
+    pts = np.einsum("kj,kjd->kd", bary, V[c[pick]])
+    return pts, total
+
+
+def check_lfs(
+    mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, samples: int = 4096,
+    seed: int = 0, max_lfs_ratio: float | None = None, **_: Any,
+) -> CheckResult:
+    if plc is None:
+        return not_applicable(NAME, "no PLC given (lfs is the input's)")
+    try:
+        ctx = get_context(mesh, plc, ctx)
+        if len(plc.vertices) < 2 or ctx.n < 2:
+            return not_applicable(NAME, "fewer than two input or output vertices")
+        lfs = lfs_at(ctx, ctx.approx)
+    except (MeshFormatError, DomainError) as exc:
+        return CheckResult(NAME, False, message=str(exc))
+    dd, _ = cKDTree(ctx.approx).query(ctx.approx, k=2)
+    lfs0 = dd[:, 1]
+    used = np.zeros(ctx.n, dtype=bool)
+    used[ctx.cells.ravel()] = True
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(lfs0 > 0, lfs / lfs0, np.inf)
+    ratio_u = ratio[used] if used.any() else ratio
+    worst = int(np.nonzero(used)[0][np.argmax(ratio_u)]) if used.any() else int(np.argmax(ratio))
+    hc, he = np.histogram(ratio_u[np.isfinite(ratio_u)], bins=20)
+    metrics: dict[str, Any] = {
+        "vertices": int(ctx.n),
+        "lfs_ratio_max": float(ratio_u.max()),
+        "lfs_ratio_worst_vertex": worst,
+        "lfs_ratio_percentiles": {str(q): float(np.percentile(ratio_u, q)) for q in (50, 90, 99)},
+        "lfs_ratio_histogram": {"counts": hc.tolist(), "edges": he.tolist()},
+        "lfs_min": float(lfs.min()), "lfs0_min": float(lfs0.min()),
+    }
+    if len(ctx.cells):
+        pts, total = _sample_cells(ctx, samples, seed)
+        f = lfs_at(ctx, pts) ** (-float(ctx.dim))
+        integral = total * float(f.mean())
+        stderr = total * float(f.std(ddof=1)) / float(np.sqrt(samples))
+        metrics["lfs_integral"] = {
+            "estimate": integral, "stderr": stderr, "method": "Monte Carlo, uniform in the cells",
+            "samples": samples, "seed": seed,
+            "vertices_per_integral": ctx.n / integral if integral > 0 else None,
+            "cells_per_integral": len(ctx.cells) / integral if integral > 0 else None,
+        }
+    msg = f"max lfs/lfs_0 = {metrics['lfs_ratio_max']:.4g} at vertex {worst}"
+    if max_lfs_ratio is not None and metrics["lfs_ratio_max"] > max_lfs_ratio:
+        return CheckResult(NAME, False, message=msg + f" > {max_lfs_ratio}",
+                           witness={"vertex": worst, "point": ctx.approx[worst].tolist(),
+                                    "lfs": float(lfs[worst]), "lfs0": float(lfs0[worst])},
+                           metrics=metrics)
+    return CheckResult(NAME, True, message=msg, metrics=metrics)
