@@ -270,8 +270,8 @@ def test_exactly_degenerate_inputs_reach_the_exact_stage(pred: str) -> None:
         assert lib(pred, c) == 0
     s = P.stats()[pred]
     assert s["calls"] == 40
-    # a filter may certify a zero only when its error bound is zero; most of these need the
-    # exact stage (translated, scaled coordinates make every difference inexact-looking)
+    # a filter may certify a zero only when its error bound is zero, so most of these need
+    # the exact stage (measured: 40 of 40 for every predicate with this seed)
     assert s["exact"] >= 20
 
 

@@ -348,10 +348,21 @@ def any_uv(src: Source) -> tuple[float, float]:
     return 3.0 * src.unit() - 1.0, 3.0 * src.unit() - 1.0
 
 
-def face_frame(src: Source) -> tuple[Point, Point, Point]:
-    """o, p, q of a face: random floats, or dyadic points of x + y + z = 1."""
+PointMaker = Callable[[Source, int], Point]
+
+
+def _wide_point(src: Source, dim: int) -> Point:
+    return random_point(src, dim, wide=True)
+
+
+def _tiny_point(src: Source, dim: int) -> Point:
+    return random_point(src, dim, tiny=True)
+
+
+def face_frame(src: Source, rp: PointMaker = random_point) -> tuple[Point, Point, Point]:
+    """o, p, q of a face: random points (from ``rp``), or dyadic points of x + y + z = 1."""
     if src.integer(0, 1):
-        return random_point(src, 3), random_point(src, 3), random_point(src, 3)
+        return rp(src, 3), rp(src, 3), rp(src, 3)
     o, p, q = coplanar_slanted_points(src, 3)
     return o, p, q
 
@@ -383,31 +394,31 @@ class Family:
     promise: int | None = None
 
 
-def _seg_mixed_2d(src: Source, k: int) -> Case:
+def _seg_mixed_2d(src: Source, k: int, rp: PointMaker = random_point) -> Case:
     """k args in 2D: a, b plain; the rest random or segment points on ab or on a random segment."""
-    a, b = random_point(src, 2), random_point(src, 2)
+    a, b = rp(src, 2), rp(src, 2)
     out: list[Arg] = [a, b]
     while len(out) < k:
         sel = src.integer(0, 2)
         if sel == 0:
             out.append(SegPt(a, b, any_t(src)))
         elif sel == 1:
-            out.append(SegPt(random_point(src, 2), random_point(src, 2), any_t(src)))
+            out.append(SegPt(rp(src, 2), rp(src, 2), any_t(src)))
         else:
-            out.append(random_point(src, 2))
+            out.append(rp(src, 2))
     return _shuffle(src, out)
 
 
-def _mixed_3d(src: Source, k: int) -> Case:
+def _mixed_3d(src: Source, k: int, rp: PointMaker = random_point) -> Case:
     """k 3D args mixing plain, segment and face points."""
     out: list[Arg] = []
-    o, p, q = face_frame(src)
+    o, p, q = face_frame(src, rp)
     for _ in range(k):
         sel = src.integer(0, 3)
         if sel == 0:
-            out.append(random_point(src, 3))
+            out.append(rp(src, 3))
         elif sel == 1:
-            out.append(SegPt(random_point(src, 3), random_point(src, 3), any_t(src)))
+            out.append(SegPt(rp(src, 3), rp(src, 3), any_t(src)))
         elif sel == 2:
             out.append(SegPt(o, p, any_t(src)))
         else:
@@ -652,6 +663,36 @@ def _families() -> list[Family]:
         ),
     ]
     fams += tiny
+    # implicit points with wide and tiny magnitudes (the dynamic filter of implicit points)
+    for mk, tag in ((_wide_point, "wide"), (_tiny_point, "tiny")):
+        fams += [
+            F("orient2d", f"segment_points_{tag}", lambda s, mk=mk: _seg_mixed_2d(s, 3, mk)),
+            F("incircle", f"segment_points_{tag}", lambda s, mk=mk: _seg_mixed_2d(s, 4, mk)),
+            F("orient3d", f"mixed_implicit_{tag}", lambda s, mk=mk: _mixed_3d(s, 4, mk)),
+            F("insphere", f"mixed_implicit_{tag}", lambda s, mk=mk: _mixed_3d(s, 5, mk)),
+            F("encroaches_segment", f"mixed_implicit_{tag}", lambda s, mk=mk: _mixed_3d(s, 3, mk)),
+            F("encroaches_triangle", f"mixed_implicit_{tag}", lambda s, mk=mk: _mixed_3d(s, 4, mk)),
+            F(
+                "orient2d_projected",
+                f"mixed_implicit_{tag}",
+                lambda s, mk=mk: (*_mixed_3d(s, 3, mk), s.integer(0, 2)),
+            ),
+            F(
+                "orient3d",
+                f"face_points_one_plane_{tag}",
+                lambda s, mk=mk: tuple(_face_points_rp(s, 4, mk)),
+                0,
+            ),
+        ]
+    # face points of a frame moved by a few ulps: near-coplanar with exact implicit points
+    fams += [
+        F("orient3d", "near_face_points_other_frame", lambda s: _face_points_nudged_frame(s, 4)),
+        F(
+            "insphere",
+            "near_face_points_other_frame",
+            lambda s: (*_face_points_nudged_frame(s, 4), random_point(s, 3)),
+        ),
+    ]
     # near-degenerate twins of every exactly degenerate family made of plain points
     near = []
     for f in fams:
@@ -660,11 +701,33 @@ def _families() -> list[Family]:
     return fams + near
 
 
-NO_NEAR = {"face_points_one_plane", "face_points_with_frame", "face_points_first"}
+NO_NEAR = {
+    "face_points_one_plane",
+    "face_points_one_plane_wide",
+    "face_points_one_plane_tiny",
+    "face_points_first",
+}  # no plain point to move (or moving it cannot break the degeneracy)
 
 
 def _near(gen: Callable[[Source], Case]) -> Callable[[Source], Case]:
     return lambda s: perturb(s, gen(s))
+
+
+def _face_points_rp(src: Source, n: int, rp: PointMaker) -> list[FacePt]:
+    o, p, q = face_frame(src, rp)
+    return [FacePt(o, p, q, *any_uv(src)) for _ in range(n)]
+
+
+def _face_points_nudged_frame(src: Source, n: int) -> list[FacePt]:
+    """n face points of one face, except one whose frame has one coordinate moved 1..4 ulps."""
+    pts = face_points(src, n)
+    i = src.integer(0, n - 1)
+    f = pts[i]
+    frame = [list(f.o), list(f.p), list(f.q)]
+    k, j = src.integer(0, 2), src.integer(0, 2)
+    frame[k][j] = nudge_ulps(frame[k][j], _sign(src) * src.integer(1, 4))
+    pts[i] = FacePt(tuple(frame[0]), tuple(frame[1]), tuple(frame[2]), f.u, f.v)
+    return pts
 
 
 def _seg_collinear(src: Source, dim: int) -> Case:
