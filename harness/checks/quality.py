@@ -45,16 +45,37 @@ class Bounds:
     max_size: float | None = None  # area (2D) / volume (3D) per cell
 
     @classmethod
-    def coerce(cls, b: Bounds | dict[str, Any] | None) -> Bounds:
+    def coerce(cls, b: Any) -> Bounds:
+        """A :class:`Bounds` from None, a Bounds, a dict, or any object with the fields.
+
+        Also accepted, as :class:`harness.compare.base.Bounds` names them: ``radius_edge``
+        (= ``max_radius_edge``) and ``min_angle_deg``, which is dropped when it is just the
+        angle implied by ``radius_edge`` (asin(1 / (2 rho))): the radius-edge bound is then
+        already decided exactly, and re-deciding it with float angles could only add
+        rounding noise at the boundary.
+        """
         if b is None:
             return cls()
         if isinstance(b, Bounds):
             return b
-        unknown = set(b) - set(asdict(cls()))
+        if not isinstance(b, dict):
+            b = {k: getattr(b, k) for k in ("max_radius_edge", "radius_edge", "min_angle",
+                                            "min_angle_deg", "max_size") if hasattr(b, k)}
+        d = dict(b)
+        if "radius_edge" in d:
+            d.setdefault("max_radius_edge", d.pop("radius_edge"))
+        if "min_angle_deg" in d:
+            ang = d.pop("min_angle_deg")
+            rho = d.get("max_radius_edge")
+            implied = (rho is not None and ang is not None
+                       and math.isclose(ang, math.degrees(math.asin(min(1.0, 1 / (2 * rho))))))
+            if ang is not None and not implied:
+                d.setdefault("min_angle", ang)
+        unknown = set(d) - set(asdict(cls()))
         if unknown:
             raise ValueError(f"unknown quality bound(s) {sorted(unknown)}; "
                              f"known: {sorted(asdict(cls()))}")
-        return cls(**b)
+        return cls(**d)
 
 
 def _angles2d(e: list[np.ndarray]) -> np.ndarray:

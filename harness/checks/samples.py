@@ -17,8 +17,9 @@ import numpy as np
 
 from ..mesh import Mesh
 from ..plc import PLC, Facet
+from .bulk import exact_frame, orient2d_dets, orient3d_dets, signs
 
-__all__ = ["cube_grid", "cube_plc", "square_grid", "square_plc"]
+__all__ = ["cube_grid", "cube_plc", "delaunay_mesh", "orient_cells", "square_grid", "square_plc"]
 
 
 def square_grid(k: int = 1, size: float = 1.0) -> Mesh:
@@ -79,12 +80,13 @@ def cube_grid(k: int = 1, size: float = 1.0) -> Mesh:
     for i, j, l in itertools.product(range(k), repeat=3):
         corner = [idx[i + (c >> 2 & 1), j + (c >> 1 & 1), l + (c & 1)] for c in range(8)]
         for path in _kuhn():
-            t = [corner[c] for c in path]
-            a, b, c, d = (V[x] for x in t)
-            if np.linalg.det(np.stack([b - a, c - a, d - a])) < 0:
-                t[0], t[1] = t[1], t[0]
-            tets.append(tuple(t))
-    return Mesh(V, np.asarray(tets, np.int64), engine="samples")
+            tets.append([corner[c] for c in path])
+    T = np.asarray(tets, np.int64)
+    a = V[T[:, 0]]
+    det = np.einsum("ij,ij->i", V[T[:, 1]] - a, np.cross(V[T[:, 2]] - a, V[T[:, 3]] - a))
+    flip = det < 0  # well-shaped tets: far from zero (validity re-checks exactly)
+    T[flip, 0], T[flip, 1] = T[flip, 1], T[flip, 0].copy()
+    return Mesh(V, T, engine="samples")
 
 
 def cube_plc(size: float = 1.0) -> PLC:
@@ -92,3 +94,26 @@ def cube_plc(size: float = 1.0) -> PLC:
     V = np.asarray([(x, y, z) for x in (0, size) for y in (0, size) for z in (0, size)], float)
     quads = [[0, 1, 3, 2], [4, 5, 7, 6], [0, 1, 5, 4], [2, 3, 7, 6], [0, 2, 6, 4], [1, 3, 7, 5]]
     return PLC(dim=3, vertices=V, facets=[Facet([np.asarray(q)]) for q in quads], name="cube")
+
+
+def orient_cells(vertices: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """``cells`` with the first two vertices swapped where the exact orientation is negative."""
+    V = np.asarray(vertices, dtype=np.float64)
+    C = np.array(cells, dtype=np.int64)
+    (P,) = exact_frame(V, dim=V.shape[1])
+    cols = [C[:, i] for i in range(C.shape[1])]
+    det = orient2d_dets(P.ints, *cols) if V.shape[1] == 2 else orient3d_dets(P.ints, *cols)
+    neg = signs(det) < 0
+    C[neg, 0], C[neg, 1] = C[neg, 1], C[neg, 0].copy()
+    return C
+
+
+def delaunay_mesh(points: np.ndarray) -> Mesh:
+    """scipy's (Qhull's) Delaunay triangulation of ``points``, positively oriented (exactly).
+
+    Qhull decides in floating point: use it on points in general position (it is a source of
+    test meshes here, the checks are what decide)."""
+    from scipy.spatial import Delaunay
+
+    P = np.asarray(points, dtype=np.float64)
+    return Mesh(P, orient_cells(P, Delaunay(P).simplices), engine="scipy")

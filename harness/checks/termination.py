@@ -58,10 +58,9 @@ def check_termination(mesh: Any, plc: Any = None, *, bounds: Any = None, **_: An
     metrics: dict[str, Any] = {k: info[k] for k in ("complete", "stop_reason", "budget") if k in info}
     if plc is not None:
         metrics["theorem_5_2"] = theorem_5_2(plc)
-    rho = None
-    if bounds is not None:
-        rho = bounds.get("max_radius_edge") if isinstance(bounds, dict) else getattr(
-            bounds, "max_radius_edge", None)
+    from .quality import Bounds
+
+    rho = Bounds.coerce(bounds).max_radius_edge
     if rho is not None:
         need = math.sqrt(2) if mesh.dim == 2 else 2 * math.sqrt(2)
         metrics["radius_edge_bound_meets_theorem"] = bool(rho > need)

@@ -1,0 +1,127 @@
+"""Tests of harness.checks.conformity: conforming meshes pass; a missing subsegment, an input
+vertex absent from the mesh, a hole in a face and a boundary vertex one ulp off its face fail,
+with the input edge or facet named in the witness."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from harness.checks import check_conformity
+from harness.checks.samples import cube_grid, cube_plc, square_grid, square_plc
+from harness.mesh import Mesh
+from harness.plc import PLC, Facet
+
+
+def test_square_and_cube_grids_conform() -> None:
+    for mesh, plc in [(square_grid(3), square_plc()), (square_grid(2), square_plc(k=2)),
+                      (cube_grid(1), cube_plc()), (cube_grid(3), cube_plc())]:
+        r = check_conformity(mesh, plc)
+        assert r.passed, r.message
+
+
+def test_no_plc_is_not_applicable() -> None:
+    r = check_conformity(square_grid(1))
+    assert not r.applicable
+
+
+def _square_with_diagonal() -> PLC:
+    p = square_plc()
+    p.segments = np.vstack([p.segments, [[0, 2]]])  # (0,0)-(1,1)
+    return p
+
+
+def test_missing_subsegment_fails_with_the_segment() -> None:
+    V = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]])
+    along = Mesh(V, np.array([[0, 1, 2], [0, 2, 3]]))
+    across = Mesh(V, np.array([[0, 1, 3], [1, 2, 3]]))
+    assert check_conformity(along, _square_with_diagonal()).passed
+    r = check_conformity(across, _square_with_diagonal())
+    assert not r.passed
+    (w,) = r.witness["edges"]
+    assert w["input_vertices"] == [0, 2] and w["covered_chain"] == [0]
+
+
+def test_segment_split_by_mesh_vertices_conforms() -> None:
+    # the diagonal of a 2x2 grid is covered by two mesh edges through the centre
+    r = check_conformity(square_grid(2), _square_with_diagonal())
+    assert r.passed, r.message
+    assert r.metrics["subsegments"] == 4 * 2 + 2
+
+
+def test_input_vertex_missing_from_the_mesh() -> None:
+    p = square_plc()
+    p.vertices = np.vstack([p.vertices, [[0.25, 0.5], [0.75, 0.5]]])
+    p.segments = np.vstack([p.segments, [[4, 5]]])
+    r = check_conformity(square_grid(2), p)
+    assert not r.passed
+    assert "input vertex 4" in r.witness["edges"][0]["reason"]
+
+
+def test_hole_in_a_face_fails() -> None:
+    m = cube_grid(2)
+    m.cells = m.cells[1:]  # the first tet has a triangle on the cube's boundary
+    r = check_conformity(m, cube_plc())
+    assert not r.passed
+    (w,) = r.witness["facets"]
+    assert 0 < w["covered_fraction"] < 1
+    assert w["free_edges_inside_facet"]
+
+
+def test_vertex_one_ulp_off_its_face_fails() -> None:
+    m = cube_grid(2)
+    # the centre of the face x = 1 moved outwards by one ulp
+    k = int(np.nonzero((m.vertices == [1.0, 0.5, 0.5]).all(axis=1))[0][0])
+    m.vertices[k, 0] = np.nextafter(1.0, 2.0)
+    r = check_conformity(m, cube_plc())
+    assert not r.passed
+    assert [w["facet"] for w in r.witness["facets"]] == [1]  # facet 1 is x = 1
+
+
+def test_vertex_one_ulp_off_a_segment_fails() -> None:
+    m = square_grid(2)
+    k = int(np.nonzero((m.vertices == [0.5, 0.0]).all(axis=1))[0][0])
+    m.vertices[k, 1] = -(2.0**-1074)
+    r = check_conformity(m, square_plc())
+    assert not r.passed
+    assert r.witness["edges"][0]["input_vertices"] == [0, 1]
+
+
+def test_exact_vertices_take_precedence_over_rounded_ones() -> None:
+    from fractions import Fraction
+
+    m = square_grid(2)
+    exact = [tuple(Fraction(float(x)) for x in v) for v in m.vertices]
+    k = int(np.nonzero((m.vertices == [0.5, 0.0]).all(axis=1))[0][0])
+    exact[k] = (Fraction(1, 2), Fraction(1, 3**40))  # rounds to (0.5, tiny) but is off
+    m.exact_vertices = exact
+    assert not check_conformity(m, square_plc()).passed
+
+
+def test_facet_with_a_hole_is_covered_only_outside_the_hole() -> None:
+    # the face z = 0 of a 4x4x4 box with a square window [1,3]^2 in it (hole point inside)
+    m = cube_grid(4, size=4.0)
+    p = cube_plc(size=4.0)
+    win = np.array([[1, 1, 0], [3, 1, 0], [3, 3, 0], [1, 3, 0]], float)
+    p.vertices = np.vstack([p.vertices, win])
+    bottom = [0, 2, 6, 4]  # x = 4a, y = 2b, z = c: the z = 0 face
+    p.facets[4] = Facet([np.asarray(bottom), np.arange(8, 12)], holes=np.array([[2.0, 2.0, 0.0]]))
+    r = check_conformity(m, p)
+    # the mesh triangulates the whole face; the triangles in the window are not on the facet
+    # (their centroids are in the hole), the others cover exactly its area 12, and the
+    # window's edges are unions of mesh edges
+    assert r.passed, r.message
+    tri = r.metrics["facet_triangles"]
+    assert tri == 6 * 32 - 8  # 32 triangles per face, 8 of them in the window
+
+
+def test_facet_window_not_respected_by_the_mesh_fails() -> None:
+    # the same window, but off the grid lines: its edges are not mesh edges
+    m = cube_grid(4, size=4.0)
+    p = cube_plc(size=4.0)
+    win = np.array([[1.5, 1, 0], [3, 1, 0], [3, 3, 0], [1.5, 3, 0]], float)
+    p.vertices = np.vstack([p.vertices, win])
+    p.facets[4] = Facet([np.asarray([0, 2, 6, 4]), np.arange(8, 12)],
+                        holes=np.array([[2.0, 2.0, 0.0]]))
+    r = check_conformity(m, p)
+    assert not r.passed
+    assert r.metrics["input_edges_not_covered"] >= 1
