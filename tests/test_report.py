@@ -216,3 +216,17 @@ def test_classify_approximating_engine_domain_only_failures():
     assert out == ["not-promised", "fail"]
     # an engine that promises to mesh the domain exactly gets no such allowance
     assert [r["outcome"] for r in classify(res, promised)] == ["fail", "fail"]
+
+
+def test_lfs_ratio_from_check_histogram_rebinned():
+    from harness.report.metrics import LFS_RATIO_BINS, rebin
+
+    res = [{"name": "lfs", "passed": True, "applicable": True, "message": "",
+            "metrics": {"lfs_ratio_max": 9.9, "lfs_ratio_percentiles": {"50": 6.5},
+                        "lfs_ratio_histogram": {"counts": [3, 2, 5], "edges": [1.0, 2.0, 3.0, 40.0]}}}]  # fmt: skip
+    lr = lfs_ratio(res)
+    assert lr["max"] == 9.9 and lr["percentiles"] == {"50": 6.5}
+    h = rebin(lr["source_histogram"]["counts"], lr["source_histogram"]["edges"], LFS_RATIO_BINS)
+    assert h["n"] == 10 and sum(h["counts"]) == 10
+    centre = np.digitize([1.5, 2.5, 21.5], LFS_RATIO_BINS) - 1
+    assert [h["counts"][i] for i in centre] == [3, 2, 5]

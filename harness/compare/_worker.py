@@ -9,6 +9,8 @@ Task kinds:
 * ``mesh``:  ``engine`` (name), ``plc``, ``bounds``, ``budget`` -> ``{"mesh": Mesh}``
   (or ``{"unavailable": reason}`` when an optional dependency is missing at run time);
 * ``check``: ``mesh``, ``plc``, ``bounds`` -> ``{"checks": [CheckResult.to_json(), ...]}``;
+* ``hausdorff``: ``mesh``, ``plc`` -> ``{"hausdorff": {...}}`` (pymeshlab stays out of the
+  caller's process);
 * ``probe``: ``action`` among ``return`` / ``raise`` / ``sleep`` / ``abort``, to test that
   the isolation turns each behaviour of a child into the right status.
 """
@@ -42,6 +44,10 @@ def _run(task: dict[str, Any]) -> dict[str, Any]:
             recheck_without_plc=bool(task.get("recheck_without_plc")),
         )
         return {"checks": res}
+    if kind == "hausdorff":
+        from harness.compare.surface import hausdorff
+
+        return {"hausdorff": hausdorff(task["mesh"], task["plc"])}
     if kind == "probe":
         action = task["action"]
         if action == "raise":

@@ -169,9 +169,11 @@ class CgalMesh3Engine(Engine):
             raise EngineUnavailable(str(exc)) from exc
         sv, st = plc_surface(plc, oriented=True)
         diag = float(np.linalg.norm(sv.max(axis=0) - sv.min(axis=0)))
-        # Size: edge of a regular tet of the requested volume; else a tenth of the diagonal.
+        # CGAL's cell_size bounds the circumradius. Of all tets with circumradius R the regular
+        # one has the largest volume, 8 R^3 / (9 sqrt 3); so R = (9 sqrt(3) V / 8)^(1/3) keeps
+        # every tet within the volume bound V. Without a bound: a tenth of the diagonal.
         if bounds.max_size is not None:
-            h = (6.0 * np.sqrt(2.0) * bounds.max_size) ** (1.0 / 3.0)
+            h = (9.0 * np.sqrt(3.0) * bounds.max_size / 8.0) ** (1.0 / 3.0)
         else:
             h = diag / 10.0
         ratio = bounds.radius_edge if bounds.radius_edge is not None else 0.0

@@ -166,8 +166,10 @@ def lfs_ratio(results: list[dict[str, Any]]) -> dict[str, Any] | None:
     """The lfs/lfs_0 ratio reported by the local-feature-size check, if any.
 
     Looks for a check whose name mentions ``lfs`` and takes from its metrics the maximum ratio
-    (a key containing ``max`` and ``ratio``) and, when present, the per-vertex ratios (a list
-    under a key containing ``ratio``) for the distribution plot.
+    (a number under a key containing ``max`` and ``ratio``), the percentiles (a dict under a
+    key containing ``percentile``), and for the distribution plot either the per-vertex ratios
+    (a list of numbers under a key containing ``ratio``) or the check's own histogram (a dict
+    with ``counts`` and ``edges`` under a key containing ``histogram``).
     """
     for r in results:
         if "lfs" not in r["name"].lower() and "feature" not in r["name"].lower():
@@ -180,6 +182,12 @@ def lfs_ratio(results: list[dict[str, Any]]) -> dict[str, Any] | None:
                 out["max"] = float(v)
             elif "ratio" in kl and isinstance(v, list) and v and isinstance(v[0], (int, float)):
                 out["values"] = [float(x) for x in v]
+            elif "percentile" in kl and isinstance(v, dict):
+                out["percentiles"] = {
+                    str(p): float(x) for p, x in v.items() if isinstance(x, (int, float))
+                }
+            elif "histogram" in kl and isinstance(v, dict) and "counts" in v and "edges" in v:
+                out["source_histogram"] = {"counts": list(v["counts"]), "edges": list(v["edges"])}
         if "max" in out or "values" in out:
             if "max" not in out and out.get("values"):
                 out["max"] = max(out["values"])

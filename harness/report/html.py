@@ -46,7 +46,7 @@ th{background:#f1f3f5} td.num{text-align:right;font-variant-numeric:tabular-nums
 .muted{color:#777;font-size:12px} .pics{display:flex;flex-wrap:wrap;gap:10px}
 .pics figure{margin:0;border:1px solid #ddd;padding:4px;background:#fff}
 .pics figcaption{font-size:12px;text-align:center}
-.plots img{max-width:48%;border:1px solid #eee;margin:4px}
+.plots img{width:48%;border:1px solid #eee;margin:4px;vertical-align:top}
 code{background:#f1f3f5;padding:1px 4px;border-radius:3px;font-size:12px}
 details{margin:4px 0} summary{cursor:pointer}
 """
@@ -66,6 +66,18 @@ def _fmt(x: Any, nd: int = 3) -> str:
             return f"{x:.{nd}e}"
         return f"{x:.{nd}f}".rstrip("0").rstrip(".") if "." in f"{x:.{nd}f}" else f"{x:.{nd}f}"
     return _e(x)
+
+
+def _secs(x: Any) -> str:
+    """A duration for people: microseconds, milliseconds or seconds."""
+    if x is None:
+        return "&ndash;"
+    x = float(x)
+    if x < 1e-3:
+        return f"{x * 1e6:.0f} &micro;s"
+    if x < 1.0:
+        return f"{x * 1e3:.1f} ms"
+    return f"{x:.2f} s"
 
 
 def _q(rec: dict[str, Any], key: str, stat: str) -> Any:
@@ -175,7 +187,8 @@ def _plot_lfs(records: list[dict[str, Any]], path: str) -> bool:
         b, c = np.asarray(h["bins"]), np.asarray(h["counts"], dtype=float)
         hists[r["engine"]] = (b, hists[r["engine"]][1] + c) if r["engine"] in hists else (b, c)
     if hists:
-        _plot_hist(axes[0], hists, "lfs(p) / lfs_0(p) per output vertex")
+        _plot_hist(axes[0], hists, "lfs(p) / lfs_0(p) per output vertex (log scale)")
+        axes[0].set_xscale("log")
         axes[0].set_ylabel("fraction of vertices")
     else:
         axes[0].text(0.5, 0.5, "no per-vertex ratios reported", ha="center", va="center")
@@ -265,7 +278,7 @@ def _check_details(rec: dict[str, Any]) -> str:
 def _case_table(recs: list[dict[str, Any]], dim: int) -> str:
     ang = ("min angle", "min_angle_deg") if dim == 2 else ("min dihedral", "min_dihedral_deg")
     head = ["engine", "status", "verdict", "vertices", "cells", "max radius-edge", f"{ang[0]} (deg)",
-            "max lfs/lfs_0", "Hausdorff (rel.)", "time (s)", "wall (s)", "switches / message"]  # fmt: skip
+            "max lfs/lfs_0", "Hausdorff (rel.)", "engine time", "process wall", "switches / message"]  # fmt: skip
     rows = ["<tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
     for r in recs:
         cnt = r.get("counts") or {}
@@ -284,8 +297,8 @@ def _case_table(recs: list[dict[str, Any]], dim: int) -> str:
             f'<td style="background:{VERDICT_BG.get(r["verdict"], "#fff")}">{_e(r["verdict"])}</td>'
             f"<td class=num>{_fmt(cnt.get('vertices'))}</td><td class=num>{_fmt(cnt.get('cells'))}</td>"
             f"<td class=num>{_fmt(_q(r, 'radius_edge', 'max'))}</td><td class=num>{_fmt(_q(r, ang[1], 'min'), 2)}</td>"
-            f"<td class=num>{_fmt(lfs)}</td><td class=num>{hds}</td><td class=num>{_fmt(r['time_s'], 4)}</td>"
-            f"<td class=num>{_fmt(r['wall_s'], 2)}</td><td class=muted>{note}</td></tr>"
+            f"<td class=num>{_fmt(lfs)}</td><td class=num>{hds}</td><td class=num>{_secs(r['time_s'])}</td>"
+            f"<td class=num>{_secs(r['wall_s'])}</td><td class=muted>{note}</td></tr>"
         )
     return "<table>" + "".join(rows) + "</table>"
 

@@ -19,7 +19,9 @@ from harness.mesh import Mesh
 # Fixed histogram bins (identical across engines and runs, so plots are comparable).
 RADIUS_EDGE_BINS = np.round(np.arange(0.5, 4.0001, 0.05), 6).tolist()  # beyond 4: last bin
 ANGLE_BINS = list(range(0, 181, 2))  # degrees
-LFS_RATIO_BINS = np.round(np.arange(0.0, 8.0001, 0.1), 6).tolist()
+# lfs/lfs_0 spans orders of magnitude (large where the output is much finer than the input
+# requires): log-spaced bins, 2^(k/4) from 1/4 to 256.
+LFS_RATIO_BINS = [2.0 ** (k / 4.0) for k in range(-8, 33)]
 
 
 def _circumradius_2d(p: np.ndarray) -> np.ndarray:
@@ -153,3 +155,17 @@ def mesh_metrics(mesh: Mesh) -> dict[str, Any]:
             q["max_dihedral_deg"] = _summ(dih.max(axis=1))
             hist["min_dihedral_deg"] = histogram(dih.min(axis=1), ANGLE_BINS)
     return {"counts": counts, "quality": q, "histograms": hist, "measure": measure(mesh)}
+
+
+def rebin(counts: list[float], edges: list[float], bins: list[float]) -> dict[str, Any]:
+    """Another histogram's counts moved onto ``bins`` (each count placed at its bin's centre).
+
+    For display only: a bin straddling two of ``bins`` goes whole to the one holding its
+    centre. Values beyond the range go to the first/last bin, as in :func:`histogram`.
+    """
+    e = np.asarray(edges, dtype=np.float64)
+    centres = (e[:-1] + e[1:]) / 2.0
+    c = np.asarray(counts, dtype=np.float64)
+    b = np.asarray(bins, dtype=np.float64)
+    out, _ = np.histogram(np.clip(centres, b[0], b[-1]), bins=b, weights=c)
+    return {"bins": list(bins), "counts": out.astype(int).tolist(), "n": int(c.sum())}

@@ -14,10 +14,10 @@ import re
 from typing import Any
 
 from harness.compare import get_engine, run_isolated
-from harness.compare.base import EngineUnavailable
+from harness.compare.base import run_child
 from harness.report.cases import Case
 from harness.report.checking import classify, lfs_ratio, run_checks_isolated
-from harness.report.metrics import LFS_RATIO_BINS, histogram, mesh_metrics
+from harness.report.metrics import LFS_RATIO_BINS, histogram, mesh_metrics, rebin
 
 
 def _slug(s: str) -> str:
@@ -112,15 +112,20 @@ def make_record(
             }
             lr = lfs_ratio(results)
             if lr is not None:
+                hist = None
+                if lr.get("values"):
+                    hist = histogram(lr["values"], LFS_RATIO_BINS)
+                elif lr.get("source_histogram"):
+                    sh = lr["source_histogram"]
+                    hist = rebin(sh["counts"], sh["edges"], LFS_RATIO_BINS)
                 rec["lfs_ratio"] = {
                     "max": lr.get("max"),
                     "check": lr["check"],
-                    "histogram": histogram(lr["values"], LFS_RATIO_BINS)
-                    if lr.get("values")
-                    else None,
+                    "percentiles": lr.get("percentiles"),
+                    "histogram": hist,
                 }
             if case.dim == 3:
-                rec["hausdorff"] = _hausdorff(mesh, case)
+                rec["hausdorff"] = _hausdorff(mesh, case, check_budget)
             else:
                 rec["hausdorff"] = {
                     "status": "n/a",
@@ -144,15 +149,18 @@ def make_record(
     return rec
 
 
-def _hausdorff(mesh: Any, case: Case) -> dict[str, Any]:
-    from harness.compare.surface import hausdorff
+def _hausdorff(mesh: Any, case: Case, budget: float) -> dict[str, Any]:
+    """The Hausdorff measure, isolated in a child process (pymeshlab brings its own libraries)."""
+    import importlib.util
 
-    try:
-        return {"status": "ok", **hausdorff(mesh, case.plc)}
-    except EngineUnavailable as exc:
-        return {"status": "unavailable", "reason": str(exc)}
-    except Exception as exc:  # noqa: BLE001 - a measurement failure is recorded
-        return {"status": "error", "reason": f"{type(exc).__name__}: {exc}"}
+    if importlib.util.find_spec("pymeshlab") is None:
+        return {"status": "unavailable", "reason": "pymeshlab not installed"}
+    status, result, message, _ = run_child(
+        {"kind": "hausdorff", "mesh": mesh, "plc": case.plc}, budget
+    )
+    if status != "ok":
+        return {"status": "error" if status == "error" else status, "reason": message}
+    return {"status": "ok", **result["hausdorff"]}
 
 
 def _jsonable(v: Any) -> bool:
