@@ -1,0 +1,690 @@
+"""``harness fuzz``: Hypothesis-driven campaigns over the generators, library calls isolated.
+
+Owns: the ``fuzz`` subcommand, the campaign loop, the isolated worker, the exact output
+properties checked per target, and the findings written to ``--out``
+(default ``corpus/regressions/``).
+
+How a campaign works. For each target (``delaunay3d``, ``delaunay2d``, ``mesh2d``, ``mesh3d``;
+a target whose library function is missing is skipped with a message), a Hypothesis test is
+built from the target's strategy and run programmatically with ``max_examples = --examples``,
+``hypothesis.seed(--seed)`` and no example database, so a campaign is deterministic. Each
+example is sent to a worker process (``multiprocessing`` with the *spawn* start method)
+which calls the library; the parent waits at most ``--timeout`` seconds. A worker that dies
+(segfault, abort) is a ``crash`` finding, one that does not answer in time is killed and is a
+``timeout`` finding, an exception raised by the library on a valid input is an ``error``
+finding, and an output that fails an exact property is a ``wrong`` finding. Each kind raises
+its own exception class, so Hypothesis shrinks each kind separately; the worker is restarted
+and the campaign goes on. The shrunk input of each finding is written as a ``.node`` (point
+sets) or ``.poly`` file with a JSON record (target, kind, error, traceback, exit code, input
+file, problems) and listed in ``OUT/MANIFEST.tsv`` with its expected outcome.
+
+Properties checked (exactly, with :mod:`harness.checks.exact`; never with ``incremesh``):
+Delaunay targets: indices in range, every input point a vertex, every simplex positively
+oriented, the union is the convex hull (every boundary face has all points on its inner side
+or plane), then :func:`harness.checks.run_all` (validity, Delaunay empty open circumballs).
+Mesher targets: :func:`harness.checks.run_all` (validity, conformity, Delaunay) and, when the
+exact vertex positions are reported, the exact area equal to the PSLG's domain area.
+
+Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``, ``probe-raise``,
+``probe-wrong``) misbehave on purpose on some inputs; they exist to show (and test) that the
+isolation turns each misbehaviour into a finding rather than the end of the campaign.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import importlib
+import json
+import math
+import multiprocessing as mp
+import sys
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from harness.plc import PLC
+
+if TYPE_CHECKING:
+    from hypothesis import strategies as st
+
+DEFAULT_OUT = Path("corpus") / "regressions"
+KINDS = ("crash", "timeout", "error", "wrong", "check-error")
+
+
+# --------------------------------------------------------------------------- isolation
+
+
+@dataclass
+class Outcome:
+    """What one isolated call did: ``ok`` (with ``value``), ``error``, ``crash``, ``timeout``."""
+
+    status: str
+    value: Any = None
+    error: str = ""
+    traceback: str = ""
+    exitcode: int | None = None
+    seconds: float = 0.0
+
+
+def _resolve(path: str) -> Callable[..., Any]:
+    mod, _, name = path.partition(":")
+    obj: Any = importlib.import_module(mod)
+    for part in name.split("."):
+        obj = getattr(obj, part)
+    return obj  # type: ignore[no-any-return]
+
+
+def _worker_main(conn: Any) -> None:
+    """Worker loop: receive (function path, args), call, send back the result or the error."""
+    while True:
+        try:
+            msg = conn.recv()
+        except EOFError:
+            return
+        if msg is None:
+            return
+        path, args = msg
+        try:
+            value = _resolve(path)(*args)
+            reply: tuple[Any, ...] = ("ok", value)
+        except Exception as exc:  # noqa: BLE001 - every library error is reported back
+            reply = ("error", f"{type(exc).__name__}: {exc}", traceback.format_exc())
+        try:
+            conn.send(reply)
+        except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
+            conn.send(("error", f"unpicklable result: {type(exc).__name__}: {exc}", ""))
+
+
+class IsolatedCaller:
+    """Calls ``module:function`` in a spawned worker process with a per-call timeout.
+
+    One worker serves many calls (spawning costs an interpreter start); after a crash or a
+    timeout the worker is gone or killed and a fresh one is started on the next call."""
+
+    def __init__(self, timeout: float = 20.0) -> None:
+        self.timeout = float(timeout)
+        self._ctx = mp.get_context("spawn")
+        self._proc: Any = None
+        self._conn: Any = None
+        self.restarts = 0
+
+    def _start(self) -> None:
+        parent, child = self._ctx.Pipe()
+        self._proc = self._ctx.Process(target=_worker_main, args=(child,), daemon=True)
+        self._proc.start()
+        child.close()
+        self._conn = parent
+        self.restarts += 1
+
+    def _discard(self) -> int | None:
+        proc, self._proc = self._proc, None
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+        if proc is None:
+            return None
+        if proc.is_alive():
+            proc.kill()
+        proc.join(5)
+        return proc.exitcode  # type: ignore[no-any-return]
+
+    def call(self, path: str, *args: Any) -> Outcome:
+        if self._proc is None or not self._proc.is_alive():
+            self._discard()
+            self._start()
+        t0 = time.perf_counter()
+        try:
+            self._conn.send((path, args))
+            ready = self._conn.poll(self.timeout)
+            if not ready:
+                self._discard()
+                return Outcome("timeout", error=f"no answer within {self.timeout:g} s",
+                               seconds=time.perf_counter() - t0)
+            reply = self._conn.recv()
+        except (EOFError, BrokenPipeError, ConnectionResetError, OSError):
+            code = self._discard()
+            return Outcome("crash", error=_describe_exit(code), exitcode=code,
+                           seconds=time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        if reply[0] == "ok":
+            return Outcome("ok", value=reply[1], seconds=dt)
+        return Outcome("error", error=reply[1], traceback=reply[2], seconds=dt)
+
+    def close(self) -> None:
+        if self._conn is not None and self._proc is not None and self._proc.is_alive():
+            try:
+                self._conn.send(None)
+            except OSError:
+                pass
+            self._proc.join(2)
+        self._discard()
+
+    def __enter__(self) -> IsolatedCaller:  # noqa: PYI034 - a final class in practice
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _describe_exit(code: int | None) -> str:
+    if code is None:
+        return "worker died (exit code unknown)"
+    if code < 0:
+        import signal
+
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        return f"worker killed by {name}"
+    return f"worker exited with code {code}"
+
+
+# --------------------------------------------------------------------------- worker calls
+
+
+def call_delaunay(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Worker side: ``incremesh.delaunay{dim}d(vertices)`` as a plain int64 array."""
+    import incremesh
+
+    fn = incremesh.delaunay3d if dim == 3 else incremesh.delaunay2d
+    return np.asarray(fn(np.ascontiguousarray(vertices, dtype=np.float64)), dtype=np.int64)
+
+
+def call_engine(engine: str, plc: PLC, radius_edge: float | None, budget: float) -> Any:
+    """Worker side: mesh ``plc`` with a :mod:`harness.compare` engine; returns its Mesh."""
+    from harness.compare import get_engine
+    from harness.compare.base import Bounds
+
+    return get_engine(engine).mesh(plc, Bounds(radius_edge=radius_edge), budget)
+
+
+def probe_abort(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Aborts (SIGABRT, like a failed C++ assertion) on inputs of more than 6 points."""
+    if len(vertices) > 6:
+        import os
+
+        os.abort()
+    return _fan(dim, vertices)
+
+
+def probe_segfault(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Dereferences address 0 (SIGSEGV) on inputs of more than 6 points."""
+    if len(vertices) > 6:
+        import ctypes
+
+        ctypes.string_at(0)
+    return _fan(dim, vertices)
+
+
+def probe_hang(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Sleeps for an hour on inputs of more than 6 points."""
+    if len(vertices) > 6:
+        time.sleep(3600)
+    return _fan(dim, vertices)
+
+
+def probe_raise(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Raises on inputs of more than 6 points."""
+    if len(vertices) > 6:
+        raise ArithmeticError(f"probe refuses {len(vertices)} points")
+    return _fan(dim, vertices)
+
+
+def probe_wrong(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Returns the correct answer with the first simplex's orientation flipped."""
+    cells = call_delaunay(dim, vertices) if _have("delaunay3d") else _fan(dim, vertices)
+    if len(cells):
+        cells[0, [0, 1]] = cells[0, [1, 0]]
+    return cells
+
+
+def _have(name: str) -> bool:
+    try:
+        import incremesh
+    except ImportError:
+        return False
+    return hasattr(incremesh, name)
+
+
+def _fan(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """A placeholder answer for the probes when they do not misbehave: no simplices."""
+    return np.zeros((0, dim + 1), dtype=np.int64)
+
+
+# --------------------------------------------------------------------------- exact checks
+
+
+def _exact_pts(vertices: np.ndarray) -> list[tuple[Fraction, ...]]:
+    return [tuple(Fraction(float(c)) for c in v) for v in vertices]
+
+
+def _orient(P: list[tuple[Fraction, ...]], ids: Any) -> int:
+    from harness.checks import exact
+
+    pts = [P[int(i)] for i in ids]
+    return exact.orient3d(*pts) if len(pts) == 4 else exact.orient2d(*pts)
+
+
+def delaunay_problems(plc: PLC, cells: Any, *, use_checks: bool = True) -> list[str]:
+    """Exact properties of a Delaunay triangulation of ``plc.vertices`` (see module doc)."""
+    dim, n = plc.dim, plc.n_vertices
+    cells = np.asarray(cells)
+    if cells.ndim != 2 or cells.shape[1] != dim + 1:
+        return [f"output shape {cells.shape}, expected (m, {dim + 1})"]
+    if len(cells) == 0:
+        return ["no simplices"]
+    if cells.min() < 0 or cells.max() >= n:
+        return [f"vertex index out of range [0, {n})"]
+    out = []
+    P = _exact_pts(plc.vertices)
+    missing = sorted(set(range(n)) - {int(i) for i in cells.ravel()})
+    if missing:
+        out.append(f"input points {missing[:5]} are not vertices")
+    for c, cell in enumerate(cells):
+        s = _orient(P, cell)
+        if s != 1:
+            out.append(f"simplex {c} {cell.tolist()} has orientation {s}")
+            break
+    # boundary faces: those in one simplex; all points must be on their inner side
+    faces: dict[tuple[int, ...], list[int]] = {}
+    for c, cell in enumerate(cells):
+        for k in range(dim + 1):
+            face = tuple(int(v) for j, v in enumerate(cell) if j != k)
+            faces.setdefault(tuple(sorted(face)), []).append(c * (dim + 1) + k)
+    for key, uses in faces.items():
+        if len(uses) > 2:
+            out.append(f"face {list(key)} in {len(uses)} simplices")
+            break
+        if len(uses) == 1:
+            c, k = divmod(uses[0], dim + 1)
+            cell = cells[c]
+            # replacing the opposite vertex by p keeps orientation >= 0 iff p is inside
+            for p in range(n):
+                ids = list(cell)
+                ids[k] = p
+                if _orient(P, ids) < 0:
+                    out.append(f"point {p} outside boundary face {list(key)}: not the hull")
+                    break
+            else:
+                continue
+            break
+    if use_checks and not out:
+        out += _run_checks(plc, _as_mesh(plc.vertices, cells), with_plc=False)
+    return out
+
+
+def _as_mesh(vertices: np.ndarray, cells: np.ndarray) -> Any:
+    from harness.mesh import Mesh
+
+    return Mesh(vertices=vertices, cells=cells)
+
+
+def _run_checks(plc: PLC, mesh: Any, *, with_plc: bool) -> list[str]:
+    try:
+        from harness.checks import run_all
+    except ImportError:
+        return []
+    skip = ["quality", "lfs", "termination", "agreement"]
+    if not with_plc:
+        skip.append("conformity")
+    results = run_all(mesh, plc if with_plc else None, skip=skip)
+    return [f"{r.name}: {r.message}" for r in results if r.applicable and not r.passed]
+
+
+def mesh_problems(plc: PLC, mesh: Any) -> list[str]:
+    """Exact properties of a mesher's output for ``plc`` (see module doc)."""
+    out = _run_checks(plc, mesh, with_plc=True)
+    if plc.dim == 2 and getattr(mesh, "exact_vertices", None) is not None and not out:
+        from harness.checks import exact
+        from harness.generators.families2d import pslg_domain_area
+
+        area = Fraction(0)
+        for tri in np.asarray(mesh.cells):
+            a, b, c = (mesh.exact_point(int(i)) for i in tri)
+            area += exact.det2(exact.sub(b, a), exact.sub(c, a)) / 2
+        want = pslg_domain_area(plc)
+        if area != want:
+            out.append(f"mesh area {area} != domain area {want}")
+    return out
+
+
+# --------------------------------------------------------------------------- targets
+
+
+@dataclass
+class Target:
+    """One fuzzing target: what to draw, what to call in the worker, how to judge it."""
+
+    name: str
+    dim: int
+    strategy: Callable[[], st.SearchStrategy[PLC]]
+    func: str  # "module:function" called in the worker
+    args: Callable[[PLC, float], tuple[Any, ...]]
+    check: Callable[[PLC, Any], list[str]]
+    available: Callable[[], tuple[bool, str]]
+    probe: bool = False
+    description: str = ""
+
+
+def _lib(name: str) -> Callable[[], tuple[bool, str]]:
+    def avail() -> tuple[bool, str]:
+        try:
+            import incremesh
+        except ImportError as exc:
+            return False, f"incremesh is not importable ({exc})"
+        if not hasattr(incremesh, name):
+            return False, f"incremesh.{name} does not exist yet"
+        return True, ""
+    return avail
+
+
+def _engine(name: str) -> Callable[[], tuple[bool, str]]:
+    def avail() -> tuple[bool, str]:
+        try:
+            from harness.compare import get_engine
+        except ImportError as exc:
+            return False, f"harness.compare unavailable ({exc})"
+        return get_engine(name).available()  # type: ignore[no-any-return]
+    return avail
+
+
+def _points(dim: int) -> Callable[[], st.SearchStrategy[PLC]]:
+    def strat() -> st.SearchStrategy[PLC]:
+        from harness.generators.strategies import point_sets
+
+        return point_sets(dim=dim)
+    return strat
+
+
+def _pslg_inputs() -> st.SearchStrategy[PLC]:
+    from hypothesis import strategies as st
+
+    from harness.generators.strategies import family_plcs, pslgs
+
+    return st.one_of(pslgs(boxed=True), family_plcs(2))
+
+
+def _plc3_inputs() -> st.SearchStrategy[PLC]:
+    from hypothesis import strategies as st
+
+    from harness.generators.strategies import family_plcs, orthogonal_polyhedra
+
+    return st.one_of(orthogonal_polyhedra(), family_plcs(3))
+
+
+def _always() -> tuple[bool, str]:
+    return True, ""
+
+
+def _targets() -> dict[str, Target]:
+    me = __name__
+    pts_args = lambda plc, _t: (plc.dim, plc.vertices)
+    ts = [
+        Target("delaunay3d", 3, _points(3), f"{me}:call_delaunay", pts_args,
+               delaunay_problems, _lib("delaunay3d"),
+               description="incremesh.delaunay3d on degenerate dyadic point sets"),
+        Target("delaunay2d", 2, _points(2), f"{me}:call_delaunay", pts_args,
+               delaunay_problems, _lib("delaunay2d"),
+               description="incremesh.delaunay2d on degenerate dyadic point sets"),
+        Target("mesh2d", 2, _pslg_inputs, f"{me}:call_engine",
+               lambda plc, t: ("incremesh", plc, math.sqrt(2.0), 0.8 * t),
+               mesh_problems, _engine("incremesh"),
+               description="incremesh.mesh2d (20.7 degrees) on grid PSLGs and 2D families"),
+        Target("mesh3d", 3, _plc3_inputs, f"{me}:call_engine",
+               lambda plc, t: ("incremesh3d", plc, 2.0, 0.8 * t),
+               mesh_problems, _engine("incremesh3d"),
+               description="incremesh 3D mesher on orthogonal polyhedra and 3D families"),
+    ]
+    for kind in ("abort", "segfault", "hang", "raise", "wrong"):
+        ts.append(Target(f"probe-{kind}", 3, _points(3), f"{me}:probe_{kind}", pts_args,
+                         lambda plc, cells: delaunay_problems(plc, cells, use_checks=False)
+                         if len(cells) else [],
+                         _always if kind != "wrong" else _lib("delaunay3d"), probe=True,
+                         description=f"misbehaves on purpose ({kind}) to test isolation"))
+    return {t.name: t for t in ts}
+
+
+TARGETS = _targets()
+
+
+# --------------------------------------------------------------------------- campaign
+
+
+class Finding(Exception):
+    """Base of the per-kind exceptions Hypothesis shrinks separately."""
+
+
+class CrashFinding(Finding):
+    pass
+
+
+class TimeoutFinding(Finding):
+    pass
+
+
+class ErrorFinding(Finding):
+    pass
+
+
+class WrongFinding(Finding):
+    pass
+
+
+class CheckErrorFinding(Finding):
+    pass
+
+
+_FINDING = {"crash": CrashFinding, "timeout": TimeoutFinding, "error": ErrorFinding,
+            "wrong": WrongFinding, "check-error": CheckErrorFinding}
+
+
+@dataclass
+class FindingRecord:
+    target: str
+    kind: str
+    error: str
+    traceback: str
+    exitcode: int | None
+    problems: list[str]
+    input_file: str
+    record_file: str
+    n_vertices: int
+    dim: int
+    seed: int
+    examples: int
+    expected: str = "mesh"
+
+
+@dataclass
+class CampaignResult:
+    target: str
+    status: str  # "ran" or "skipped"
+    message: str = ""
+    calls: int = 0
+    seconds: float = 0.0
+    findings: list[FindingRecord] = field(default_factory=list)
+
+
+def plc_key(plc: PLC) -> str:
+    """A content hash of an input (vertices, segments, facets, holes)."""
+    h = hashlib.sha256()
+    h.update(str(plc.dim).encode())
+    h.update(np.ascontiguousarray(plc.vertices, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(plc.segments, dtype=np.int64).tobytes())
+    for f in plc.facets:
+        for p in f.polygons:
+            h.update(np.asarray(p, dtype=np.int64).tobytes() + b"|")
+        h.update(np.asarray(f.holes, dtype=np.float64).tobytes() + b"#")
+    h.update(np.asarray(plc.holes, dtype=np.float64).tobytes())
+    return h.hexdigest()
+
+
+def run_campaign(target: Target, *, examples: int = 100, seed: int = 0,
+                 out: Path = DEFAULT_OUT, timeout: float = 20.0, shrink: bool = True,
+                 shrink_budget: float = 120.0, log: Callable[[str], None] = print
+                 ) -> CampaignResult:
+    """Run one target's campaign; write its findings under ``out``."""
+    from hypothesis import HealthCheck, Phase, Verbosity, given, settings
+    from hypothesis import seed as hypothesis_seed
+
+    ok, why = target.available()
+    if not ok:
+        log(f"[{target.name}] skipped: {why}")
+        return CampaignResult(target.name, "skipped", why)
+    cache: dict[str, tuple[str, Outcome, list[str]]] = {}
+    last: dict[str, tuple[PLC, Outcome, list[str]]] = {}
+    res = CampaignResult(target.name, "ran")
+    t_start = time.perf_counter()
+    first_finding: list[float] = []
+
+    def judge(plc: PLC, caller: IsolatedCaller) -> tuple[str, Outcome, list[str]]:
+        outcome = caller.call(target.func, *target.args(plc, timeout))
+        res.calls += 1
+        if outcome.status != "ok":
+            return outcome.status, outcome, [outcome.error]
+        try:
+            problems = target.check(plc, outcome.value)
+        except Exception as exc:  # noqa: BLE001 - a checker bug is a finding too
+            outcome.traceback = traceback.format_exc()
+            return "check-error", outcome, [f"checker raised {type(exc).__name__}: {exc}"]
+        return ("wrong" if problems else "ok"), outcome, problems
+
+    with IsolatedCaller(timeout) as caller:
+
+        def body(plc: PLC) -> None:
+            key = plc_key(plc)
+            if key in cache:
+                kind, outcome, problems = cache[key]
+            elif first_finding and time.perf_counter() - first_finding[0] > shrink_budget:
+                return  # shrink budget spent: unseen candidates are treated as passing
+            else:
+                kind, outcome, problems = judge(plc, caller)
+                cache[key] = (kind, outcome, problems)
+            if kind == "ok":
+                return
+            if not first_finding:
+                first_finding.append(time.perf_counter())
+            last[kind] = (plc, outcome, problems)
+            raise _FINDING[kind](f"{target.name}: {kind}: {problems[0] if problems else ''}")
+
+        phases = [Phase.explicit, Phase.generate] + ([Phase.shrink] if shrink else [])
+        cfg = settings(max_examples=examples, deadline=None, database=None,
+                       derandomize=False, phases=phases, verbosity=Verbosity.quiet,
+                       suppress_health_check=list(HealthCheck), report_multiple_bugs=True,
+                       print_blob=False)
+        test = hypothesis_seed(seed)(cfg(given(target.strategy())(body)))
+        try:
+            test()
+        except Finding:
+            pass
+        except Exception as exc:  # ExceptionGroup of findings, Flaky, ...
+            if not last:
+                raise
+            log(f"[{target.name}] hypothesis ended with {type(exc).__name__}")
+    res.seconds = time.perf_counter() - t_start
+    for kind in KINDS:
+        if kind in last:
+            plc, outcome, problems = last[kind]
+            res.findings.append(write_finding(target, kind, plc, outcome, problems, out,
+                                              seed, examples))
+    log(f"[{target.name}] {res.calls} calls in {res.seconds:.1f} s, "
+        f"{len(res.findings)} finding(s)" + "".join(
+            f"\n  {f.kind}: {f.error or (f.problems[0] if f.problems else '')} -> {f.input_file}"
+            for f in res.findings))
+    return res
+
+
+def write_finding(target: Target, kind: str, plc: PLC, outcome: Outcome, problems: list[str],
+                  out: Path, seed: int, examples: int) -> FindingRecord:
+    """Write the shrunk input and its JSON record; refresh ``out/MANIFEST.tsv``."""
+    from harness.generators.writeout import write_plc_file
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = f"fuzz_{target.name}_{kind}_{plc_key(plc)[:10]}"
+    point_set = not len(plc.segments) and not plc.facets
+    inp = out / f"{stem}.{'node' if point_set else 'poly'}"
+    plc.name = stem
+    write_plc_file(plc, inp)
+    rec = FindingRecord(
+        target=target.name, kind=kind, error=outcome.error, traceback=outcome.traceback,
+        exitcode=outcome.exitcode, problems=problems, input_file=inp.name,
+        record_file=f"{stem}.json", n_vertices=plc.n_vertices, dim=plc.dim, seed=seed,
+        examples=examples,
+    )
+    (out / rec.record_file).write_text(json.dumps(asdict(rec), indent=2) + "\n")
+    write_regression_manifest(out)
+    return rec
+
+
+def write_regression_manifest(out: Path) -> None:
+    """``out/MANIFEST.tsv`` (file, dim, options, expected, reason) from every JSON record."""
+    rows = []
+    for rec_path in sorted(Path(out).glob("fuzz_*.json")):
+        try:
+            rec = json.loads(rec_path.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        dim = int(rec.get("dim", 3))
+        reason = f"fuzz {rec['target']} {rec['kind']}: {rec['error'] or '; '.join(rec['problems'])}"
+        opts = "-pq20.7" if dim == 2 else "-pq2.0"
+        rows.append("\t".join([rec["input_file"], str(dim), opts, rec.get("expected", "mesh"),
+                               reason.replace("\t", " ").replace("\n", " ")[:300]]))
+    text = ["# Regressions found by harness fuzz (shrunk inputs); records in fuzz_*.json",
+            "file\tdim\toptions\texpected\treason"] + rows
+    (Path(out) / "MANIFEST.tsv").write_text("\n".join(text) + "\n")
+
+
+# --------------------------------------------------------------------------- CLI
+
+
+def add_parser(subparsers: Any) -> None:
+    names = ", ".join(TARGETS)
+    p = subparsers.add_parser(
+        "fuzz", help="Hypothesis-driven fuzzing of the library, calls isolated in a worker",
+        description=__doc__.splitlines()[0] if __doc__ else None)
+    p.add_argument("--examples", type=int, default=100, help="examples per target (100)")
+    p.add_argument("--seed", type=int, default=0, help="Hypothesis seed (0): deterministic")
+    p.add_argument("--out", default=str(DEFAULT_OUT),
+                   help="folder for findings (corpus/regressions)")
+    p.add_argument("--target", action="append", default=None, metavar="NAME",
+                   help=f"target to fuzz, repeatable (default: all library targets): {names}")
+    p.add_argument("--timeout", type=float, default=20.0, help="seconds per call (20)")
+    p.add_argument("--no-shrink", action="store_true", help="report findings unshrunk")
+    p.add_argument("--shrink-budget", type=float, default=120.0,
+                   help="seconds of new calls allowed after the first finding (120)")
+    p.add_argument("--list", action="store_true", help="list the targets and exit")
+    p.set_defaults(func=run)
+
+
+def run(ns: argparse.Namespace) -> int:
+    if ns.list:
+        for t in TARGETS.values():
+            ok, why = t.available()
+            print(f"{t.name:16s} {'available' if ok else 'skipped: ' + why}  {t.description}")
+        return 0
+    names = []
+    for item in ns.target or [n for n, t in TARGETS.items() if not t.probe]:
+        names += [s for s in item.split(",") if s]
+    unknown = [n for n in names if n not in TARGETS]
+    if unknown:
+        print(f"harness fuzz: unknown target(s) {unknown}; known: {', '.join(TARGETS)}",
+              file=sys.stderr)
+        return 2
+    results = [run_campaign(TARGETS[n], examples=ns.examples, seed=ns.seed, out=Path(ns.out),
+                            timeout=ns.timeout, shrink=not ns.no_shrink,
+                            shrink_budget=ns.shrink_budget) for n in names]
+    ran = [r for r in results if r.status == "ran"]
+    n_find = sum(len(r.findings) for r in results)
+    print(f"harness fuzz: {len(ran)} target(s) ran, {len(results) - len(ran)} skipped, "
+          f"{sum(r.calls for r in ran)} calls, {n_find} finding(s)"
+          + (f" written to {ns.out}" if n_find else ""))
+    return 1 if n_find else 0

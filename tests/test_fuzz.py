@@ -1,0 +1,202 @@
+"""``harness fuzz``: isolation of library calls, shrinking, findings on disk, exact checks.
+
+Owns: tests of :mod:`harness.fuzz`. The isolation is tested with targets that misbehave on
+purpose (abort, segfault, hang, raise, wrong output): each becomes a finding with its input,
+and the worker, and so the campaign, survives it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness import fuzz
+from harness.cli import main as cli_main
+from harness.plc import PLC
+
+
+def abort_here(n: int) -> int:
+    """A test-local target: aborts the process on n > 2 (as a failed C++ assert would)."""
+    if n > 2:
+        os.abort()
+    return n * 10
+
+
+# --------------------------------------------------------------------------- the worker
+
+
+def test_caller_survives_abort_segfault_hang_and_raise() -> None:
+    with fuzz.IsolatedCaller(timeout=2.0) as caller:
+        ok = caller.call("test_fuzz:abort_here", 1)
+        assert (ok.status, ok.value) == ("ok", 10)
+        crash = caller.call("test_fuzz:abort_here", 3)
+        assert crash.status == "crash" and crash.exitcode == -6 and "SIGABRT" in crash.error
+        again = caller.call("test_fuzz:abort_here", 2)  # a fresh worker answers
+        assert (again.status, again.value) == ("ok", 20)
+        seg = caller.call("harness.fuzz:probe_segfault", 3, np.zeros((7, 3)))
+        assert seg.status == "crash" and "SIGSEGV" in seg.error
+        t0 = time.perf_counter()
+        hang = caller.call("harness.fuzz:probe_hang", 3, np.zeros((7, 3)))
+        assert hang.status == "timeout" and time.perf_counter() - t0 < 10
+        err = caller.call("harness.fuzz:probe_raise", 3, np.zeros((7, 3)))
+        assert err.status == "error" and err.error.startswith("ArithmeticError")
+        assert "probe_raise" in err.traceback
+        assert caller.call("test_fuzz:abort_here", 0).status == "ok"
+        assert caller.restarts == 4  # first start + after abort, segfault and hang
+
+
+# --------------------------------------------------------------------------- campaigns
+
+
+def _read_records(out: Path) -> list[dict]:
+    return [json.loads(p.read_text()) for p in sorted(out.glob("fuzz_*.json"))]
+
+
+def test_raise_campaign_shrinks_to_minimal_input(tmp_path: Path) -> None:
+    res = fuzz.run_campaign(fuzz.TARGETS["probe-raise"], examples=30, seed=1, out=tmp_path,
+                            timeout=10, log=lambda _m: None)
+    assert res.status == "ran" and [f.kind for f in res.findings] == ["error"]
+    rec = _read_records(tmp_path)[0]
+    assert rec["target"] == "probe-raise" and "ArithmeticError" in rec["error"]
+    # the probe raises on more than 6 points: Hypothesis shrinks to exactly 7
+    assert rec["n_vertices"] == 7
+    assert (tmp_path / rec["input_file"]).is_file()
+    manifest = (tmp_path / "MANIFEST.tsv").read_text().splitlines()
+    assert manifest[1].split("\t") == ["file", "dim", "options", "expected", "reason"]
+    assert manifest[2].startswith(rec["input_file"] + "\t3\t")
+
+
+def test_crash_and_hang_are_findings_not_the_end(tmp_path: Path) -> None:
+    for name, kind in (("probe-abort", "crash"), ("probe-hang", "timeout")):
+        res = fuzz.run_campaign(fuzz.TARGETS[name], examples=10, seed=0, out=tmp_path,
+                                timeout=1.0, shrink=False, log=lambda _m: None)
+        assert [f.kind for f in res.findings] == [kind]
+    recs = {r["target"]: r for r in _read_records(tmp_path)}
+    assert recs["probe-abort"]["exitcode"] == -6
+    assert "no answer within 1 s" in recs["probe-hang"]["error"]
+    assert len((tmp_path / "MANIFEST.tsv").read_text().splitlines()) == 4
+
+
+def test_crash_shrinking_respects_its_budget(tmp_path: Path) -> None:
+    t0 = time.perf_counter()
+    res = fuzz.run_campaign(fuzz.TARGETS["probe-segfault"], examples=10, seed=0,
+                            out=tmp_path, timeout=5.0, shrink_budget=2.0, log=lambda _m: None)
+    assert [f.kind for f in res.findings] == ["crash"]
+    assert res.findings[0].n_vertices >= 7
+    assert time.perf_counter() - t0 < 60
+
+
+def test_wrong_output_is_a_finding(tmp_path: Path) -> None:
+    target = fuzz.TARGETS["probe-wrong"]
+    if not target.available()[0]:
+        pytest.skip(target.available()[1])
+    res = fuzz.run_campaign(target, examples=5, seed=0, out=tmp_path, timeout=10,
+                            log=lambda _m: None)
+    assert [f.kind for f in res.findings] == ["wrong"]
+    assert any("orientation -1" in p for p in res.findings[0].problems)
+
+
+def test_campaign_is_deterministic(tmp_path: Path) -> None:
+    a = fuzz.run_campaign(fuzz.TARGETS["probe-raise"], examples=20, seed=5,
+                          out=tmp_path / "a", timeout=10, log=lambda _m: None)
+    b = fuzz.run_campaign(fuzz.TARGETS["probe-raise"], examples=20, seed=5,
+                          out=tmp_path / "b", timeout=10, log=lambda _m: None)
+    assert a.calls == b.calls
+    fa, fb = a.findings[0], b.findings[0]
+    assert (tmp_path / "a" / fa.input_file).read_bytes() == \
+        (tmp_path / "b" / fb.input_file).read_bytes()
+
+
+def test_missing_target_is_skipped_with_a_message(tmp_path: Path) -> None:
+    missing = fuzz.Target("nothing", 2, fuzz._points(2), "harness.fuzz:call_delaunay",
+                          lambda plc, t: (), fuzz.delaunay_problems,
+                          lambda: (False, "incremesh.nothing does not exist yet"))
+    msgs: list[str] = []
+    res = fuzz.run_campaign(missing, examples=5, out=tmp_path, log=msgs.append)
+    assert res.status == "skipped" and "does not exist" in msgs[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+# --------------------------------------------------------------------------- the checks
+
+
+def _cube_points() -> PLC:
+    pts = [(x, y, z) for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)]
+    return PLC(dim=3, vertices=pts + [(0.5, 0.5, 0.5)])
+
+
+def _fan_tets(plc: PLC) -> np.ndarray:
+    """A valid triangulation of cube + centre: the centre joined to two triangles per face."""
+    from harness.checks import exact
+
+    c = 8
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tets = []
+    P = [tuple(v) for v in plc.vertices]
+    for a, b, cc, d in faces:
+        for tri in ((a, b, cc), (a, cc, d)):
+            t = [tri[0], tri[1], tri[2], c]
+            if exact.orient3d(*(P[i] for i in t)) < 0:
+                t[0], t[1] = t[1], t[0]
+            tets.append(t)
+    return np.array(tets)
+
+
+def test_delaunay_problems_accepts_a_valid_triangulation() -> None:
+    plc = _cube_points()
+    assert fuzz.delaunay_problems(plc, _fan_tets(plc)) == []
+
+
+def test_delaunay_problems_detects_broken_outputs() -> None:
+    plc = _cube_points()
+    good = _fan_tets(plc)
+    flipped = good.copy()
+    flipped[3, [0, 1]] = flipped[3, [1, 0]]
+    assert any("orientation" in p for p in fuzz.delaunay_problems(plc, flipped))
+    assert any("not the hull" in p or "not vertices" in p
+               for p in fuzz.delaunay_problems(plc, good[:-1]))
+    assert fuzz.delaunay_problems(plc, good[:, :3]) != []  # wrong shape
+    assert fuzz.delaunay_problems(plc, good + 100) != []  # indices out of range
+    # two points missing: the output is a triangulation of fewer points
+    sub = PLC(dim=3, vertices=np.vstack([plc.vertices, [[0.25, 0.25, 0.25]]]))
+    assert any("not vertices" in p for p in fuzz.delaunay_problems(sub, good))
+
+
+def test_delaunay_problems_detects_a_non_delaunay_triangulation() -> None:
+    # square with a point near its centre, triangulated by a fan from a corner: not Delaunay
+    plc = PLC(dim=2, vertices=[(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0), (2.0, 1.0)])
+    fan = np.array([[0, 1, 4], [0, 4, 2], [0, 2, 3], [1, 2, 4]])
+    assert fuzz.delaunay_problems(plc, fan, use_checks=False) == []  # valid, covers the hull
+    if not hasattr(__import__("harness.checks", fromlist=["run_all"]), "run_all"):
+        pytest.skip("harness.checks.run_all not available")
+    assert any("delaunay" in p for p in fuzz.delaunay_problems(plc, fan))
+
+
+def test_library_delaunay_passes_on_a_degenerate_grid() -> None:
+    target = fuzz.TARGETS["delaunay3d"]
+    if not target.available()[0]:
+        pytest.skip(target.available()[1])
+    pts = np.array([[x, y, z] for x in range(3) for y in range(3) for z in range(3)], float)
+    plc = PLC(dim=3, vertices=pts)
+    with fuzz.IsolatedCaller(30) as caller:
+        out = caller.call(target.func, *target.args(plc, 30))
+    assert out.status == "ok"
+    assert fuzz.delaunay_problems(plc, out.value) == []
+
+
+# --------------------------------------------------------------------------- CLI
+
+
+def test_cli_lists_and_runs_probe(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli_main(["fuzz", "--list"]) == 0
+    assert "probe-abort" in capsys.readouterr().out
+    code = cli_main(["fuzz", "--target", "probe-raise", "--examples", "10", "--out",
+                     str(tmp_path), "--no-shrink"])
+    assert code == 1
+    assert "1 finding(s)" in capsys.readouterr().out
+    assert cli_main(["fuzz", "--target", "no-such-target"]) == 2
