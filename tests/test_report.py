@@ -147,6 +147,8 @@ def test_parse_options():
     b = parse_options("-pq1.5", 3)
     assert b.radius_edge == 1.5
     assert parse_options("", 2).radius_edge == math.sqrt(2)
+    assert parse_options("-p", 3).radius_edge is None
+    assert math.isclose(parse_options("-pq20.7", 2).min_angle_deg, 20.7)
 
 
 def test_read_manifest_with_poly_file(tmp_path):

@@ -40,28 +40,30 @@ def _first_attr(obj: Any, *names: str) -> Any:
 
 
 def _exact_2d(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] | None:
-    """Exact vertex positions from the result's segment ids / parameters, when reported."""
-    seg = _first_attr(res, "vertex_segment", "segment_id", "vertex_segment_id")
-    t = _first_attr(res, "vertex_t", "segment_t", "vertex_param", "t")
-    if seg is None or t is None:
+    """Exact vertex positions from the result's exact definitions, when it reports them.
+
+    A segment vertex is exactly ``a + s (b - a)`` with ``(a, b) = vertex_segment_ab`` (input
+    vertex ids) and ``s = vertex_segment_s``; any other vertex is exactly its doubles (input
+    vertices are, and interior Steiner points are free points).
+    """
+    seg = _first_attr(res, "vertex_segment")
+    ab = _first_attr(res, "vertex_segment_ab")
+    s = _first_attr(res, "vertex_segment_s")
+    if seg is None or ab is None or s is None:
         return None
     seg = np.asarray(seg).ravel()
-    t = np.asarray(t, dtype=np.float64).ravel()
+    ab = np.asarray(ab, dtype=np.int64).reshape(-1, 2)
+    s = np.asarray(s, dtype=np.float64).ravel()
     verts = np.asarray(_first_attr(res, "vertices"), dtype=np.float64)
-    if len(seg) != n or len(t) != n:
+    if not (len(seg) == len(ab) == len(s) == n):
         return None
+    P = [tuple(Fraction(float(x)) for x in p) for p in plc.vertices]
     out: list[tuple[Fraction, ...]] = []
     for i in range(n):
-        s = int(seg[i])
-        if s >= 0:
-            a, b = plc.vertices[plc.segments[s, 0]], plc.vertices[plc.segments[s, 1]]
-            ti = Fraction(float(t[i]))
-            out.append(
-                tuple(
-                    Fraction(float(a[k])) + ti * (Fraction(float(b[k])) - Fraction(float(a[k])))
-                    for k in range(2)
-                )
-            )
+        if seg[i] >= 0:
+            a, b = P[int(ab[i, 0])], P[int(ab[i, 1])]
+            si = Fraction(float(s[i]))
+            out.append(tuple(a[k] + si * (b[k] - a[k]) for k in range(2)))
         else:
             out.append(tuple(Fraction(float(x)) for x in verts[i]))
     return out
@@ -97,6 +99,17 @@ class Ours2DEngine(Engine):
             kw["max_radius_edge"] = float(bounds.radius_edge)
         if bounds.max_size is not None:
             kw["max_area"] = float(bounds.max_size)
+        if plc.regions:
+            kw["regions"] = np.array(
+                [
+                    [
+                        *map(float, r.point),
+                        float(r.attribute),
+                        -1.0 if r.max_size is None else float(r.max_size),
+                    ]
+                    for r in plc.regions
+                ]
+            )
         t0 = time.perf_counter()
         res = im.mesh2d(plc.vertices, plc.segments, **kw)
         dt = time.perf_counter() - t0
@@ -116,6 +129,9 @@ class Ours2DEngine(Engine):
             else None,
             "stop_reason": str(_first_attr(res, "stop_reason") or ""),
         }
+        unref = _first_attr(res, "unrefined")
+        if unref is not None:
+            info["unrefined_triangles"] = len(np.asarray(unref))
         if stats is not None:
             try:
                 info["stats"] = {

@@ -7,7 +7,8 @@ present), the ``--quick`` subset, and the parser of ``MANIFEST.tsv`` files (colu
 
 Options column: whitespace/comma/semicolon separated ``key=value`` tokens (``radius_edge``,
 ``min_angle`` in degrees, ``max_area``, ``max_volume``, ``max_size``), or Triangle/TetGen-style
-switches ``q<number>`` (2D: minimum angle in degrees; 3D: radius-edge ratio) and ``a<number>``.
+switches ``q<number>`` (2D: minimum angle in degrees; 3D: radius-edge ratio) and ``a<number>``;
+switches without ``q`` (e.g. ``-p``) ask for no quality refinement.
 """
 
 from __future__ import annotations
@@ -193,6 +194,8 @@ def parse_options(text: str, dim: int) -> Bounds:
             elif k in ("quality",) and v.lower() in ("none", "off", "0"):
                 radius_edge = None
             continue
+        if tok.startswith("-") and "q" not in tok:
+            radius_edge = None  # switches without q: no quality refinement (as TetGen/Triangle)
         for sw, num in re.findall(r"([qa])" + _NUM, tok.lstrip("-")):
             if sw == "q":
                 val = float(num)
