@@ -19,7 +19,15 @@ from typing import Any
 import numpy as np
 
 from ._domain import PLCGeometry
-from .bulk import ExactPoints, exact_frame, mesh_source, orient2d_dets, orient3d_dets, signs
+from .bulk import (
+    ExactPoints,
+    exact_frame,
+    mesh_source,
+    orient2d_dets,
+    orient3d_dets,
+    signs,
+    unit_vector,
+)
 
 __all__ = ["CheckContext", "MeshFormatError", "get_context"]
 
@@ -293,8 +301,7 @@ class CheckContext:
             for f in self.geom.facets:
                 gv = self.geom.approx[f.verts]
                 lo, hi = gv.min(0) - margin, gv.max(0) + margin
-                nrm = np.asarray([float(x) for x in f.normal])
-                nrm /= np.linalg.norm(nrm)
+                nrm = unit_vector(f.normal)
                 o = self.geom.approx[f.origin]
                 box = np.all((self.approx >= lo) & (self.approx <= hi), axis=1)
                 near = box & (np.abs((self.approx - o) @ nrm) <= margin * 4)

@@ -32,6 +32,7 @@ __all__ = [
     "orient3d_dets",
     "signs",
     "to_float",
+    "unit_vector",
 ]
 
 
@@ -156,6 +157,15 @@ def to_float(obj: np.ndarray, denom: int) -> np.ndarray:
         except OverflowError:
             pass
     return np.asarray(obj / denom, dtype=np.float64)
+
+
+def unit_vector(v: list[int] | tuple[int, ...]) -> np.ndarray:
+    """The float unit vector along an exact integer vector (no overflow for huge integers)."""
+    m = max(abs(int(x)) for x in v)
+    if m == 0:
+        raise ValueError("zero vector has no direction")
+    u = np.asarray([int(x) / m for x in v], dtype=np.float64)
+    return u / np.linalg.norm(u)
 
 
 def signs(x: np.ndarray) -> np.ndarray:

@@ -34,6 +34,7 @@ from scipy.spatial import cKDTree
 
 from ._context import CheckContext, MeshFormatError, get_context
 from ._domain import DomainError
+from .bulk import to_float, unit_vector
 from .result import CheckResult, not_applicable
 
 NAME = "lfs"
@@ -75,8 +76,7 @@ def plc_features(ctx: CheckContext) -> Features:
         for f in geom.facets:
             fv = V[f.verts]
             lo, hi = fv.min(0) - margin, fv.max(0) + margin
-            nrm = np.asarray([float(x) for x in f.normal])
-            nrm /= np.linalg.norm(nrm)
+            nrm = unit_vector(f.normal)
             o = V[f.origin]
             near = np.all((V >= lo) & (V <= hi), axis=1) & (np.abs((V - o) @ nrm) <= 4 * margin)
             cand = np.setdiff1d(np.nonzero(near)[0], f.verts)
@@ -95,7 +95,7 @@ def plc_features(ctx: CheckContext) -> Features:
             cyc = []
             for ci in reg.positive:
                 hs = np.asarray(reg.cycles[ci], dtype=np.int64)
-                cyc.append((p2[reg.src[hs]], p2[reg.dst[hs]], float(reg.cycle_area2[ci]),
+                cyc.append((p2[reg.src[hs]], p2[reg.dst[hs]], reg.cycle_area2[ci] / geom.D**2,
                             bool(reg.face_in[ci])))
             ev = f.verts[reg.edges] if len(reg.edges) else np.zeros((0, 2), np.int64)
             facet_data.append({"normal": nrm, "origin": o, "keep": f.keep, "cycles": cyc,
@@ -205,8 +205,7 @@ def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
 def _sample_cells(ctx: CheckContext, count: int, seed: int) -> tuple[np.ndarray, float]:
     V = ctx.approx
     c = ctx.cells
-    vol = np.abs(np.asarray([float(v) for v in ctx.dets.tolist()])) / (2 if ctx.dim == 2 else 6)
-    vol /= float(ctx.D) ** ctx.dim
+    vol = np.abs(to_float(ctx.dets, ctx.D**ctx.dim)) / (2 if ctx.dim == 2 else 6)
     total = float(vol.sum())
     rng = np.random.default_rng(seed)
     pick = rng.choice(len(c), size=count, p=vol / total)
