@@ -35,7 +35,7 @@ if(MSVC)
 else()
   target_compile_options(incremesh_core PUBLIC -ffp-contract=off -fno-fast-math -Wall -Wextra)
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
-    target_compile_options(incremesh_core PUBLIC -O2)
+    target_compile_options(incremesh_core PUBLIC -O3)
   endif()
 endif()
 

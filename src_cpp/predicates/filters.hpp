@@ -8,12 +8,12 @@
 //
 // StaticF: the semi-static filter for predicates on input points (plain doubles).
 // ---------------------------------------------------------------------------------
-// Carries the computed value v, the computed "permanent" p (the same expression tree
+// Carries the computed value v and the computed "permanent" p (the same expression tree
 // evaluated with every leaf replaced by its absolute value and every subtraction by an
-// addition) and k, the largest number of rounded operations that any monomial of the
-// expanded expression passes through. Leaves are differences of two inputs (one rounding,
-// k = 1); a product has k = k_a + k_b + 1, a sum k = max(k_a, k_b) + 1. k is a
-// compile-time constant after inlining.
+// addition). k, the largest number of rounded operations that any monomial of the expanded
+// expression passes through, is a compile-time constant of each formula (depth_of below):
+// leaves are differences of two inputs (one rounding, k = 1); a product has
+// k = k_a + k_b + 1, a sum k = max(k_a, k_b) + 1.
 //
 // Bound (forward error analysis, Higham's gamma notation, u = 2^-53): every monomial of the
 // computed value equals the exact monomial times a product of at most k factors (1 + d_i),
@@ -45,6 +45,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace incremesh {
 
@@ -52,33 +53,74 @@ constexpr double kUnitRoundoff = 0x1p-53;  // u
 constexpr double kUnderflowBound = 0x1p-600;
 constexpr double kMaxAbs = 0x1p100;  // largest accepted |coordinate| and |parameter|
 
+// An input coordinate (exact). Only differences of inputs are formed from it, giving the
+// StaticF leaves.
+struct SFIn {
+  double v;
+};
 struct StaticF {
   double v;  // computed value
   double p;  // computed permanent
-  int k;     // max rounded operations per monomial
 };
 
-inline StaticF sf_input(double x) { return {x, std::fabs(x), 0}; }
-inline StaticF operator-(const StaticF& a, const StaticF& b) {
-  const double d = a.v - b.v;
-  if (a.k == 0 && b.k == 0) return {d, std::fabs(d), 1};  // a leaf: difference of inputs
-  return {d, a.p + b.p, std::max(a.k, b.k) + 1};
-}
-inline StaticF operator+(const StaticF& a, const StaticF& b) {
-  return {a.v + b.v, a.p + b.p, std::max(a.k, b.k) + 1};
-}
-inline StaticF operator*(const StaticF& a, const StaticF& b) {
-  return {a.v * b.v, a.p * b.p, a.k + b.k + 1};
-}
-inline StaticF operator-(const StaticF& a) { return {-a.v, a.p, a.k}; }
+// A "tight" value: its permanent equals its own absolute value, so it need not be stored.
+// Differences of inputs are tight, and so is a product of tight values, because rounding is
+// symmetric: fl(|a| |b|) = |fl(a b)|. Only sums of non-leaf terms need an explicit permanent.
+struct Tight {
+  double v;
+};
 
-// +1/-1 when certified, 0 when the filter cannot decide.
-inline int certified_sign(const StaticF& r) {
-  const double bound = r.p * (static_cast<double>(r.k + 3) * kUnitRoundoff) + kUnderflowBound;
+inline SFIn sf_input(double x) { return {x}; }
+inline Tight operator-(const SFIn& a, const SFIn& b) { return {a.v - b.v}; }
+inline Tight operator*(const Tight& a, const Tight& b) { return {a.v * b.v}; }
+inline Tight operator-(const Tight& a) { return {-a.v}; }
+inline StaticF loosen(const Tight& a) { return {a.v, std::fabs(a.v)}; }
+inline const StaticF& loosen(const StaticF& a) { return a; }
+template <class X>
+constexpr bool kIsStatic = std::is_same<X, Tight>::value || std::is_same<X, StaticF>::value;
+template <class A, class B, class = std::enable_if_t<kIsStatic<A> && kIsStatic<B>>>
+inline StaticF operator+(const A& a, const B& b) {
+  const StaticF x = loosen(a), y = loosen(b);
+  return {x.v + y.v, x.p + y.p};
+}
+template <class A, class B, class = std::enable_if_t<kIsStatic<A> && kIsStatic<B>>>
+inline StaticF operator-(const A& a, const B& b) {
+  const StaticF x = loosen(a), y = loosen(b);
+  return {x.v - y.v, x.p + y.p};
+}
+inline StaticF operator*(const StaticF& a, const StaticF& b) { return {a.v * b.v, a.p * b.p}; }
+inline StaticF operator*(const StaticF& a, const Tight& b) { return {a.v * b.v, a.p * std::fabs(b.v)}; }
+inline StaticF operator*(const Tight& a, const StaticF& b) { return {a.v * b.v, std::fabs(a.v) * b.p}; }
+inline StaticF operator-(const StaticF& a) { return {-a.v, a.p}; }
+
+// The depth k of a formula (max rounded operations per monomial), computed at compile time by
+// evaluating the same template in this type: leaves (differences of inputs) have k = 1, a
+// product k_a + k_b + 1, a sum or difference max(k_a, k_b) + 1.
+struct DepthIn {};
+struct Depth {
+  int k;
+};
+constexpr Depth operator-(DepthIn, DepthIn) { return {1}; }
+constexpr Depth operator+(Depth a, Depth b) { return {(a.k > b.k ? a.k : b.k) + 1}; }
+constexpr Depth operator-(Depth a, Depth b) { return {(a.k > b.k ? a.k : b.k) + 1}; }
+constexpr Depth operator*(Depth a, Depth b) { return {a.k + b.k + 1}; }
+constexpr Depth operator-(Depth a) { return a; }
+
+// Depth of formula f over N points (f takes an array of N points of 3 coordinates).
+template <int N, class F>
+constexpr int depth_of(F f) {
+  DepthIn P[N][3] = {};
+  return f(P).k;
+}
+
+// +1/-1 when certified, 0 when the filter cannot decide; k from depth_of.
+inline int certified_sign(const StaticF& r, int k) {
+  const double bound = r.p * (static_cast<double>(k + 3) * kUnitRoundoff) + kUnderflowBound;
   if (r.v > bound) return 1;
   if (-r.v > bound) return -1;
   return 0;
 }
+inline int certified_sign(const Tight& r, int k) { return certified_sign(loosen(r), k); }
 
 struct ErrF {
   double v;  // computed value

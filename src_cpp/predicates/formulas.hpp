@@ -23,88 +23,91 @@ namespace incremesh {
 namespace formulas {
 
 template <class T>
-T orient2d_expr(const T* a, const T* b, const T* c) {
-  const T bax = b[0] - a[0], bay = b[1] - a[1];
-  const T cax = c[0] - a[0], cay = c[1] - a[1];
+constexpr auto orient2d_expr(const T* a, const T* b, const T* c) {
+  const auto bax = b[0] - a[0], bay = b[1] - a[1];
+  const auto cax = c[0] - a[0], cay = c[1] - a[1];
   return bax * cay - bay * cax;
 }
 
 template <class T>
-T orient3d_expr(const T* a, const T* b, const T* c, const T* d) {
-  const T ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-  const T vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
-  const T wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+constexpr auto orient3d_expr(const T* a, const T* b, const T* c, const T* d) {
+  const auto ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const auto vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const auto wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
   return ux * (vy * wz - vz * wy) + (uy * (vz * wx - vx * wz) + uz * (vx * wy - vy * wx));
 }
 
 template <class T>
-T incircle_expr(const T* a, const T* b, const T* c, const T* d) {
-  const T adx = a[0] - d[0], ady = a[1] - d[1];
-  const T bdx = b[0] - d[0], bdy = b[1] - d[1];
-  const T cdx = c[0] - d[0], cdy = c[1] - d[1];
-  const T alift = adx * adx + ady * ady;
-  const T blift = bdx * bdx + bdy * bdy;
-  const T clift = cdx * cdx + cdy * cdy;
+constexpr auto incircle_expr(const T* a, const T* b, const T* c, const T* d) {
+  const auto adx = a[0] - d[0], ady = a[1] - d[1];
+  const auto bdx = b[0] - d[0], bdy = b[1] - d[1];
+  const auto cdx = c[0] - d[0], cdy = c[1] - d[1];
+  const auto alift = adx * adx + ady * ady;
+  const auto blift = bdx * bdx + bdy * bdy;
+  const auto clift = cdx * cdx + cdy * cdy;
   return alift * (bdx * cdy - cdx * bdy) + (blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady));
 }
 
 template <class T>
-T insphere_expr(const T* a, const T* b, const T* c, const T* d, const T* e) {
-  const T aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
-  const T bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
-  const T cex = c[0] - e[0], cey = c[1] - e[1], cez = c[2] - e[2];
-  const T dex = d[0] - e[0], dey = d[1] - e[1], dez = d[2] - e[2];
+constexpr auto insphere_expr(const T* a, const T* b, const T* c, const T* d, const T* e) {
+  const auto aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
+  const auto bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
+  const auto cex = c[0] - e[0], cey = c[1] - e[1], cez = c[2] - e[2];
+  const auto dex = d[0] - e[0], dey = d[1] - e[1], dez = d[2] - e[2];
   // 2x2 minors of the (x, y) columns.
-  const T ab = aex * bey - bex * aey;
-  const T bc = bex * cey - cex * bey;
-  const T cd = cex * dey - dex * cey;
-  const T da = dex * aey - aex * dey;
-  const T ac = aex * cey - cex * aey;
-  const T bd = bex * dey - dex * bey;
+  const auto ab = aex * bey - bex * aey;
+  const auto bc = bex * cey - cex * bey;
+  const auto cd = cex * dey - dex * cey;
+  const auto da = dex * aey - aex * dey;
+  const auto ac = aex * cey - cex * aey;
+  const auto bd = bex * dey - dex * bey;
   // 3x3 minors of the (x, y, z) columns, rows omitting one point each.
-  const T abc = aez * bc - bez * ac + cez * ab;
-  const T bcd = bez * cd - cez * bd + dez * bc;
-  const T cda = cez * da + dez * ac + aez * cd;
-  const T dab = dez * ab + aez * bd + bez * da;
-  const T alift = aex * aex + aey * aey + aez * aez;
-  const T blift = bex * bex + bey * bey + bez * bez;
-  const T clift = cex * cex + cey * cey + cez * cez;
-  const T dlift = dex * dex + dey * dey + dez * dez;
+  const auto abc = aez * bc - bez * ac + cez * ab;
+  const auto bcd = bez * cd - cez * bd + dez * bc;
+  const auto cda = cez * da + dez * ac + aez * cd;
+  const auto dab = dez * ab + aez * bd + bez * da;
+  const auto alift = aex * aex + aey * aey + aez * aez;
+  const auto blift = bex * bex + bey * bey + bez * bez;
+  const auto clift = cex * cex + cey * cey + cez * cez;
+  const auto dlift = dex * dex + dey * dey + dez * dez;
   // Laplace expansion along the lifted column: det = -alift bcd + blift cda - clift dab + dlift abc.
   return (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
 }
 
 template <class T>
-T segment_ball_expr(int dim, const T* a, const T* b, const T* p) {
-  T s = (p[0] - a[0]) * (p[0] - b[0]);
-  for (int i = 1; i < dim; ++i) s = s + (p[i] - a[i]) * (p[i] - b[i]);
-  return s;
+constexpr auto segment_ball2_expr(const T* a, const T* b, const T* p) {
+  return (p[0] - a[0]) * (p[0] - b[0]) + (p[1] - a[1]) * (p[1] - b[1]);
+}
+
+template <class T>
+constexpr auto segment_ball3_expr(const T* a, const T* b, const T* p) {
+  return (p[0] - a[0]) * (p[0] - b[0]) + ((p[1] - a[1]) * (p[1] - b[1]) + (p[2] - a[2]) * (p[2] - b[2]));
 }
 
 // The normal n = (b - a) x (c - a), used to detect collinear a, b, c.
 template <class T>
-void triangle_normal(const T* a, const T* b, const T* c, T* n) {
-  const T bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
-  const T cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
+constexpr void triangle_normal(const T* a, const T* b, const T* c, T* n) {
+  const auto bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
+  const auto cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
   n[0] = by * cz - bz * cy;
   n[1] = bz * cx - bx * cz;
   n[2] = bx * cy - by * cx;
 }
 
 template <class T>
-T triangle_ball_expr(const T* a, const T* b, const T* c, const T* p) {
-  const T bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
-  const T cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
-  const T px = p[0] - a[0], py = p[1] - a[1], pz = p[2] - a[2];
-  const T nx = by * cz - bz * cy, ny = bz * cx - bx * cz, nz = bx * cy - by * cx;
-  const T b2 = bx * bx + by * by + bz * bz;
-  const T c2 = cx * cx + cy * cy + cz * cz;
-  const T p2 = px * px + py * py + pz * pz;
-  const T n2 = nx * nx + ny * ny + nz * nz;
+constexpr auto triangle_ball_expr(const T* a, const T* b, const T* c, const T* p) {
+  const auto bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
+  const auto cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
+  const auto px = p[0] - a[0], py = p[1] - a[1], pz = p[2] - a[2];
+  const auto nx = by * cz - bz * cy, ny = bz * cx - bx * cz, nz = bx * cy - by * cx;
+  const auto b2 = bx * bx + by * by + bz * bz;
+  const auto c2 = cx * cx + cy * cy + cz * cz;
+  const auto p2 = px * px + py * py + pz * pz;
+  const auto n2 = nx * nx + ny * ny + nz * nz;
   // w = |b'|^2 (c' x n) + |c'|^2 (n x b')
-  const T wx = b2 * (cy * nz - cz * ny) + c2 * (ny * bz - nz * by);
-  const T wy = b2 * (cz * nx - cx * nz) + c2 * (nz * bx - nx * bz);
-  const T wz = b2 * (cx * ny - cy * nx) + c2 * (nx * by - ny * bx);
+  const auto wx = b2 * (cy * nz - cz * ny) + c2 * (ny * bz - nz * by);
+  const auto wy = b2 * (cz * nx - cx * nz) + c2 * (nz * bx - nx * bz);
+  const auto wz = b2 * (cx * ny - cy * nx) + c2 * (nx * by - ny * bx);
   return p2 * n2 - (px * wx + py * wy + pz * wz);
 }
 

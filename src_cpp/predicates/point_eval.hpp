@@ -10,11 +10,9 @@ namespace incremesh {
 namespace detail {
 
 // ---- number-type plumbing -------------------------------------------------------------
-inline StaticF num(double x, const StaticF*) { return sf_input(x); }
 inline ErrF num(double x, const ErrF*) { return ef_input(x); }
 inline BigFloat num(double x, const BigFloat*) { return BigFloat(x); }
 
-inline int filter_sign(const StaticF& r) { return certified_sign(r); }
 inline int filter_sign(const ErrF& r) { return certified_sign(r); }
 
 template <class T>

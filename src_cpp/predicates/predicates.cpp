@@ -10,6 +10,8 @@
 #include "predicates/bigfloat.hpp"
 #include "predicates/point_eval.hpp"
 
+#include <cmath>
+
 namespace incremesh {
 
 PredStats g_pred_stats[static_cast<int>(Pred::Count)];
@@ -83,14 +85,14 @@ struct Staged {
   bool exact;  // whether the exact stage ran
 };
 
-// Input points only: StaticF filter, then BigFloat.
-template <int N, class F>
+// Input points only: StaticF filter (K = the formula's depth, see filters.hpp), then BigFloat.
+template <int N, int K, class F>
 Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
   {
-    StaticF P[N][3];
+    SFIn P[N][3] = {};
     for (int j = 0; j < N; ++j)
       for (int i = 0; i < dim; ++i) P[j][i] = sf_input(pts[j][i]);
-    const int s = filter_sign(f(P));
+    const int s = certified_sign(f(P), K);
     if (s != 0) return {s, false};
   }
   BigFloat P[N][3];
@@ -100,14 +102,14 @@ Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
 }
 
 // Any point kinds: StaticF when all are input points, ErrF otherwise, then BigFloat.
-template <int N, class F>
+template <int N, int K, class F>
 Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
   bool all_input = true;
   for (int j = 0; j < N; ++j) all_input = all_input && pts[j]->kind == PointKind::Input;
   if (all_input) {
     const double* raw[N];
     for (int j = 0; j < N; ++j) raw[j] = pts[j]->x;
-    return staged_raw<N>(raw, dim, f);
+    return staged_raw<N, K>(raw, dim, f);
   }
   {
     ErrF P[N][3];
@@ -120,11 +122,20 @@ Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
   return {f(P).sign(), true};
 }
 
-const auto kOrient2d = [](const auto& P) { return formulas::orient2d_expr(P[0], P[1], P[2]); };
-const auto kOrient3d = [](const auto& P) { return formulas::orient3d_expr(P[0], P[1], P[2], P[3]); };
-const auto kIncircle = [](const auto& P) { return formulas::incircle_expr(P[0], P[1], P[2], P[3]); };
-const auto kInsphere = [](const auto& P) { return formulas::insphere_expr(P[0], P[1], P[2], P[3], P[4]); };
-const auto kTriangleBall = [](const auto& P) { return formulas::triangle_ball_expr(P[0], P[1], P[2], P[3]); };
+constexpr auto kOrient2d = detail::kOrient2dF;
+constexpr auto kOrient3d = detail::kOrient3dF;
+constexpr auto kIncircle = detail::kIncircleF;
+constexpr auto kInsphere = detail::kInsphereF;
+constexpr auto kTriangleBall = [](const auto& P) { return formulas::triangle_ball_expr(P[0], P[1], P[2], P[3]); };
+constexpr auto kSegmentBall2 = [](const auto& P) { return formulas::segment_ball2_expr(P[0], P[1], P[2]); };
+constexpr auto kSegmentBall3 = [](const auto& P) { return formulas::segment_ball3_expr(P[0], P[1], P[2]); };
+constexpr int kO2 = detail::kOrient2dDepth;
+constexpr int kO3 = detail::kOrient3dDepth;
+constexpr int kIC = detail::kIncircleDepth;
+constexpr int kIS = detail::kInsphereDepth;
+constexpr int kTB = depth_of<4>(kTriangleBall);
+constexpr int kSB2 = depth_of<3>(kSegmentBall2);
+constexpr int kSB3 = depth_of<3>(kSegmentBall3);
 
 inline void count(Pred id, bool exact) {
   PredStats& s = pred_stats(id);
@@ -167,10 +178,10 @@ Staged encroaches_triangle_staged(const PointDef* const (&pts)[4]) {
   bool all_input = true;
   for (const PointDef* p : pts) all_input = all_input && p->kind == PointKind::Input;
   if (all_input) {
-    StaticF P[4][3];
+    SFIn P[4][3];
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 3; ++i) P[j][i] = sf_input(pts[j]->x[i]);
-    const int s = filter_sign(kTriangleBall(P));
+    const int s = certified_sign(kTriangleBall(P), kTB);
     if (s != 0) return {-s, false};
   } else {
     ErrF P[4][3];
@@ -214,33 +225,55 @@ int insphere_raw_exact(const double* a, const double* b, const double* c, const 
 }
 }  // namespace detail
 
+// ---- static bounds -----------------------------------------------------------------------
+// Exact permanents when every coordinate difference is at most M (the formulas' trees):
+//   orient2d  |bax cay| + |bay cax|                              <= 2 M^2
+//   orient3d  sum of 3 terms |u_i| (|minor products|, 2 each)    <= 6 M^3
+//   incircle  3 terms lift (<= 2 M^2) x minor (<= 2 M^2)         <= 12 M^4
+//   insphere  4 terms lift (<= 3 M^2) x 3x3 minor (<= 6 M^3)     <= 72 M^5
+// and |fl(E) - E| <= gamma_k P <= (k + 1) u P (filters.hpp); the product is inflated by
+// (1 + 2^-40) for the rounding of its own computation, plus the underflow term.
+StaticBounds static_bounds_for_extent(double M) {
+  StaticBounds sb;
+  if (!(M >= 0) || !(M <= kMaxAbs * 2)) return sb;  // also rejects NaN
+  const double infl = 1.0 + 0x1p-40;
+  auto bound = [&](double perm, int k) { return perm * ((k + 1) * kUnitRoundoff) * infl + kUnderflowBound; };
+  const double M2 = M * M, M3 = M2 * M, M4 = M3 * M, M5 = M4 * M;
+  sb.orient2d = bound(2 * M2 * infl, kO2);
+  sb.orient3d = bound(6 * M3 * infl, kO3);
+  sb.incircle = bound(12 * M4 * infl, kIC);
+  sb.insphere = bound(72 * M5 * infl, kIS);
+  sb.valid = std::isfinite(sb.insphere);
+  if (!sb.valid) sb = StaticBounds{};  // zero bounds: every call falls back to the staged filter
+  return sb;
+}
+
 // ---- raw-coordinate predicates ----------------------------------------------------------
 int incircle(const double* a, const double* b, const double* c, const double* d) {
-  const Staged o = staged_raw<3>({a, b, c}, 2, kOrient2d);
+  const Staged o = staged_raw<3, kO2>({a, b, c}, 2, kOrient2d);
   if (o.sign == 0) {
     count(Pred::Incircle, o.exact);
     return 0;
   }
-  const Staged r = staged_raw<4>({a, b, c, d}, 2, kIncircle);
+  const Staged r = staged_raw<4, kIC>({a, b, c, d}, 2, kIncircle);
   count(Pred::Incircle, o.exact || r.exact);
   return r.sign * o.sign;
 }
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  const Staged o = staged_raw<4>({a, b, c, d}, 3, kOrient3d);
+  const Staged o = staged_raw<4, kO3>({a, b, c, d}, 3, kOrient3d);
   if (o.sign == 0) {
     count(Pred::Insphere, o.exact);
     return 0;
   }
-  const Staged r = staged_raw<5>({a, b, c, d, e}, 3, kInsphere);
+  const Staged r = staged_raw<5, kIS>({a, b, c, d, e}, 3, kInsphere);
   count(Pred::Insphere, o.exact || r.exact);
   return -r.sign * o.sign;
 }
 
 int encroaches_segment(int dim, const double* a, const double* b, const double* p) {
-  const Staged r = staged_raw<3>({a, b, p}, dim, [dim](const auto& P) {
-    return formulas::segment_ball_expr(dim, P[0], P[1], P[2]);
-  });
+  const Staged r = dim == 2 ? staged_raw<3, kSB2>({a, b, p}, 2, kSegmentBall2)
+                            : staged_raw<3, kSB3>({a, b, p}, 3, kSegmentBall3);
   count(Pred::EncroachesSegment, r.exact);
   return -r.sign;
 }
@@ -256,62 +289,61 @@ int encroaches_triangle(const double* a, const double* b, const double* c, const
 int orient2d_projected(const double* a, const double* b, const double* c, int axis) {
   const int i = axis == 0 ? 1 : 0, j = axis == 2 ? 1 : 2;
   const double A[2] = {a[i], a[j]}, B[2] = {b[i], b[j]}, C[2] = {c[i], c[j]};
-  const Staged r = staged_raw<3>({A, B, C}, 2, kOrient2d);
+  const Staged r = staged_raw<3, kO2>({A, B, C}, 2, kOrient2d);
   count(Pred::Orient2dProjected, r.exact);
   return r.sign;
 }
 
 // ---- predicates on point definitions ------------------------------------------------------
 int orient2d(const PointDef& a, const PointDef& b, const PointDef& c) {
-  const Staged r = staged_def<3>({&a, &b, &c}, 2, kOrient2d);
+  const Staged r = staged_def<3, kO2>({&a, &b, &c}, 2, kOrient2d);
   count(Pred::Orient2d, r.exact);
   return r.sign;
 }
 
 int orient3d(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
-  const Staged r = staged_def<4>({&a, &b, &c, &d}, 3, kOrient3d);
+  const Staged r = staged_def<4, kO3>({&a, &b, &c, &d}, 3, kOrient3d);
   count(Pred::Orient3d, r.exact);
   return r.sign;
 }
 
 int incircle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
-  const Staged o = staged_def<3>({&a, &b, &c}, 2, kOrient2d);
+  const Staged o = staged_def<3, kO2>({&a, &b, &c}, 2, kOrient2d);
   if (o.sign == 0) {
     count(Pred::Incircle, o.exact);
     return 0;
   }
-  const Staged r = staged_def<4>({&a, &b, &c, &d}, 2, kIncircle);
+  const Staged r = staged_def<4, kIC>({&a, &b, &c, &d}, 2, kIncircle);
   count(Pred::Incircle, o.exact || r.exact);
   return r.sign * o.sign;
 }
 
 int incircle_ccw(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
-  const Staged r = staged_def<4>({&a, &b, &c, &d}, 2, kIncircle);
+  const Staged r = staged_def<4, kIC>({&a, &b, &c, &d}, 2, kIncircle);
   count(Pred::Incircle, r.exact);
   return r.sign;
 }
 
 int insphere(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e) {
-  const Staged o = staged_def<4>({&a, &b, &c, &d}, 3, kOrient3d);
+  const Staged o = staged_def<4, kO3>({&a, &b, &c, &d}, 3, kOrient3d);
   if (o.sign == 0) {
     count(Pred::Insphere, o.exact);
     return 0;
   }
-  const Staged r = staged_def<5>({&a, &b, &c, &d, &e}, 3, kInsphere);
+  const Staged r = staged_def<5, kIS>({&a, &b, &c, &d, &e}, 3, kInsphere);
   count(Pred::Insphere, o.exact || r.exact);
   return -r.sign * o.sign;
 }
 
 int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e) {
-  const Staged r = staged_def<5>({&a, &b, &c, &d, &e}, 3, kInsphere);
+  const Staged r = staged_def<5, kIS>({&a, &b, &c, &d, &e}, 3, kInsphere);
   count(Pred::Insphere, r.exact);
   return -r.sign;
 }
 
 int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {
-  const Staged r = staged_def<3>({&a, &b, &p}, dim, [dim](const auto& P) {
-    return formulas::segment_ball_expr(dim, P[0], P[1], P[2]);
-  });
+  const Staged r = dim == 2 ? staged_def<3, kSB2>({&a, &b, &p}, 2, kSegmentBall2)
+                            : staged_def<3, kSB3>({&a, &b, &p}, 3, kSegmentBall3);
   count(Pred::EncroachesSegment, r.exact);
   return -r.sign;
 }
@@ -324,7 +356,7 @@ int encroaches_triangle(const PointDef& a, const PointDef& b, const PointDef& c,
 
 int orient2d_projected(const PointDef& a, const PointDef& b, const PointDef& c, int axis) {
   const PointDef A = project(a, axis), B = project(b, axis), C = project(c, axis);
-  const Staged r = staged_def<3>({&A, &B, &C}, 2, kOrient2d);
+  const Staged r = staged_def<3, kO2>({&A, &B, &C}, 2, kOrient2d);
   count(Pred::Orient2dProjected, r.exact);
   return r.sign;
 }

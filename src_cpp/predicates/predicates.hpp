@@ -86,49 +86,58 @@ void reset_pred_stats();
 
 // ---- exact-stage entry points for raw input points (out of line; counted by the callers) ----
 namespace detail {
+constexpr auto kOrient2dF = [](const auto& P) { return formulas::orient2d_expr(P[0], P[1], P[2]); };
+constexpr auto kOrient3dF = [](const auto& P) { return formulas::orient3d_expr(P[0], P[1], P[2], P[3]); };
+constexpr auto kIncircleF = [](const auto& P) { return formulas::incircle_expr(P[0], P[1], P[2], P[3]); };
+constexpr auto kInsphereF = [](const auto& P) { return formulas::insphere_expr(P[0], P[1], P[2], P[3], P[4]); };
+constexpr int kOrient2dDepth = depth_of<3>(kOrient2dF);
+constexpr int kOrient3dDepth = depth_of<4>(kOrient3dF);
+constexpr int kIncircleDepth = depth_of<4>(kIncircleF);
+constexpr int kInsphereDepth = depth_of<5>(kInsphereF);
+
 int orient2d_exact(const double* a, const double* b, const double* c);
 int orient3d_exact(const double* a, const double* b, const double* c, const double* d);
 int incircle_raw_exact(const double* a, const double* b, const double* c, const double* d);
 int insphere_raw_exact(const double* a, const double* b, const double* c, const double* d, const double* e);
 
 inline int orient2d_input(const double* a, const double* b, const double* c) {
-  const StaticF A[2] = {sf_input(a[0]), sf_input(a[1])};
-  const StaticF B[2] = {sf_input(b[0]), sf_input(b[1])};
-  const StaticF C[2] = {sf_input(c[0]), sf_input(c[1])};
-  const int s = certified_sign(formulas::orient2d_expr(A, B, C));
+  const SFIn A[2] = {sf_input(a[0]), sf_input(a[1])};
+  const SFIn B[2] = {sf_input(b[0]), sf_input(b[1])};
+  const SFIn C[2] = {sf_input(c[0]), sf_input(c[1])};
+  const int s = certified_sign(formulas::orient2d_expr(A, B, C), kOrient2dDepth);
   if (s != 0) return s;
   ++pred_stats(Pred::Orient2d).exact;
   return orient2d_exact(a, b, c);
 }
 inline int orient3d_input(const double* a, const double* b, const double* c, const double* d) {
-  const StaticF A[3] = {sf_input(a[0]), sf_input(a[1]), sf_input(a[2])};
-  const StaticF B[3] = {sf_input(b[0]), sf_input(b[1]), sf_input(b[2])};
-  const StaticF C[3] = {sf_input(c[0]), sf_input(c[1]), sf_input(c[2])};
-  const StaticF D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
-  const int s = certified_sign(formulas::orient3d_expr(A, B, C, D));
+  const SFIn A[3] = {sf_input(a[0]), sf_input(a[1]), sf_input(a[2])};
+  const SFIn B[3] = {sf_input(b[0]), sf_input(b[1]), sf_input(b[2])};
+  const SFIn C[3] = {sf_input(c[0]), sf_input(c[1]), sf_input(c[2])};
+  const SFIn D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
+  const int s = certified_sign(formulas::orient3d_expr(A, B, C, D), kOrient3dDepth);
   if (s != 0) return s;
   ++pred_stats(Pred::Orient3d).exact;
   return orient3d_exact(a, b, c, d);
 }
 // Sign of incircle_expr (d inside iff > 0 for ccw a, b, c).
 inline int incircle_raw(const double* a, const double* b, const double* c, const double* d) {
-  const StaticF A[2] = {sf_input(a[0]), sf_input(a[1])};
-  const StaticF B[2] = {sf_input(b[0]), sf_input(b[1])};
-  const StaticF C[2] = {sf_input(c[0]), sf_input(c[1])};
-  const StaticF D[2] = {sf_input(d[0]), sf_input(d[1])};
-  const int s = certified_sign(formulas::incircle_expr(A, B, C, D));
+  const SFIn A[2] = {sf_input(a[0]), sf_input(a[1])};
+  const SFIn B[2] = {sf_input(b[0]), sf_input(b[1])};
+  const SFIn C[2] = {sf_input(c[0]), sf_input(c[1])};
+  const SFIn D[2] = {sf_input(d[0]), sf_input(d[1])};
+  const int s = certified_sign(formulas::incircle_expr(A, B, C, D), kIncircleDepth);
   if (s != 0) return s;
   ++pred_stats(Pred::Incircle).exact;
   return incircle_raw_exact(a, b, c, d);
 }
 // Sign of insphere_expr (e inside iff < 0 for positively oriented a, b, c, d).
 inline int insphere_raw(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  const StaticF A[3] = {sf_input(a[0]), sf_input(a[1]), sf_input(a[2])};
-  const StaticF B[3] = {sf_input(b[0]), sf_input(b[1]), sf_input(b[2])};
-  const StaticF C[3] = {sf_input(c[0]), sf_input(c[1]), sf_input(c[2])};
-  const StaticF D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
-  const StaticF E[3] = {sf_input(e[0]), sf_input(e[1]), sf_input(e[2])};
-  const int s = certified_sign(formulas::insphere_expr(A, B, C, D, E));
+  const SFIn A[3] = {sf_input(a[0]), sf_input(a[1]), sf_input(a[2])};
+  const SFIn B[3] = {sf_input(b[0]), sf_input(b[1]), sf_input(b[2])};
+  const SFIn C[3] = {sf_input(c[0]), sf_input(c[1]), sf_input(c[2])};
+  const SFIn D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
+  const SFIn E[3] = {sf_input(e[0]), sf_input(e[1]), sf_input(e[2])};
+  const int s = certified_sign(formulas::insphere_expr(A, B, C, D, E), kInsphereDepth);
   if (s != 0) return s;
   ++pred_stats(Pred::Insphere).exact;
   return insphere_raw_exact(a, b, c, d, e);
@@ -159,6 +168,51 @@ inline int insphere_pos(const double* a, const double* b, const double* c, const
 int encroaches_segment(int dim, const double* a, const double* b, const double* p);
 int encroaches_triangle(const double* a, const double* b, const double* c, const double* p);
 int orient2d_projected(const double* a, const double* b, const double* c, int axis);
+
+// ---- static filters (CGAL-style) for point sets known in advance --------------------------
+// When every coordinate difference between the points a caller will ever pass is at most M in
+// magnitude (e.g. all points lie in a box of side M; M = the largest side, rounded up), the
+// exact permanent of each formula is bounded by a constant: orient2d 2 M^2, incircle
+// 2 * 2 M^2 * 3 ... (see static_bounds_for_extent), and the plain double evaluation errs by at
+// most gamma_k times it. The *_static variants evaluate the plain determinant, accept its sign
+// when it clears that constant and otherwise fall back to the full staged predicate, so their
+// results are identical to the plain staged functions; they are only faster.
+struct StaticBounds {
+  double orient2d = 0, orient3d = 0, incircle = 0, insphere = 0;
+  bool valid = false;  // false when M is too large for the bound (then *_static == staged)
+};
+StaticBounds static_bounds_for_extent(double max_coordinate_difference);
+
+inline int orient3d_static(const StaticBounds& sb, const double* a, const double* b, const double* c, const double* d) {
+  ++pred_stats(Pred::Orient3d).calls;
+  const double det = formulas::orient3d_expr(a, b, c, d);
+  if (det > sb.orient3d) return 1;
+  if (det < -sb.orient3d) return -1;
+  return detail::orient3d_input(a, b, c, d);
+}
+inline int insphere_pos_static(const StaticBounds& sb, const double* a, const double* b, const double* c,
+                               const double* d, const double* e) {
+  ++pred_stats(Pred::Insphere).calls;
+  const double det = formulas::insphere_expr(a, b, c, d, e);
+  if (det > sb.insphere) return -1;
+  if (det < -sb.insphere) return 1;
+  return -detail::insphere_raw(a, b, c, d, e);
+}
+inline int orient2d_static(const StaticBounds& sb, const double* a, const double* b, const double* c) {
+  ++pred_stats(Pred::Orient2d).calls;
+  const double det = formulas::orient2d_expr(a, b, c);
+  if (det > sb.orient2d) return 1;
+  if (det < -sb.orient2d) return -1;
+  return detail::orient2d_input(a, b, c);
+}
+inline int incircle_ccw_static(const StaticBounds& sb, const double* a, const double* b, const double* c,
+                               const double* d) {
+  ++pred_stats(Pred::Incircle).calls;
+  const double det = formulas::incircle_expr(a, b, c, d);
+  if (det > sb.incircle) return 1;
+  if (det < -sb.incircle) return -1;
+  return detail::incircle_raw(a, b, c, d);
+}
 
 // ---- predicates on point definitions (any kinds) ----
 int orient2d(const PointDef& a, const PointDef& b, const PointDef& c);
