@@ -1,0 +1,104 @@
+"""Tests of the exact PLC domain geometry (harness.checks._planar, _domain): areas of 2D
+domains with holes, nested components and dangling segments; facet regions; enclosed
+volumes of nested surfaces with hole points; undefined volumes reported, bad holes raised."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from harness.checks import DomainError
+from harness.checks._context import CheckContext
+from harness.checks.samples import cube_grid, cube_plc, square_grid
+from harness.plc import PLC, Facet
+
+RING = [[0, 1], [1, 2], [2, 3], [3, 0]]
+
+
+def _area(V: list, S: list, holes: list | None = None) -> Fraction:
+    plc = PLC(dim=2, vertices=np.array(V, float), segments=np.array(S),
+              holes=None if holes is None else np.array(holes, float))
+    return CheckContext(square_grid(1), plc).geom.area()
+
+
+def test_square_area_and_orientation_independence() -> None:
+    V = [[0, 0], [3, 0], [3, 2], [0, 2]]
+    assert _area(V, RING) == 6
+    assert _area(V, [[1, 0], [2, 1], [3, 2], [0, 3]]) == 6
+
+
+def test_holes_nesting_and_dangling_segments() -> None:
+    V = [[0, 0], [4, 0], [4, 4], [0, 4], [1, 1], [3, 1], [3, 3], [1, 3], [2, 0.5], [0.5, 0.5]]
+    S = RING + [[4, 5], [5, 6], [6, 7], [7, 4], [8, 9]]  # inner square + a dangling segment
+    assert _area(V, S) == 16
+    assert _area(V, S, [[2, 2]]) == 12
+    assert _area(V, S, [[0.25, 3.5]]) == 4  # the ring removed, the inner square kept
+    assert _area(V, S, [[2, 2], [3.5, 3.5]]) == 0
+    assert _area(V, S, [[9, 9]]) == 16  # a hole outside the domain removes nothing
+
+
+def test_vertex_on_a_segment_splits_it() -> None:
+    V = [[0, 0], [2, 0], [2, 2], [0, 2], [1, 0], [1, 2]]
+    S = RING + [[4, 5]]  # 4 lies inside segment 0-1, 5 inside 2-3
+    assert _area(V, S) == 4
+    assert _area(V, S, [[0.5, 1]]) == 2
+
+
+def test_hole_on_a_segment_raises() -> None:
+    with pytest.raises(DomainError, match="hole point 0"):
+        _area([[0, 0], [1, 0], [1, 1], [0, 1]], RING, [[0.5, 0.0]])
+
+
+def test_open_pslg_encloses_nothing() -> None:
+    assert _area([[0, 0], [1, 0], [1, 1]], [[0, 1], [1, 2]]) == 0
+
+
+def test_cube_volume_and_undefined_volumes() -> None:
+    ctx = CheckContext(cube_grid(1), cube_plc(size=2.0))
+    assert ctx.geom.volume() == (Fraction(8), "")
+    p = cube_plc()
+    p.facets = p.facets[:5]
+    vol, why = CheckContext(cube_grid(1), p).geom.volume()
+    assert vol is None and "lies on 1 facet" in why
+    q = cube_plc()
+    q.facets.append(Facet([np.array([0, 3, 7, 4])]))  # an internal facet (diagonal plane)
+    vol, why = CheckContext(cube_grid(1), q).geom.volume()
+    assert vol is None and "facet boundaries" in why
+
+
+def _nested(holes: list) -> PLC:
+    outer = cube_plc(size=4.0)
+    inner_v = np.array([(x, y, z) for x in (1, 2) for y in (1, 2) for z in (1, 3)], float)
+    quads = [[0, 1, 3, 2], [4, 5, 7, 6], [0, 1, 5, 4], [2, 3, 7, 6], [0, 2, 6, 4], [1, 3, 7, 5]]
+    return PLC(dim=3, vertices=np.vstack([outer.vertices, inner_v]),
+               facets=outer.facets + [Facet([np.asarray(q) + 8]) for q in quads],
+               holes=np.array(holes, float).reshape(-1, 3))
+
+
+def test_nested_surfaces_and_hole_points() -> None:
+    def vol(h: list) -> Fraction | None:
+        return CheckContext(cube_grid(1), _nested(h)).geom.volume()[0]
+
+    assert vol([]) == 64
+    assert vol([[1.5, 1.5, 2]]) == 62  # the inner box 1 x 1 x 2 carved out
+    assert vol([[3.5, 3.5, 3.5]]) == 2  # the shell carved out, the inner box kept
+    assert vol([[5, 5, 5]]) == 64
+
+
+def test_hole_point_on_a_facet_is_reported() -> None:
+    vol, why = CheckContext(cube_grid(1), _nested([[1.5, 1.5, 1.0]])).geom.volume()
+    assert vol is None and "hole point 0" in why
+
+
+def test_facet_with_hole_area() -> None:
+    p = cube_plc(size=4.0)
+    win = np.array([[1, 1, 0], [3, 1, 0], [3, 3, 0], [1, 3, 0]], float)
+    p.vertices = np.vstack([p.vertices, win])
+    p.facets[4] = Facet([np.array([0, 2, 6, 4]), np.arange(8, 12)], holes=np.array([[2, 2, 0.0]]))
+    g = CheckContext(cube_grid(1), p).geom
+    proj, factor = g.facet_area(4)
+    assert proj == 12 and factor == 1
+    # the window's hole makes the surface open: no volume
+    assert g.volume()[0] is None
