@@ -134,6 +134,11 @@ def _zip(a: Sequence[Number], b: Sequence[Number]) -> zip:
     return zip(a, b)
 
 
+def _f(x: Number) -> Fraction:
+    """x as a Fraction (no copy when it already is one)."""
+    return x if isinstance(x, Fraction) else Fraction(x)
+
+
 def sign(x: Number) -> int:
     """-1, 0 or +1."""
     return (x > 0) - (x < 0)
@@ -141,34 +146,34 @@ def sign(x: Number) -> int:
 
 def sub(a: Sequence[Number], b: Sequence[Number]) -> Vec:
     """a - b, exactly."""
-    return tuple(Fraction(x) - Fraction(y) for x, y in _zip(a, b))
+    return tuple(_f(x) - _f(y) for x, y in _zip(a, b))
 
 
 def add(a: Sequence[Number], b: Sequence[Number]) -> Vec:
     """a + b, exactly."""
-    return tuple(Fraction(x) + Fraction(y) for x, y in _zip(a, b))
+    return tuple(_f(x) + _f(y) for x, y in _zip(a, b))
 
 
 def scale(s: Number, a: Sequence[Number]) -> Vec:
     """s * a, exactly."""
-    return tuple(Fraction(s) * Fraction(x) for x in a)
+    return tuple(_f(s) * _f(x) for x in a)
 
 
 def dot(a: Sequence[Number], b: Sequence[Number]) -> Fraction:
     """Inner product, exactly."""
-    return sum((Fraction(x) * Fraction(y) for x, y in _zip(a, b)), Fraction(0))
+    return sum((_f(x) * _f(y) for x, y in _zip(a, b)), Fraction(0))
 
 
 def cross(a: Sequence[Number], b: Sequence[Number]) -> Vec:
     """Cross product of two 3-vectors, exactly."""
-    ax, ay, az = (Fraction(x) for x in a)
-    bx, by, bz = (Fraction(x) for x in b)
+    ax, ay, az = (_f(x) for x in a)
+    bx, by, bz = (_f(x) for x in b)
     return (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
 
 
 def det2(r0: Sequence[Number], r1: Sequence[Number]) -> Fraction:
     """Determinant of the 2x2 matrix with rows r0, r1."""
-    return Fraction(r0[0]) * Fraction(r1[1]) - Fraction(r0[1]) * Fraction(r1[0])
+    return _f(r0[0]) * _f(r1[1]) - _f(r0[1]) * _f(r1[0])
 
 
 def det3(r0: Sequence[Number], r1: Sequence[Number], r2: Sequence[Number]) -> Fraction:

@@ -132,7 +132,15 @@ def _sign(src: Source) -> int:
 
 
 def _scale(src: Source) -> int:
-    """A common binary exponent for a degenerate tuple."""
+    """A common binary exponent for a degenerate tuple: usually in [-30, 30]; one time in
+    four near the ends of the accepted range, [-1040, -1000] (products underflow; integer
+    mantissas below 2^27 stay exact, the last bit at 2^-1040 >= 2^-1074) or [60, 70]
+    (magnitudes below 2^97 < MAX_ABS)."""
+    k = src.integer(0, 7)
+    if k == 0:
+        return src.integer(-1040, -1000)
+    if k == 1:
+        return src.integer(60, 70)
     return src.integer(-30, 30)
 
 
@@ -155,6 +163,36 @@ def random_float(src: Source, wide: bool = False, tiny: bool = False) -> float:
         return 2.0 * src.unit() - 1.0
     m = src.unit() + 0.5  # [0.5, 1.5)
     return _sign(src) * math.ldexp(m, src.integer(-100, 99))
+
+
+def extreme_float(src: Source) -> float:
+    """A double near the top of the accepted range, magnitude in [2^89, 2^100)."""
+    return _sign(src) * math.ldexp(src.unit() + 0.5, src.integer(90, 99))
+
+
+def extreme_param(src: Source) -> float:
+    """A parameter t, u or v anywhere up to the accepted range, |x| in [2^-6, 2^100)."""
+    return _sign(src) * math.ldexp(src.unit() + 0.5, src.integer(-5, 99))
+
+
+def extreme_args(src: Source, k: int, dim: int) -> Case:
+    """k arguments of dimension dim at the top of the accepted range: plain points, segment
+    points and (3D) face points with huge coordinates and huge parameters, where products of
+    the predicate formulas approach the double overflow threshold."""
+
+    def pt(d: int) -> Point:
+        return tuple(extreme_float(src) for _ in range(d))
+
+    out: list[Arg] = []
+    for _ in range(k):
+        kind = src.integer(0, 2 if dim == 3 else 1)
+        if kind == 0:
+            out.append(pt(dim))
+        elif kind == 1:
+            out.append(SegPt(pt(dim), pt(dim), extreme_param(src)))
+        else:
+            out.append(FacePt(pt(3), pt(3), pt(3), extreme_param(src), extreme_param(src)))
+    return tuple(out)
 
 
 def random_point(src: Source, dim: int, wide: bool = False, tiny: bool = False) -> Point:
@@ -691,6 +729,20 @@ def _families() -> list[Family]:
             "insphere",
             "near_face_points_other_frame",
             lambda s: (*_face_points_nudged_frame(s, 4), random_point(s, 3)),
+        ),
+    ]
+    # the top of the accepted range, with implicit points (overflow of the filter's products)
+    fams += [
+        F("orient2d", "extreme_range", lambda s: extreme_args(s, 3, 2)),
+        F("orient3d", "extreme_range", lambda s: extreme_args(s, 4, 3)),
+        F("incircle", "extreme_range", lambda s: extreme_args(s, 4, 2)),
+        F("insphere", "extreme_range", lambda s: extreme_args(s, 5, 3)),
+        F("encroaches_segment", "extreme_range", lambda s: extreme_args(s, 3, s.integer(2, 3))),
+        F("encroaches_triangle", "extreme_range", lambda s: extreme_args(s, 4, 3)),
+        F(
+            "orient2d_projected",
+            "extreme_range",
+            lambda s: (*extreme_args(s, 3, 3), s.integer(0, 2)),
         ),
     ]
     # near-degenerate twins of every exactly degenerate family made of plain points
