@@ -179,6 +179,14 @@ class PyTriangulation3D {
     }
     return out;
   }
+  // Tests only: gives the vertices new coordinates (same count) without touching the
+  // combinatorics, to make is_valid see a broken triangulation.
+  void replace_points(const py::object& points) {
+    Arr a = checked_points(points, 3, "_Triangulation3D");
+    if (a.shape(0) != store_.size()) throw py::value_error("replace_points: the number of points must not change");
+    store_ = PointStore(3);
+    for (py::ssize_t i = 0; i < a.shape(0); ++i) store_.add_input(a.data() + 3 * i);
+  }
   py::dict stats() const {
     const Triangulation3DStats& s = tri_->stats();
     py::dict d;
@@ -231,7 +239,8 @@ void register_delaunay3d(py::module_& m) {
       .def("is_valid", &PyTriangulation3D::is_valid, py::arg("level") = 1)
       .def("tets", &PyTriangulation3D::tets)
       .def("slots", &PyTriangulation3D::slots)
-      .def("stats", &PyTriangulation3D::stats);
+      .def("stats", &PyTriangulation3D::stats)
+      .def("_replace_points", &PyTriangulation3D::replace_points);
 }
 
 static BindingRegistrar reg("delaunay3d", &register_delaunay3d);

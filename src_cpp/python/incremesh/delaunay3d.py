@@ -21,7 +21,9 @@ Tets = npt.NDArray[np.int64]
 Result = Union[Tets, tuple[Tets, npt.NDArray[np.int64]]]
 
 
-def delaunay3d(points: npt.ArrayLike, *, order: str = "brio", merge_duplicates: bool = False) -> Result:
+def delaunay3d(
+    points: npt.ArrayLike, *, order: str = "brio", merge_duplicates: bool = False
+) -> Result:
     """Exact Delaunay tetrahedralization of ``points`` ((n, 3) floats).
 
     Returns an (m, 4) int64 array of tetrahedra (indices into ``points``), each positively
