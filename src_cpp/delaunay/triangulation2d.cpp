@@ -156,6 +156,11 @@ int Triangulation2D::find_edge(int a, int b) const {
 bool Triangulation2D::set_constraint(int a, int b, bool on) {
   int s = find_edge(a, b);
   if (s < 0) return false;
+  set_constraint_slot(s, on);
+  return true;
+}
+
+void Triangulation2D::set_constraint_slot(int s, bool on) {
   int o = tri_adj_[s];
   uint8_t m1 = static_cast<uint8_t>(1u << (s % 3)), m2 = static_cast<uint8_t>(1u << (o % 3));
   if (on) {
@@ -165,7 +170,6 @@ bool Triangulation2D::set_constraint(int a, int b, bool on) {
     tri_cons_[s / 3] &= static_cast<uint8_t>(~m1);
     tri_cons_[o / 3] &= static_cast<uint8_t>(~m2);
   }
-  return true;
 }
 
 // ---------------------------------------------------------------------------------------

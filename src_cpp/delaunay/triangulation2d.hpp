@@ -114,6 +114,10 @@ class Triangulation2D {
   int adjacent_slot(int t, int e) const { return tri_adj_[3 * t + e]; }
   uint32_t generation(int t) const { return tri_gen_[t]; }
   bool is_constraint(int t, int e) const { return (tri_cons_[t] >> e) & 1u; }
+  // After find_cavity: is triangle t in the cavity?
+  bool in_cavity(int t) const { return cav_ok_ && stamp_[t] == 2 * epoch_; }
+  // Mark / unmark the edge at slot 3t+e (and its twin) as a constraint.
+  void set_constraint_slot(int slot, bool on);
   // Mark / unmark the edge (a, b) as a constraint on both its sides; false if not an edge.
   bool set_constraint(int a, int b, bool on);
   // The slot 3t+e of a triangle t having the edge a -> b (edge e), or -1 if ab is not an edge.
