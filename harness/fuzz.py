@@ -26,7 +26,7 @@ Mesher targets: :func:`harness.checks.run_all` (validity, conformity, Delaunay) 
 exact vertex positions are reported, the exact area equal to the PSLG's domain area.
 
 Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``, ``probe-raise``,
-``probe-wrong``) misbehave on purpose on some inputs; they exist to show (and test) that the
+``probe-mixed``, ``probe-wrong``) misbehave on purpose on some inputs; they exist to show (and test) that the
 isolation turns each misbehaviour into a finding rather than the end of the campaign.
 """
 
@@ -38,6 +38,7 @@ import importlib
 import json
 import math
 import multiprocessing as mp
+import re
 import sys
 import time
 import traceback
@@ -82,7 +83,10 @@ def _resolve(path: str) -> Callable[..., Any]:
 
 
 def _worker_main(conn: Any) -> None:
-    """Worker loop: receive (function path, args), call, send back the result or the error."""
+    """Worker loop. Messages: ("load", path) imports a function and answers ("ready",);
+    ("call", path, args) calls it and answers ("ok", value) or ("error", message, traceback);
+    None ends the loop."""
+    funcs: dict[str, Callable[..., Any]] = {}
     while True:
         try:
             msg = conn.recv()
@@ -90,10 +94,14 @@ def _worker_main(conn: Any) -> None:
             return
         if msg is None:
             return
-        path, args = msg
         try:
-            value = _resolve(path)(*args)
-            reply: tuple[Any, ...] = ("ok", value)
+            if msg[0] == "load":
+                funcs[msg[1]] = _resolve(msg[1])
+                reply: tuple[Any, ...] = ("ready",)
+            else:
+                _, path, args = msg
+                fn = funcs.get(path) or _resolve(path)
+                reply = ("ok", fn(*args))
         except Exception as exc:  # noqa: BLE001 - every library error is reported back
             reply = ("error", f"{type(exc).__name__}: {exc}", traceback.format_exc())
         try:
@@ -106,13 +114,17 @@ class IsolatedCaller:
     """Calls ``module:function`` in a spawned worker process with a per-call timeout.
 
     One worker serves many calls (spawning costs an interpreter start); after a crash or a
-    timeout the worker is gone or killed and a fresh one is started on the next call."""
+    timeout the worker is gone or killed and a fresh one is started on the next call. Starting
+    the worker and importing the function (``startup_timeout``) do not count against the
+    call's ``timeout``: only the call itself does."""
 
-    def __init__(self, timeout: float = 20.0) -> None:
+    def __init__(self, timeout: float = 20.0, startup_timeout: float = 120.0) -> None:
         self.timeout = float(timeout)
+        self.startup_timeout = float(startup_timeout)
         self._ctx = mp.get_context("spawn")
         self._proc: Any = None
         self._conn: Any = None
+        self._loaded: set[str] = set()
         self.restarts = 0
 
     def _start(self) -> None:
@@ -121,6 +133,7 @@ class IsolatedCaller:
         self._proc.start()
         child.close()
         self._conn = parent
+        self._loaded = set()
         self.restarts += 1
 
     def _discard(self) -> int | None:
@@ -135,23 +148,37 @@ class IsolatedCaller:
         proc.join(5)
         return proc.exitcode  # type: ignore[no-any-return]
 
+    def _roundtrip(self, msg: tuple[Any, ...], timeout: float, what: str,
+                   t0: float) -> Outcome | tuple[Any, ...]:
+        try:
+            self._conn.send(msg)
+            if not self._conn.poll(timeout):
+                self._discard()
+                return Outcome("timeout", error=f"no answer within {timeout:g} s ({what})",
+                               seconds=time.perf_counter() - t0)
+            return self._conn.recv()  # type: ignore[no-any-return]
+        except (EOFError, BrokenPipeError, ConnectionResetError, OSError):
+            code = self._discard()
+            return Outcome("crash", error=_describe_exit(code) + f" ({what})", exitcode=code,
+                           seconds=time.perf_counter() - t0)
+
     def call(self, path: str, *args: Any) -> Outcome:
         if self._proc is None or not self._proc.is_alive():
             self._discard()
             self._start()
         t0 = time.perf_counter()
-        try:
-            self._conn.send((path, args))
-            ready = self._conn.poll(self.timeout)
-            if not ready:
-                self._discard()
-                return Outcome("timeout", error=f"no answer within {self.timeout:g} s",
+        if path not in self._loaded:
+            r = self._roundtrip(("load", path), self.startup_timeout, "loading " + path, t0)
+            if isinstance(r, Outcome):
+                return r
+            if r[0] == "error":
+                return Outcome("error", error=r[1], traceback=r[2],
                                seconds=time.perf_counter() - t0)
-            reply = self._conn.recv()
-        except (EOFError, BrokenPipeError, ConnectionResetError, OSError):
-            code = self._discard()
-            return Outcome("crash", error=_describe_exit(code), exitcode=code,
-                           seconds=time.perf_counter() - t0)
+            self._loaded.add(path)
+        t0 = time.perf_counter()
+        reply = self._roundtrip(("call", path, args), self.timeout, "call", t0)
+        if isinstance(reply, Outcome):
+            return reply
         dt = time.perf_counter() - t0
         if reply[0] == "ok":
             return Outcome("ok", value=reply[1], seconds=dt)
@@ -233,6 +260,15 @@ def probe_hang(dim: int, vertices: np.ndarray) -> np.ndarray:
 
 def probe_raise(dim: int, vertices: np.ndarray) -> np.ndarray:
     """Raises on inputs of more than 6 points."""
+    if len(vertices) > 6:
+        raise ArithmeticError(f"probe refuses {len(vertices)} points")
+    return _fan(dim, vertices)
+
+
+def probe_mixed(dim: int, vertices: np.ndarray) -> np.ndarray:
+    """Two different bugs: raises ValueError above 10 points, ArithmeticError above 6."""
+    if len(vertices) > 10:
+        raise ValueError(f"probe rejects {len(vertices)} points")
     if len(vertices) > 6:
         raise ArithmeticError(f"probe refuses {len(vertices)} points")
     return _fan(dim, vertices)
@@ -443,7 +479,7 @@ def _targets() -> dict[str, Target]:
                mesh_problems, _engine("incremesh3d"),
                description="incremesh 3D mesher on orthogonal polyhedra and 3D families"),
     ]
-    for kind in ("abort", "segfault", "hang", "raise", "wrong"):
+    for kind in ("abort", "segfault", "hang", "raise", "mixed", "wrong"):
         ts.append(Target(f"probe-{kind}", 3, _points(3), f"{me}:probe_{kind}", pts_args,
                          lambda plc, cells: delaunay_problems(plc, cells, use_checks=False)
                          if len(cells) else [],
@@ -527,11 +563,61 @@ def plc_key(plc: PLC) -> str:
     return h.hexdigest()
 
 
+def signature(kind: str, problems: list[str]) -> str:
+    """What makes two findings "the same bug": the kind and the first problem's wording with
+    its numbers blanked (indices and coordinates vary between inputs)."""
+    first = problems[0] if problems else ""
+    return kind + ": " + re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", first)[:200]
+
+
+class _Round:
+    """The state of one Hypothesis run of a campaign; ``body`` is the test Hypothesis drives.
+
+    Outcomes are cached by input content (Hypothesis replays examples, and the final replay of
+    a shrunk example must see the same outcome even after the shrink budget is spent)."""
+
+    def __init__(self, target: Target, cache: dict[str, tuple[str, Outcome, list[str]]],
+                 known: set[str], shrink_budget: float,
+                 judge: Callable[[PLC], tuple[str, Outcome, list[str]]]) -> None:
+        self.target, self.cache, self.known = target, cache, known
+        self.shrink_budget, self.judge = shrink_budget, judge
+        self.last: dict[str, tuple[str, PLC, Outcome, list[str]]] = {}
+        self.first_finding: float | None = None
+        self.before_failure = 0  # examples tried before the round's first failure
+
+    def body(self, plc: PLC) -> None:
+        if self.first_finding is None:
+            self.before_failure += 1
+        key = plc_key(plc)
+        if key in self.cache:
+            kind, outcome, problems = self.cache[key]
+        elif self.first_finding is not None and \
+                time.perf_counter() - self.first_finding > self.shrink_budget:
+            return  # shrink budget spent: unseen candidates are treated as passing
+        else:
+            kind, outcome, problems = self.judge(plc)
+            self.cache[key] = (kind, outcome, problems)
+        if kind == "ok":
+            return
+        sig = signature(kind, problems)
+        if sig in self.known:
+            return  # found and written in an earlier round
+        if self.first_finding is None:
+            self.first_finding = time.perf_counter()
+        self.last[kind] = (sig, plc, outcome, problems)
+        raise _FINDING[kind](f"{self.target.name}: {sig}")
+
+
 def run_campaign(target: Target, *, examples: int = 100, seed: int = 0,
                  out: Path = DEFAULT_OUT, timeout: float = 20.0, shrink: bool = True,
-                 shrink_budget: float = 120.0, log: Callable[[str], None] = print
-                 ) -> CampaignResult:
-    """Run one target's campaign; write its findings under ``out``."""
+                 shrink_budget: float = 120.0, max_rounds: int = 5,
+                 log: Callable[[str], None] = print) -> CampaignResult:
+    """Run one target's campaign; write its findings under ``out``.
+
+    Hypothesis stops generating once a test fails, so a campaign runs in rounds: after a
+    round's findings are shrunk and written, their signatures count as known (an input that
+    reproduces a known finding passes) and a new round with the next seed spends the rest of
+    the ``examples`` looking for different failures, up to ``max_rounds`` rounds."""
     from hypothesis import HealthCheck, Phase, Verbosity, given, settings
     from hypothesis import seed as hypothesis_seed
 
@@ -540,10 +626,9 @@ def run_campaign(target: Target, *, examples: int = 100, seed: int = 0,
         log(f"[{target.name}] skipped: {why}")
         return CampaignResult(target.name, "skipped", why)
     cache: dict[str, tuple[str, Outcome, list[str]]] = {}
-    last: dict[str, tuple[PLC, Outcome, list[str]]] = {}
+    known: set[str] = set()
     res = CampaignResult(target.name, "ran")
     t_start = time.perf_counter()
-    first_finding: list[float] = []
 
     def judge(plc: PLC, caller: IsolatedCaller) -> tuple[str, Outcome, list[str]]:
         outcome = caller.call(target.func, *target.args(plc, timeout))
@@ -557,44 +642,38 @@ def run_campaign(target: Target, *, examples: int = 100, seed: int = 0,
             return "check-error", outcome, [f"checker raised {type(exc).__name__}: {exc}"]
         return ("wrong" if problems else "ok"), outcome, problems
 
+    generated = 0
     with IsolatedCaller(timeout) as caller:
-
-        def body(plc: PLC) -> None:
-            key = plc_key(plc)
-            if key in cache:
-                kind, outcome, problems = cache[key]
-            elif first_finding and time.perf_counter() - first_finding[0] > shrink_budget:
-                return  # shrink budget spent: unseen candidates are treated as passing
-            else:
-                kind, outcome, problems = judge(plc, caller)
-                cache[key] = (kind, outcome, problems)
-            if kind == "ok":
-                return
-            if not first_finding:
-                first_finding.append(time.perf_counter())
-            last[kind] = (plc, outcome, problems)
-            raise _FINDING[kind](f"{target.name}: {kind}: {problems[0] if problems else ''}")
-
-        phases = [Phase.explicit, Phase.generate] + ([Phase.shrink] if shrink else [])
-        cfg = settings(max_examples=examples, deadline=None, database=None,
-                       derandomize=False, phases=phases, verbosity=Verbosity.quiet,
-                       suppress_health_check=list(HealthCheck), report_multiple_bugs=True,
-                       print_blob=False)
-        test = hypothesis_seed(seed)(cfg(given(target.strategy())(body)))
-        try:
-            test()
-        except Finding:
-            pass
-        except Exception as exc:  # ExceptionGroup of findings, Flaky, ...
-            if not last:
-                raise
-            log(f"[{target.name}] hypothesis ended with {type(exc).__name__}")
+        for rnd in range(max_rounds):
+            budget = examples - generated
+            if budget <= 0:
+                break
+            state = _Round(target, cache, known, shrink_budget,
+                           lambda plc, c=caller: judge(plc, c))
+            phases = [Phase.explicit, Phase.generate] + ([Phase.shrink] if shrink else [])
+            cfg = settings(max_examples=budget, deadline=None, database=None,
+                           derandomize=False, phases=phases, verbosity=Verbosity.quiet,
+                           suppress_health_check=list(HealthCheck), report_multiple_bugs=True,
+                           print_blob=False)
+            test = hypothesis_seed(seed + rnd)(cfg(given(target.strategy())(state.body)))
+            try:
+                test()
+            except Finding:
+                pass
+            except Exception as exc:  # ExceptionGroup of findings, Flaky, ...
+                if not state.last:
+                    raise
+                log(f"[{target.name}] round {rnd}: hypothesis ended with {type(exc).__name__}")
+            generated += state.before_failure
+            if not state.last:
+                break
+            for kind in KINDS:
+                if kind in state.last:
+                    sig, plc, outcome, problems = state.last[kind]
+                    known.add(sig)
+                    res.findings.append(write_finding(target, kind, plc, outcome, problems,
+                                                      out, seed + rnd, examples))
     res.seconds = time.perf_counter() - t_start
-    for kind in KINDS:
-        if kind in last:
-            plc, outcome, problems = last[kind]
-            res.findings.append(write_finding(target, kind, plc, outcome, problems, out,
-                                              seed, examples))
     log(f"[{target.name}] {res.calls} calls in {res.seconds:.1f} s, "
         f"{len(res.findings)} finding(s)" + "".join(
             f"\n  {f.kind}: {f.error or (f.problems[0] if f.problems else '')} -> {f.input_file}"

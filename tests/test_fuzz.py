@@ -71,21 +71,33 @@ def test_raise_campaign_shrinks_to_minimal_input(tmp_path: Path) -> None:
     assert manifest[2].startswith(rec["input_file"] + "\t3\t")
 
 
+def test_later_rounds_find_a_second_bug(tmp_path: Path) -> None:
+    """Hypothesis stops at the first failure; the next round skips it and finds the other."""
+    res = fuzz.run_campaign(fuzz.TARGETS["probe-mixed"], examples=60, seed=0, out=tmp_path,
+                            timeout=10, log=lambda _m: None)
+    errors = sorted(f.error.split(":")[0] for f in res.findings)
+    assert errors == ["ArithmeticError", "ValueError"]
+    sizes = sorted(f.n_vertices for f in res.findings)
+    assert sizes == [7, 11]  # each shrunk to the smallest input showing it
+    assert len(_read_records(tmp_path)) == 2
+
+
 def test_crash_and_hang_are_findings_not_the_end(tmp_path: Path) -> None:
     for name, kind in (("probe-abort", "crash"), ("probe-hang", "timeout")):
         res = fuzz.run_campaign(fuzz.TARGETS[name], examples=10, seed=0, out=tmp_path,
-                                timeout=1.0, shrink=False, log=lambda _m: None)
+                                timeout=1.0, shrink=False, max_rounds=1, log=lambda _m: None)
         assert [f.kind for f in res.findings] == [kind]
     recs = {r["target"]: r for r in _read_records(tmp_path)}
     assert recs["probe-abort"]["exitcode"] == -6
-    assert "no answer within 1 s" in recs["probe-hang"]["error"]
+    assert "no answer within 1 s (call)" in recs["probe-hang"]["error"]
     assert len((tmp_path / "MANIFEST.tsv").read_text().splitlines()) == 4
 
 
 def test_crash_shrinking_respects_its_budget(tmp_path: Path) -> None:
     t0 = time.perf_counter()
     res = fuzz.run_campaign(fuzz.TARGETS["probe-segfault"], examples=10, seed=0,
-                            out=tmp_path, timeout=5.0, shrink_budget=2.0, log=lambda _m: None)
+                            out=tmp_path, timeout=5.0, shrink_budget=2.0, max_rounds=1,
+                            log=lambda _m: None)
     assert [f.kind for f in res.findings] == ["crash"]
     assert res.findings[0].n_vertices >= 7
     assert time.perf_counter() - t0 < 60
