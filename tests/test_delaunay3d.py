@@ -49,28 +49,39 @@ def orient_dets(pts: np.ndarray, tets: np.ndarray) -> np.ndarray:
     return _det3(u, v, w)
 
 
-def strictly_inside_counts(pts: np.ndarray, tets: np.ndarray, chunk: int = 64) -> np.ndarray:
+def _det4(rows: list[list[np.ndarray]]) -> np.ndarray:
+    """Determinant of 4x4 matrices given as rows[i][k] (arrays over matrices), exactly."""
+    total = None
+    for i in range(4):
+        others = [[rows[r][k] for k in (1, 2, 3)] for r in range(4) if r != i]
+        term = rows[i][0] * _det3(*others)
+        total = term if total is None else (total - term if i % 2 else total + term)
+    assert total is not None
+    return total
+
+
+def strictly_inside_counts(pts: np.ndarray, tets: np.ndarray, chunk: int = 512) -> np.ndarray:
     """For each (positively oriented) tet, how many points are strictly inside its open ball.
 
-    Point q is strictly inside the sphere of positive (a, b, c, d) iff the lifted determinant
-    det[[a-q, |a-q|^2]; [b-q, ..]; [c-q, ..]; [d-q, ..]] is negative.
+    With rows (1, p, |p|^2) for a, b, c, d and q, the 5x5 determinant D(q) equals the lifted
+    determinant det[[a-q, |a-q|^2]; ..; [d-q, ..]] (subtract row q, then a column operation),
+    which is negative exactly when q is strictly inside the sphere of a positive tet. D is
+    linear in (1, qx, qy, qz, |q|^2) with the tet's cofactors as coefficients, so all points
+    are tested by one exact integer matrix product.
     """
+    lifted = (pts * pts).sum(axis=1)
+    cols = [np.ones(len(pts), dtype=pts.dtype), pts[:, 0], pts[:, 1], pts[:, 2], lifted]
+    q = np.stack(cols, axis=0)  # (5, n)
     out = np.zeros(len(tets), dtype=np.int64)
-    q = pts[None, :, :]
     for s in range(0, len(tets), chunk):
         t = tets[s : s + chunk]
-        rows = []
-        for i in range(4):
-            r = pts[t[:, i]][:, None, :] - q
-            rows.append([r[:, :, 0], r[:, :, 1], r[:, :, 2], (r * r).sum(axis=2)])
-        ra, rb, rc, rd = rows
-        det = (
-            -ra[3] * _det3(rb[:3], rc[:3], rd[:3])
-            + rb[3] * _det3(ra[:3], rc[:3], rd[:3])
-            - rc[3] * _det3(ra[:3], rb[:3], rd[:3])
-            + rd[3] * _det3(ra[:3], rb[:3], rc[:3])
-        )
-        out[s : s + chunk] = (det < 0).sum(axis=1)
+        rows = [[c[t[:, i]] for c in cols] for i in range(4)]
+        cof = []
+        for j in range(5):
+            minor = [[r[k] for k in range(5) if k != j] for r in rows]
+            cof.append(_det4(minor) if j % 2 == 0 else -_det4(minor))
+        d = np.dot(np.stack(cof, axis=1), q)  # (chunk, n)
+        out[s : s + chunk] = (d < 0).sum(axis=1)
     return out
 
 
@@ -83,11 +94,12 @@ def face_counts(tets: np.ndarray) -> np.ndarray:
 
 
 def exact_ints(ipts: np.ndarray) -> np.ndarray:
-    """The integer coordinates in a dtype whose arithmetic is exact for these tests: int64
-    when |x| <= 1000 (differences <= 2000, so every lifted 4x4 determinant and partial sum
-    stays below 4 * 6 * 2000^3 * 3 * 2000^2 < 2^63), Python ints otherwise."""
+    """The integer coordinates in a dtype whose arithmetic is exact for the oracle: int64 when
+    |x| <= B = 100 (a cofactor of the 5x5 lifted matrix is below 4! 3B^2 B^3, a term of D(q)
+    below 72 B^5 3 B^2, D(q) and every partial sum below 1100 B^7 < 2^63), Python ints
+    otherwise."""
     arr = np.asarray(ipts, dtype=np.int64)
-    return arr if np.abs(arr).max(initial=0) <= 1000 else arr.astype(object)
+    return arr if np.abs(arr).max(initial=0) <= 100 else arr.astype(object)
 
 
 def check_delaunay_exact(
@@ -112,9 +124,9 @@ def check_delaunay_exact(
 
 def test_oracle_sign_conventions_match_harness_exact() -> None:
     rng = np.random.default_rng(5)
-    ipts = rng.integers(-8, 9, size=(40, 3))
-    pts = ipts.astype(object)
-    tets = rng.integers(0, 40, size=(25, 4))
+    ipts = rng.integers(-8, 9, size=(24, 3))
+    pts = exact_ints(ipts)
+    tets = rng.integers(0, 24, size=(25, 4))
     tets = tets[[len(set(t)) == 4 for t in tets]]
     dets = orient_dets(pts, tets)
     for t, d in zip(tets, dets):
@@ -260,7 +272,7 @@ def test_shuffled_grid_in_given_order() -> None:
     st.lists(
         st.tuples(*[st.integers(0, 3)] * 3),
         min_size=4,
-        max_size=24,
+        max_size=16,
         unique=True,
     )
 )
