@@ -212,3 +212,34 @@ def test_cli_lists_and_runs_probe(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert code == 1
     assert "1 finding(s)" in capsys.readouterr().out
     assert cli_main(["fuzz", "--target", "no-such-target"]) == 2
+
+
+def test_mesh_problems_on_good_and_broken_2d_meshes() -> None:
+    pytest.importorskip("harness.checks").run_all  # noqa: B018 - the checks must exist
+    from fractions import Fraction
+
+    from harness.generators import families2d
+    from harness.mesh import Mesh
+
+    plc = families2d.unit_square()
+    V = plc.vertices
+    # corners in the order the builder made them: (0,0), (1,0), (1,1), (0,1)
+    good = Mesh(vertices=V, cells=np.array([[0, 1, 2], [0, 2, 3]]), dim=2,
+                exact_vertices=[tuple(Fraction(float(c)) for c in v) for v in V])
+    assert fuzz.mesh_problems(plc, good) == []
+    half = Mesh(vertices=V, cells=np.array([[0, 1, 2]]), dim=2,
+                exact_vertices=good.exact_vertices)
+    assert fuzz.mesh_problems(plc, half) != []
+
+
+def test_library_mesh2d_passes_on_the_annulus() -> None:
+    target = fuzz.TARGETS["mesh2d"]
+    if not target.available()[0]:
+        pytest.skip(target.available()[1])
+    from harness.generators import families2d
+
+    plc = families2d.square_annulus()
+    with fuzz.IsolatedCaller(60) as caller:
+        out = caller.call(target.func, *target.args(plc, 60))
+    assert out.status == "ok", out.error
+    assert fuzz.mesh_problems(plc, out.value) == []
