@@ -203,6 +203,7 @@ def _plot_lfs(records: list[dict[str, Any]], path: str) -> bool:
     axes[1].set_xticks(range(len(cases)))
     axes[1].set_xticklabels(cases, rotation=45, ha="right", fontsize=7)
     axes[1].set_ylabel("max lfs / lfs_0  (empirical 1 + C1)")
+    axes[1].set_yscale("log")
     axes[1].grid(True, alpha=0.3)
     axes[1].legend(fontsize=7)
     fig.suptitle("Local feature size ratio (Corollary 5.3)")

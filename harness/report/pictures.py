@@ -75,9 +75,11 @@ def _draw_cutaway(fig, mesh: Mesh, title: str) -> None:
     coll = Poly3DCollection(tri, facecolors=rgb, edgecolors=(0, 0, 0, 0.35), linewidths=0.2)
     ax.add_collection3d(coll)
     lo, hi = V.min(axis=0), V.max(axis=0)
-    ctr, half = (lo + hi) / 2, (hi - lo).max() / 2
-    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), ctr):
-        setter(c - half, c + half)
+    ext = np.maximum(hi - lo, 0.05 * (hi - lo).max())  # keep flat parts visible
+    ctr = (lo + hi) / 2
+    for setter, c, e in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), ctr, ext):
+        setter(c - e / 2, c + e / 2)
+    ax.set_box_aspect(tuple(ext))
     ax.view_init(elev=24, azim=35)
     ax.set_axis_off()
     ax.set_title(title + "\ncut-away: tets with x + y beyond the median removed", fontsize=9)
