@@ -283,7 +283,8 @@ AddResult Mesher2D::add_point(int p, Mode mode, int hint, int allowed_a, int all
     if (tri_.is_ghost(n)) label_[n] = OUT;
   }
   // Step 6: new segment edges p-a get their constraint flag; split them if encroached.
-  for (const int n : cr) {
+  // (Only a vertex with subsegments can have segment edges: circumcentres skip this.)
+  for (const int n : vsub_[p].empty() ? std::vector<int32_t>() : cr) {
     const int a = tri_.vertex(n, 1), b = tri_.vertex(n, 2);
     if (a >= 0) {
       const int id = subseg_of(p, a);
