@@ -11,12 +11,11 @@ from __future__ import annotations
 import argparse
 import time
 
+import incremesh
 import numpy as np
 
-import incremesh
 
-
-def _best(fn, repeat: int) -> tuple[float, object]:  # noqa: ANN001
+def _best(fn, repeat: int) -> tuple[float, object]:
     best, out = float("inf"), None
     for _ in range(repeat):
         t = time.perf_counter()

@@ -13,9 +13,8 @@ import json
 import time
 from pathlib import Path
 
-import numpy as np
-
 import incremesh
+import numpy as np
 
 CORPUS = Path("/work/shared/corpus")
 
@@ -27,7 +26,7 @@ def _read_poly(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(plc.vertices, dtype=np.float64), np.asarray(plc.segments, dtype=np.int64).reshape(-1, 2)
 
 
-def _best(fn, repeat: int) -> tuple[float, object]:  # noqa: ANN001
+def _best(fn, repeat: int) -> tuple[float, object]:
     best, out = float("inf"), None
     for _ in range(repeat):
         t = time.perf_counter()
