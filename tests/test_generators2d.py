@@ -24,6 +24,11 @@ from harness.plc import PLC
 
 CATALOGUE = {c.name: c for c in f2.catalogue()}
 
+try:  # another engineer's exact PLC validator, used as a second opinion when present
+    from harness.validate import validate
+except ImportError:  # pragma: no cover
+    validate = None
+
 Vec = tuple[Fraction, ...]
 
 
@@ -77,7 +82,7 @@ def dyadic_problems(plc: PLC, max_bits: int = 40) -> list[str]:
 def test_family_is_a_valid_dyadic_pslg(name: str) -> None:
     plc = CATALOGUE[name].build()
     assert plc.dim == 2
-    assert dyadic_problems(plc, max_bits=64 if "ulp" in name else 40) == []
+    assert dyadic_problems(plc, max_bits=64 if ("ulp" in name or "nudged" in name) else 40) == []
     assert pslg_problems(plc) == []
 
 
@@ -116,6 +121,17 @@ def test_cocircular_points_exactly_on_circle(r2: int) -> None:
     assert exact.orient2d(a, b, c) != 0
     assert all(exact.incircle(a, b, c, P[i]) == 0 for i in free)
     assert {exact.dot(P[i], P[i]) for i in free} == {Fraction(r2, 256)}
+
+
+def test_nudged_cocircular_point_is_just_inside() -> None:
+    plc = CATALOGUE["cocircular_65_nudged"].build()
+    P = pts(plc)
+    moved = P.index((Fraction(1, 4), Fraction(np.nextafter(0.4375, 0.0))))
+    used = {int(i) for s in plc.segments for i in s}
+    others = [i for i in range(plc.n_vertices) if i not in used and i != moved]
+    a, b, c = (P[i] for i in others[:3])
+    assert all(exact.incircle(a, b, c, P[i]) == 0 for i in others)
+    assert exact.incircle(a, b, c, P[moved]) == 1
 
 
 def test_collinear_family_has_many_collinear_segments() -> None:
@@ -185,6 +201,8 @@ def test_checks_detect_broken_pslgs() -> None:
 def test_random_pslgs_are_valid(plc: PLC) -> None:
     assert pslg_problems(plc) == []
     assert dyadic_problems(plc) == []
+    if validate is not None:  # the independent validator agrees
+        validate(plc)
 
 
 @given(strategies.pslgs(boxed=True))

@@ -24,6 +24,11 @@ from harness.generators import perturb, strategies
 from harness.plc import PLC
 
 CATALOGUE = {c.name: c for c in f3.catalogue()}
+
+try:  # another engineer's exact PLC validator, used as a second opinion when present
+    from harness.validate import validate
+except ImportError:  # pragma: no cover
+    validate = None
 SOLIDS = [n for n, c in CATALOGUE.items() if not n.startswith("cube_grid")]
 PLANAR = [n for n, c in CATALOGUE.items() if c.expected == "mesh"]
 
@@ -458,6 +463,8 @@ def test_random_orthogonal_polyhedra_are_closed_with_exact_volume(cells: set) ->
     assert t_junction_problems(plc) == []
     assert hole_problems(plc) == []
     assert dyadic_problems(plc) == []
+    if validate is not None:  # the independent validator agrees, closed volume included
+        validate(plc, volume=True)
 
 
 def test_orthogonal_polyhedron_rejects_edge_contact_when_manifold_required() -> None:

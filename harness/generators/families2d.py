@@ -352,6 +352,8 @@ def nearly_collinear_vertex(ulps: int = 1) -> PLC:
 
 def catalogue() -> list[FamilyCase]:
     """Every deterministic 2D family member written to ``corpus/families/``."""
+    from harness.generators import perturb
+
     q = "-pq20.7"
     cases = [
         FamilyCase("square", 2, unit_square, Fraction(1), options=q,
@@ -377,6 +379,12 @@ def catalogue() -> list[FamilyCase]:
         FamilyCase("nearly_collinear_1ulp", 2, nearly_collinear_vertex, Fraction(1), options=q,
                    reason="free vertex one ulp off an interior segment"),
     ]
+    half65 = Fraction(math.isqrt(65) + 1, 16) * Fraction(5, 4)
+    cases.append(FamilyCase(
+        "cocircular_65_nudged", 2,
+        lambda: perturb.nudge_at(cocircular_points(65), (0.25, 0.4375), 1, -1),
+        (2 * half65) ** 2, options=q,
+        reason="16 cocircular points, one moved one ulp inside the circle"))
     for k in (2, 4):
         cases.append(FamilyCase(f"square_grid_{k}", 2, lambda k=k: square_grid(k), Fraction(1),
                                 options=q, reason=f"{k}x{k} grid: cocircular cells, regions"))
