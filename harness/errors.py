@@ -8,6 +8,7 @@ Hierarchy::
 
     InputError (ValueError)
       ParseError              malformed file: bad token, count, index; names file and line
+      InvalidIndexError       a model element refers to a vertex that does not exist
         UnsupportedFormatError  no reader/writer for this extension or content
       CoordinateError         non-finite coordinate or |x| > 2**100
       DuplicateVertexError    two vertices with exactly equal coordinates
@@ -77,3 +78,7 @@ class OpenBoundaryError(InputError):
 
 class WriteError(OSError):
     """Writing a file failed; the destination was not modified."""
+
+
+class InvalidIndexError(InputError):
+    """An element refers to a vertex index that does not exist."""
