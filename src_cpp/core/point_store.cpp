@@ -27,7 +27,8 @@ StoreStatus PointStore::check_input(const double* x) const {
 
 int PointStore::add_input(const double* x) {
   const int id = size();
-  for (int i = 0; i < 3; ++i) xyz_.push_back(i < dim_ ? x[i] : 0.0);
+  const double c[3] = {x[0], dim_ > 1 ? x[1] : 0.0, dim_ > 2 ? x[2] : 0.0};
+  xyz_.insert(xyz_.end(), c, c + 3);
   kind_.push_back(PointKind::Input);
   ref_.push_back(-1);
   return id;
@@ -36,9 +37,12 @@ int PointStore::add_input(const double* x) {
 int PointStore::add_segment_point(int a, int b, double t) {
   const int id = size();
   segs_.push_back({a, b, t});
+  // Compute before pushing: push_back may reallocate xyz_, which A and B point into.
   const double* A = coords(a);
   const double* B = coords(b);
-  for (int i = 0; i < 3; ++i) xyz_.push_back(i < dim_ ? A[i] + t * (B[i] - A[i]) : 0.0);
+  double x[3];
+  for (int i = 0; i < 3; ++i) x[i] = i < dim_ ? A[i] + t * (B[i] - A[i]) : 0.0;
+  xyz_.insert(xyz_.end(), x, x + 3);
   kind_.push_back(PointKind::Segment);
   ref_.push_back(static_cast<int32_t>(segs_.size() - 1));
   return id;
@@ -50,8 +54,9 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
   const double* O = coords(o);
   const double* P = coords(p);
   const double* Q = coords(q);
-  for (int i = 0; i < 3; ++i)
-    xyz_.push_back(i < dim_ ? O[i] + u * (P[i] - O[i]) + v * (Q[i] - O[i]) : 0.0);
+  double x[3];
+  for (int i = 0; i < 3; ++i) x[i] = i < dim_ ? O[i] + u * (P[i] - O[i]) + v * (Q[i] - O[i]) : 0.0;
+  xyz_.insert(xyz_.end(), x, x + 3);
   kind_.push_back(PointKind::Face);
   ref_.push_back(static_cast<int32_t>(faces_.size() - 1));
   return id;
