@@ -15,7 +15,7 @@ they never decide a sign.
 
 Constrained (for engines that promise a constrained Delaunay mesh, e.g. TetGen): every
 interior facet (edge in 2D, triangle in 3D) that is not on a constraint (an input segment /
-facet, known exactly from the PLC, else from ``mesh.edges`` / ``mesh.faces``) is locally
+facet, known exactly from the PLC, and any ``mesh.edges`` / ``mesh.faces``) is locally
 Delaunay: the vertex across it is not strictly inside the cell's circumball (exact). By the
 constrained Delaunay lemma this is equivalent to the global constrained property.
 """
@@ -190,21 +190,29 @@ def check_delaunay(
 
 
 def _constraint_facets(ctx: CheckContext) -> tuple[np.ndarray, str]:
-    """Topology facet ids that lie on constraints, and where the constraints came from."""
+    """Topology facet ids that lie on constraints, and where the constraints came from.
+
+    With a PLC: the mesh facets lying exactly on input segments (2D) / facets (3D). Facets
+    the engine itself reports as constraints (``mesh.edges`` / ``mesh.faces``) are added:
+    an engine whose Steiner points are rounded off the input (TetGen) still constrains its
+    own reported subfacets, and these must not be required to be locally Delaunay.
+    """
     topo = ctx.topology
+    ids: list[int] = []
+    sources = []
     if ctx.plc is not None:
         if ctx.dim == 2:
             e = np.asarray(sorted(ctx.constraint_edges()), dtype=np.int64).reshape(-1, 2)
-            ids = [int(k) for k in topo.facet_ids(e) if k >= 0]
+            ids += [int(k) for k in topo.facet_ids(e) if k >= 0]
         else:
-            ids = [int(t) for info in ctx.facet_triangles().values() for t in info["triangles"]]
-        return np.asarray(sorted(set(ids)), dtype=np.int64), "plc"
+            ids += [int(t) for info in ctx.facet_triangles().values() for t in info["triangles"]]
+        sources.append("plc")
     given = ctx.mesh.edges if ctx.dim == 2 else ctx.mesh.faces
-    if given is None or len(given) == 0:
-        return np.zeros(0, dtype=np.int64), "none"
-    rows = np.sort(np.asarray(given, dtype=np.int64).reshape(-1, ctx.dim), axis=1)
-    ids = [int(k) for k in topo.facet_ids(rows) if k >= 0]
-    return np.asarray(sorted(set(ids)), dtype=np.int64), "mesh.edges" if ctx.dim == 2 else "mesh.faces"
+    if given is not None and len(given):
+        rows = np.sort(np.asarray(given, dtype=np.int64).reshape(-1, ctx.dim), axis=1)
+        ids += [int(k) for k in topo.facet_ids(rows) if k >= 0]
+        sources.append("mesh.edges" if ctx.dim == 2 else "mesh.faces")
+    return np.asarray(sorted(set(ids)), dtype=np.int64), "+".join(sources) or "none"
 
 
 def check_constrained_delaunay(

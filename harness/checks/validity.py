@@ -9,7 +9,8 @@ Owns: :func:`check_validity`. Exact tests (integer numerators, see :mod:`harness
   same side means the cells overlap);
 - the boundary (facets of exactly one cell) is closed (its oriented ridges cancel) and, with
   ``strict_manifold=True`` (default), manifold: every boundary ridge (a vertex in 2D, an edge
-  in 3D) lies on exactly two boundary facets;
+  in 3D) lies on exactly two boundary facets, except, given a PLC, where the input itself is
+  pinched (the ridge lies on an input edge in 3D / at an input vertex in 2D);
 - with a PLC: the exact total area/volume equals the exact area/volume of the PLC's domain
   (:mod:`harness.checks._domain`); both values are reported.
 """
@@ -118,10 +119,23 @@ def check_validity(
     open_r = [r for r, v in ridge_sum.items() if v != 0]
     nonman = [r for r, v in ridge_count.items() if v != 2]
     metrics["open_boundary_ridges"] = len(open_r)
-    metrics["nonmanifold_boundary_ridges"] = len(nonman)
     if open_r and not len(neg) and not len(flat):
         problems.append(f"the boundary is not closed at {len(open_r)} ridges")
         witness["open_ridge"] = list(open_r[0])
+    explained: list[tuple[int, ...]] = []
+    if nonman and plc is not None:
+        # a pinch the input itself has (two boxes sharing only an edge or a vertex) is not a
+        # defect of the mesh: accept non-manifold ridges lying on input edges (3D) / at input
+        # vertices (2D); the exact domain measure still catches missing cells around them
+        if d == 2:
+            at_input = {int(v) for v in ctx.plc_to_mesh if v >= 0}
+            explained = [r for r in nonman if r[0] in at_input]
+        else:
+            cons = ctx.constraint_edges()
+            explained = [r for r in nonman if r in cons]
+        nonman = [r for r in nonman if r not in set(explained)]
+    metrics["nonmanifold_boundary_ridges_on_input_features"] = len(explained)
+    metrics["nonmanifold_boundary_ridges"] = len(nonman)
     if nonman and strict_manifold:
         problems.append(
             f"the boundary is not a manifold at {len(nonman)} ridges "
