@@ -29,7 +29,7 @@ import numpy as np
 from harness.compare import ENGINES, get_engine
 from harness.report.cases import Case, corpus_cases, default_cases
 from harness.report.checking import checks_available
-from harness.report.record import make_record
+from harness.report.record import make_record, save_picture
 from harness.report.schema import SCHEMA_ID, validate_summary
 
 DEFAULT_OUT = os.path.join("reports", "latest")
@@ -98,13 +98,12 @@ def collect_cases(ns: argparse.Namespace) -> tuple[list[Case], list[str]]:
 def _iter_records(
     tasks: list[tuple[Case, str]],
     ns: argparse.Namespace,
-    out: str,
     budget: float,
     check_budget: float,
 ) -> Iterator[dict[str, Any]]:
     if ns.scheduler is None and ns.workers == 0:
         for case, eng in tasks:
-            yield make_record(case, eng, out, budget, check_budget)
+            yield make_record(case, eng, budget, check_budget)
         return
     from dask.distributed import Client, LocalCluster, as_completed
 
@@ -123,8 +122,7 @@ def _iter_records(
         client = Client(cluster)
     try:
         futs = [
-            client.submit(make_record, c, e, os.path.abspath(out), budget, check_budget, pure=False)
-            for c, e in tasks
+            client.submit(make_record, c, e, budget, check_budget, pure=False) for c, e in tasks
         ]
         for fut in as_completed(futs):
             try:
@@ -192,7 +190,8 @@ def run(ns: argparse.Namespace) -> int:
     print(f"{len(cases)} cases x engines = {len(tasks)} records; budget {budget:g} s, out {out}")
     t0 = time.perf_counter()
     records: list[dict[str, Any]] = []
-    for rec in _iter_records(tasks, ns, out, budget, check_budget):
+    for rec in _iter_records(tasks, ns, budget, check_budget):
+        save_picture(rec, out)
         records.append(rec)
         cnt = rec["counts"] or {}
         t = f"{rec['time_s']:.3f}s" if rec["time_s"] is not None else "-"

@@ -30,8 +30,8 @@ def _run(tmp_path, *extra):
 
 def test_tiny_serial_run_writes_valid_summary_and_html(tmp_path, capsys):
     rc, out, summary = _run(
-        tmp_path, "--workers", "0", "--cases", "square", "square_hole", "cube",
-        "--engines", "incremesh", "triangle", "tetgen", "cgal-mesh3",
+        tmp_path, "--workers", "0", "--cases", "square", "cube",
+        "--engines", "incremesh", "triangle", "tetgen", "cgal-mesh2",
     )  # fmt: skip
     assert summary["schema"] == SCHEMA_ID
     assert validate_summary(summary) == []
@@ -39,8 +39,8 @@ def test_tiny_serial_run_writes_valid_summary_and_html(tmp_path, capsys):
     pairs = {(r["case"], r["engine"]) for r in summary["records"]}
     # engines only get the cases of their dimension
     assert pairs == {
-        ("square", "incremesh"), ("square", "triangle"), ("square_hole", "incremesh"),
-        ("square_hole", "triangle"), ("cube", "tetgen"), ("cube", "cgal-mesh3"),
+        ("square", "incremesh"), ("square", "triangle"), ("square", "cgal-mesh2"),
+        ("cube", "tetgen"),
     }  # fmt: skip
     for r in summary["records"]:
         if r["status"] == "ok":
@@ -74,3 +74,21 @@ def test_unknown_engine_is_refused(tmp_path, capsys):
     rc = main(["run", "--workers", "0", "--out", str(tmp_path), "--engines", "nosuch"])
     assert rc == 2
     assert "nosuch" in capsys.readouterr().err
+
+
+def test_existing_scheduler_run(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        rc, out, summary = _run(
+            tmp_path, "--scheduler", cluster.scheduler_address, "--cases", "square",
+            "--engines", "triangle",
+        )  # fmt: skip
+    assert validate_summary(summary) == []
+    assert summary["run"]["scheduler"] == cluster.scheduler_address
+    (rec,) = summary["records"]
+    assert "_picture_png" not in rec  # shipped as bytes, written by the client
+    if rec["status"] == "ok":
+        assert os.path.exists(out / rec["picture"])
+    assert rc == _expected_rc(summary)

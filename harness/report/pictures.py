@@ -8,6 +8,9 @@ by facing and coloured by the radius-edge ratio of their tet), so the interior i
 
 from __future__ import annotations
 
+import io
+from typing import Any
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -87,8 +90,8 @@ def _draw_cutaway(fig, mesh: Mesh, title: str) -> None:
     fig.colorbar(sm, ax=ax, fraction=0.03, label="radius-edge of tet")
 
 
-def draw_mesh(mesh: Mesh, path: str, plc: PLC | None = None, title: str = "") -> str:
-    """Write a PNG picture of ``mesh`` to ``path`` and return ``path``."""
+def draw_mesh(mesh: Mesh, path: Any, plc: PLC | None = None, title: str = "") -> Any:
+    """Write a PNG picture of ``mesh`` to ``path`` (a file name or a binary file object)."""
     fig = plt.figure(figsize=(5.2, 4.4), dpi=110)
     try:
         if len(mesh.cells) == 0:
@@ -100,7 +103,14 @@ def draw_mesh(mesh: Mesh, path: str, plc: PLC | None = None, title: str = "") ->
         else:
             _draw_cutaway(fig, mesh, title)
         fig.tight_layout()
-        fig.savefig(path)
+        fig.savefig(path, format="png")
     finally:
         plt.close(fig)
     return path
+
+
+def png_bytes(mesh: Mesh, plc: PLC | None = None, title: str = "") -> bytes:
+    """The PNG picture of ``mesh`` as bytes (so a remote worker can ship it to the client)."""
+    buf = io.BytesIO()
+    draw_mesh(mesh, buf, plc, title)
+    return buf.getvalue()

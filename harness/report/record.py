@@ -47,10 +47,12 @@ def _as_expected(case: Case, status: str, verdict: str, message: str) -> bool | 
     return status == "error" and name.lower() in message.lower()
 
 
-def make_record(
-    case: Case, engine_name: str, out_dir: str, budget: float, check_budget: float
-) -> dict[str, Any]:
-    """Mesh ``case`` with the engine, check and measure the output; a JSON-ready record."""
+def make_record(case: Case, engine_name: str, budget: float, check_budget: float) -> dict[str, Any]:
+    """Mesh ``case`` with the engine, check and measure the output; a JSON-ready record.
+
+    The picture comes back as PNG bytes under ``_picture_png`` (the worker may be on another
+    machine); :func:`save_picture` writes it beside the report and removes the field.
+    """
     engine = get_engine(engine_name)
     rec: dict[str, Any] = {
         "case": case.name,
@@ -132,21 +134,27 @@ def make_record(
                     "reason": "measured on 3D boundary surfaces only",
                 }
             if len(mesh.cells):
-                img = os.path.join(out_dir, "img")
-                os.makedirs(img, exist_ok=True)
-                fname = f"{_slug(case.name)}__{_slug(engine_name)}.png"
                 try:
-                    from harness.report.pictures import draw_mesh
+                    from harness.report.pictures import png_bytes
 
-                    draw_mesh(
-                        mesh, os.path.join(img, fname), case.plc, f"{case.name} / {engine_name}"
-                    )
-                    rec["picture"] = f"img/{fname}"
+                    rec["_picture_png"] = png_bytes(mesh, case.plc, f"{case.name} / {engine_name}")
+                    rec["picture"] = f"img/{_slug(case.name)}__{_slug(engine_name)}.png"
                 except Exception as exc:  # noqa: BLE001 - a picture failure is not a run failure
                     rec["picture_error"] = f"{type(exc).__name__}: {exc}"
     rec["verdict"] = _verdict(rec["status"], rec["checks"])
     rec["as_expected"] = _as_expected(case, rec["status"], rec["verdict"], rec["message"])
     return rec
+
+
+def save_picture(rec: dict[str, Any], out_dir: str) -> None:
+    """Write the record's PNG bytes to ``out_dir/<picture>`` and drop them from the record."""
+    data = rec.pop("_picture_png", None)
+    if data is None or not rec.get("picture"):
+        return
+    path = os.path.join(out_dir, rec["picture"])
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as fh:
+        fh.write(data)
 
 
 def _hausdorff(mesh: Any, case: Case, budget: float) -> dict[str, Any]:
