@@ -14,7 +14,7 @@ import math
 from fractions import Fraction as Fr
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from harness.checks import exact as E
@@ -218,6 +218,8 @@ PROMISED = [f for f in G.FAMILIES if f.promise is not None]
 def test_family_promise_holds(fam: G.Family) -> None:
     oracle = getattr(E, fam.predicate)
 
+    # one test per family (100+ of them): half the profile's examples each
+    @settings(max_examples=max(10, settings.default.max_examples // 2))
     @given(G.case_strategy(fam.predicate, fam.name))
     def check(case: G.Case) -> None:
         assert oracle(*case) == fam.promise

@@ -19,7 +19,7 @@ from typing import Any
 import incremesh
 import incremesh.predicates as P
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from harness import selfcert
@@ -42,6 +42,8 @@ def oracle(pred: str, case: G.Case) -> int:
 
 @pytest.mark.parametrize("fam", G.FAMILIES, ids=lambda f: f"{f.predicate}-{f.name}")
 def test_agrees_with_oracle_on_family(fam: G.Family) -> None:
+    # one test per family (100+ of them): half the profile's examples each
+    @settings(max_examples=max(10, settings.default.max_examples // 2))
     @given(G.case_strategy(fam.predicate, fam.name))
     def check(case: G.Case) -> None:
         got = lib(fam.predicate, case)
