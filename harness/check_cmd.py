@@ -3,8 +3,8 @@
 Owns the subcommand: read the input (``harness.io.read``) and the mesh (``harness.io.read_mesh``
 when the io module provides it, otherwise ``meshio``), run every applicable check of
 ``harness.checks.run_all``, print a table, optionally write the results as JSON, and exit
-1 if any applicable check fails (0 if all pass; 2 if a file cannot be read or the checks are
-unavailable -- never a silent pass).
+1 if any applicable check fails (0 if all pass; 2 if a file cannot be read, the checks are
+unavailable or one of them raised -- never a silent pass).
 """
 
 from __future__ import annotations
@@ -99,6 +99,8 @@ def _table(results: list[dict[str, Any]]) -> str:
     rows = [("check", "result", "message")]
     for r in results:
         res = "n/a" if not r["applicable"] else ("PASS" if r["passed"] else "FAIL")
+        if r.get("error"):
+            res = "ERROR"
         msg = r["message"]
         if r["applicable"] and not r["passed"] and r.get("witness") not in (None, [], {}):
             msg += f"  witness={json.dumps(r['witness'], default=str)[:120]}"
@@ -140,7 +142,10 @@ def run(ns: argparse.Namespace) -> int:
     print(f"input {ns.input}: {plc.dim}D, {plc.n_vertices} vertices; mesh {ns.mesh}: "
           f"{len(mesh.vertices)} vertices, {len(mesh.cells)} cells")  # fmt: skip
     print(_table(results))
-    failed = [r["name"] for r in results if r["applicable"] and not r["passed"]]
+    errored = [r["name"] for r in results if r.get("error")]
+    failed = [
+        r["name"] for r in results if r["applicable"] and not r["passed"] and not r.get("error")
+    ]
     applicable = sum(1 for r in results if r["applicable"])
     print(
         f"{applicable - len(failed)} of {applicable} applicable checks passed"
@@ -151,12 +156,16 @@ def run(ns: argparse.Namespace) -> int:
             "schema": "incremesh-check/1",
             "input": ns.input,
             "mesh": ns.mesh,
-            "passed": not failed,
+            "passed": not failed and not errored,
             "results": results,
         }
         with open(ns.json, "w") as fh:
             json.dump(doc, fh, indent=1, default=str)
+    if errored:
+        print(f"harness check: check(s) raised: {', '.join(errored)}", file=sys.stderr)
     if applicable == 0:
         print("harness check: no check applies to this input/mesh pair", file=sys.stderr)
         return 2
-    return 1 if failed else 0
+    if failed:
+        return 1
+    return 2 if errored else 0

@@ -129,3 +129,21 @@ def test_read_mesh_names_wrong_cell_kind(tmp_path):
         read_mesh(path, 3)
     m = read_mesh(path, 2)
     assert m.dim == 2 and m.vertices.shape == (5, 2) and len(m.cells) == 4
+
+
+def test_raising_check_exits_2(tmp_path, monkeypatch, capsys):
+    _checks_or_skip()
+    import harness.checks as hc
+
+    real = hc.run_all
+
+    def flaky(mesh, plc=None, *, bounds=None, skip=(), options=None):
+        if "delaunay" not in set(skip):
+            raise RuntimeError("delaunay check bug")
+        return real(mesh, plc, bounds=bounds, skip=skip, options=options)
+
+    monkeypatch.setattr(hc, "run_all", flaky)
+    rc = main(["check", "--input", _input(tmp_path), "--mesh", _write(tmp_path, SQ_GOOD)])
+    captured = capsys.readouterr()
+    assert rc == 2
+    assert "ERROR" in captured.out and "delaunay" in captured.err

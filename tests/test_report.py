@@ -232,3 +232,23 @@ def test_lfs_ratio_from_check_histogram_rebinned():
     assert h["n"] == 10 and sum(h["counts"]) == 10
     centre = np.digitize([1.5, 2.5, 21.5], LFS_RATIO_BINS) - 1
     assert [h["counts"][i] for i in centre] == [3, 2, 5]
+
+
+def test_a_raising_check_costs_only_itself(monkeypatch):
+    """run_all raising (a checker bug) is retried check by check; the raiser is an 'error'."""
+    import harness.checks as hc
+    from harness.report.checking import run_checks_inprocess
+
+    real = hc.run_all
+
+    def flaky(mesh, plc=None, *, bounds=None, skip=(), options=None):
+        if "lfs" not in set(skip):
+            raise ValueError("lfs exploded")
+        return real(mesh, plc, bounds=bounds, skip=skip, options=options)
+
+    monkeypatch.setattr(hc, "run_all", flaky)
+    res = classify(run_checks_inprocess(EQUI, None, None), frozenset({"validity"}))
+    by = {r["name"]: r for r in res}
+    assert by["lfs"]["outcome"] == "error" and "lfs exploded" in by["lfs"]["message"]
+    assert by["validity"]["outcome"] == "pass"
+    assert len(res) == len(hc.CHECKS)

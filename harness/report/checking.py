@@ -66,15 +66,54 @@ def run_checks_inprocess(
     kw: dict[str, Any] = {}
     if bounds is not None and "bounds" in inspect.signature(run_all).parameters:
         kw["bounds"] = bounds.to_json()
-    results = [_to_json(r) for r in run_all(mesh, plc, **kw)]
-    failed = {r["name"] for r in results if r["applicable"] and not r["passed"]}
+    results = _run_all_guarded(run_all, mesh, plc, kw)
+    failed = {
+        r["name"] for r in results if r["applicable"] and not r["passed"] and not r.get("error")
+    }
     if recheck_without_plc and plc is not None and failed:
-        alone = {r["name"]: r for r in (_to_json(x) for x in run_all(mesh, None, **kw))}
+        alone = {r["name"]: r for r in _run_all_guarded(run_all, mesh, None, kw)}
         for r in results:
             if r["name"] in failed:
                 a = alone.get(r["name"])
                 r["passes_without_plc"] = bool(a and a["applicable"] and a["passed"])
     return results
+
+
+def _run_all_guarded(
+    run_all: Any, mesh: Mesh, plc: PLC | None, kw: dict[str, Any]
+) -> list[dict[str, Any]]:
+    """``run_all``; if it raises, each check alone, so one check's bug costs only that check.
+
+    A check that raises becomes a result with ``error`` set (outcome ``error`` in reports):
+    neither a pass nor a failure of the mesh, and it keeps the record from a ``pass`` verdict.
+    """
+    try:
+        return [_to_json(r) for r in run_all(mesh, plc, **kw)]
+    except Exception as first:  # noqa: BLE001 - isolate the check that raised
+        try:
+            from harness.checks import CHECKS
+        except ImportError:
+            raise first from None
+    names = list(CHECKS)
+    out: list[dict[str, Any]] = []
+    for name in names:
+        try:
+            out += [
+                _to_json(r) for r in run_all(mesh, plc, skip=[n for n in names if n != name], **kw)
+            ]
+        except Exception as exc:  # noqa: BLE001
+            out.append(
+                {
+                    "name": name,
+                    "passed": False,
+                    "applicable": True,
+                    "message": f"the check raised {type(exc).__name__}: {exc}",
+                    "witness": None,
+                    "metrics": {},
+                    "error": True,
+                }
+            )
+    return out
 
 
 @dataclass
@@ -137,7 +176,7 @@ def classify(
     *,
     approximates_boundary: bool = False,
 ) -> list[dict[str, Any]]:
-    """Add ``outcome`` to each check: pass | fail | not-promised | n/a.
+    """Add ``outcome`` to each check: pass | fail | not-promised | n/a | error.
 
     A failed check of a property the engine does not promise (e.g. conformity for CGAL Mesh_3,
     which approximates the boundary; conforming Delaunay for TetGen, which is constrained
@@ -148,7 +187,9 @@ def classify(
     out = []
     for r in results:
         prop = check_property(r["name"])
-        if not r["applicable"]:
+        if r.get("error"):
+            outcome = "error"  # the check itself raised: a checker problem, not a verdict
+        elif not r["applicable"]:
             outcome = "n/a"
         elif r["passed"]:
             outcome = "pass"

@@ -242,7 +242,11 @@ def _cell(rec: dict[str, Any] | None) -> str:
             txt += f", {s['fail']} fail"
         if s.get("not_promised"):
             txt += f", {s['not_promised']} not promised"
+        if s.get("error"):
+            txt += f", {s['error']} check errors"
         txt += ")"
+    elif v == "unchecked" and s.get("error"):
+        txt = f"{s.get('pass', 0)} pass, {s['error']} check errors"
     elif v == "unchecked":
         txt = "meshed, unchecked"
     elif v == "skipped":
@@ -259,9 +263,12 @@ def _check_details(rec: dict[str, Any]) -> str:
         return f'<span class="muted">checks {chk["status"]}: {_e(chk.get("message", ""))}</span>'
     rows = []
     for c in chk["results"]:
-        bg = {"pass": "#d8f3dc", "fail": "#ffccd5", "not-promised": "#fff3bf"}.get(
-            c["outcome"], "#fff"
-        )
+        bg = {
+            "pass": "#d8f3dc",
+            "fail": "#ffccd5",
+            "not-promised": "#fff3bf",
+            "error": "#ffd6a5",
+        }.get(c["outcome"], "#fff")
         wit = c.get("witness")
         wit_s = json.dumps(wit, default=str)[:300] if wit not in (None, [], {}) else ""
         rows.append(

@@ -31,7 +31,9 @@ def _verdict(status: str, checks: dict[str, Any]) -> str:
         return "error"
     if checks["status"] != "ok":
         return "unchecked"
-    return "fail" if checks["summary"]["fail"] else "pass"
+    if checks["summary"]["fail"]:
+        return "fail"
+    return "unchecked" if checks["summary"].get("error") else "pass"
 
 
 def _as_expected(case: Case, status: str, verdict: str, message: str) -> bool | None:
@@ -102,7 +104,7 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
             )
             summ = {
                 o: sum(1 for r in results if r["outcome"] == o)
-                for o in ("pass", "fail", "not-promised", "n/a")
+                for o in ("pass", "fail", "not-promised", "n/a", "error")
             }
             summ["not_promised"] = summ.pop("not-promised")
             rec["checks"] = {
