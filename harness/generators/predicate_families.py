@@ -195,6 +195,54 @@ def extreme_args(src: Source, k: int, dim: int) -> Case:
     return tuple(out)
 
 
+SPECIAL_VALUES: tuple[float, ...] = (
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.5,
+    5e-324,
+    -5e-324,
+    2.0**-1022,
+    2.0**100,
+    -(2.0**100),
+    1.0 / 3.0,
+    0.1,
+    2.0**-52,
+    1.0 + 2.0**-52,
+)
+
+
+def special_args(src: Source, k: int, dim: int) -> Case:
+    """k arguments built from special values (signed zeros, subnormals, the range boundary
+    2^100, 1 + ulp, ...) with repeated arguments, degenerate segments (a == b) and
+    degenerate face frames (o == p) mixed in."""
+
+    def num() -> float:
+        if src.integer(0, 9) < 7:
+            return _choice(src, SPECIAL_VALUES)
+        return 4.0 * src.unit() - 2.0
+
+    def pt(d: int) -> Point:
+        return tuple(num() for _ in range(d))
+
+    out: list[Arg] = []
+    for _ in range(k):
+        if out and src.integer(0, 3) == 0:
+            out.append(_choice(src, out))  # a repeated argument
+            continue
+        kind = src.integer(0, 2 if dim == 3 else 1)
+        if kind == 0:
+            out.append(pt(dim))
+        elif kind == 1:
+            a = pt(dim)
+            out.append(SegPt(a, a if src.integer(0, 4) == 0 else pt(dim), num()))
+        else:
+            o = pt(3)
+            out.append(FacePt(o, o if src.integer(0, 4) == 0 else pt(3), pt(3), num(), num()))
+    return tuple(out)
+
+
 def random_point(src: Source, dim: int, wide: bool = False, tiny: bool = False) -> Point:
     return tuple(random_float(src, wide, tiny) for _ in range(dim))
 
@@ -743,6 +791,20 @@ def _families() -> list[Family]:
             "orient2d_projected",
             "extreme_range",
             lambda s: (*extreme_args(s, 3, 3), s.integer(0, 2)),
+        ),
+    ]
+    # special values, repeated arguments, degenerate segments and frames
+    fams += [
+        F("orient2d", "special_values", lambda s: special_args(s, 3, 2)),
+        F("orient3d", "special_values", lambda s: special_args(s, 4, 3)),
+        F("incircle", "special_values", lambda s: special_args(s, 4, 2)),
+        F("insphere", "special_values", lambda s: special_args(s, 5, 3)),
+        F("encroaches_segment", "special_values", lambda s: special_args(s, 3, s.integer(2, 3))),
+        F("encroaches_triangle", "special_values", lambda s: special_args(s, 4, 3)),
+        F(
+            "orient2d_projected",
+            "special_values",
+            lambda s: (*special_args(s, 3, 3), s.integer(0, 2)),
         ),
     ]
     # near-degenerate twins of every exactly degenerate family made of plain points
