@@ -132,9 +132,19 @@ def test_to_exact_is_exact_for_floats_and_implicit_points() -> None:
     assert sum(E.to_exact(f)) == 1  # exactly on x + y + z = 1
 
 
+def test_to_exact_accepts_numpy_numbers_exactly() -> None:
+    import numpy as np
+
+    assert E.to_exact(np.array([0.1, 2.0])) == (Fr(0.1), 2)
+    assert E.to_exact(np.array([1, -2], dtype=np.int64)) == (1, -2)
+    assert E.to_exact((np.float32(0.1), 0.0)) == (Fr(float(np.float32(0.1))), 0)
+    third = np.longdouble(1) / 3  # wider than a double where the platform has it
+    assert E.to_exact((third, 0.0))[0] == Fr(*third.as_integer_ratio())
+
+
 @pytest.mark.parametrize(
     "bad",
-    [(math.nan, 0.0), (0.0, math.inf), (1.0,), (1.0, 2.0, 3.0, 4.0), "ab", 3.0],
+    [(math.nan, 0.0), (0.0, math.inf), (1.0,), (1.0, 2.0, 3.0, 4.0), "ab", ("1", "2"), 3.0],
 )
 def test_to_exact_rejects_bad_points(bad: object) -> None:
     with pytest.raises(ValueError):

@@ -332,6 +332,20 @@ def test_selfcert_fails_a_broken_predicate() -> None:
     assert res.to_json()["ok"] is False
 
 
+def test_selfcert_cli_exit_codes(monkeypatch: Any, capsys: Any) -> None:
+    from harness.cli import main
+
+    broken = selfcert.certify_predicate("incircle", 30, 0, _oracle_lib("incircle"), convert=tuple)
+    monkeypatch.setattr(
+        selfcert,
+        "run_selfcert",
+        lambda cases, seed: selfcert.SelfcertResult(seed, cases, [broken], 0.0),
+    )
+    assert main(["selfcert", "--cases", "30"]) == 1
+    assert "DISAGREEMENT incircle" in capsys.readouterr().out
+    assert main(["selfcert", "--cases", "0"]) == 2
+
+
 def test_selfcert_cli_on_the_real_library(tmp_path: Any, capsys: Any) -> None:
     from harness.cli import main
 

@@ -33,6 +33,7 @@ Sign conventions (identical to ``incremesh.predicates``):
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any, Union
@@ -70,10 +71,21 @@ __all__ = [
 
 
 def _frac(x: Any, what: str) -> Fraction:
-    """Exact rational value of one coordinate or parameter (float, int, Fraction)."""
+    """Exact rational value of one coordinate or parameter.
+
+    Accepts Fractions, ints (and numpy integers), and floats of any width (Python and numpy
+    floats, through their exact ``as_integer_ratio``). Strings, nan and infinities are refused.
+    """
     if isinstance(x, Fraction):
         return x
+    if isinstance(x, (str, bytes)):
+        raise ValueError(f"exact: {what} = {x!r} is not a number")  # noqa: TRY004 - as the library
     try:
+        if isinstance(x, numbers.Integral):
+            return Fraction(int(x))
+        if hasattr(x, "as_integer_ratio"):
+            n, d = x.as_integer_ratio()
+            return Fraction(n, d)
         return Fraction(x)
     except (ValueError, OverflowError, TypeError) as exc:
         raise ValueError(f"exact: {what} = {x!r} has no exact rational value") from exc
