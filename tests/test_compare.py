@@ -60,6 +60,7 @@ def test_child_over_budget_is_timeout():
 MISSING = {
     "triangle": ["triangle"],
     "cgal-mesh2": ["CGAL", "CGAL.CGAL_Mesh_2"],
+    "cgal-conform2": ["CGAL", "CGAL.CGAL_Mesh_2"],
     "cgal-mesh3": ["CGAL", "CGAL.CGAL_Mesh_3", "CGAL.CGAL_Polyhedron_3"],
     "tetgen": ["meshpy", "meshpy.tet", "tetgen"],
     "incremesh": ["incremesh"],
@@ -227,7 +228,7 @@ def _signed_measure(m):
     return np.einsum("ij,ij->i", p[:, 1] - p[:, 0], np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]))
 
 
-@pytest.mark.parametrize("name", ["triangle", "cgal-mesh2", "incremesh"])
+@pytest.mark.parametrize("name", ["triangle", "cgal-mesh2", "cgal-conform2", "incremesh"])
 def test_2d_adapter_meshes_square_hole(name):
     m = _mesh_or_skip(name, square_hole(), Bounds(radius_edge=math.sqrt(2), max_size=0.01))
     s = _signed_measure(m)

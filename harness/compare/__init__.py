@@ -11,7 +11,7 @@ Hausdorff distance (:func:`~harness.compare.surface.hausdorff`) and not as a con
 from __future__ import annotations
 
 from harness.compare.base import Bounds, Engine, EngineRun, EngineUnavailable, run_isolated
-from harness.compare.engines2d import CgalMesh2Engine, TriangleEngine
+from harness.compare.engines2d import CgalConform2Engine, CgalMesh2Engine, TriangleEngine
 from harness.compare.engines3d import CgalMesh3Engine, TetGenEngine
 from harness.compare.ours import Ours2DEngine, Ours3DEngine
 
@@ -22,6 +22,7 @@ ENGINES: dict[str, type[Engine]] = {
         Ours3DEngine,
         TriangleEngine,
         CgalMesh2Engine,
+        CgalConform2Engine,
         TetGenEngine,
         CgalMesh3Engine,
     )

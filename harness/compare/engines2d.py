@@ -1,4 +1,5 @@
-"""2D engine adapters: Triangle (``triangle`` on PyPI) and CGAL Mesh_2 (``cgal`` SWIG bindings).
+"""2D engine adapters: Triangle (``triangle`` on PyPI) and CGAL Mesh_2 (``cgal`` SWIG bindings:
+the Delaunay refinement mesher, and the conforming Delaunay construction without refinement).
 
 Owns the translation of a 2D :class:`~harness.plc.PLC` and :class:`~harness.compare.base.Bounds`
 into each tool's input and switches, and of its output back into a :class:`~harness.mesh.Mesh`.
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import Any
 
 import numpy as np
 
@@ -140,6 +142,96 @@ class CgalMesh2Engine(Engine):
                 "switches": f"Delaunay_mesh_size_criteria_2(B={shape:.6f}, S={size:.6g}), "
                 f"{len(seeds)} hole seeds",
                 "promise": "constrained_delaunay",
+                "complete": True,
+            },
+        )
+
+
+def _cgal_cdt(plc: PLC) -> tuple[Any, Any, Any]:
+    """A CGAL Mesh_2 constrained Delaunay triangulation of the PSLG (and the modules)."""
+    from CGAL import CGAL_Mesh_2 as M2
+    from CGAL.CGAL_Kernel import Point_2
+
+    cdt = M2.Mesh_2_Constrained_Delaunay_triangulation_2()
+    handles = [cdt.insert(Point_2(float(x), float(y))) for x, y in plc.vertices]
+    for a, b in plc.segments:
+        cdt.insert_constraint(handles[int(a)], handles[int(b)])
+    return cdt, M2, Point_2
+
+
+def _eaten(cdt: Any, M2: Any, starts: list[Any]) -> set[Any]:
+    """Faces reachable from ``starts`` without crossing a constrained edge (Triangle's rule)."""
+    edge = M2.Mesh_2_Constrained_Delaunay_triangulation_2_Edge
+    seen = set(starts)
+    stack = list(starts)
+    while stack:
+        f = stack.pop()
+        for i in range(3):
+            if cdt.is_constrained(edge(f, i)):
+                continue
+            g = f.neighbor(i)
+            if g not in seen:
+                seen.add(g)
+                stack.append(g)
+    return seen
+
+
+class CgalConform2Engine(Engine):
+    name = "cgal-conform2"
+    dims = (2,)
+    promises = (
+        "CGAL Mesh_2 make_conforming_Delaunay_2: conforming Delaunay triangulation of the PSLG "
+        "(constrained edges split until every triangle is Delaunay); no quality or size "
+        "refinement, so the bounds of the case are not asked for."
+    )
+    promised = frozenset({"validity", "conformity", "delaunay", "constrained_delaunay"})
+
+    def available(self) -> tuple[bool, str]:
+        try:
+            from CGAL import CGAL_Mesh_2  # noqa: F401
+        except ImportError as exc:
+            return False, f"python package 'cgal' (CGAL SWIG bindings) not installed ({exc})"
+        return True, "cgal (PyPI, SWIG bindings)"
+
+    def mesh(self, plc: PLC, bounds: Bounds, budget: float) -> Mesh:
+        try:
+            t0 = time.perf_counter()
+            cdt, M2, Point_2 = _cgal_cdt(plc)
+            M2.make_conforming_Delaunay_2(cdt)
+            dt = time.perf_counter() - t0
+        except ImportError as exc:
+            raise EngineUnavailable(str(exc)) from exc
+        # The domain, as Triangle defines it: faces reachable from the outside or from a hole
+        # seed without crossing a segment are removed (a combinatorial flood, no geometry).
+        starts = [f for f in cdt.all_faces() if cdt.is_infinite(f)]
+        out = _eaten(cdt, M2, starts)
+        for h in plc.holes if plc.holes is not None else []:
+            f = cdt.locate(Point_2(float(h[0]), float(h[1])))
+            if f not in out:
+                out |= _eaten(cdt, M2, [f])
+        index: dict[tuple[float, float], int] = {}
+        verts: list[tuple[float, float]] = []
+        for v in cdt.finite_vertices():
+            p = v.point()
+            index.setdefault((p.x(), p.y()), len(verts))
+            if len(index) > len(verts):
+                verts.append((p.x(), p.y()))
+        tris = []
+        for f in cdt.finite_faces():
+            if f in out:
+                continue
+            tris.append(
+                [index[(f.vertex(k).point().x(), f.vertex(k).point().y())] for k in range(3)]
+            )
+        return Mesh(
+            vertices=np.asarray(verts, dtype=np.float64).reshape(-1, 2),
+            cells=np.asarray(tris, dtype=np.int64).reshape(-1, 3),
+            dim=2,
+            engine=self.name,
+            info={
+                "time_s": dt,
+                "switches": f"make_conforming_Delaunay_2, {len(plc.holes)} hole seeds (no refinement)",
+                "promise": "conforming_delaunay",
                 "complete": True,
             },
         )
