@@ -4,7 +4,8 @@ Owns: the ``fuzz`` subcommand, the campaign loop, the isolated worker, the exact
 properties checked per target, and the findings written to ``--out``
 (default ``corpus/regressions/``).
 
-How a campaign works. For each target (``delaunay3d``, ``delaunay2d``, ``mesh2d``, ``mesh3d``;
+How a campaign works. For each target (``delaunay3d``, ``delaunay2d``, ``mesh2d`` at 20.7 and
+``mesh2d-q30`` at 30 degrees, ``mesh3d``;
 a target whose library function is missing is skipped with a message), a Hypothesis test is
 built from the target's strategy and run programmatically with ``max_examples = --examples``,
 ``hypothesis.seed(--seed)`` and no example database, so a campaign is deterministic. Each
@@ -233,6 +234,47 @@ def call_engine(engine: str, plc: PLC, radius_edge: float | None, budget: float)
     return get_engine(engine).mesh(plc, Bounds(radius_edge=radius_edge), budget)
 
 
+FUZZ_MAX_STEINER = 200_000  # small fuzz inputs need far fewer; more means "does not terminate"
+
+
+def call_mesh2d(plc: PLC, radius_edge: float | None, budget: float) -> Any:
+    """Worker side: ``incremesh.mesh2d`` with a time and Steiner budget, as a harness Mesh.
+
+    Exact positions come from the documented definition of each segment vertex,
+    ``vertices[a] + s (vertices[b] - vertices[a])``. An incomplete run returns only its
+    vertices and ``info`` (complete, stop reason): converting a huge partial mesh would cost
+    more than the call."""
+    import incremesh
+
+    from harness.mesh import Mesh
+
+    kw: dict[str, Any] = {"time_limit": float(budget), "max_steiner": FUZZ_MAX_STEINER}
+    if radius_edge is not None:
+        kw["max_radius_edge"] = float(radius_edge)
+    if plc.holes is not None and len(plc.holes):
+        kw["holes"] = plc.holes
+    res = incremesh.mesh2d(plc.vertices, plc.segments, **kw)
+    V = np.asarray(res.vertices, dtype=np.float64)
+    info = {"complete": bool(res.complete), "stop_reason": str(res.stop_reason)}
+    if not res.complete:
+        return Mesh(vertices=V, cells=np.zeros((0, 3), dtype=np.int64), dim=2, info=info)
+    kind = np.asarray(res.vertex_kind)
+    ab = np.asarray(res.vertex_segment_ab)
+    sp = np.asarray(res.vertex_segment_s, dtype=np.float64)
+    exact_v: list[tuple[Fraction, ...]] = []
+    for i in range(len(V)):
+        if kind[i] == 1:
+            a, b = (tuple(Fraction(float(c)) for c in V[int(j)]) for j in ab[i])
+            t = Fraction(float(sp[i]))
+            exact_v.append(tuple(ai + t * (bi - ai) for ai, bi in zip(a, b)))
+        else:
+            exact_v.append(tuple(Fraction(float(c)) for c in V[i]))
+    return Mesh(vertices=V, cells=np.asarray(res.triangles, dtype=np.int64), dim=2,
+                edges=np.asarray(res.subsegments, dtype=np.int64).reshape(-1, 2),
+                edge_markers=np.asarray(res.subsegment_ids, dtype=np.int64).ravel(),
+                exact_vertices=exact_v, engine="incremesh", info=info)
+
+
 def probe_abort(dim: int, vertices: np.ndarray) -> np.ndarray:
     """Aborts (SIGABRT, like a failed C++ assertion) on inputs of more than 6 points."""
     if len(vertices) > 6:
@@ -376,7 +418,12 @@ def _run_checks(plc: PLC, mesh: Any, *, with_plc: bool) -> list[str]:
 
 
 def mesh_problems(plc: PLC, mesh: Any) -> list[str]:
-    """Exact properties of a mesher's output for ``plc`` (see module doc)."""
+    """Exact properties of a mesher's output for ``plc`` (see module doc). A run that stopped
+    on its budget (``complete`` False) is reported as such: termination is a property too."""
+    info = getattr(mesh, "info", {}) or {}
+    if info.get("complete") is False:  # the (possibly huge) partial mesh is not checked
+        return [(f"incomplete: stopped on {info.get('stop_reason') or 'its budget'} "
+                f"with {len(mesh.vertices)} vertices")]
     out = _run_checks(plc, mesh, with_plc=True)
     if plc.dim == 2 and getattr(mesh, "exact_vertices", None) is not None and not out:
         from harness.checks import exact
@@ -408,6 +455,7 @@ class Target:
     available: Callable[[], tuple[bool, str]]
     probe: bool = False
     description: str = ""
+    options: str = ""  # the manifest's options column for this target's findings
 
 
 def _lib(name: str) -> Callable[[], tuple[bool, str]]:
@@ -470,13 +518,17 @@ def _targets() -> dict[str, Target]:
         Target("delaunay2d", 2, _points(2), f"{me}:call_delaunay", pts_args,
                delaunay_problems, _lib("delaunay2d"),
                description="incremesh.delaunay2d on degenerate dyadic point sets"),
-        Target("mesh2d", 2, _pslg_inputs, f"{me}:call_engine",
-               lambda plc, t: ("incremesh", plc, math.sqrt(2.0), 0.8 * t),
-               mesh_problems, _engine("incremesh"),
+        Target("mesh2d", 2, _pslg_inputs, f"{me}:call_mesh2d",
+               lambda plc, t: (plc, math.sqrt(2.0), 0.5 * t),
+               mesh_problems, _lib("mesh2d"), options="-pq20.7",
                description="incremesh.mesh2d (20.7 degrees) on grid PSLGs and 2D families"),
+        Target("mesh2d-q30", 2, _pslg_inputs, f"{me}:call_mesh2d",
+               lambda plc, t: (plc, 1.0, 0.5 * t),
+               mesh_problems, _lib("mesh2d"), options="-pq30",
+               description="incremesh.mesh2d at 30 degrees (radius-edge 1): termination"),
         Target("mesh3d", 3, _plc3_inputs, f"{me}:call_engine",
-               lambda plc, t: ("incremesh3d", plc, 2.0, 0.8 * t),
-               mesh_problems, _engine("incremesh3d"),
+               lambda plc, t: ("incremesh3d", plc, 2.0, 0.4 * t),
+               mesh_problems, _engine("incremesh3d"), options="-pq2.0",
                description="incremesh 3D mesher on orthogonal polyhedra and 3D families"),
     ]
     for kind in ("abort", "segfault", "hang", "raise", "mixed", "wrong"):
@@ -536,6 +588,7 @@ class FindingRecord:
     dim: int
     seed: int
     examples: int
+    options: str = ""
     expected: str = "mesh"
 
 
@@ -697,7 +750,7 @@ def write_finding(target: Target, kind: str, plc: PLC, outcome: Outcome, problem
         target=target.name, kind=kind, error=outcome.error, traceback=outcome.traceback,
         exitcode=outcome.exitcode, problems=problems, input_file=inp.name,
         record_file=f"{stem}.json", n_vertices=plc.n_vertices, dim=plc.dim, seed=seed,
-        examples=examples,
+        examples=examples, options=target.options,
     )
     (out / rec.record_file).write_text(json.dumps(asdict(rec), indent=2) + "\n")
     write_regression_manifest(out)
@@ -714,7 +767,7 @@ def write_regression_manifest(out: Path) -> None:
             continue
         dim = int(rec.get("dim", 3))
         reason = f"fuzz {rec['target']} {rec['kind']}: {rec['error'] or '; '.join(rec['problems'])}"
-        opts = "-pq20.7" if dim == 2 else "-pq2.0"
+        opts = rec.get("options") or "-p"
         rows.append("\t".join([rec["input_file"], str(dim), opts, rec.get("expected", "mesh"),
                                reason.replace("\t", " ").replace("\n", " ")[:300]]))
     text = ["# Regressions found by harness fuzz (shrunk inputs); records in fuzz_*.json",

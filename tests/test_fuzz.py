@@ -242,4 +242,18 @@ def test_library_mesh2d_passes_on_the_annulus() -> None:
     with fuzz.IsolatedCaller(60) as caller:
         out = caller.call(target.func, *target.args(plc, 60))
     assert out.status == "ok", out.error
+    assert out.value.exact_vertices is not None
     assert fuzz.mesh_problems(plc, out.value) == []
+    # the same mesh judged against the square without its hole: the exact area differs
+    filled = families2d.square_annulus()
+    filled.holes = np.zeros((0, 2))
+    assert any("area" in p for p in fuzz.mesh_problems(filled, out.value))
+
+
+def test_incomplete_run_is_a_finding() -> None:
+    from harness.mesh import Mesh
+
+    partial = Mesh(vertices=np.zeros((5, 2)), cells=np.zeros((0, 3)), dim=2,
+                   info={"complete": False, "stop_reason": "max_steiner"})
+    assert fuzz.mesh_problems(PLC(dim=2, vertices=np.zeros((0, 2))), partial) == [
+        "incomplete: stopped on max_steiner with 5 vertices"]
