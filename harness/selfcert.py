@@ -74,6 +74,7 @@ class PredicateResult:
     seconds: float = 0.0
     families: list[FamilyResult] = field(default_factory=list)
     disagreements: list[Disagreement] = field(default_factory=list)
+    stats_problems: list[str] = field(default_factory=list)  # stats() miscounting calls
 
     @property
     def exact_rate(self) -> float | None:
@@ -90,10 +91,12 @@ class SelfcertResult:
     cases_per_predicate: int
     predicates: list[PredicateResult]
     seconds: float
+    library_version: str = "unknown"
 
     @property
     def ok(self) -> bool:
-        return all(p.agree == p.cases for p in self.predicates)
+        """Every case agrees with the oracle and stats() counted every call exactly once."""
+        return all(p.agree == p.cases and not p.stats_problems for p in self.predicates)
 
     def to_json(self) -> dict[str, Any]:
         preds = []
@@ -107,6 +110,7 @@ class SelfcertResult:
         return {
             "schema": SCHEMA,
             "ok": self.ok,
+            "library_version": self.library_version,
             "seed": self.seed,
             "cases_per_predicate": self.cases_per_predicate,
             "seconds": self.seconds,
@@ -144,10 +148,17 @@ def certify_predicate(
             except Exception as exc:  # noqa: BLE001 - a raise on valid input is a disagreement
                 lib_signs.append(f"{type(exc).__name__}: {exc}")
         stats = lib.stats().get(predicate)
-        if stats is not None:
+        if stats is None:
+            res.stats_problems.append(f"stats() has no entry {predicate!r}")
+        else:
             fr.calls, fr.exact = int(stats["calls"]), int(stats["exact"])
             res.calls = (res.calls or 0) + fr.calls
             res.exact = (res.exact or 0) + fr.exact
+            if fr.calls != len(group) or not 0 <= fr.exact <= fr.calls:
+                res.stats_problems.append(
+                    f"family {name}: {len(group)} calls made, stats() says calls={fr.calls}"
+                    f" exact={fr.exact}"
+                )
         for case, got in zip(group, lib_signs):
             want = oracle_fn(*case)
             fr.cases += 1
@@ -166,11 +177,13 @@ def certify_predicate(
 
 
 def run_selfcert(cases: int = DEFAULT_CASES, seed: int = 0) -> SelfcertResult:
+    import incremesh
     import incremesh.predicates as lib
 
     t0 = time.perf_counter()
     preds = [certify_predicate(p, cases, seed, lib) for p in fams.PREDICATES]
-    return SelfcertResult(seed, cases, preds, time.perf_counter() - t0)
+    version = str(getattr(incremesh, "__version__", "unknown"))
+    return SelfcertResult(seed, cases, preds, time.perf_counter() - t0, version)
 
 
 def format_table(result: SelfcertResult, by_family: bool = False) -> str:
@@ -205,6 +218,8 @@ def format_table(result: SelfcertResult, by_family: bool = False) -> str:
                 f"DISAGREEMENT {d.predicate} [{d.family}] library={d.library} oracle={d.oracle}"
                 f" case={d.case}"
             )
+        for msg in p.stats_problems:
+            lines.append(f"STATS {p.predicate}: {msg}")
     lines.append("OK: library agrees with the exact oracle" if result.ok else "FAILED")
     return "\n".join(lines)
 

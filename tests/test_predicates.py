@@ -332,6 +332,18 @@ def test_selfcert_fails_a_broken_predicate() -> None:
     assert res.to_json()["ok"] is False
 
 
+def test_selfcert_fails_when_stats_miscount() -> None:
+    lib_ = _oracle_lib()
+    real_stats = lib_.stats
+    lib_.stats = lambda: {
+        p: {"calls": v["calls"] + (p == "orient3d"), "exact": v["exact"]}
+        for p, v in real_stats().items()
+    }
+    r = selfcert.certify_predicate("orient3d", 40, 0, lib_, convert=tuple)
+    assert r.agree == r.cases and r.stats_problems
+    assert not selfcert.SelfcertResult(0, 40, [r], 0.0).ok
+
+
 def test_selfcert_cli_exit_codes(monkeypatch: Any, capsys: Any) -> None:
     from harness.cli import main
 
