@@ -105,7 +105,15 @@ def _iter_records(
         for case, eng in tasks:
             yield make_record(case, eng, budget, check_budget)
         return
-    from dask.distributed import Client, LocalCluster, as_completed
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError as exc:
+        if ns.scheduler is not None:
+            raise SystemExit(f"harness run: --scheduler needs dask.distributed ({exc})") from exc
+        print(f"dask.distributed unavailable ({exc}); running serially in this process")
+        for case, eng in tasks:
+            yield make_record(case, eng, budget, check_budget)
+        return
 
     cluster = None
     if ns.scheduler is not None:

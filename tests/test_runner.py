@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 
 import pytest
 
@@ -91,4 +92,14 @@ def test_existing_scheduler_run(tmp_path):
     assert "_picture_png" not in rec  # shipped as bytes, written by the client
     if rec["status"] == "ok":
         assert os.path.exists(out / rec["picture"])
+    assert rc == _expected_rc(summary)
+
+
+def test_without_dask_runs_serially(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)
+    rc, _out, summary = _run(
+        tmp_path, "--workers", "2", "--cases", "square", "--engines", "triangle"
+    )
+    assert "running serially" in capsys.readouterr().out
+    assert validate_summary(summary) == []
     assert rc == _expected_rc(summary)
