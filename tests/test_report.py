@@ -252,3 +252,18 @@ def test_a_raising_check_costs_only_itself(monkeypatch):
     assert by["lfs"]["outcome"] == "error" and "lfs exploded" in by["lfs"]["message"]
     assert by["validity"]["outcome"] == "pass"
     assert len(res) == len(hc.CHECKS)
+
+
+def test_record_survives_a_malformed_mesh(monkeypatch):
+    """A mesh whose cells point past its vertices still gives a record (checks judge it)."""
+    from harness.compare import EngineRun
+    from harness.report import record
+    from harness.report.cases import default_cases
+
+    case = next(c for c in default_cases(quick=True) if c.name == "square")
+    bad = Mesh(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), np.array([[0, 1, 7]]), dim=2)
+    monkeypatch.setattr(record, "run_isolated", lambda *a: EngineRun("triangle", "ok", mesh=bad))
+    rec = record.make_record(case, "triangle", 10, 30)
+    assert rec["status"] == "ok" and rec["counts"]["cells"] == 1
+    assert rec["verdict"] in ("fail", "unchecked")
+    assert rec["verdict"] != "pass"

@@ -91,7 +91,11 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
                 for k, v in mesh.info.items()
                 if k not in ("time_s", "switches") and _jsonable(v)
             }
-            rec.update(mesh_metrics(mesh))
+            try:
+                rec.update(mesh_metrics(mesh))
+            except Exception as exc:  # noqa: BLE001 - a malformed mesh is the checks' verdict
+                rec["metrics_error"] = f"{type(exc).__name__}: {exc}"
+                rec["counts"] = {"vertices": len(mesh.vertices), "cells": len(mesh.cells)}
             cr = run_checks_isolated(
                 mesh,
                 case.plc,
