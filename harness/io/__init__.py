@@ -19,8 +19,8 @@ extension                  content                                             r
 .mesh                      Medit (Triangles, Quadrilaterals)                   meshio
 =========================  ==================================================  ==========
 
-Options for surfaces (OFF/STL/OBJ/PLY/Medit): ``merge_duplicates`` (weld exactly equal
-vertices, map in ``plc.info["vertex_map"]``), ``merge_coplanar`` (merge exactly coplanar
+Options: ``merge_duplicates`` (any format: weld exactly equal vertices, map old -> new in
+``plc.info["vertex_map"]``); for surfaces (OFF/STL/OBJ/PLY/Medit) ``merge_coplanar`` (merge exactly coplanar
 adjacent triangles into polygonal facets, see :mod:`harness.io.surface`). STL corners are
 always identified by exact coordinates, since the format has no shared vertices.
 
@@ -47,18 +47,16 @@ def read(path: str | Path, *, merge_duplicates: bool = False, merge_coplanar: bo
          fmt: str | None = None) -> PLC:
     """Read ``path`` into a PLC; ``fmt`` (an extension such as ``"off"``) overrides the name."""
     from harness.io import tetgen
-    from harness.io.surface import to_plc
+    from harness.io.surface import to_plc, weld_plc
 
     path = Path(path)
     ext = "." + fmt.lstrip(".").lower() if fmt else path.suffix.lower()
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such file")
-    if ext == ".poly":
-        return tetgen.read_poly(path)
-    if ext == ".smesh":
-        return tetgen.read_smesh(path)
-    if ext == ".node":
-        return tetgen.read_node(path)
+    tet = {".poly": tetgen.read_poly, ".smesh": tetgen.read_smesh, ".node": tetgen.read_node}
+    if ext in tet:
+        plc = tet[ext](path)
+        return weld_plc(plc) if merge_duplicates else plc
     if ext == ".off":
         from harness.io.off import read_off
 

@@ -19,7 +19,6 @@ makes a 3D :class:`harness.plc.PLC` with one facet per polygon, optionally
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 import numpy as np
 
@@ -42,7 +41,8 @@ class SurfaceData:
 
 def weld_exact(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Unique rows (bit-exact equality, -0.0 == 0.0) in first-occurrence order, and the map."""
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    pts = np.asarray(points, dtype=np.float64)
+    pts = pts.reshape(-1, pts.shape[-1] if pts.ndim == 2 else 3)
     if len(pts) == 0:
         return pts.copy(), np.zeros(0, dtype=np.int64)
     key = pts + 0.0  # turns -0.0 into +0.0 so equal coordinates weld
@@ -137,6 +137,9 @@ def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
         s2 = exact.orient2d_projected(pa, pb, pd, ax)
         if s1 * s2 < 0:  # opposite sides of the shared edge: a flat fold-free pair
             dsu.union(t0, t1)
+    from harness.validate import _to_ints  # integers = Fractions with a common denominator
+
+    iv = _to_ints(v)[0]
     comps: dict[int, list[int]] = {}
     for i in range(n):
         comps.setdefault(dsu.find(i), []).append(i)
@@ -144,7 +147,7 @@ def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
     groups: list[list[int]] = []
     for root in sorted(comps):
         members = comps[root]
-        merged = _component_facet(v, faces, members, axis.get(members[0]))
+        merged = _component_facet(v, iv, faces, members, axis.get(members[0]))
         if merged is None:
             for i in members:
                 facets.append(Facet(polygons=[faces[i]], marker=int(markers[i])))
@@ -156,7 +159,7 @@ def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
     return facets, groups
 
 
-def _component_facet(v: np.ndarray, faces: list[np.ndarray], members: list[int],
+def _component_facet(v: np.ndarray, iv: list, faces: list[np.ndarray], members: list[int],
                      ax: int | None) -> Facet | None:
     if len(members) == 1:
         return Facet(polygons=[faces[members[0]]])
@@ -191,12 +194,12 @@ def _component_facet(v: np.ndarray, faces: list[np.ndarray], members: list[int],
             a, b = adj[cur]
             prev, cur = cur, (b if a == prev else a)
         loops.append(loop)
-    areas = [abs(_area2(v, lp, ax)) for lp in loops]
+    areas = [abs(_area2(iv, lp, ax)) for lp in loops]
     outer = max(range(len(loops)), key=lambda k: (areas[k], -k))
     ordered = [loops[outer]] + [lp for k, lp in enumerate(loops) if k != outer]
     holes = []
     for lp in ordered[1:]:
-        hp = _point_inside(v, lp, ax)
+        hp = _point_inside(v, iv, lp, ax)
         if hp is None:
             return None
         holes.append(hp)
@@ -206,37 +209,37 @@ def _component_facet(v: np.ndarray, faces: list[np.ndarray], members: list[int],
     return Facet(polygons=polys, holes=np.asarray(holes, dtype=np.float64).reshape(-1, 3))
 
 
-def _proj(p: np.ndarray, ax: int) -> tuple[Fraction, Fraction]:
-    q = [Fraction(float(x)) for k, x in enumerate(p) if k != ax]
+def _proj(iv: list, i: int, ax: int) -> tuple[int, int]:
+    """Vertex i of the integer-scaled vertices, coordinate ``ax`` dropped."""
+    q = [x for k, x in enumerate(iv[i]) if k != ax]
     return q[0], q[1]
 
 
-def _area2(v: np.ndarray, loop: list[int], ax: int) -> Fraction:
-    pts = [_proj(v[i], ax) for i in loop]
-    s = Fraction(0)
+def _area2(iv: list, loop: list[int], ax: int) -> int:
+    pts = [_proj(iv, i, ax) for i in loop]
+    s = 0
     for k in range(len(pts)):
         (x0, y0), (x1, y1) = pts[k], pts[(k + 1) % len(pts)]
         s += x0 * y1 - x1 * y0
     return s
 
 
-def _o2(a: tuple[Fraction, Fraction], b: tuple[Fraction, Fraction],
-        c: tuple[Fraction, Fraction]) -> int:
+def _o2(a: tuple[int, int], b: tuple[int, int], c: tuple[int, int]) -> int:
     d = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
     return (d > 0) - (d < 0)
 
 
-def _point_inside(v: np.ndarray, loop: list[int], ax: int) -> list[float] | None:
+def _point_inside(v: np.ndarray, iv: list, loop: list[int], ax: int) -> list[float] | None:
     """A point strictly inside the simple polygon ``loop``: the centroid of an exact ear.
 
     An ear is a corner turning with the loop's orientation whose triangle contains no other
     loop vertex (closed test, exact); among ears the one of largest area is used, so the
     rounded centroid stays well inside. None if no ear exists (a non-simple loop).
     """
-    pts = [_proj(v[i], ax) for i in loop]
-    orient = 1 if _area2(v, loop, ax) > 0 else -1
+    pts = [_proj(iv, i, ax) for i in loop]
+    orient = 1 if _area2(iv, loop, ax) > 0 else -1
     m = len(pts)
-    best: tuple[Fraction, int] | None = None
+    best: tuple[int, int] | None = None
     for k in range(m):
         a, b, c = pts[k - 1], pts[k], pts[(k + 1) % m]
         if _o2(a, b, c) != orient:
@@ -259,3 +262,24 @@ def _point_inside(v: np.ndarray, loop: list[int], ax: int) -> list[float] | None
     k = best[1]
     i0, i1, i2 = loop[k - 1], loop[k], loop[(k + 1) % m]
     return [float(x) for x in (v[i0] + v[i1] + v[i2]) / 3.0]
+
+
+def weld_plc(plc: PLC) -> PLC:
+    """A copy of ``plc`` with exactly coincident vertices welded (first occurrence kept).
+
+    Segments, facet polygons, markers and attributes follow the map; the map old -> new is
+    ``info["vertex_map"]``. Elements that become degenerate are kept, for validation to report.
+    """
+    verts, vmap = weld_exact(plc.vertices)
+    keep = np.zeros(len(verts), dtype=np.int64)
+    keep[vmap[::-1]] = np.arange(len(vmap))[::-1]  # first original index of each new vertex
+    segs = vmap[plc.segments] if len(plc.segments) else plc.segments
+    facets = [Facet(polygons=[vmap[np.asarray(p, dtype=np.int64)] for p in f.polygons],
+                    holes=f.holes, marker=f.marker) for f in plc.facets]
+    vm = None if plc.vertex_markers is None else np.asarray(plc.vertex_markers)[keep]
+    va = None if plc.vertex_attributes is None else np.asarray(plc.vertex_attributes)[keep]
+    info = dict(plc.info)
+    info["vertex_map"] = vmap
+    return PLC(dim=plc.dim, vertices=verts, segments=segs, facets=facets, holes=plc.holes,
+               regions=plc.regions, vertex_markers=vm, segment_markers=plc.segment_markers,
+               name=plc.name, vertex_attributes=va, info=info)
