@@ -34,6 +34,7 @@ isolation turns each misbehaviour into a finding rather than the end of the camp
 from __future__ import annotations
 
 import argparse
+import functools
 import hashlib
 import importlib
 import json
@@ -623,6 +624,11 @@ def signature(kind: str, problems: list[str]) -> str:
     return kind + ": " + re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", first)[:200]
 
 
+def _judge_with(judge: Callable[[PLC, IsolatedCaller], tuple[str, Outcome, list[str]]],
+                caller: IsolatedCaller, plc: PLC) -> tuple[str, Outcome, list[str]]:
+    return judge(plc, caller)
+
+
 class _Round:
     """The state of one Hypothesis run of a campaign; ``body`` is the test Hypothesis drives.
 
@@ -702,7 +708,7 @@ def run_campaign(target: Target, *, examples: int = 100, seed: int = 0,
             if budget <= 0:
                 break
             state = _Round(target, cache, known, shrink_budget,
-                           lambda plc, c=caller: judge(plc, c))
+                           functools.partial(_judge_with, judge, caller))
             phases = [Phase.explicit, Phase.generate] + ([Phase.shrink] if shrink else [])
             cfg = settings(max_examples=budget, deadline=None, database=None,
                            derandomize=False, phases=phases, verbosity=Verbosity.quiet,

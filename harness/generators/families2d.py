@@ -386,11 +386,11 @@ def catalogue() -> list[FamilyCase]:
         (2 * half65) ** 2, options=q,
         reason="16 cocircular points, one moved one ulp inside the circle"))
     for k in (2, 4):
-        cases.append(FamilyCase(f"square_grid_{k}", 2, lambda k=k: square_grid(k), Fraction(1),
+        cases.append(FamilyCase(f"square_grid_{k}", 2, functools.partial(square_grid, k), Fraction(1),
                                 options=q, reason=f"{k}x{k} grid: cocircular cells, regions"))
     for r2 in (25, 65, 325):
         half = Fraction(math.isqrt(r2) + 1, 16) * Fraction(5, 4)
-        cases.append(FamilyCase(f"cocircular_{r2}", 2, lambda r2=r2: cocircular_points(r2),
+        cases.append(FamilyCase(f"cocircular_{r2}", 2, functools.partial(cocircular_points, r2),
                                 (2 * half) ** 2, options=q,
                                 reason=f"{len(pythagorean_pairs(r2))} exactly cocircular points"))
     return cases
@@ -473,7 +473,7 @@ def pslg_domain_area(plc: PLC) -> Fraction:
                 ws = order[b]
                 e = (b, ws[(pos[b][a] - 1) % len(ws)])
             faces.append((cyc, shoelace(cyc), comp_of[u]))
-    outer = {}
+    outer: dict[int, tuple[list[Point2], Fraction]] = {}
     for cyc, area, comp in faces:
         if area <= 0 and (comp not in outer or area < outer[comp][1]):
             outer[comp] = (cyc, area)
@@ -489,7 +489,8 @@ def pslg_domain_area(plc: PLC) -> Fraction:
                 best = i
         if best is not None:
             parent[comp] = best
-    holes = [(Fraction(float(x)), Fraction(float(y))) for x, y in plc.holes]
+    holes = [(Fraction(float(x)), Fraction(float(y)))
+             for x, y in np.asarray(plc.holes).reshape(-1, 2)]
     total = Fraction(0)
     for i, (fc, fa, _) in enumerate(bounded):
         nested = [outer[c][0] for c, p in parent.items() if p == i]

@@ -22,6 +22,7 @@ z-coordinates are equal) or a vertical wall over one edge of the rounded polygon
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import defaultdict
 from collections.abc import Iterable, Sequence
@@ -417,17 +418,17 @@ def orthogonal_polyhedron(cells: Iterable[Cell], spacing: Number = 1,
     corners: set[Point3] = set()
     for loops, _ in raw:
         for lp in loops:
-            n = len(lp)
-            for i in range(n):
-                a, b, c = lp[i - 1], lp[i], lp[(i + 1) % n]
-                d1 = tuple(b[k] - a[k] for k in range(3))
-                d2 = tuple(c[k] - b[k] for k in range(3))
+            m = len(lp)
+            for i in range(m):
+                p0, p1, p2 = lp[i - 1], lp[i], lp[(i + 1) % m]
+                d1 = tuple(p1[k] - p0[k] for k in range(3))
+                d2 = tuple(p2[k] - p1[k] for k in range(3))
                 if _cross_nonzero(d1, d2):
-                    corners.add(b)
-    b = PLCBuilder()
+                    corners.add(p1)
+    builder = PLCBuilder()
     for loops, holes in raw:
-        b.facet([[p for p in lp if p in corners] for lp in loops], holes=holes)
-    return b.build(name)
+        builder.facet([[p for p in lp if p in corners] for lp in loops], holes=holes)
+    return builder.build(name)
 
 
 def _cross_nonzero(a: Sequence[Fraction], b: Sequence[Fraction]) -> bool:
@@ -671,6 +672,6 @@ def catalogue() -> list[FamilyCase]:
                    reason="corner (1,1,1) moved one ulp in x: the facet x = 1 is not planar"),
     ]
     for k in (2, 4):
-        cases.append(FamilyCase(f"cube_grid_{k}", 3, lambda k=k: cube_grid(k), F(1), options=q,
+        cases.append(FamilyCase(f"cube_grid_{k}", 3, functools.partial(cube_grid, k), F(1), options=q,
                                 reason=f"{k}^3 cubes sharing internal facets, one region each"))
     return cases

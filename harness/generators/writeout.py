@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -111,12 +112,13 @@ def write_plc_file(plc: PLC, path: str | Path) -> Path:
     IO package provides it, else the minimal writer of this module."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    writer: Callable[[PLC, Path], object] | None
     try:
-        from harness.io import write_plc
+        from harness.io import write_plc as writer
     except ImportError:
-        write_plc = None
-    if write_plc is not None:
-        write_plc(plc, path)
+        writer = None
+    if writer is not None:
+        writer(plc, path)
         return path
     ext = path.suffix.lower()
     text = {".poly": minimal_poly_text, ".smesh": minimal_smesh_text,
