@@ -16,11 +16,12 @@ import numpy as np
 
 
 def _best(fn, repeat: int) -> tuple[float, object]:
+    """Best CPU time (process_time: robust on a shared machine) over `repeat` runs."""
     best, out = float("inf"), None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         out = fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, time.process_time() - t)
     return best, out
 
 

@@ -1,7 +1,7 @@
 """Benchmark: incremesh.mesh2d against Triangle (PyPI `triangle`) in the same run (issue 4).
 
 Owns the 2D mesher's performance numbers: the unit square at minimum angle 30 degrees with
-maximum areas 1e-4, 1e-5, 1e-6, and Triangle's A.poly at 30 degrees. For each case: wall time
+maximum areas 1e-4, 1e-5, 1e-6, and Triangle's A.poly at 30 degrees. For each case: CPU time
 of both (best of --repeat runs), output vertex and triangle counts, and the ratios
 (ours / Triangle). Usage: ``python bench/bench_mesh2d.py [--areas 1e-4 1e-5 1e-6] [--repeat 1]``.
 """
@@ -27,11 +27,12 @@ def _read_poly(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _best(fn, repeat: int) -> tuple[float, object]:
+    """Best CPU time (process_time: robust on a shared machine) over `repeat` runs."""
     best, out = float("inf"), None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         out = fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, time.process_time() - t)
     return best, out
 
 

@@ -214,8 +214,8 @@ def test_unit_square_with_area_bound(angle: float) -> None:
 
 
 def test_checkers_fail_on_broken_meshes() -> None:
-    v = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
-    s = np.array([[0, 1], [1, 2], [2, 3], [3, 0]])
+    v = np.array([[0, 0], [1, 0.125], [1.25, 0.875], [0.375, 1.0625], [-0.25, 0.5]])  # irregular
+    s = np.array([[0, 1], [1, 2], [2, 3], [3, 4], [4, 0]])
     r = incremesh.mesh2d(v, s, min_angle=30, max_area=0.05)
     assert check_all(r, v, s, Q(1)) == []
     pos = exact_positions(r, v)

@@ -58,6 +58,49 @@ struct QEntry {
   }
 };
 
+// The queue of triangles to refine, worst first: buckets by powers of two of
+// (radius-edge ratio^2 / bound^2), FIFO inside a bucket (like Triangle's bad-triangle queue).
+// O(1) push and pop; stale entries are dropped at pop time by their generation counter.
+class BucketQueue {
+ public:
+  static constexpr int NB = 64;
+  void push(const QEntry& q, double bound2) {
+    int k = 0;
+    if (q.key > bound2) {
+      const int e = std::ilogb(q.key / bound2);
+      k = 1 + std::min(NB - 2, std::max(0, e));
+    }
+    b_[k].items.push_back(q);
+    if (k > top_) top_ = k;
+    ++size_;
+  }
+  bool empty() const { return size_ == 0; }
+  QEntry pop() {
+    while (b_[top_].head == b_[top_].items.size()) {
+      b_[top_].items.clear();
+      b_[top_].head = 0;
+      --top_;
+    }
+    Bucket& b = b_[top_];
+    const QEntry q = b.items[b.head++];
+    if (b.head > 4096 && 2 * b.head > b.items.size()) {
+      b.items.erase(b.items.begin(), b.items.begin() + static_cast<std::ptrdiff_t>(b.head));
+      b.head = 0;
+    }
+    --size_;
+    return q;
+  }
+
+ private:
+  struct Bucket {
+    std::vector<QEntry> items;
+    size_t head = 0;
+  };
+  Bucket b_[NB];
+  int top_ = 0;
+  size_t size_ = 0;
+};
+
 inline uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
   return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
@@ -121,7 +164,7 @@ class Mesher2D {
   std::unordered_map<uint64_t, int32_t> edge_sub_;
 
   std::deque<int32_t> force_q_;
-  std::priority_queue<QEntry> pq_;
+  BucketQueue pq_;
   std::vector<int32_t> label_;
   std::vector<uint32_t> stuck_gen_;  // gen+1 of a triangle that could not be refined
   std::vector<int32_t> flood_stack_;
@@ -546,7 +589,7 @@ bool Mesher2D::small_angle_excused(int t) const {
 void Mesher2D::push_if_bad(int t) {
   double key;
   if (bad(t, &key) == 0) return;
-  pq_.push({key, t, tri_.generation(t)});
+  pq_.push({key, t, tri_.generation(t)}, B2_);
   ++st_.queue_pushes;
 }
 
@@ -571,8 +614,7 @@ void Mesher2D::refine() {
     if (tri_.alive(t) && !tri_.is_ghost(t) && label_[t] >= 0) push_if_bad(t);
   while (!pq_.empty()) {
     if (over_budget()) return;
-    const QEntry q = pq_.top();
-    pq_.pop();
+    const QEntry q = pq_.pop();
     const int t = q.t;
     if (!tri_.alive(t) || tri_.generation(t) != q.gen || tri_.is_ghost(t) || label_[t] < 0 ||
         stuck_gen_[t] == q.gen + 1) {
@@ -629,7 +671,7 @@ void Mesher2D::refine() {
     if (static_cast<int>(stuck_gen_.size()) < tri_.capacity()) stuck_gen_.resize(tri_.capacity(), 0);
     if (tri_.alive(t) && tri_.generation(t) == q.gen && stuck_gen_[t] != q.gen + 1) {
       if (r == AddResult::Inserted) stuck_gen_[t] = q.gen + 1;  // survived its own circumcentre
-      else pq_.push(q);                                          // still there: try again later
+      else pq_.push(q, B2_);                                     // still there: try again later
     }
   }
 }
@@ -648,7 +690,7 @@ void Mesher2D::run(Mesh2DOutput* out) {
   segs_ = in_.segments;
   nseg_in_ = static_cast<int>(segs_.size() / 2);
   quality_ = opt_.max_radius_edge > 0;
-  B2_ = opt_.max_radius_edge * opt_.max_radius_edge;
+  B2_ = quality_ ? opt_.max_radius_edge * opt_.max_radius_edge : 1.0;
   ps_.reserve(nin_ * 4 + 16);
   for (int i = 0; i < nin_; ++i) ps_.add_input(&in_.xy[2 * i]);
   grow_vertex_arrays();
