@@ -2,6 +2,7 @@
 #include "delaunay/delaunay3d.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "delaunay/spatial_sort.hpp"
 #include "predicates/predicates.hpp"
@@ -71,6 +72,18 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
   run->tri_ = std::make_unique<Triangulation3D>(store);
   Triangulation3D& tri = *run->tri_;
   tri.reserve_vertices(n);
+  // Every coordinate difference is at most the bounding box's largest side; the computed
+  // side may have been rounded down, so take the next double up.
+  double side = 0;
+  for (int k = 0; k < 3; ++k) {
+    double lo = xyz[k], hi = xyz[k];
+    for (int64_t i = 1; i < n; ++i) {
+      lo = std::min(lo, xyz[3 * i + k]);
+      hi = std::max(hi, xyz[3 * i + k]);
+    }
+    side = std::max(side, hi - lo);
+  }
+  tri.set_static_filter_extent(std::nextafter(side, HUGE_VAL));
   tri.init(a, b, c, d);
 
   std::vector<int32_t> same_as;  // merge: store id of the inserted vertex at the same point

@@ -48,6 +48,10 @@ inline uint64_t edge_key(int32_t x, int32_t y) {
 
 Triangulation3D::Triangulation3D(const PointStore& points) : ps_(points) {}
 
+void Triangulation3D::set_static_filter_extent(double max_coordinate_difference) {
+  static_bounds_ = static_bounds_for_extent(max_coordinate_difference);
+}
+
 void Triangulation3D::reserve_vertices(int64_t n) {
   // About 6.7 tetrahedra per vertex for random points; reserve does not touch the pages,
   // so an over-estimate costs address space, not memory.
@@ -83,6 +87,21 @@ struct RawGeom {
   }
 };
 
+// RawGeom with the static filters (set_static_filter_extent): identical signs.
+struct StaticGeom {
+  const PointStore& ps;
+  const StaticBounds& sb;
+  int orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
+    return orient3d_static(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d));
+  }
+  int in_sphere(int32_t a, int32_t b, int32_t c, int32_t d, int32_t e) const {
+    return insphere_pos_static(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d), ps.coords(e));
+  }
+  int in_circle_coplanar(int32_t a, int32_t b, int32_t c, int32_t p) const {
+    return encroaches_triangle(ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(p));
+  }
+};
+
 struct StoreGeom {
   const PointStore& ps;
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const { return orient3d(ps, a, b, c, d); }
@@ -106,11 +125,13 @@ bool Triangulation3D::conflict_with(const Geom& g, int32_t t, int32_t v) const {
 }
 
 bool Triangulation3D::conflict(int32_t t, int32_t v) const {
+  if (all_input_ && static_bounds_.valid) return conflict_with(StaticGeom{ps_, static_bounds_}, t, v);
   if (all_input_) return conflict_with(RawGeom{ps_}, t, v);
   return conflict_with(StoreGeom{ps_}, t, v);
 }
 
 int Triangulation3D::orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
+  if (all_input_ && static_bounds_.valid) return StaticGeom{ps_, static_bounds_}.orient(a, b, c, d);
   if (all_input_) return RawGeom{ps_}.orient(a, b, c, d);
   return StoreGeom{ps_}.orient(a, b, c, d);
 }
@@ -252,6 +273,9 @@ int32_t Triangulation3D::locate_with(const Geom& g, int32_t v, int32_t hint) {
 }
 
 int32_t Triangulation3D::locate(int32_t v, int32_t hint) {
+  if (all_input_ && ps_.is_input(v) && static_bounds_.valid) {
+    return locate_with(StaticGeom{ps_, static_bounds_}, v, hint);
+  }
   if (all_input_ && ps_.is_input(v)) return locate_with(RawGeom{ps_}, v, hint);
   return locate_with(StoreGeom{ps_}, v, hint);
 }
@@ -336,6 +360,9 @@ InsertStatus Triangulation3D::find_cavity(int32_t v, int32_t hint, int32_t* dupl
   boundary_.clear();
   if (!initialized_) return InsertStatus::NotInitialized;
   if (all_input_ && !ps_.is_input(v)) all_input_ = false;
+  if (all_input_ && static_bounds_.valid) {
+    return find_cavity_with(StaticGeom{ps_, static_bounds_}, v, hint, duplicate_of);
+  }
   if (all_input_) return find_cavity_with(RawGeom{ps_}, v, hint, duplicate_of);
   return find_cavity_with(StoreGeom{ps_}, v, hint, duplicate_of);
 }
@@ -407,14 +434,14 @@ void Triangulation3D::commit(InsertResult* out) {
 void Triangulation3D::pair_new_faces() {
   constexpr int MAX_LOCAL = 64;
   const size_t nb = created_.size();
-  if (vert_stamp_.size() < static_cast<size_t>(ps_.size())) {
-    vert_stamp_.resize(static_cast<size_t>(ps_.size()), 0u);
+  if (vert_local_.size() < static_cast<size_t>(ps_.size())) {
     vert_local_.resize(static_cast<size_t>(ps_.size()), 0);
   }
   if (++vert_round_ == 0) {  // wrap-around: forget every old local id
-    std::fill(vert_stamp_.begin(), vert_stamp_.end(), 0u);
+    std::fill(vert_local_.begin(), vert_local_.end(), uint64_t{0});
     vert_round_ = 1;
   }
+  const uint64_t round = static_cast<uint64_t>(vert_round_) << 32;
   local_.resize(4 * nb);
   int32_t count = 1;  // local id 0 is the infinite vertex
   for (size_t b = 0; b < nb; ++b) {
@@ -425,12 +452,9 @@ void Triangulation3D::pair_new_faces() {
       if (i == created_f_[b]) {
         id = -1;  // the new point: not on the boundary
       } else if (w != INFINITE_VERTEX) {
-        const size_t ws = static_cast<size_t>(w);
-        if (vert_stamp_[ws] != vert_round_) {
-          vert_stamp_[ws] = vert_round_;
-          vert_local_[ws] = count++;
-        }
-        id = vert_local_[ws];
+        uint64_t& slot = vert_local_[static_cast<size_t>(w)];
+        if ((slot & ~uint64_t{0xFFFFFFFFu}) != round) slot = round | static_cast<uint32_t>(count++);
+        id = static_cast<int32_t>(slot & 0xFFFFFFFFu);
       }
       local_[4 * b + static_cast<size_t>(i)] = id;
     }
@@ -508,8 +532,7 @@ void Triangulation3D::finite_tets(int64_t* out) const {
 void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(tet_adj_);
   std::vector<uint32_t>().swap(tet_mark_);
-  std::vector<uint32_t>().swap(vert_stamp_);
-  std::vector<int32_t>().swap(vert_local_);
+  std::vector<uint64_t>().swap(vert_local_);
   initialized_ = false;
 }
 

@@ -102,6 +102,13 @@ class Triangulation3D {
   // Reserves storage for about n vertices (about 6.7 n tetrahedra for random points).
   void reserve_vertices(int64_t n);
 
+  // Promise that every coordinate difference between vertices this triangulation will ever
+  // see is at most max_coordinate_difference in magnitude (e.g. all points lie in a known box
+  // of that side). Input-point predicates then use the lead-in static filters of the
+  // predicate layer (same signs, fewer operations). A promise that does not hold would make
+  // signs wrong: callers pass a bound computed from all their points, rounded up.
+  void set_static_filter_extent(double max_coordinate_difference);
+
   // Starts with the single tetrahedron a, b, c, d (any orientation). Returns false if the
   // four points are coplanar (nothing is changed then).
   bool init(int32_t a, int32_t b, int32_t c, int32_t d);
@@ -174,6 +181,7 @@ class Triangulation3D {
   uint32_t next_stamp();
 
   const PointStore& ps_;
+  StaticBounds static_bounds_;  // valid once set_static_filter_extent was called
   bool all_input_ = true;  // every vertex so far is an input point: raw-coordinate predicates
   bool initialized_ = false;
 
@@ -198,8 +206,9 @@ class Triangulation3D {
   // pairing of the new faces through the directed edges they share (see pair_new_faces).
   std::vector<int32_t> created_;
   std::vector<int8_t> created_f_;
-  std::vector<uint32_t> vert_stamp_;  // per vertex: vert_round_ when it has a local id
-  std::vector<int32_t> vert_local_;   // per vertex: its local id on the cavity boundary
+  // Per vertex: (round << 32) | local id, valid when the round is vert_round_ (one array,
+  // so one memory access per boundary vertex).
+  std::vector<uint64_t> vert_local_;
   uint32_t vert_round_ = 0;
   std::vector<int32_t> local_;        // 4 per new tetrahedron: local ids of its vertices
   std::vector<int32_t> edge_table_;   // dense MAX_LOCAL x MAX_LOCAL directed-edge table
