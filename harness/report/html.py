@@ -28,6 +28,7 @@ COLORS = {
     "cgal-mesh2": "#2ca02c",
     "tetgen": "#9467bd",
     "cgal-mesh3": "#ff7f0e",
+    "cgal-conform2": "#17becf",
 }
 VERDICT_BG = {
     "pass": "#d8f3dc",
@@ -311,6 +312,34 @@ def _case_table(recs: list[dict[str, Any]], dim: int) -> str:
     return "<table>" + "".join(rows) + "</table>"
 
 
+def _engine_tally(recs: list[dict[str, Any]], engines: list[str]) -> str:
+    """One row per engine: verdict counts, cells meshed, median and total engine time."""
+    head = "".join(
+        f"<th>{h}</th>"
+        for h in ("engine", *VERDICT_BG, "cells (total)", "median time", "total time")
+    )
+    rows = [f"<h2>Engines at a glance</h2><table><tr>{head}</tr>"]
+    for e in engines:
+        rs = [r for r in recs if r["engine"] == e]
+        if not rs:
+            continue
+        times = [r["time_s"] for r in rs if r["time_s"] is not None]
+        cells = sum((r.get("counts") or {}).get("cells", 0) for r in rs)
+        counts = "".join(
+            f'<td class=num style="background:{VERDICT_BG[v] if n else "#fff"}">{n}</td>'
+            for v in VERDICT_BG
+            for n in [sum(1 for r in rs if r["verdict"] == v)]
+        )
+        med = _secs(float(np.median(times))) if times else "&ndash;"
+        tot = _secs(float(np.sum(times))) if times else "&ndash;"
+        rows.append(
+            f"<tr><td><b style='color:{_color(e)}'>{_e(e)}</b></td>{counts}"
+            f"<td class=num>{cells}</td><td class=num>{med}</td><td class=num>{tot}</td></tr>"
+        )
+    rows.append("</table>")
+    return "".join(rows)
+
+
 def write_html(summary: dict[str, Any], out_dir: str) -> str:
     """Write ``out_dir/index.html`` (and its plot PNGs under ``out_dir/plots``); return its path."""
     plots = os.path.join(out_dir, "plots")
@@ -355,6 +384,8 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
     parts.append(
         "</table><p class=muted>A failed check of a property an engine does not promise is shown as <i>not promised</i>, not as a failure.</p>"
     )
+    # per-engine tally
+    parts.append(_engine_tally(recs, engines))
     # overview
     parts.append(
         "<h2>Overview</h2><table><tr><th>case</th><th>dim</th>"
