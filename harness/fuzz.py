@@ -4,7 +4,8 @@ Owns: the ``fuzz`` subcommand, the campaign loop, the isolated worker, the exact
 properties checked per target, and the findings written to ``--out``
 (default ``corpus/regressions/``).
 
-How a campaign works. For each target (``delaunay3d``, ``delaunay2d``, ``mesh2d`` at 20.7 and
+How a campaign works. For each target (``delaunay3d``, ``delaunay2d``, ``in-plane`` (the
+Delaunay triangulation of coplanar 3D points in their plane), ``mesh2d`` at 20.7 and
 ``mesh2d-q30`` at 30 degrees, ``mesh3d``;
 a target whose library function is missing is skipped with a message), a Hypothesis test is
 built from the target's strategy and run programmatically with ``max_examples = --examples``,
@@ -400,6 +401,52 @@ def delaunay_problems(plc: PLC, cells: Any, *, use_checks: bool = True) -> list[
     return out
 
 
+def plane_triangulation_problems(plc: PLC, tris: Any) -> list[str]:
+    """Exact properties of a Delaunay triangulation of coplanar 3D points inside their plane:
+    consistent orientation, every point a vertex, the hull covered (checked in the projection
+    onto the coordinate plane most parallel to the points' plane, which keeps orientation
+    and incidence), and no point strictly inside any triangle's open diametral ball (in 3D)."""
+    from harness.checks import exact
+
+    tris = np.asarray(tris)
+    if tris.ndim != 2 or tris.shape[1] != 3 or len(tris) == 0:
+        return [f"output shape {tris.shape}, expected (m >= 1, 3)"]
+    if tris.min() < 0 or tris.max() >= plc.n_vertices:
+        return [f"vertex index out of range [0, {plc.n_vertices})"]
+    P = _exact_pts(plc.vertices)
+    normal = None
+    for i in range(2, len(P)):
+        n = exact.cross(exact.sub(P[1], P[0]), exact.sub(P[i], P[0]))
+        if n != (0, 0, 0):
+            normal = n
+            break
+    if normal is None:
+        return ["input points are collinear"]
+    axis = max(range(3), key=lambda k: abs(normal[k]))
+    flat = np.array([[float(c) for c in exact.project(p, axis)] for p in P])
+    # keep the plane's orientation: flip when the dropped axis sees the normal from below
+    sign = 1 if normal[axis] > 0 else -1
+    if axis == 1:
+        sign = -sign  # dropping y keeps (x, z), which is (z, x) reversed in the cyclic order
+    out = []
+    proj = tris if sign > 0 else tris[:, [0, 2, 1]]
+    out += delaunay_problems(PLC(dim=2, vertices=flat), proj, use_checks=False)
+    for t, (a, b, c) in enumerate(tris):
+        for p in range(plc.n_vertices):
+            if p not in (a, b, c) and exact.encroaches_triangle(P[a], P[b], P[c], P[p]) == 1:
+                out.append(f"point {p} strictly inside the diametral ball of triangle {t}")
+                return out
+    return out
+
+
+def call_in_plane(vertices: np.ndarray) -> np.ndarray:
+    """Worker side: ``incremesh.triangulate_in_plane(vertices)`` as an int64 array."""
+    import incremesh
+
+    return np.asarray(incremesh.triangulate_in_plane(np.ascontiguousarray(vertices)),
+                      dtype=np.int64)
+
+
 def _as_mesh(vertices: np.ndarray, cells: np.ndarray) -> Any:
     from harness.mesh import Mesh
 
@@ -489,6 +536,12 @@ def _points(dim: int) -> Callable[[], st.SearchStrategy[PLC]]:
     return strat
 
 
+def _coplanar() -> st.SearchStrategy[PLC]:
+    from harness.generators.strategies import coplanar_point_sets
+
+    return coplanar_point_sets()
+
+
 def _pslg_inputs() -> st.SearchStrategy[PLC]:
     from hypothesis import strategies as st
 
@@ -519,6 +572,9 @@ def _targets() -> dict[str, Target]:
         Target("delaunay2d", 2, _points(2), f"{me}:call_delaunay", pts_args,
                delaunay_problems, _lib("delaunay2d"),
                description="incremesh.delaunay2d on degenerate dyadic point sets"),
+        Target("in-plane", 3, _coplanar, f"{me}:call_in_plane", lambda plc, _t: (plc.vertices,),
+               plane_triangulation_problems, _lib("triangulate_in_plane"),
+               description="incremesh.triangulate_in_plane on coplanar (cocircular) 3D sets"),
         Target("mesh2d", 2, _pslg_inputs, f"{me}:call_mesh2d",
                lambda plc, t: (plc, math.sqrt(2.0), 0.5 * t),
                mesh_problems, _lib("mesh2d"), options="-pq20.7",

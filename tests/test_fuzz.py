@@ -257,3 +257,39 @@ def test_incomplete_run_is_a_finding() -> None:
                    info={"complete": False, "stop_reason": "max_steiner"})
     assert fuzz.mesh_problems(PLC(dim=2, vertices=np.zeros((0, 2))), partial) == [
         "incomplete: stopped on max_steiner with 5 vertices"]
+
+
+def _slanted(pts2: list[tuple[int, int]]) -> PLC:
+    """Integer (x, y) mapped to o + x u + y v on the slanted plane of u = (1,2,2), v = (2,1,-2)."""
+    u, v = (1, 2, 2), (2, 1, -2)
+    return PLC(dim=3, vertices=[[float(x * u[k] + y * v[k]) for k in range(3)] for x, y in pts2])
+
+
+def test_plane_triangulation_problems_good_and_broken() -> None:
+    # a kite: (0,0), (4,0), (4,1), (0,3) in plane coordinates; u and v are orthogonal with
+    # equal lengths, so in-plane circles are circles: (4,1) is inside the circle of the
+    # other three, and the Delaunay diagonal is 0-2
+    plc = _slanted([(0, 0), (4, 0), (4, 1), (0, 3)])
+    good = np.array([[0, 1, 2], [0, 2, 3]])
+    assert fuzz.plane_triangulation_problems(plc, good) == []
+    flipped = good.copy()
+    flipped[1] = flipped[1, [0, 2, 1]]
+    assert any("orientation" in p for p in fuzz.plane_triangulation_problems(plc, flipped))
+    other_diagonal = np.array([[0, 1, 3], [1, 2, 3]])
+    assert any("diametral ball" in p
+               for p in fuzz.plane_triangulation_problems(plc, other_diagonal))
+    assert any("hull" in p or "not vertices" in p
+               for p in fuzz.plane_triangulation_problems(plc, good[:1]))
+
+
+def test_library_in_plane_on_cocircular_slanted_points() -> None:
+    target = fuzz.TARGETS["in-plane"]
+    if not target.available()[0]:
+        pytest.skip(target.available()[1])
+    from harness.generators.families2d import pythagorean_pairs
+
+    plc = _slanted(pythagorean_pairs(25))  # 12 exactly cocircular points in a slanted plane
+    with fuzz.IsolatedCaller(30) as caller:
+        out = caller.call(target.func, *target.args(plc, 30))
+    assert out.status == "ok", out.error
+    assert fuzz.plane_triangulation_problems(plc, out.value) == []

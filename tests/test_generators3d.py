@@ -481,3 +481,12 @@ def test_point_sets_3d_distinct_dyadic_spanning(plc: PLC) -> None:
     assert dyadic_problems(plc, max_bits=1074) == []
     P = pts(plc)
     assert any(exact.orient3d(*q) != 0 for q in _quadruples(P, list(range(len(P)))))
+
+
+@given(strategies.coplanar_point_sets())
+def test_coplanar_point_sets_are_exactly_coplanar(plc: PLC) -> None:
+    P = pts(plc)
+    assert len(set(P)) == len(P)
+    n = normal(P, list(range(len(P))))
+    assert n is not None  # not all collinear
+    assert all(exact.dot(n, exact.sub(p, P[0])) == 0 for p in P)

@@ -244,3 +244,29 @@ def family_plcs(dim: int) -> st.SearchStrategy[PLC]:
     cat = families3d.catalogue() if dim == 3 else families2d.catalogue()
     ok = [c for c in cat if c.expected == "mesh"]
     return st.sampled_from(ok).map(lambda c: c.build())
+
+
+# --------------------------------------------------------------------------- coplanar sets
+
+# Pairs of orthogonal integer vectors of equal length: o + x u + y v maps the integer points
+# of a circle x^2 + y^2 = r2 to exactly cocircular points of a slanted plane in 3D.
+ORTHOGONAL_FRAMES = [
+    ((1, 0, 0), (0, 1, 0)),
+    ((1, 2, 2), (2, 1, -2)),
+    ((2, 3, 6), (3, -6, 2)),
+    ((1, 1, 0), (0, 0, 1)),  # not of equal length: a slanted plane, circles become ellipses
+]
+
+
+@st.composite
+def coplanar_point_sets(draw: st.DrawFn, max_size: int = 20) -> PLC:
+    """Distinct, exactly coplanar, not all collinear 3D points: ``o + x u + y v`` for integer
+    (x, y) (grid points, and with some probability the integer points of a circle), with an
+    integer frame (u, v) from :data:`ORTHOGONAL_FRAMES` scaled by a power of two."""
+    u, v = draw(st.sampled_from(ORTHOGONAL_FRAMES))
+    ipts = draw(integer_point_sets(2, max_size=max_size, grid=4))
+    scale = draw(st.sampled_from(SCALES[:4]))
+    o = draw(st.tuples(*[st.integers(-4, 4)] * 3))
+    verts = np.array([[float((o[k] + x * u[k] + y * v[k]) * scale) for k in range(3)]
+                      for x, y in ipts], dtype=np.float64)
+    return PLC(dim=3, vertices=verts, name="coplanar3d")
