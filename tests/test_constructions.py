@@ -79,12 +79,8 @@ def test_midpoint_of_any_segment_points_is_within_bound_and_on_the_segment(
     assert E.cross(E.sub(b, a), E.sub(E.to_exact(mid), a)) == (0, 0, 0)  # on the line, exactly
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="regression: segment_midpoint_param adds a 2^-1074 halving term when t0 + t1 == 0, "
-    "although halving 0 is exact (constructions.hpp promises err 0 when exact)",
-)
 def test_midpoint_of_zero_parameters_reports_zero_error() -> None:
+    # regression: the halving term was added for any sum below 2^-1021, even an exact 0
     a, b = (0.0, 0.0), (0.0, 1.0)
     s = incremesh.SegmentPoint(a, b, 0.0)
     mid, err = incremesh.segment_midpoint(s, s, return_error=True)
@@ -224,8 +220,6 @@ def test_circumcenter_3d_within_bound(a: tuple, b: tuple, c: tuple, d: tuple) ->
 def test_circumcenter_3d_of_cospherical_lattice_points(pts: list) -> None:
     centre = E.circumcenter3d(*pts)
     assume(centre is not None)
-    # tiny scales are refused today: see test_circumcenter_at_tiny_scales (xfail)
-    assume(max(abs(x) for p in pts for x in p) > 2.0**-200)
     x, err = incremesh.circumcenter(*pts, return_error=True)
     assert _within(x, centre, err)
 
@@ -284,12 +278,8 @@ def test_circumcenter_at_ordinary_and_large_scales(e: int) -> None:
     _check_scaled(e)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="regression: at coordinates below ~2^-250 the circumcentre bounds become vacuous "
-    "(3D at 2^-300: err ~ 1e40 * size) and below ~2^-400 the constructions raise 'flat', "
-    "although the simplices are well shaped and inside the accepted range",
-)
 @pytest.mark.parametrize("e", [-300, -600, -1000])
 def test_circumcenter_at_tiny_scales(e: int) -> None:
+    # regression: unscaled ErrF bounds became vacuous below ~2^-250 and the constructions
+    # refused simplices below ~2^-400 as 'flat'; they now run on power-of-two-rescaled points
     _check_scaled(e)

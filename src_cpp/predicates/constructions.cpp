@@ -1,6 +1,7 @@
 // constructions.cpp: Steiner point constructions with ErrF error bounds (constructions.hpp).
 #include "predicates/constructions.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "predicates/point_eval.hpp"
@@ -12,6 +13,34 @@ using detail::load_def;
 
 inline ErrF E(double x) { return ef_input(x); }
 inline double inflate(double e) { return e * (1.0 + 0x1p-40); }
+
+// Circumcentres are equivariant under scaling, and scaling by a power of two is exact, so
+// each construction runs on its points scaled by 2^k chosen to bring their spread near 1.
+// This keeps the ErrF bounds meaningful for tiny and huge simplices alike (unscaled, products
+// of differences near 2^-300 underflow and the absolute terms of the bound dominate).
+// k is also capped so that no scaled coordinate exceeds 2^900 (no overflow).
+int scale_exponent(const ErrF* const* pts, int n, int dim) {
+  double spread = 0.0, mag = 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < dim; ++i) {
+      spread = std::fmax(spread, std::fabs(pts[j][i].v - pts[0][i].v));
+      mag = std::fmax(mag, std::fabs(pts[j][i].v));
+    }
+  if (!(spread > 0.0) || !std::isfinite(spread) || !std::isfinite(mag)) return 0;
+  int k = -std::ilogb(spread);
+  k = std::min(k, 900 - std::ilogb(mag));
+  return k;
+}
+
+inline ErrF scaled(const ErrF& x, int k) {
+  // Exact for the value (no overflow by the cap above); the bound is rounded up by one
+  // subnormal unit in case the scaling of e underflows.
+  return {std::ldexp(x.v, k), std::ldexp(x.e, k) + (k < 0 ? 0x1p-1074 : 0.0)};
+}
+inline void scale_points(ErrF* const* pts, int n, int dim, int k) {
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < dim; ++i) pts[j][i] = scaled(pts[j][i], k);
+}
 
 // Circumcentre offset from a of triangle (a, b, c) in 3D, in ErrF.
 void tri_circumcenter_offset(const ErrF* A, const ErrF* B, const ErrF* C, ErrF* X) {
@@ -36,7 +65,8 @@ double segment_midpoint_param(double t0, double t1, double* err) {
   const double r = (t0 - av) + (t1 - bv);
   const double t = s * 0.5;
   // |t - (t0+t1)/2| = |s/2 - t + r/2| <= |s/2 - t| + |r|/2; the halving is exact for normal s.
-  const double halving = (std::fabs(s) < 0x1p-1021) ? 0x1p-1074 : 0.0;
+  // Doubling is exact, so t * 2 == s says the halving was exact.
+  const double halving = (t * 2.0 == s) ? 0.0 : 0x1p-1075;
   if (err) *err = std::fabs(r) * 0.5 + halving;
   return t;
 }
@@ -46,11 +76,14 @@ bool circumcenter_2d(const PointDef& a, const PointDef& b, const PointDef& c, do
   load_def(a, 2, A);
   load_def(b, 2, B);
   load_def(c, 2, C);
+  ErrF* const pts[3] = {A, B, C};
+  const int k = scale_exponent(pts, 3, 2);
+  scale_points(pts, 3, 2, k);
   const ErrF bx = B[0] - A[0], by = B[1] - A[1];
   const ErrF cx = C[0] - A[0], cy = C[1] - A[1];
   const ErrF b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
   const ErrF den = E(2.0) * (bx * cy - by * cx);
-  const ErrF X[2] = {A[0] + (cy * b2 - by * c2) / den, A[1] + (bx * c2 - cx * b2) / den};
+  const ErrF X[2] = {scaled(A[0] + (cy * b2 - by * c2) / den, -k), scaled(A[1] + (bx * c2 - cx * b2) / den, -k)};
   out[0] = X[0].v;
   out[1] = X[1].v;
   const double e = inflate(X[0].e + X[1].e);
@@ -65,6 +98,9 @@ bool circumcenter_3d(const PointDef& a, const PointDef& b, const PointDef& c, co
   load_def(b, 3, B);
   load_def(c, 3, C);
   load_def(d, 3, D);
+  ErrF* const pts[4] = {A, B, C, D};
+  const int k = scale_exponent(pts, 4, 3);
+  scale_points(pts, 4, 3, k);
   ErrF bv[3], cv[3], dv[3];
   for (int i = 0; i < 3; ++i) {
     bv[i] = B[i] - A[i];
@@ -87,7 +123,7 @@ bool circumcenter_3d(const PointDef& a, const PointDef& b, const PointDef& c, co
   double e = 0.0;
   bool ok = true;
   for (int i = 0; i < 3; ++i) {
-    const ErrF X = A[i] + (b2 * cd[i] + c2 * db[i] + d2 * bc[i]) / den;
+    const ErrF X = scaled(A[i] + (b2 * cd[i] + c2 * db[i] + d2 * bc[i]) / den, -k);
     out[i] = X.v;
     e += X.e;
     ok = ok && std::isfinite(X.v);
@@ -103,13 +139,18 @@ bool facet_circumcenter(const PointDef& a, const PointDef& b, const PointDef& c,
   load_def(a, 3, A);
   load_def(b, 3, B);
   load_def(c, 3, C);
+  ErrF O[3] = {E(o[0]), E(o[1]), E(o[2])}, Pp[3] = {E(p[0]), E(p[1]), E(p[2])}, Q[3] = {E(q[0]), E(q[1]), E(q[2])};
+  // (u, v) are invariant under a common scaling of the triangle and the frame.
+  ErrF* const pts[6] = {A, B, C, O, Pp, Q};
+  const int k = scale_exponent(pts, 6, 3);
+  scale_points(pts, 6, 3, k);
   tri_circumcenter_offset(A, B, C, X);
   // Position relative to the frame origin o: (a - o) + X.
   ErrF R[3], e1[3], e2[3];
   for (int i = 0; i < 3; ++i) {
-    R[i] = (A[i] - E(o[i])) + X[i];
-    e1[i] = E(p[i]) - E(o[i]);
-    e2[i] = E(q[i]) - E(o[i]);
+    R[i] = (A[i] - O[i]) + X[i];
+    e1[i] = Pp[i] - O[i];
+    e2[i] = Q[i] - O[i];
   }
   // Solve R = u e1 + v e2 in the coordinate plane most parallel to the face (drop the axis
   // of the largest normal component). The choice of axis only affects accuracy, never
@@ -132,7 +173,8 @@ bool facet_circumcenter(const PointDef& a, const PointDef& b, const PointDef& c,
     n1 += std::fabs(e1[k].v) + e1[k].e;
     n2 += std::fabs(e2[k].v) + e2[k].e;
   }
-  const double e = inflate(U.e * n1 + V.e * n2);
+  // n1, n2 are in scaled units: scale the distance bound back (rounded up for underflow).
+  const double e = std::ldexp(inflate(U.e * n1 + V.e * n2), -k) + (k > 0 ? 0x1p-1074 : 0.0);
   if (err) *err = e;
   return std::isfinite(e) && std::isfinite(*u) && std::isfinite(*v);
 }
