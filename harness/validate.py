@@ -30,7 +30,10 @@ intersections are meaningless between duplicated vertices):
    boundary of the intersection of two polygons is made of edge/facet contacts), except
    identical facets, caught in stage 2;
 5. with ``volume=True``: every facet-boundary edge is shared by an even number >= 2 of facets
-   (:class:`OpenBoundaryError` names the edge and its facet: a dangling facet).
+   (:class:`OpenBoundaryError` names the edge and its facet: a dangling facet). Domains cut
+   into several regions by internal facets (TetGen's example.poly) have edges with 3 facets;
+   ``multi_region=True`` then requires only >= 2 (no free edge). In 2D, every vertex must end
+   an even number of segments.
 
 Complexity. Stages 1-3 and 5 are O(n log n + total polygon size). Stage 4 first finds
 candidate pairs with a uniform-grid bounding-box prefilter (numpy; a box covering more than 512
@@ -538,7 +541,8 @@ def box_pairs(lo_a: np.ndarray, hi_a: np.ndarray, lo_b: np.ndarray, hi_b: np.nda
 
 
 def validate(plc: PLC, *, volume: bool = False, split_nonplanar: bool = False,
-             raise_errors: bool = True, angles: bool = True) -> ValidationReport:
+             raise_errors: bool = True, angles: bool = True,
+             multi_region: bool = False) -> ValidationReport:
     """Validate ``plc`` exactly; see the module docstring for the checks and their order."""
     col = _Collector(raise_errors)
     rep = ValidationReport(ok=False, plc=plc)
@@ -629,7 +633,7 @@ def validate(plc: PLC, *, volume: bool = False, split_nonplanar: bool = False,
         return rep
     # ---- stage 5: closed boundary
     if volume and plc.dim == 3:
-        _check_closed(plc, rep, col)
+        _check_closed(plc, col, multi_region)
     elif volume and plc.dim == 2:
         _check_closed_2d(plc, col)
     rep.errors = col.errors
@@ -938,7 +942,7 @@ def _intersections_3d(pts: list[IPoint], scale: int, v: np.ndarray, rep: Validat
                                       f"{tuple(round(c, 9) for c in approx)}"))
 
 
-def _check_closed(plc: PLC, rep: ValidationReport, col: _Collector) -> None:
+def _check_closed(plc: PLC, col: _Collector, multi_region: bool) -> None:
     count: dict[tuple[int, int], list[int]] = {}
     for f, fac in enumerate(plc.facets):
         for poly in fac.polygons:
@@ -950,10 +954,11 @@ def _check_closed(plc: PLC, rep: ValidationReport, col: _Collector) -> None:
                 count.setdefault((min(a, b), max(a, b)), []).append(f)
     for e in sorted(count):
         fs = count[e]
-        if len(fs) % 2:
+        if len(fs) < 2 or (len(fs) % 2 and not multi_region):
+            need = ">= 2" if multi_region else "an even number >= 2 of"
             col.add(OpenBoundaryError(f"edge {e} bounds {len(fs)} facet(s) {fs[:6]}: the "
-                                      f"boundary is not closed (a volume needs an even number "
-                                      f">= 2 of facets at every edge)"))
+                                      f"boundary is not closed (a volume needs {need} facets "
+                                      f"at every edge)"))
 
 
 def _check_closed_2d(plc: PLC, col: _Collector) -> None:
