@@ -152,3 +152,36 @@ def test_malformed_mesh_fails_validity_and_skips_the_rest() -> None:
     results = run_all(m)
     assert results[0].name == "validity" and not results[0].passed
     assert all(not x.applicable for x in results[1:] if x.name != "termination")
+
+
+def test_pinch_of_the_input_is_accepted_with_the_plc() -> None:
+    # two unit cubes sharing only the edge x = y = 1: the domain itself is pinched there
+    a = cube_grid(1)
+    off = np.array([1.0, 1.0, 0.0])
+    V = np.vstack([a.vertices, a.vertices + off])
+    C = np.vstack([a.cells, a.cells + 8])
+    # weld the shared edge's two vertices
+    keep = {}
+    for i, v in enumerate(V):
+        keep.setdefault(tuple(v), i)
+    remap = np.array([keep[tuple(v)] for v in V])
+    used = np.unique(remap)
+    new_id = {old: k for k, old in enumerate(used)}
+    mesh = Mesh(V[used], np.vectorize(new_id.get)(remap[C]))
+    p1, p2 = cube_plc(), cube_plc()
+    p2.vertices = p2.vertices + off
+    verts = np.vstack([p1.vertices, p2.vertices])
+    pk = {}
+    for i, v in enumerate(verts):
+        pk.setdefault(tuple(v), i)
+    pmap = np.array([pk[tuple(v)] for v in verts])
+    pused = np.unique(pmap)
+    pid = {old: k for k, old in enumerate(pused)}
+    facets = [Facet([np.array([pid[pmap[i]] for i in f.polygons[0]])]) for f in p1.facets]
+    facets += [Facet([np.array([pid[pmap[i + 8]] for i in f.polygons[0]])]) for f in p2.facets]
+    plc = PLC(dim=3, vertices=verts[pused], facets=facets)
+    assert not check_validity(mesh).passed  # without the input, a pinch is a defect
+    r = check_validity(mesh, plc)
+    assert r.passed, r.message
+    assert r.metrics["nonmanifold_boundary_ridges_on_input_features"] == 1
+    assert r.metrics["mesh_volume"] == 2

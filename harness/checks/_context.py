@@ -278,12 +278,14 @@ class CheckContext:
         return self._segment_cover
 
     def constraint_edges(self) -> set[tuple[int, int]]:
-        """Mesh edges lying on input edges (from the exact covering walks)."""
-        out = set()
-        for _, _, ch, _ in self.segment_covers().values():
-            for u, v in zip(ch[:-1], ch[1:]):
-                out.add((min(u, v), max(u, v)))
-        return out
+        """Mesh edges lying on input edges (from the exact covering walks; cached)."""
+        if "constraint_edges" not in self.cache:
+            out = set()
+            for _, _, ch, _ in self.segment_covers().values():
+                for u, v in zip(ch[:-1], ch[1:]):
+                    out.add((min(u, v), max(u, v)))
+            self.cache["constraint_edges"] = out
+        return self.cache["constraint_edges"]
 
     def facet_triangles(self) -> dict[int, dict[str, Any]]:
         """For each input facet: the mesh triangles (facet ids of the topology) lying on it.
@@ -293,23 +295,42 @@ class CheckContext:
         area covered (``area2``, frame units) for the coverage test.
         """
         if self._facet_tris is None:
+            from scipy.spatial import cKDTree
+
             topo = self.topology
             tris = topo.facets
             P = self.M.ints
             out: dict[int, dict[str, Any]] = {}
+            # candidates: vertices within the facet's bounding sphere widened by a margin far
+            # above the rounding of exact positions (2^-40 of the largest coordinate), then
+            # near its plane; exact tests decide among them
             margin = 2.0**-40 * max(self.maxabs, 1e-300)
+            tree = cKDTree(self.approx) if self.n else None
+            # vertex -> incident triangles (CSR)
+            flat = tris.ravel()
+            order = np.argsort(flat, kind="stable")
+            tri_of = order // 3
+            ptr = np.searchsorted(flat[order], np.arange(self.n + 1))
             for f in self.geom.facets:
                 gv = self.geom.approx[f.verts]
-                lo, hi = gv.min(0) - margin, gv.max(0) + margin
-                nrm = unit_vector(f.normal)
-                o = self.geom.approx[f.origin]
-                box = np.all((self.approx >= lo) & (self.approx <= hi), axis=1)
-                near = box & (np.abs((self.approx - o) @ nrm) <= margin * 4)
-                cand = np.nonzero(near)[0]
-                onp = np.zeros(self.n, dtype=bool)
+                c = (gv.min(0) + gv.max(0)) / 2
+                rad = float(np.linalg.norm(gv - c, axis=1).max())
+                cand = np.asarray(tree.query_ball_point(c, rad * (1 + 1e-9) + 2 * margin)
+                                  if tree is not None else [], dtype=np.int64)
                 if len(cand):
-                    onp[cand] = f.on_plane(P[cand], 1)
-                sel = np.nonzero(onp[tris].all(axis=1))[0] if len(tris) else np.zeros(0, np.int64)
+                    nrm = unit_vector(f.normal)
+                    o = self.geom.approx[f.origin]
+                    cand = cand[np.abs((self.approx[cand] - o) @ nrm) <= margin * 4]
+                if len(cand):
+                    cand = cand[f.on_plane(P[cand], 1)]
+                sel = np.zeros(0, np.int64)
+                if len(cand) and len(tris):
+                    st, ln = ptr[cand], ptr[cand + 1] - ptr[cand]
+                    pos = np.repeat(st - np.cumsum(ln) + ln, ln) + np.arange(int(ln.sum()))
+                    inc = np.unique(tri_of[pos])
+                    onp = np.zeros(self.n, dtype=bool)
+                    onp[cand] = True
+                    sel = inc[onp[tris[inc]].all(axis=1)]
                 inside = np.zeros(len(sel), dtype=bool)
                 if len(sel):
                     cen = P[tris[sel, 0]] + P[tris[sel, 1]] + P[tris[sel, 2]]
@@ -324,7 +345,7 @@ class CheckContext:
                     v = P[t[:, 2]] - a
                     ar = u[:, k0] * v[:, k1] - u[:, k1] * v[:, k0]
                     area2 = int(sum(abs(x) for x in ar.tolist()))
-                out[f.index] = {"triangles": sel, "area2": area2, "on_plane": onp}
+                out[f.index] = {"triangles": sel, "area2": area2, "on_plane_vertices": cand}
             self._facet_tris = out
         return self._facet_tris
 

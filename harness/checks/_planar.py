@@ -23,7 +23,7 @@ from functools import cmp_to_key
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .bulk import signs
+from .bulk import signs, to_float
 
 __all__ = ["DomainError", "PlanarRegion", "edge_chains", "split_edges_at_points"]
 
@@ -208,35 +208,64 @@ class PlanarRegion:
 
     # ----------------------------------------------------------------- point location
 
+    # Point location is exact; a float prefilter only selects the (point, edge) pairs that
+    # can matter: an edge whose y-range provably misses the point's y cannot be crossed by
+    # its horizontal ray, and a point provably off an edge's line or box is not on it. The
+    # floats are correctly rounded values of the exact numerators over one power-of-two
+    # scale; the margin, 1e-12 of the coordinates' magnitude, exceeds their rounding and the
+    # rounding of the products compared with it (a few units of 2^-53) by a wide factor.
+
     def _prepare_positive(self) -> None:
+        mag = max((abs(int(x)) for x in self.pts.ravel()), default=1)
+        shift = max(mag.bit_length() - 60, 0)
+        self._fscale = 1 << shift
+        self._fpts = to_float(self.pts, self._fscale) if len(self.pts) else np.zeros((0, 2))
+        self._fmag = float(np.abs(self._fpts).max()) if len(self._fpts) else 1.0
         self._pos_edges = []
         for ci in self.positive:
             hs = np.asarray(self.cycles[ci], dtype=np.int64)
-            self._pos_edges.append((self.pts[self.src[hs]], self.pts[self.dst[hs]]))
+            self._pos_edges.append((self.src[hs], self.dst[hs]))
 
-    @staticmethod
-    def _winding(q: np.ndarray, s: object, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    def _qfloats(self, q: np.ndarray, s: object) -> tuple[np.ndarray, float]:
+        qf = to_float(q, int(s) * self._fscale)
+        mag = max(self._fmag, float(np.abs(qf).max()) if len(qf) else 0.0, 1e-300)
+        return qf, 1e-12 * mag
+
+    def _winding(self, q: np.ndarray, s: object, qf: np.ndarray, m: float,
+                 ia: np.ndarray, ib: np.ndarray) -> np.ndarray:
         """Winding numbers of points q/s (object ints (k, 2), common scale s > 0) about the
-        closed chain of directed edges a->b (object ints (e, 2)); crossing rule, half-open."""
-        qx = q[:, 0:1]
-        qy = q[:, 1:2]
-        ax, ay = a[None, :, 0] * s, a[None, :, 1] * s
-        bx, by = b[None, :, 0] * s, b[None, :, 1] * s
+        closed chain of directed edges ia->ib (vertex ids); crossing rule, half-open."""
+        fa, fb = self._fpts[ia], self._fpts[ib]
+        lo = np.minimum(fa[:, 1], fb[:, 1]) - m
+        hi = np.maximum(fa[:, 1], fb[:, 1]) + m
+        pj, pe = np.nonzero((qf[:, 1:2] >= lo[None, :]) & (qf[:, 1:2] <= hi[None, :]))
+        w = np.zeros(len(q), dtype=np.int64)
+        if len(pj) == 0:
+            return w
+        qq = q[pj]
+        a = self.pts[ia[pe]] * s
+        b = self.pts[ib[pe]] * s
+        qx, qy = qq[:, 0], qq[:, 1]
+        ax, ay, bx, by = a[:, 0], a[:, 1], b[:, 0], b[:, 1]
         orient = signs((bx - ax) * (qy - ay) - (by - ay) * (qx - ax))
-        up = (ay <= qy) & (by > qy)
-        down = (by <= qy) & (ay > qy)
-        w = (up & (orient > 0)).astype(np.int64) - (down & (orient < 0)).astype(np.int64)
-        return w.sum(axis=1)
+        up = np.asarray((ay <= qy) & (by > qy), dtype=bool)
+        down = np.asarray((by <= qy) & (ay > qy), dtype=bool)
+        contrib = (up & (orient > 0)).astype(np.int64) - (down & (orient < 0)).astype(np.int64)
+        np.add.at(w, pj, contrib)
+        return w
 
     def _innermost(self, q: np.ndarray, s: object, exclude: set[int] | None = None) -> np.ndarray:
         """For each point (not on an edge), the innermost positive cycle containing it, or -1."""
         best = np.full(len(q), -1, dtype=np.int64)
         best_area: list[int | None] = [None] * len(q)
+        if len(q) == 0:
+            return best
+        qf, m = self._qfloats(q, s)
         for k, ci in enumerate(self.positive):
             if exclude and ci in exclude:
                 continue
-            a, b = self._pos_edges[k]
-            w = self._winding(q, s, a, b)
+            ia, ib = self._pos_edges[k]
+            w = self._winding(q, s, qf, m, ia, ib)
             for j in np.nonzero(w != 0)[0]:
                 ar = self.cycle_area2[ci]
                 if best_area[j] is None or ar < best_area[j]:
@@ -249,14 +278,32 @@ class PlanarRegion:
         return self.edge_hits(q, s).any(axis=1) if len(self.edges) else np.zeros(len(q), bool)
 
     def edge_hits(self, q: np.ndarray, s: object) -> np.ndarray:
-        """(k, e) mask: point j lies on closed edge i."""
-        a = self.pts[self.edges[:, 0]] * s
-        b = self.pts[self.edges[:, 1]] * s
-        qx, qy = q[:, 0:1], q[:, 1:2]
-        ax, ay, bx, by = a[None, :, 0], a[None, :, 1], b[None, :, 0], b[None, :, 1]
+        """(k, e) mask: point j lies on closed edge i (exact; floats only skip far pairs)."""
+        out = np.zeros((len(q), len(self.edges)), dtype=bool)
+        if len(q) == 0 or len(self.edges) == 0:
+            return out
+        qf, m = self._qfloats(q, s)
+        fa, fb = self._fpts[self.edges[:, 0]], self._fpts[self.edges[:, 1]]
+        lo = np.minimum(fa, fb) - m
+        hi = np.maximum(fa, fb) + m
+        inbox = ((qf[:, None, 0] >= lo[None, :, 0]) & (qf[:, None, 0] <= hi[None, :, 0])
+                 & (qf[:, None, 1] >= lo[None, :, 1]) & (qf[:, None, 1] <= hi[None, :, 1]))
+        cross = ((fb[None, :, 0] - fa[None, :, 0]) * (qf[:, None, 1] - fa[None, :, 1])
+                 - (fb[None, :, 1] - fa[None, :, 1]) * (qf[:, None, 0] - fa[None, :, 0]))
+        mag = max(self._fmag, float(np.abs(qf).max()), 1e-300)
+        near = inbox & (np.abs(cross) <= 1e-12 * mag * mag)
+        pj, pe = np.nonzero(near)
+        if len(pj) == 0:
+            return out
+        qq = q[pj]
+        a = self.pts[self.edges[pe, 0]] * s
+        b = self.pts[self.edges[pe, 1]] * s
+        qx, qy = qq[:, 0], qq[:, 1]
+        ax, ay, bx, by = a[:, 0], a[:, 1], b[:, 0], b[:, 1]
         col = ((bx - ax) * (qy - ay) - (by - ay) * (qx - ax)) == 0
         inx = ((qx - ax) * (qx - bx) <= 0) & ((qy - ay) * (qy - by) <= 0)
-        return np.asarray(col & inx, dtype=bool)
+        out[pj, pe] = np.asarray(col & inx, dtype=bool)
+        return out
 
     def contains(self, q: np.ndarray, s: object = 1, closed: bool = True) -> np.ndarray:
         """Mask: point q/s is in the region (closed: boundary points count)."""

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ._context import CheckContext, MeshFormatError, get_context
+from ._context import CheckContext, MeshFormatError, _unique_rows, get_context
 from .result import CheckResult
 
 NAME = "validity"
@@ -69,8 +69,8 @@ def check_validity(
         problems.append(f"{len(flat)} cells degenerate (zero {'area' if d == 2 else 'volume'})")
         witness["degenerate"] = _cell_witness(ctx, int(flat[0]))
     # duplicates
-    _, inv, cnt = np.unique(srt, axis=0, return_inverse=True, return_counts=True)
-    dup = np.nonzero(cnt[inv.ravel()] > 1)[0]
+    _, inv, cnt = _unique_rows(srt, ctx.n)
+    dup = np.nonzero(cnt[inv] > 1)[0]
     metrics["duplicated_cells"] = len(dup)
     if len(dup):
         problems.append(f"{len(dup)} cells share their vertex set with another cell")
@@ -160,7 +160,8 @@ def check_validity(
         if dom is None:
             metrics[f"domain_{what}_undefined"] = why
         elif dom != total:
-            problems.append(f"mesh {what} {float(total):.17g} != domain {what} {float(dom):.17g}")
+            problems.append(f"mesh {what} {float(total):.17g} != domain {what} {float(dom):.17g} "
+                            f"(exact difference {float(total - dom):.3g})")
             witness["measure"] = {"mesh": total, "domain": dom, "difference": total - dom}
     if problems:
         return CheckResult(NAME, False, message="; ".join(problems), witness=witness, metrics=metrics)
