@@ -545,17 +545,17 @@ def _coplanar() -> st.SearchStrategy[PLC]:
 def _pslg_inputs() -> st.SearchStrategy[PLC]:
     from hypothesis import strategies as st
 
-    from harness.generators.strategies import family_plcs, pslgs
+    from harness.generators.strategies import family_plcs, holed_pslgs, pslgs
 
-    return st.one_of(pslgs(boxed=True), family_plcs(2))
+    return st.one_of(pslgs(boxed=True), holed_pslgs(), family_plcs(2))
 
 
 def _plc3_inputs() -> st.SearchStrategy[PLC]:
     from hypothesis import strategies as st
 
-    from harness.generators.strategies import family_plcs, orthogonal_polyhedra
+    from harness.generators.strategies import family_plcs, orthogonal_polyhedra, prisms
 
-    return st.one_of(orthogonal_polyhedra(), family_plcs(3))
+    return st.one_of(orthogonal_polyhedra(), prisms(), family_plcs(3))
 
 
 def _always() -> tuple[bool, str]:

@@ -218,3 +218,23 @@ def test_point_sets_2d_distinct_and_spanning(plc: PLC) -> None:
     assert len(set(P)) == len(P)
     assert any(exact.orient2d(P[0], P[i], P[j]) != 0
                for i in range(len(P)) for j in range(i + 1, len(P)))
+
+
+@given(strategies.holed_pslgs())
+def test_holed_pslgs_valid_with_area_outer_minus_holes(plc: PLC) -> None:
+    assert pslg_problems(plc) == []
+    lo, hi = plc.vertices.min(axis=0), plc.vertices.max(axis=0)
+    box = Fraction(float(hi[0] - lo[0])) * Fraction(float(hi[1] - lo[1]))
+    # each hole is one loop of segments after the outer four; its shoelace area is negative
+    P = pts(plc)
+    loops_area = Fraction(0)
+    segs = [tuple(int(i) for i in s) for s in plc.segments[4:]]
+    start = 0
+    for k, (a, b) in enumerate(segs):
+        if b == segs[start][0]:  # loop closed
+            loops_area += f2.shoelace([P[s[0]] for s in segs[start:k + 1]])
+            start = k + 1
+    assert loops_area < 0 or len(plc.holes) == 0
+    assert f2.pslg_domain_area(plc) == box + loops_area
+    if validate is not None:
+        validate(plc)

@@ -17,6 +17,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from harness.checks import exact
 from harness.generators import families3d as f3
@@ -490,3 +491,18 @@ def test_coplanar_point_sets_are_exactly_coplanar(plc: PLC) -> None:
     n = normal(P, list(range(len(P))))
     assert n is not None  # not all collinear
     assert all(exact.dot(n, exact.sub(p, P[0])) == 0 for p in P)
+
+
+@settings(max_examples=30)
+@given(strategies.holed_polygons(), st.sampled_from([Fraction(1, 8), Fraction(3)]))
+def test_random_prisms_closed_with_exact_volume(poly: tuple, height: Fraction) -> None:
+    from harness.generators.families2d import shoelace
+
+    outer, holes, points = poly
+    plc = f3.prism(outer, holes, points, 0, height)
+    assert closed_problems(plc) == [] and planarity_problems(plc) == []
+    assert loop_problems(plc) == [] and hole_problems(plc) == []
+    area = shoelace(outer) + sum((shoelace(h) for h in holes), Fraction(0))
+    assert divergence_volume(plc) == height * area
+    if validate is not None:
+        validate(plc, volume=True)

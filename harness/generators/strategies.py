@@ -270,3 +270,59 @@ def coplanar_point_sets(draw: st.DrawFn, max_size: int = 20) -> PLC:
     verts = np.array([[float((o[k] + x * u[k] + y * v[k]) * scale) for k in range(3)]
                       for x, y in ipts], dtype=np.float64)
     return PLC(dim=3, vertices=verts, name="coplanar3d")
+
+
+# --------------------------------------------------------------------------- holes, prisms
+
+
+@st.composite
+def holed_polygons(draw: st.DrawFn) -> tuple[list, list[list], list]:
+    """(outer loop, hole loops, hole points): a rectangle with 0-2 holes that are
+    axis-parallel rectangles or rounded n-gons, strictly inside and disjoint (each hole lives
+    in its own half of the rectangle). Outer counterclockwise, holes clockwise."""
+    k = draw(st.integers(0, 3))
+    h = Fraction(1, 1 << k)
+    w = draw(st.integers(2, 6)) * h
+    ht = draw(st.integers(1, 3)) * h
+    outer = families2d.rectangle_loop(0, 0, w, ht)
+    n_holes = draw(st.integers(0, 2))
+    holes, points = [], []
+    for i in range(n_holes):
+        # hole i lives in the slot [i w/n, (i+1) w/n] x [0, ht], with a margin
+        x0, x1 = i * w / n_holes, (i + 1) * w / n_holes
+        cx, cy = (x0 + x1) / 2, ht / 2
+        room = min((x1 - x0) / 2, ht / 2)
+        if draw(st.booleans()):
+            fx = draw(st.sampled_from([Fraction(1, 4), Fraction(1, 2), Fraction(3, 4)]))
+            fy = draw(st.sampled_from([Fraction(1, 4), Fraction(1, 2), Fraction(3, 4)]))
+            hx, hy = room * fx, room * fy
+            loop = families2d.rectangle_loop(cx - hx, cy - hy, cx + hx, cy + hy)
+        else:
+            n = draw(st.integers(3, 12))
+            r = float(room) * draw(st.sampled_from([0.25, 0.5, 0.75]))
+            loop = families2d.ngon(n, (cx, cy), r, bits=16,
+                                   phase=draw(st.sampled_from([0.0, 0.1, 0.5])))
+        holes.append(loop[::-1])
+        points.append((cx, cy))
+    return outer, holes, points
+
+
+@st.composite
+def holed_pslgs(draw: st.DrawFn) -> PLC:
+    """A 2D domain with polygonal holes (hole points given), from :func:`holed_polygons`."""
+    outer, holes, points = draw(holed_polygons())
+    b = families2d.PSLGBuilder()
+    b.loop(outer)
+    for lp in holes:
+        b.loop(lp)
+    for p in points:
+        b.hole(p)
+    return b.build("holed_pslg")
+
+
+@st.composite
+def prisms(draw: st.DrawFn) -> PLC:
+    """The extrusion of :func:`holed_polygons` between z = 0 and a dyadic height."""
+    outer, holes, points = draw(holed_polygons())
+    height = draw(st.sampled_from([Fraction(1, 8), Fraction(1, 2), Fraction(1), Fraction(3)]))
+    return families3d.prism(outer, holes, points, 0, height, name="prism")
