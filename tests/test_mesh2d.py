@@ -321,3 +321,43 @@ def test_collinear_and_cocircular_degenerate_inputs() -> None:
 def test_bad_input_named(verts: list, segs: list, msg: str) -> None:
     with pytest.raises(ValueError, match=msg):
         incremesh.mesh2d(np.array(verts, dtype=np.float64), np.array(segs, dtype=np.int64).reshape(-1, 2))
+
+
+def _ring(n: int, r: float, start: int) -> tuple[list, list]:
+    pts = [[r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n)] for k in range(n)]
+    return pts, [[start + k, start + (k + 1) % n] for k in range(n)]
+
+
+@pytest.mark.parametrize("angle,b2", [(None, Q(2)), (30.0, Q(1))], ids=["20.7deg", "30deg"])
+def test_degenerate_families(angle: float | None, b2: Fraction) -> None:
+    cases = []
+    # square annulus (Figure 8's face)
+    v = [[0, 0], [4, 0], [4, 4], [0, 4], [1, 1], [3, 1], [3, 3], [1, 3]]
+    s = [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4]]
+    cases.append((v, s, [[2, 2]]))
+    # circular annulus: cocircular vertices on two rings (Pythagorean integer points, exact)
+    outer = [(x, y) for x in range(-25, 26) for y in range(-25, 26) if x * x + y * y == 625]
+    inner = [(x, y) for x in range(-5, 6) for y in range(-5, 6) if x * x + y * y == 25]
+    outer.sort(key=lambda p: math.atan2(p[1], p[0]))
+    inner.sort(key=lambda p: math.atan2(p[1], p[0]))
+    v = [list(p) for p in outer] + [list(p) for p in inner]
+    no, ni = len(outer), len(inner)
+    s = [[k, (k + 1) % no] for k in range(no)] + [[no + k, no + (k + 1) % ni] for k in range(ni)]
+    cases.append((v, s, [[0, 0]]))
+    # many collinear segments: a comb of parallel segments inside a box
+    v = [[0, 0], [8, 0], [8, 8], [0, 8]]
+    s = [[0, 1], [1, 2], [2, 3], [3, 0]]
+    for k in range(1, 8):
+        v += [[1, k], [7, k]]
+        s.append([len(v) - 2, len(v) - 1])
+    cases.append((v, s, None))
+    # cocircular points alone (convex hull kept)
+    v = [list(p) for p in outer]
+    cases.append((v, [], None))
+    for v, s, h in cases:
+        va = np.array(v, dtype=np.float64)
+        sa = np.array(s, dtype=np.int64).reshape(-1, 2)
+        r = incremesh.mesh2d(va, sa, holes=h, min_angle=angle, max_steiner=100000, time_limit=20)
+        assert r.complete, r.stop_reason
+        assert len(r.triangles) > 0
+        assert check_all(r, va, r.segments, b2) == []

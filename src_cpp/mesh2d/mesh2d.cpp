@@ -710,7 +710,8 @@ void Mesher2D::run(Mesh2DOutput* out) {
   }
   st_.input_vertices = nin_;
   insert_input_vertices();
-  if (opt_.convex_hull && !stopped_) add_hull_segments();
+  // -c, and always for a bare vertex set (as Triangle does): the hull edges become segments
+  if ((opt_.convex_hull || nseg_in_ == 0) && !stopped_) add_hull_segments();
   remark();
   if (!stopped_) refine();
   if (needs_remark_) remark();

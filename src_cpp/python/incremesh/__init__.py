@@ -25,6 +25,6 @@ __all__ = [
 ]
 
 # Kernels and meshers register below (one import per module).
-from .delaunay2d import delaunay2d, triangulate_in_plane  # noqa: E402
+from .delaunay2d import delaunay2d, triangulate_in_plane  # noqa: E402, F401
 from .delaunay3d import delaunay3d  # noqa: E402
-from .mesh2d import Mesh2DResult, mesh2d  # noqa: E402
+from .mesh2d import Mesh2DResult, mesh2d  # noqa: E402, F401

@@ -84,7 +84,8 @@ def mesh2d(
     seconds; running out is reported in ``complete`` / ``stop_reason``. Input angles below
     ``small_angle`` degrees are protected (triangles they force are reported in ``unrefined``).
     ``convex_hull=True`` (Triangle's ``-c``) makes every convex hull edge a segment (appended
-    to ``segments`` of the result); otherwise the exterior is eaten up to the segments.
+    to ``segments`` of the result; always so without segments); otherwise the exterior is
+    eaten up to the segments.
     Bad input raises ``ValueError`` naming the vertex, segment or seed.
     """
     v = np.asarray(vertices, dtype=np.float64)
