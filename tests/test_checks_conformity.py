@@ -125,3 +125,18 @@ def test_facet_window_not_respected_by_the_mesh_fails() -> None:
     r = check_conformity(m, p)
     assert not r.passed
     assert r.metrics["input_edges_not_covered"] >= 1
+
+
+def test_rounded_steiner_point_is_a_near_miss_not_a_gap() -> None:
+    # a slanted segment (0,0)-(1,3) split at its rounded midpoint-like point t = 1/3
+    V = np.array([[0.0, 0], [1, 0], [1, 3], [0, 3], [1 / 3, 1.0]])
+    p = PLC(dim=2, vertices=V[:4], segments=np.array([[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]]))
+    from harness.checks.samples import orient_cells
+
+    m = Mesh(V, orient_cells(V, [[0, 1, 4], [1, 2, 4], [0, 4, 3], [4, 2, 3]]))
+    r = check_conformity(m, p)
+    assert not r.passed  # (1/3, 1) rounded is not exactly on the segment
+    (w,) = r.witness["edges"]
+    assert w["input_vertices"] == [0, 2]
+    assert w["covered_up_to_rounding"]["max_relative_deviation"] < 1e-15
+    assert r.metrics["input_edges_covered_only_up_to_rounding"] == 1

@@ -121,3 +121,11 @@ def test_random_delaunay_passes_and_one_flip_fails(seed: int) -> None:
         assert not check_delaunay(broken).passed
         assert not check_constrained_delaunay(broken).passed
         return
+
+
+def test_chunks_and_stop_after() -> None:
+    bad = Mesh(KITE, orient_cells(KITE, [[0, 3, 1], [0, 1, 2]]))
+    r = check_delaunay(bad, chunk=1)
+    assert r.metrics["violations"] == 2 and not r.metrics["violations_is_lower_bound"]
+    r = check_delaunay(bad, chunk=1, stop_after=1)
+    assert not r.passed and r.metrics["violations"] == 1 and r.metrics["violations_is_lower_bound"]

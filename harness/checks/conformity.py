@@ -10,6 +10,10 @@ Owns: :func:`check_conformity`. All decisions exact (integer numerators):
   centroid exactly in its closed region, holes respected) cover its exact area. Given a valid
   mesh (see ``validity``) and covered edges, triangles cannot overlap or leave the facet, so
   equal exact areas mean the facet is exactly a union of mesh triangles.
+
+A diagnostic (floats, never a decision) tells rounded Steiner points from missing edges:
+a failed edge whose walk can be completed through vertices within 1e-9 |ab| of the line is
+reported as ``covered_up_to_rounding`` with its largest relative deviation.
 """
 
 from __future__ import annotations
@@ -18,11 +22,43 @@ from collections import Counter
 from fractions import Fraction
 from typing import Any
 
+import numpy as np
+
 from ._context import CheckContext, MeshFormatError, get_context
 from ._domain import DomainError
 from .result import CheckResult, not_applicable
 
 NAME = "conformity"
+NEAR_MISS_REL = 1e-9  # diagnostic only: "covered up to rounding" when deviations are this small
+
+
+def _float_walk(ctx: CheckContext, a: int, b: int, start: int) -> float | None:
+    """Diagnostic (floats, no decision): continue a failed walk from ``start`` to ``b``,
+    always taking the advancing neighbour nearest to the line ab; the largest perpendicular
+    deviation met, relative to |ab|, if b is reached with all of them below NEAR_MISS_REL,
+    else None. Tells rounded Steiner points (an engine's float output) from missing edges."""
+    V = ctx.approx
+    A, B = V[a], V[b]
+    d = B - A
+    L = float(np.linalg.norm(d))
+    if L == 0:
+        return None
+    u = d / L
+    cur, worst = start, 0.0
+    for _ in range(ctx.n):
+        if cur == b:
+            return worst
+        nb = ctx.topology.neighbours(cur)
+        w = V[nb] - A
+        t = w @ u
+        perp = np.linalg.norm(w - t[:, None] * u[None, :], axis=1) / L
+        ok = (t > float((V[cur] - A) @ u)) & (t <= L * (1 + NEAR_MISS_REL)) & (perp <= NEAR_MISS_REL)
+        if not ok.any():
+            return None
+        k = int(np.argmin(np.where(ok, perp, np.inf)))
+        worst = max(worst, float(perp[k]))
+        cur = int(nb[k])
+    return None
 
 
 def check_conformity(
@@ -40,17 +76,26 @@ def check_conformity(
     problems: list[str] = []
     witness: dict[str, Any] = {}
     bad_edges = []
+    near_miss = 0
     for k, (i, j, chain, why) in covers.items():
         if why:
-            bad_edges.append({"input_edge": k, "input_vertices": [i, j], "reason": why,
-                              "covered_chain": chain})
+            w: dict[str, Any] = {"input_edge": k, "input_vertices": [i, j], "reason": why,
+                                 "covered_chain": chain}
+            if chain:
+                dev = _float_walk(ctx, chain[0], int(ctx.plc_to_mesh[j]), chain[-1])
+                if dev is not None:
+                    near_miss += 1
+                    w["covered_up_to_rounding"] = {"max_relative_deviation": dev}
+            bad_edges.append(w)
     metrics: dict[str, Any] = {
         "input_edges": len(covers),
         "input_edges_not_covered": len(bad_edges),
+        "input_edges_covered_only_up_to_rounding": near_miss,
         "subsegments": sum(max(len(c) - 1, 0) for _, _, c, _ in covers.values()),
     }
     if bad_edges:
-        problems.append(f"{len(bad_edges)} input edges are not unions of mesh edges")
+        problems.append(f"{len(bad_edges)} input edges are not unions of mesh edges"
+                        + (f" ({near_miss} only by rounding)" if near_miss else ""))
         witness["edges"] = bad_edges[:max_witnesses]
     if ctx.dim == 3 and plc.facets:
         try:

@@ -145,8 +145,10 @@ def _witness(ctx: CheckContext, cell: int, q: int) -> dict[str, Any]:
 
 def check_delaunay(
     mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, max_witnesses: int = 5,
-    **_: Any,
+    stop_after: int | None = None, chunk: int = 50000, **_: Any,
 ) -> CheckResult:
+    """Conforming Delaunay. ``stop_after``: stop counting after that many violations (the
+    count is then a lower bound, flagged in the metrics); ``chunk``: cells per batch."""
     name = "delaunay"
     try:
         ctx = get_context(mesh, plc, ctx)
@@ -159,26 +161,39 @@ def check_delaunay(
     tree = cKDTree(approx)
     rq = _query_radius(centre, radius, rerr, approx, ctx.dim)
     live = np.nonzero(~flat)[0]
-    lists = tree.query_ball_point(centre[live], rq[live], return_sorted=False)
-    lens = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
-    cell_of = np.repeat(live, lens)
-    q = np.fromiter((i for x in lists for i in x), dtype=np.int64, count=int(lens.sum()))
-    own = (ctx.cells[cell_of] == q[:, None]).any(axis=1)
-    cell_of, q = cell_of[~own], q[~own]
-    s = _in_ball(ctx, ctx.cells[cell_of], q) if len(q) else np.zeros(0, np.int8)
-    bad = np.nonzero(s > 0)[0]
+    n_tests = n_on = n_bad = 0
+    bad_pairs: list[tuple[int, int]] = []
+    stopped = False
+    for lo in range(0, len(live), chunk):  # chunks bound the memory of the candidate pairs
+        part = live[lo : lo + chunk]
+        lists = tree.query_ball_point(centre[part], rq[part], return_sorted=False)
+        lens = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
+        cell_of = np.repeat(part, lens)
+        q = np.fromiter((i for x in lists for i in x), dtype=np.int64, count=int(lens.sum()))
+        own = (ctx.cells[cell_of] == q[:, None]).any(axis=1)
+        cell_of, q = cell_of[~own], q[~own]
+        s = _in_ball(ctx, ctx.cells[cell_of], q) if len(q) else np.zeros(0, np.int8)
+        n_tests += len(q)
+        n_on += int((s == 0).sum())
+        hit = np.nonzero(s > 0)[0]
+        n_bad += len(hit)
+        bad_pairs += [(int(cell_of[k]), int(q[k])) for k in hit[: max(0, max_witnesses - len(bad_pairs))]]
+        if stop_after is not None and n_bad >= stop_after:
+            stopped = lo + chunk < len(live)
+            break
     metrics = {
-        "cells": len(ctx.cells), "exact_tests": len(q),
-        "cospherical_vertices": int((s == 0).sum()), "violations": len(bad),
+        "cells": len(ctx.cells), "exact_tests": int(n_tests),
+        "cospherical_vertices": int(n_on), "violations": int(n_bad),
+        "violations_is_lower_bound": bool(stopped),
         "flat_cells": int(flat.sum()),
         "cells_with_exact_centre": int(np.count_nonzero(rerr == 4 * U * radius) - flat.sum()),
     }
     problems = []
     witness: dict[str, Any] = {}
-    if len(bad):
-        problems.append(f"{len(bad)} (cell, vertex) pairs with the vertex strictly inside the "
-                        "cell's circumball")
-        witness["violations"] = [_witness(ctx, int(cell_of[k]), int(q[k])) for k in bad[:max_witnesses]]
+    if n_bad:
+        problems.append(f"{n_bad}{'+' if stopped else ''} (cell, vertex) pairs with the vertex "
+                        "strictly inside the cell's circumball")
+        witness["violations"] = [_witness(ctx, c, v) for c, v in bad_pairs]
     if flat.any():
         problems.append(f"{int(flat.sum())} flat cells have no circumball")
         witness["flat"] = [{"cell": int(k), "cell_vertices": ctx.cells[k].tolist()}
@@ -186,7 +201,7 @@ def check_delaunay(
     if problems:
         return CheckResult(name, False, message="; ".join(problems), witness=witness, metrics=metrics)
     return CheckResult(name, True, message=f"{len(ctx.cells)} empty open circumballs "
-                       f"({len(q)} exact tests)", metrics=metrics)
+                       f"({n_tests} exact tests)", metrics=metrics)
 
 
 def _constraint_facets(ctx: CheckContext) -> tuple[np.ndarray, str]:
