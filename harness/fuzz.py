@@ -27,7 +27,9 @@ or plane), then :func:`harness.checks.run_all` (validity, Delaunay empty open ci
 Mesher targets: :func:`harness.checks.run_all` (validity, conformity, Delaunay) and, when the
 exact vertex positions are reported, the exact area equal to the PSLG's domain area.
 
-Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``, ``probe-raise``,
+Comparator targets (``cmp-triangle``, ``cmp-tetgen``) run another engine through
+:mod:`harness.compare` and judge it by the checks it promises: they exercise the checks on
+real meshes. Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``, ``probe-raise``,
 ``probe-mixed``, ``probe-wrong``) misbehave on purpose on some inputs; they exist to show (and test) that the
 isolation turns each misbehaviour into a finding rather than the end of the campaign.
 """
@@ -453,26 +455,31 @@ def _as_mesh(vertices: np.ndarray, cells: np.ndarray) -> Any:
     return Mesh(vertices=vertices, cells=cells)
 
 
-def _run_checks(plc: PLC, mesh: Any, *, with_plc: bool) -> list[str]:
+def _run_checks(plc: PLC, mesh: Any, *, with_plc: bool,
+                only: frozenset[str] | None = None) -> list[str]:
+    """:func:`harness.checks.run_all` restricted to the exact structural checks (and to
+    ``only``, the checks an engine promises); failures as messages."""
     try:
-        from harness.checks import run_all
+        from harness.checks import CHECKS, run_all
     except ImportError:
         return []
-    skip = ["quality", "lfs", "termination", "agreement"]
+    skip = {"quality", "lfs", "termination", "agreement"}
     if not with_plc:
-        skip.append("conformity")
-    results = run_all(mesh, plc if with_plc else None, skip=skip)
+        skip.add("conformity")
+    if only is not None:
+        skip |= set(CHECKS) - set(only)
+    results = run_all(mesh, plc if with_plc else None, skip=sorted(skip))
     return [f"{r.name}: {r.message}" for r in results if r.applicable and not r.passed]
 
 
-def mesh_problems(plc: PLC, mesh: Any) -> list[str]:
+def mesh_problems(plc: PLC, mesh: Any, checks: frozenset[str] | None = None) -> list[str]:
     """Exact properties of a mesher's output for ``plc`` (see module doc). A run that stopped
     on its budget (``complete`` False) is reported as such: termination is a property too."""
     info = getattr(mesh, "info", {}) or {}
     if info.get("complete") is False:  # the (possibly huge) partial mesh is not checked
         return [(f"incomplete: stopped on {info.get('stop_reason') or 'its budget'} "
                 f"with {len(mesh.vertices)} vertices")]
-    out = _run_checks(plc, mesh, with_plc=True)
+    out = _run_checks(plc, mesh, with_plc=True, only=checks)
     if plc.dim == 2 and getattr(mesh, "exact_vertices", None) is not None and not out:
         from harness.checks import exact
         from harness.generators.families2d import pslg_domain_area
@@ -501,7 +508,8 @@ class Target:
     args: Callable[[PLC, float], tuple[Any, ...]]
     check: Callable[[PLC, Any], list[str]]
     available: Callable[[], tuple[bool, str]]
-    probe: bool = False
+    probe: bool = False  # misbehaves on purpose; not in the default set
+    comparator: bool = False  # another engine through harness.compare; not in the default set
     description: str = ""
     options: str = ""  # the manifest's options column for this target's findings
 
@@ -558,6 +566,20 @@ def _plc3_inputs() -> st.SearchStrategy[PLC]:
     return st.one_of(orthogonal_polyhedra(), prisms(), family_plcs(3))
 
 
+def _engine_args(engine: str, radius_edge: float, plc: PLC, timeout: float
+                 ) -> tuple[Any, ...]:
+    return (engine, plc, radius_edge, 0.5 * timeout)
+
+
+def _promised(engine: str) -> frozenset[str] | None:
+    try:
+        from harness.compare import get_engine
+
+        return frozenset(get_engine(engine).promised)
+    except (ImportError, KeyError, AttributeError):
+        return None
+
+
 def _always() -> tuple[bool, str]:
     return True, ""
 
@@ -588,6 +610,15 @@ def _targets() -> dict[str, Target]:
                mesh_problems, _engine("incremesh3d"), options="-pq2.0",
                description="incremesh 3D mesher on orthogonal polyhedra and 3D families"),
     ]
+    for engine, dim, strat, re_bound in (("triangle", 2, _pslg_inputs, math.sqrt(2.0)),
+                                         ("tetgen", 3, _plc3_inputs, 2.0)):
+        ts.append(Target(f"cmp-{engine}", dim, strat, f"{me}:call_engine",
+                         functools.partial(_engine_args, engine, re_bound),
+                         functools.partial(mesh_problems, checks=_promised(engine)),
+                         _engine(engine), comparator=True, options="-pq20.7" if dim == 2
+                         else "-pq2.0",
+                         description=f"comparator {engine} (checks it promises, exactly): "
+                                     "exercises the checks on real meshes"))
     for kind in ("abort", "segfault", "hang", "raise", "mixed", "wrong"):
         ts.append(Target(f"probe-{kind}", 3, _points(3), f"{me}:probe_{kind}", pts_args,
                          lambda plc, cells: delaunay_problems(plc, cells, use_checks=False)
@@ -850,7 +881,8 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--out", default=str(DEFAULT_OUT),
                    help="folder for findings (corpus/regressions)")
     p.add_argument("--target", action="append", default=None, metavar="NAME",
-                   help=f"target to fuzz, repeatable (default: all library targets): {names}")
+                   help="target to fuzz, repeatable or comma-separated (default: the library "
+                        f"targets; probes and comparators only when named): {names}")
     p.add_argument("--timeout", type=float, default=20.0, help="seconds per call (20)")
     p.add_argument("--no-shrink", action="store_true", help="report findings unshrunk")
     p.add_argument("--shrink-budget", type=float, default=120.0,
@@ -866,7 +898,7 @@ def run(ns: argparse.Namespace) -> int:
             print(f"{t.name:16s} {'available' if ok else 'skipped: ' + why}  {t.description}")
         return 0
     names = []
-    for item in ns.target or [n for n, t in TARGETS.items() if not t.probe]:
+    for item in ns.target or [n for n, t in TARGETS.items() if not (t.probe or t.comparator)]:
         names += [s for s in item.split(",") if s]
     unknown = [n for n in names if n not in TARGETS]
     if unknown:

@@ -293,3 +293,11 @@ def test_library_in_plane_on_cocircular_slanted_points() -> None:
         out = caller.call(target.func, *target.args(plc, 30))
     assert out.status == "ok", out.error
     assert fuzz.plane_triangulation_problems(plc, out.value) == []
+
+
+def test_default_targets_are_the_library_ones(tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    defaults = [n for n, t in fuzz.TARGETS.items() if not (t.probe or t.comparator)]
+    assert set(defaults) == {"delaunay3d", "delaunay2d", "in-plane", "mesh2d", "mesh2d-q30",
+                             "mesh3d"}
+    assert all(fuzz.TARGETS[n].func.startswith("harness.fuzz:call_") for n in defaults)
