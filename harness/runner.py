@@ -65,6 +65,7 @@ def add_parser(subparsers: Any) -> None:
         "--quick", action="store_true", help="a small CI set (embedded quick cases, short budgets)"
     )
     p.add_argument("--no-embedded", action="store_true", help="only the corpus manifests' cases")
+    p.add_argument("--slow", action="store_true", help="include manifest rows tagged slow")
     p.add_argument("--cases", nargs="+", default=None, help="only cases with these names")
     p.set_defaults(func=run)
 
@@ -81,18 +82,20 @@ def _jsonify(o: Any) -> Any:
     return repr(o)
 
 
-def collect_cases(ns: argparse.Namespace) -> tuple[list[Case], list[str]]:
+def collect_cases(ns: argparse.Namespace) -> tuple[list[Case], list[str], list[str]]:
+    """(cases, manifests read, notes on manifest rows left out)."""
     cases: list[Case] = []
     manifests: list[str] = []
+    notes: list[str] = []
     corpus = ns.corpus if ns.corpus is not None else ("corpus" if os.path.isdir("corpus") else None)
     if corpus is not None and not ns.quick:
-        cases, manifests = corpus_cases(corpus)
+        cases, manifests, notes = corpus_cases(corpus, slow=ns.slow)
     if not ns.no_embedded:
         names = {c.name for c in cases}
         cases += [c for c in default_cases(quick=ns.quick) if c.name not in names]
     if ns.cases:
         cases = [c for c in cases if c.name in set(ns.cases)]
-    return cases, manifests
+    return cases, manifests, notes
 
 
 def _iter_records(
@@ -186,7 +189,9 @@ def run(ns: argparse.Namespace) -> int:
     check_budget = ns.check_budget if ns.check_budget is not None else 4.0 * budget
     out = ns.out
     os.makedirs(out, exist_ok=True)
-    cases, manifests = collect_cases(ns)
+    cases, manifests, notes = collect_cases(ns)
+    if notes:
+        print(f"{len(notes)} manifest rows left out (slow, or surfaces rather than domains)")
     described = [get_engine(e).describe() for e in engines]
     for d in described:
         print(
@@ -220,6 +225,7 @@ def run(ns: argparse.Namespace) -> int:
             "workers": ns.workers,
             "scheduler": ns.scheduler,
             "manifests": manifests,
+            "left_out": notes,
             "engines": described,
             "checks": {"available": chk_ok, "detail": chk_why},
             "host": {

@@ -158,7 +158,8 @@ def test_read_manifest_with_poly_file(tmp_path):
     (tmp_path / "MANIFEST.tsv").write_text(
         "file\tdim\toptions\texpected\treason\nsq.poly\t2\tq25 a0.05\tmeshes\tunit square\nmissing.poly\t2\t\tmeshes\t\n"
     )
-    cases = read_manifest(str(tmp_path / "MANIFEST.tsv"))
+    cases, notes = read_manifest(str(tmp_path / "MANIFEST.tsv"))
+    assert notes == []
     assert [c.name for c in cases] == ["sq", "missing"]
     sq, missing = cases
     if sq.load_status == "skipped":
@@ -267,3 +268,46 @@ def test_record_survives_a_malformed_mesh(monkeypatch):
     assert rec["status"] == "ok" and rec["counts"]["cells"] == 1
     assert rec["verdict"] in ("fail", "unchecked")
     assert rec["verdict"] != "pass"
+
+
+def test_validation_manifest_rows(tmp_path):
+    """Rows of an io/validation manifest: flags, sub-folder files, left-out rows, unique names."""
+    (tmp_path / "real").mkdir()
+    (tmp_path / "real" / "sq.poly").write_text(
+        "5 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n5 0 0\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 5\n0\n"
+    )
+    (tmp_path / "MANIFEST.tsv").write_text(
+        "file\tdim\toptions\texpected\treason\n"
+        "sq.poly\t2\t\terror:DuplicateVertexError\tvertex 5 repeats vertex 1\n"
+        "sq.poly\t2\tmerge_duplicates\tvalid\twelded\n"
+        "big.off\t3\tvolume,slow\tvalid\t\n"
+        "surf.off\t3\t\tvalid\ta surface\n"
+    )
+    cases, notes = read_manifest(str(tmp_path / "MANIFEST.tsv"))
+    assert [c.name for c in cases] == ["sq", "sq[merge_duplicates]"]
+    assert len(notes) == 2 and "slow" in notes[0] and "surface" in notes[1]
+    raw, welded = cases
+    if raw.load_status == "skipped":
+        pytest.skip(raw.load_error)
+    assert raw.plc is not None and raw.plc.n_vertices == 5
+    if raw.validation.startswith("unavailable"):
+        pytest.skip(raw.validation)
+    assert raw.validation.startswith("DuplicateVertexError")
+    assert welded.plc.n_vertices == 4 and welded.validation == "ok"
+    slow_cases, _ = read_manifest(str(tmp_path / "MANIFEST.tsv"), slow=True)
+    assert "big" in [c.name for c in slow_cases]
+
+
+def test_expected_outcomes():
+    from harness.report.cases import Case
+    from harness.report.record import _as_expected
+
+    c = Case(name="x", dim=2, bounds=Bounds(), source="t", expected="error:DuplicateVertexError")
+    assert _as_expected(c, "incremesh", "error", "error", "DuplicateVertexError: vertex 4") is True
+    assert _as_expected(c, "incremesh", "ok", "pass", "") is False
+    assert _as_expected(c, "triangle", "ok", "pass", "") is None  # a claim about us only
+    c.expected = "valid"
+    assert _as_expected(c, "triangle", "ok", "fail", "") is True
+    assert _as_expected(c, "triangle", "crash", "error", "signal 11") is False
+    c.expected = "TBD"
+    assert _as_expected(c, "incremesh", "ok", "pass", "") is None

@@ -38,6 +38,7 @@ class Case:
     load_error: str = ""  # why the input could not be loaded (then plc is None)
     load_status: str = ""  # "skipped" (reader unavailable) or "error" (reader raised)
     tags: list[str] = field(default_factory=list)
+    validation: str = ""  # "ok", the validator's named error, or why it did not run
 
     def to_json(self) -> dict[str, Any]:
         d: dict[str, Any] = {
@@ -48,6 +49,8 @@ class Case:
             "expected": self.expected,
             "reason": self.reason,
             "load_error": self.load_error,
+            "validation": self.validation,
+            "tags": list(self.tags),
         }
         if self.plc is not None:
             d["input"] = {
@@ -205,21 +208,69 @@ def parse_options(text: str, dim: int) -> Bounds:
     return Bounds(radius_edge=radius_edge, max_size=max_size)
 
 
-def _read_input(path: str) -> tuple[PLC | None, str, str]:
+# Manifest option words (the io/validation manifests use them instead of switches).
+READ_FLAGS = ("merge_duplicates", "merge_coplanar")  # passed to harness.io.read
+VALIDATE_FLAGS = ("volume", "split_nonplanar", "multi_region")  # passed to harness.validate
+TAG_FLAGS = ("slow",)  # excluded unless asked for
+
+
+def _is_flag(tok: str) -> bool:
+    """A bare option word (``merge_duplicates``, ``volume``), as opposed to a switch or key=value."""
+    return bool(re.fullmatch(r"[a-z][a-z_]{3,}", tok))
+
+
+def option_flags(text: str) -> list[str]:
+    """The bare words of an options column (``merge_duplicates,volume``); switches excluded."""
+    return [t for t in re.split(r"[\s,;]+", (text or "").strip()) if t and _is_flag(t)]
+
+
+def _read_input(path: str, flags: list[str]) -> tuple[PLC | None, str, str]:
     try:
         from harness.io import read
     except ImportError as exc:
         return None, "skipped", f"harness.io.read unavailable ({exc})"
     try:
-        return read(path), "", ""
+        return read(path, **{f: True for f in flags if f in READ_FLAGS}), "", ""
     except Exception as exc:  # noqa: BLE001 - a named reader error is the case's outcome
         return None, "error", f"{type(exc).__name__}: {exc}"
 
 
-def read_manifest(path: str) -> list[Case]:
-    """The cases listed in one ``MANIFEST.tsv`` (paths relative to the manifest's folder)."""
+def _validate(plc: PLC, flags: list[str]) -> str:
+    """ "ok", or the named error the exact validator raises on ``plc``, or why it did not run."""
+    try:
+        from harness.validate import validate
+    except ImportError as exc:
+        return f"unavailable: harness.validate ({exc})"
+    try:
+        validate(plc, **{f: True for f in flags if f in VALIDATE_FLAGS})
+    except Exception as exc:  # noqa: BLE001 - the named error is the outcome
+        return f"{type(exc).__name__}: {exc}"
+    return "ok"
+
+
+def _resolve(base: str, fname: str) -> str:
+    """The manifest's file, beside the manifest or in one of the corpus's sub-folders."""
+    for sub in ("", "real", "families", "regressions"):
+        p = os.path.join(base, sub, fname)
+        if os.path.isfile(p):
+            return p
+    return os.path.join(base, fname)
+
+
+def read_manifest(path: str, *, slow: bool = False) -> tuple[list[Case], list[str]]:
+    """The meshing cases listed in one ``MANIFEST.tsv``, and notes on the rows left out.
+
+    Paths are relative to the manifest's folder (or its ``real/``, ``families/``,
+    ``regressions/`` sub-folders). Rows tagged ``slow`` are left out unless ``slow``; 3D
+    surface rows of a validation manifest (options without ``volume``) are left out, since
+    they describe surfaces, not domains to mesh. A row's expected outcome ``valid`` or
+    ``mesh`` means it must mesh, ``error:Name`` that it must be refused with that error,
+    ``TBD`` that nothing is expected yet. Every input is checked by ``harness.validate``.
+    """
     base = os.path.dirname(os.path.abspath(path))
     cases: list[Case] = []
+    notes: list[str] = []
+    names: dict[str, int] = {}
     with open(path, newline="") as fh:
         rows = [r for r in fh if r.strip() and not r.lstrip().startswith("#")]
     for row in csv.DictReader(rows, delimiter="\t"):
@@ -230,34 +281,63 @@ def read_manifest(path: str) -> list[Case]:
             dim = int((row.get("dim") or "0").strip() or 0)
         except ValueError:
             dim = 0
-        full = os.path.join(base, fname)
-        plc, status, err = _read_input(full)
+        opts = (row.get("options") or "").strip()
+        flags = option_flags(opts)
+        if "slow" in flags and not slow:
+            notes.append(f"{fname} [{opts}]: slow (use --slow)")
+            continue
+        is_switches = any(t and not _is_flag(t) for t in re.split(r"[\s,;]+", opts))
+        if dim == 3 and not is_switches and "volume" not in flags:
+            notes.append(f"{fname} [{opts}]: a surface-validation row, not a domain to mesh")
+            continue
+        full = _resolve(base, fname)
+        if os.path.isfile(full):
+            plc, status, err = _read_input(full, flags)
+        else:  # listed but not shipped (e.g. not permissively licensed): nothing to judge
+            plc, status, err = None, "skipped", f"file not present: {os.path.relpath(full)}"
         if plc is not None:
             dim = plc.dim
-        name = os.path.splitext(os.path.basename(fname))[0]
-        cases.append(
-            Case(
-                name=name,
-                dim=dim,
-                bounds=parse_options(row.get("options") or "", dim or 2),
-                source=os.path.relpath(full),
-                expected=(row.get("expected") or "meshes").strip() or "meshes",
-                reason=(row.get("reason") or "").strip(),
-                plc=plc,
-                load_error=err,
-                load_status=status,
-            )
+        stem = os.path.splitext(os.path.basename(fname))[0]
+        extra = [f for f in flags if f not in ("volume",) + TAG_FLAGS]
+        name = stem + (f"[{','.join(extra)}]" if extra else "")
+        names[name] = names.get(name, 0) + 1
+        if names[name] > 1:
+            name += f"#{names[name]}"
+        case = Case(
+            name=name,
+            dim=dim,
+            bounds=parse_options(opts if is_switches else "", dim or 2),
+            source=os.path.relpath(full),
+            expected=(row.get("expected") or "meshes").strip() or "meshes",
+            reason=(row.get("reason") or "").strip(),
+            plc=plc,
+            load_error=err,
+            load_status=status,
+            tags=flags,
         )
-    return cases
+        if plc is not None:
+            case.validation = _validate(plc, flags)
+        cases.append(case)
+    return cases, notes
 
 
-def corpus_cases(corpus: str) -> tuple[list[Case], list[str]]:
-    """Cases of the manifests under ``corpus`` (its MANIFEST.tsv and families/MANIFEST.tsv)."""
+def corpus_cases(corpus: str, *, slow: bool = False) -> tuple[list[Case], list[str], list[str]]:
+    """Cases of the manifests under ``corpus`` (MANIFEST.tsv, families/, regressions/).
+
+    Returns (cases, manifest paths read, notes on rows left out).
+    """
     found = []
     cases: list[Case] = []
-    for rel in ("MANIFEST.tsv", os.path.join("families", "MANIFEST.tsv")):
+    notes: list[str] = []
+    for rel in (
+        "MANIFEST.tsv",
+        os.path.join("families", "MANIFEST.tsv"),
+        os.path.join("regressions", "MANIFEST.tsv"),
+    ):
         p = os.path.join(corpus, rel)
         if os.path.isfile(p):
             found.append(p)
-            cases += read_manifest(p)
-    return cases, found
+            cs, ns = read_manifest(p, slow=slow)
+            cases += cs
+            notes += ns
+    return cases, found, notes

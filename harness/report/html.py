@@ -384,6 +384,13 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
     parts.append(
         "</table><p class=muted>A failed check of a property an engine does not promise is shown as <i>not promised</i>, not as a failure.</p>"
     )
+    left = run.get("left_out") or []
+    if left:
+        parts.append(
+            f"<details><summary class=muted>{len(left)} manifest rows left out</summary><ul class=muted>"
+            + "".join(f"<li>{_e(x)}</li>" for x in left)
+            + "</ul></details>"
+        )
     # per-engine tally
     parts.append(_engine_tally(recs, engines))
     # overview
@@ -430,7 +437,7 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
         parts.append(
             f"<p class=muted>input: {_e(desc) or _e(c.get('load_error') or '-')} &middot; bounds: radius-edge "
             f"{_fmt(b['radius_edge'])} (min angle {_fmt(b['min_angle_deg'], 1)}&deg;), max {'area' if c['dim'] == 2 else 'volume'} "
-            f"{_fmt(b['max_size'])} &middot; expected: {_e(c['expected'])}{(' &mdash; ' + _e(c['reason'])) if c.get('reason') else ''}</p>"
+            f"{_fmt(b['max_size'])} &middot; exact validation: {_e(c.get('validation') or '-')[:200]} &middot; expected: {_e(c['expected'])}{(' &mdash; ' + _e(c['reason'])) if c.get('reason') else ''}</p>"
         )
         parts.append(_case_table(crs, c["dim"]))
         for r in crs:

@@ -36,17 +36,27 @@ def _verdict(status: str, checks: dict[str, Any]) -> str:
     return "unchecked" if checks["summary"].get("error") else "pass"
 
 
-def _as_expected(case: Case, status: str, verdict: str, message: str) -> bool | None:
+def _as_expected(case: Case, engine: str, status: str, verdict: str, message: str) -> bool | None:
+    """Whether this record's outcome is the one the case's manifest expects (None: no claim).
+
+    ``meshes``/``mesh``/``valid``/``ok``: the engine returned a mesh. ``passes``: and it passed
+    every promised check. ``error:Name``: the input must be refused with that named error --
+    a claim about our library only (third-party engines may accept what we reject), so other
+    engines get None. ``TBD`` or anything else: None.
+    """
     exp = case.expected.strip().lower()
     if status == "skipped":
         return None
-    if exp in ("meshes", "passes", "ok", "mesh"):
-        if exp == "passes":
-            return verdict == "pass"
+    if exp in ("meshes", "mesh", "valid", "ok"):
         return status == "ok"
-    # a named error is expected: the run must fail with that exception name
-    name = exp.split(":", 1)[-1].strip() if ":" in exp else exp
-    return status == "error" and name.lower() in message.lower()
+    if exp == "passes":
+        return verdict == "pass"
+    if exp.startswith("error"):
+        if not engine.startswith("incremesh"):
+            return None
+        name = exp.split(":", 1)[-1].strip()
+        return status == "error" and name.lower() in message.lower()
+    return None
 
 
 def make_record(case: Case, engine_name: str, budget: float, check_budget: float) -> dict[str, Any]:
@@ -148,7 +158,9 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
                 except Exception as exc:  # noqa: BLE001 - a picture failure is not a run failure
                     rec["picture_error"] = f"{type(exc).__name__}: {exc}"
     rec["verdict"] = _verdict(rec["status"], rec["checks"])
-    rec["as_expected"] = _as_expected(case, rec["status"], rec["verdict"], rec["message"])
+    rec["as_expected"] = _as_expected(
+        case, engine_name, rec["status"], rec["verdict"], rec["message"]
+    )
     return rec
 
 
