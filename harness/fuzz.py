@@ -4,34 +4,44 @@ Owns: the ``fuzz`` subcommand, the campaign loop, the isolated worker, the exact
 properties checked per target, and the findings written to ``--out``
 (default ``corpus/regressions/``).
 
-How a campaign works. For each target (``delaunay3d``, ``delaunay2d``, ``in-plane`` (the
-Delaunay triangulation of coplanar 3D points in their plane), ``mesh2d`` at 20.7 and
-``mesh2d-q30`` at 30 degrees, ``mesh3d``;
-a target whose library function is missing is skipped with a message), a Hypothesis test is
-built from the target's strategy and run programmatically with ``max_examples = --examples``,
-``hypothesis.seed(--seed)`` and no example database, so a campaign is deterministic. Each
-example is sent to a worker process (``multiprocessing`` with the *spawn* start method)
-which calls the library; the parent waits at most ``--timeout`` seconds. A worker that dies
-(segfault, abort) is a ``crash`` finding, one that does not answer in time is killed and is a
-``timeout`` finding, an exception raised by the library on a valid input is an ``error``
-finding, and an output that fails an exact property is a ``wrong`` finding. Each kind raises
-its own exception class, so Hypothesis shrinks each kind separately; the worker is restarted
-and the campaign goes on. The shrunk input of each finding is written as a ``.node`` (point
-sets) or ``.poly`` file with a JSON record (target, kind, error, traceback, exit code, input
-file, problems) and listed in ``OUT/MANIFEST.tsv`` with its expected outcome.
+Targets (``harness fuzz --list``): ``delaunay3d``, ``delaunay2d``, ``in-plane`` (Delaunay
+triangulation of coplanar 3D points inside their plane), ``mesh2d`` (20.7 degrees),
+``mesh2d-q30`` (30 degrees), ``mesh3d``. A target whose library function is missing is
+skipped with a message.
 
-Properties checked (exactly, with :mod:`harness.checks.exact`; never with ``incremesh``):
+How a campaign works. A Hypothesis test is built from the target's strategy and run
+programmatically (``max_examples = --examples``, ``hypothesis.seed(--seed)``, no example
+database: the same command gives the same campaign). Each example is sent to a worker process
+(``multiprocessing``, *spawn* start method) which calls the library; the parent waits at most
+``--timeout`` seconds for the call (starting the worker does not count). A worker that dies
+(segfault, abort) is a ``crash`` finding; one that does not answer in time is killed and is a
+``timeout`` finding; an exception raised by the library on a valid input is an ``error``
+finding; an output that fails an exact property (or a run that stopped on its budget) is a
+``wrong`` finding; a checker that raises is a ``check-error`` finding. Each kind raises its
+own exception class, so Hypothesis shrinks each separately (new calls during shrinking are
+bounded by ``--shrink-budget`` seconds); the worker is restarted and the campaign goes on.
+Hypothesis stops generating at the first failure, so a campaign runs in rounds: findings of
+earlier rounds count as known (same kind and message up to numbers) and the next round, with
+the next seed, looks for different ones. The shrunk input of each finding is written as a
+``.node`` (point sets) or ``.poly`` file with a JSON record (target, kind, error, traceback,
+exit code, input file, problems) and listed in ``OUT/MANIFEST.tsv`` with its expected outcome.
+
+Properties checked, exactly (:mod:`harness.checks.exact`, Fractions; never ``incremesh``):
 Delaunay targets: indices in range, every input point a vertex, every simplex positively
-oriented, the union is the convex hull (every boundary face has all points on its inner side
-or plane), then :func:`harness.checks.run_all` (validity, Delaunay empty open circumballs).
-Mesher targets: :func:`harness.checks.run_all` (validity, conformity, Delaunay) and, when the
-exact vertex positions are reported, the exact area equal to the PSLG's domain area.
+oriented, the union is the convex hull (all points on the inner side or the plane of every
+boundary face), then :func:`harness.checks.run_all` (validity; Delaunay: empty open
+circumballs). In-plane: the same structure in the projection onto the coordinate plane most
+parallel to the points' plane, and no point strictly inside a triangle's diametral ball in
+3D. Meshers: the run completed, :func:`harness.checks.run_all` (validity, conformity,
+Delaunay) and the exact area equal to the PSLG's domain area
+(:func:`harness.generators.families2d.pslg_domain_area`).
 
-Comparator targets (``cmp-triangle``, ``cmp-tetgen``) run another engine through
-:mod:`harness.compare` and judge it by the checks it promises: they exercise the checks on
-real meshes. Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``, ``probe-raise``,
-``probe-mixed``, ``probe-wrong``) misbehave on purpose on some inputs; they exist to show (and test) that the
-isolation turns each misbehaviour into a finding rather than the end of the campaign.
+Comparator targets (``cmp-triangle``, ``cmp-tetgen``; only when named) run another engine
+through :mod:`harness.compare` and judge it by the checks it promises, which exercises the
+checks on real meshes. Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``,
+``probe-raise``, ``probe-mixed``, ``probe-wrong``; only when named) misbehave on purpose on
+some inputs: they show, and the tests check, that the isolation turns each misbehaviour into
+a finding rather than the end of the campaign.
 """
 
 from __future__ import annotations
@@ -875,7 +885,8 @@ def add_parser(subparsers: Any) -> None:
     names = ", ".join(TARGETS)
     p = subparsers.add_parser(
         "fuzz", help="Hypothesis-driven fuzzing of the library, calls isolated in a worker",
-        description=__doc__.splitlines()[0] if __doc__ else None)
+        description="Hypothesis-driven fuzzing of the library; each call runs in an isolated "
+                    "worker, so a crash or hang is a finding with its shrunk input.")
     p.add_argument("--examples", type=int, default=100, help="examples per target (100)")
     p.add_argument("--seed", type=int, default=0, help="Hypothesis seed (0): deterministic")
     p.add_argument("--out", default=str(DEFAULT_OUT),
