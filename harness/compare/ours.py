@@ -131,7 +131,18 @@ class Ours2DEngine(Engine):
         }
         unref = _first_attr(res, "unrefined")
         if unref is not None:
-            info["unrefined_triangles"] = len(np.asarray(unref))
+            # Triangles the mesher left above a bound, and why (small input angle, budget...):
+            # the checks may exempt them, the report shows them.
+            ids = np.asarray(unref, dtype=np.int64).ravel()
+            why_raw = _first_attr(res, "unrefined_reason")
+            why = np.asarray([] if why_raw is None else why_raw, dtype=np.int64).ravel()
+            info["unrefined_triangles"] = len(ids)
+            info["unrefined"] = ids.tolist()
+            if len(why) == len(ids):
+                names = getattr(im, "UNREFINED_REASONS", None) or getattr(
+                    getattr(im, "mesh2d", None), "UNREFINED_REASONS", {}
+                )
+                info["unrefined_reason"] = [str(names.get(int(w), int(w))) for w in why]
         if stats is not None:
             try:
                 info["stats"] = {
