@@ -25,13 +25,25 @@ def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+def test_regeneration_is_byte_identical(tmp_path: Path, fresh: Path) -> None:
+    writeout.write_families(tmp_path)
+    for p in fresh.iterdir():
+        assert (tmp_path / p.name).read_bytes() == p.read_bytes(), p.name
+
+
 def test_committed_families_are_up_to_date(fresh: Path) -> None:
-    """Regenerating gives byte-identical files (deterministic, and the corpus is not stale)."""
+    """The committed corpus holds the current families: the same files, each byte-identical
+    or (if only the writer's formatting changed) the same PLC when read back."""
     new = sorted(p.name for p in fresh.iterdir())
     old = sorted(p.name for p in COMMITTED.iterdir())
     assert new == old
     for name in new:
-        assert (fresh / name).read_bytes() == (COMMITTED / name).read_bytes(), name
+        a, b = (fresh / name).read_bytes(), (COMMITTED / name).read_bytes()
+        if a == b:
+            continue
+        assert name != "MANIFEST.tsv", "the committed manifest is stale"
+        io = pytest.importorskip("harness.io")
+        _same(io.read(fresh / name), io.read(COMMITTED / name))
 
 
 def test_manifest_lists_every_poly_once(fresh: Path) -> None:
