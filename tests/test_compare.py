@@ -261,3 +261,39 @@ def test_hausdorff_zero_for_conforming_and_positive_when_moved():
     moved = Mesh(m.vertices * 1.05, m.cells, dim=3)
     h2 = hausdorff(moved, plc)
     assert h2["max"] > 0.04
+
+
+def test_ours_2d_adapter_rebuilds_exact_segment_points(monkeypatch):
+    """The adapter turns (a, b, s) into the exact point a + s (b - a), and keeps 'unrefined'."""
+    import types
+
+    from harness.compare.ours import Ours2DEngine
+    from harness.plc import PLC
+
+    third = 1.0 / 3.0  # not dyadic-exact as a coordinate of the rounded point
+    plc = PLC(dim=2, vertices=[(0, 0), (3, 1), (0, 1)], segments=[(0, 1), (1, 2), (2, 0)])
+    res = {
+        "vertices": np.array([[0, 0], [3, 1], [0, 1], [3 * third, third]]),
+        "triangles": np.array([[0, 3, 2], [3, 1, 2]]),
+        "vertex_segment": np.array([-1, -1, -1, 0]),
+        "vertex_segment_ab": np.array([[-1, -1], [-1, -1], [-1, -1], [0, 1]]),
+        "vertex_segment_s": np.array([0, 0, 0, third]),
+        "subsegments": np.array([[0, 3], [3, 1], [1, 2], [2, 0]]),
+        "subsegment_ids": np.array([0, 0, 1, 2]),
+        "unrefined": np.array([1]),
+        "unrefined_reason": np.array([1]),
+        "complete": True,
+        "stop_reason": "complete",
+        "stats": {"segment_vertices": 1},
+    }
+    fake = types.SimpleNamespace(
+        mesh2d=lambda *a, **k: res, UNREFINED_REASONS={1: "small_input_angle"}, __version__="t"
+    )
+    monkeypatch.setitem(sys.modules, "incremesh", fake)
+    m = Ours2DEngine().mesh(plc, Bounds(radius_edge=math.sqrt(2)), 10)
+    s = Fraction(third)
+    assert m.exact_vertices[3] == (3 * s, s)  # exactly on the segment from (0,0) to (3,1)
+    assert m.exact_vertices[1] == (Fraction(3), Fraction(1))
+    assert m.edge_markers.tolist() == [0, 0, 1, 2]
+    assert m.info["unrefined"] == [1] and m.info["unrefined_reason"] == ["small_input_angle"]
+    assert m.info["complete"] is True and m.info["stats"]["segment_vertices"] == 1
