@@ -30,13 +30,16 @@ def abort_here(n: int) -> int:
 # --------------------------------------------------------------------------- the worker
 
 
+HERE = f"{abort_here.__module__}:abort_here"  # importable in the worker (pytest's sys.path)
+
+
 def test_caller_survives_abort_segfault_hang_and_raise() -> None:
     with fuzz.IsolatedCaller(timeout=2.0) as caller:
-        ok = caller.call("test_fuzz:abort_here", 1)
+        ok = caller.call(HERE, 1)
         assert (ok.status, ok.value) == ("ok", 10)
-        crash = caller.call("test_fuzz:abort_here", 3)
+        crash = caller.call(HERE, 3)
         assert crash.status == "crash" and crash.exitcode == -6 and "SIGABRT" in crash.error
-        again = caller.call("test_fuzz:abort_here", 2)  # a fresh worker answers
+        again = caller.call(HERE, 2)  # a fresh worker answers
         assert (again.status, again.value) == ("ok", 20)
         seg = caller.call("harness.fuzz:probe_segfault", 3, np.zeros((7, 3)))
         assert seg.status == "crash" and "SIGSEGV" in seg.error
@@ -46,7 +49,7 @@ def test_caller_survives_abort_segfault_hang_and_raise() -> None:
         err = caller.call("harness.fuzz:probe_raise", 3, np.zeros((7, 3)))
         assert err.status == "error" and err.error.startswith("ArithmeticError")
         assert "probe_raise" in err.traceback
-        assert caller.call("test_fuzz:abort_here", 0).status == "ok"
+        assert caller.call(HERE, 0).status == "ok"
         assert caller.restarts == 4  # first start + after abort, segfault and hang
 
 
