@@ -361,3 +361,11 @@ def test_degenerate_families(angle: float | None, b2: Fraction) -> None:
         assert r.complete, r.stop_reason
         assert len(r.triangles) > 0
         assert check_all(r, va, r.segments, b2) == []
+
+
+@pytest.mark.parametrize("path", [p for p in POLYS if p.endswith(("A.poly", "face.poly", "ring.poly"))])
+def test_offcenters_pass_the_same_exact_checks(path: str) -> None:
+    v, s, h = read_poly(path)
+    r = incremesh.mesh2d(v, s, holes=h if len(h) else None, min_angle=30, offcenters=True, max_steiner=100000)
+    assert r.complete
+    assert check_all(r, v, r.segments, Q(1)) == []

@@ -138,6 +138,7 @@ class Mesher2D {
   int bad(int t, double* key) const;  // 0 good, 1 skinny, 2 too large
   bool small_angle_excused(int t) const;
   void push_if_bad(int t);
+  void offcenter(int t, double* cc) const;
   void refine();
   bool over_budget();
 
@@ -586,6 +587,34 @@ bool Mesher2D::small_angle_excused(int t) const {
   return false;
 }
 
+// Ungor's off-centre (as in Triangle's -q): on the bisector of the shortest edge pq, at the
+// height where the new triangle on pq just meets the angle bound (times 0.95), if that is nearer
+// to pq than the circumcentre. It lies between pq's midpoint and the circumcentre, so inside
+// t's circumcircle: t is always in the cavity.
+void Mesher2D::offcenter(int t, double* cc) const {
+  int v[3] = {tri_.vertex(t, 0), tri_.vertex(t, 1), tri_.vertex(t, 2)};
+  double best = -1;
+  const double *P = nullptr, *Qp = nullptr;
+  for (int i = 0; i < 3; ++i) {
+    const double* X = ps_.coords(v[i]);
+    const double* Y = ps_.coords(v[(i + 1) % 3]);
+    const double l = (Y[0] - X[0]) * (Y[0] - X[0]) + (Y[1] - X[1]) * (Y[1] - X[1]);
+    if (best < 0 || l < best) {
+      best = l;
+      P = X;
+      Qp = Y;
+    }
+  }
+  const double mx = 0.5 * (P[0] + Qp[0]), my = 0.5 * (P[1] + Qp[1]);
+  const double dx = cc[0] - mx, dy = cc[1] - my, dc = std::hypot(dx, dy);
+  const double alpha = std::asin(std::min(1.0, 1.0 / (2.0 * opt_.max_radius_edge)));
+  const double h = 0.95 * 0.5 * std::sqrt(best) / std::tan(0.5 * alpha);
+  if (dc > 0 && h < dc) {
+    cc[0] = mx + dx * (h / dc);
+    cc[1] = my + dy * (h / dc);
+  }
+}
+
 void Mesher2D::push_if_bad(int t) {
   double key;
   if (bad(t, &key) == 0) return;
@@ -632,6 +661,7 @@ void Mesher2D::refine() {
     const double d = 2.0 * (bx * cy - by * cx);
     const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
     double cc[2] = {A[0] + (cy * b2 - by * c2) / d, A[1] + (bx * c2 - cx * b2) / d};
+    if (opt_.offcenters && quality_) offcenter(t, cc);
     if (!(std::isfinite(cc[0]) && std::isfinite(cc[1])) || PointStore::check_value(cc[0]) != StoreStatus::Ok ||
         PointStore::check_value(cc[1]) != StoreStatus::Ok) {
       stuck_gen_[t] = q.gen + 1;

@@ -36,6 +36,7 @@ struct Mesh2DOptions {
   double time_limit = -1;                       // seconds; <= 0: none
   double small_angle_deg = 60.0;                // input angles below this are protected
   bool convex_hull = false;                     // -c: convex hull edges become segments
+  bool offcenters = false;                      // Ungor off-centres instead of circumcentres
 };
 
 struct Mesh2DInput {

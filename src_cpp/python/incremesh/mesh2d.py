@@ -73,6 +73,7 @@ def mesh2d(
     time_limit: float | None = None,
     small_angle: float = 60.0,
     convex_hull: bool = False,
+    offcenters: bool = False,
 ) -> Mesh2DResult:
     """Quality conforming Delaunay mesh of a planar straight-line graph.
 
@@ -85,7 +86,9 @@ def mesh2d(
     ``small_angle`` degrees are protected (triangles they force are reported in ``unrefined``).
     ``convex_hull=True`` (Triangle's ``-c``) makes every convex hull edge a segment (appended
     to ``segments`` of the result; always so without segments); otherwise the exterior is
-    eaten up to the segments.
+    eaten up to the segments. ``offcenters=True`` inserts Ungor's off-centres (Triangle's
+    default) instead of the paper's circumcentres (same exact checks; not fewer vertices on
+    the inputs measured so far).
     Bad input raises ``ValueError`` naming the vertex, segment or seed.
     """
     v = np.asarray(vertices, dtype=np.float64)
@@ -132,5 +135,6 @@ def mesh2d(
         time_limit=-1.0 if time_limit is None else float(time_limit),
         small_angle=float(small_angle),
         convex_hull=bool(convex_hull),
+        offcenters=bool(offcenters),
     )
     return Mesh2DResult(**d)
