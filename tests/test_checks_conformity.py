@@ -75,6 +75,8 @@ def test_vertex_one_ulp_off_its_face_fails() -> None:
     r = check_conformity(m, cube_plc())
     assert not r.passed
     assert [w["facet"] for w in r.witness["facets"]] == [1]  # facet 1 is x = 1
+    assert r.witness["facets"][0]["vertices_off_plane_by_rounding"] == 1
+    assert "by rounding" in r.message
 
 
 def test_vertex_one_ulp_off_a_segment_fails() -> None:

@@ -321,8 +321,10 @@ class CheckContext:
                     nrm = unit_vector(f.normal)
                     o = self.geom.approx[f.origin]
                     cand = cand[np.abs((self.approx[cand] - o) @ nrm) <= margin * 4]
+                n_near = len(cand)
                 if len(cand):
                     cand = cand[f.on_plane(P[cand], 1)]
+                n_near -= len(cand)  # within rounding of the plane but not exactly on it
                 sel = np.zeros(0, np.int64)
                 if len(cand) and len(tris):
                     st, ln = ptr[cand], ptr[cand + 1] - ptr[cand]
@@ -345,7 +347,8 @@ class CheckContext:
                     v = P[t[:, 2]] - a
                     ar = u[:, k0] * v[:, k1] - u[:, k1] * v[:, k0]
                     area2 = int(sum(abs(x) for x in ar.tolist()))
-                out[f.index] = {"triangles": sel, "area2": area2, "on_plane_vertices": cand}
+                out[f.index] = {"triangles": sel, "area2": area2, "on_plane_vertices": cand,
+                                "near_plane_vertices": n_near}
             self._facet_tris = out
         return self._facet_tris
 

@@ -13,7 +13,9 @@ Owns: :func:`check_conformity`. All decisions exact (integer numerators):
 
 A diagnostic (floats, never a decision) tells rounded Steiner points from missing edges:
 a failed edge whose walk can be completed through vertices within 1e-9 |ab| of the line is
-reported as ``covered_up_to_rounding`` with its largest relative deviation.
+reported as ``covered_up_to_rounding`` with its largest relative deviation; a failed facet
+reports how many mesh vertices lie within 2^-38 of the coordinates' magnitude of its plane
+without being exactly on it (``vertices_off_plane_by_rounding``).
 """
 
 from __future__ import annotations
@@ -120,13 +122,17 @@ def check_conformity(
                 ratio = Fraction(got, want) if want else None
                 bad_facets.append({
                     "facet": fi, "triangles_on_facet": len(info["triangles"]),
+                    "vertices_off_plane_by_rounding": int(info["near_plane_vertices"]),
                     "covered_fraction": ratio, "free_edges_inside_facet": free[:10],
                 })
         metrics["facets"] = len(ft)
         metrics["facet_triangles"] = total
         metrics["facets_not_covered"] = len(bad_facets)
         if bad_facets:
-            problems.append(f"{len(bad_facets)} input facets are not unions of mesh triangles")
+            rounding = sum(1 for b in bad_facets if b["vertices_off_plane_by_rounding"])
+            problems.append(f"{len(bad_facets)} input facets are not unions of mesh triangles"
+                            + (f" ({rounding} with vertices off the plane by rounding)"
+                               if rounding else ""))
             witness["facets"] = bad_facets[:max_witnesses]
     if problems:
         return CheckResult(NAME, False, message="; ".join(problems), witness=witness, metrics=metrics)
