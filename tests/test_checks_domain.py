@@ -8,10 +8,13 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from harness.checks import DomainError
+from harness.checks import DomainError, check_validity
 from harness.checks._context import CheckContext
 from harness.checks.samples import cube_grid, cube_plc, square_grid
+from harness.mesh import Mesh
 from harness.plc import PLC, Facet
 
 RING = [[0, 1], [1, 2], [2, 3], [3, 0]]
@@ -102,3 +105,25 @@ def test_facet_with_hole_area() -> None:
     assert proj == 12 and factor == 1
     # the window's hole makes the surface open: no volume
     assert g.volume()[0] is None
+
+
+@given(st.integers(1, 4), st.sets(st.tuples(st.integers(0, 3), st.integers(0, 3)), max_size=6))
+def test_grid_pslg_with_holed_cells(k: int, holed: set) -> None:
+    """The k x k grid of unit squares as a PSLG (every grid line a chain of segments) with hole
+    points in some cells: the domain's exact area is the number of remaining cells; the grid
+    mesh without the holed cells' triangles is valid against it, the full grid is not."""
+    holed = {(i, j) for i, j in holed if i < k and j < k}
+    idx = {(i, j): i * (k + 1) + j for i in range(k + 1) for j in range(k + 1)}
+    V = np.array([(i, j) for i in range(k + 1) for j in range(k + 1)], float)
+    S = [(idx[i, j], idx[i + 1, j]) for i in range(k) for j in range(k + 1)]
+    S += [(idx[i, j], idx[i, j + 1]) for i in range(k + 1) for j in range(k)]
+    holes = np.array([(i + 0.5, j + 0.5) for i, j in sorted(holed)], float).reshape(-1, 2)
+    plc = PLC(dim=2, vertices=V, segments=np.array(S), holes=holes)
+    full = square_grid(k, size=float(k))
+    ctx = CheckContext(full, plc)
+    assert ctx.geom.area() == k * k - len(holed)
+    # square_grid numbers its cells two per square, square (i, j) -> cells 2 (i k + j) + {0, 1}
+    keep = [c for c in range(2 * k * k) if ((c // 2) // k, (c // 2) % k) not in holed]
+    part = Mesh(full.vertices, full.cells[keep])
+    assert check_validity(part, plc, strict_manifold=False).passed == bool(keep)
+    assert check_validity(full, plc).passed == (not holed)

@@ -185,3 +185,10 @@ def test_pinch_of_the_input_is_accepted_with_the_plc() -> None:
     assert r.passed, r.message
     assert r.metrics["nonmanifold_boundary_ridges_on_input_features"] == 1
     assert r.metrics["mesh_volume"] == 2
+
+
+def test_ill_defined_domain_is_reported_not_raised() -> None:
+    p = square_plc()
+    p.holes = np.array([[0.5, 0.0]])  # on a segment
+    r = check_validity(square_grid(1), p)
+    assert r.passed and "hole point 0" in r.metrics["domain_area_undefined"]

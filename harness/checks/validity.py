@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ._context import CheckContext, MeshFormatError, _unique_rows, get_context
+from ._domain import DomainError
 from .result import CheckResult
 
 NAME = "validity"
@@ -151,9 +152,12 @@ def check_validity(
     metrics[f"mesh_{what}"] = total
     if plc is not None:
         if d == 2:
-            dom, why = ctx.geom.area(), ""
-            if dom == 0:
-                dom, why = None, "the PLC's segments enclose no area"
+            try:
+                dom, why = ctx.geom.area(), ""
+                if not ctx.geom.region2d.positive:
+                    dom, why = None, "the PLC's segments enclose no area"
+            except DomainError as exc:
+                dom, why = None, f"the PLC's domain is ill-defined: {exc}"
         else:
             dom, why = ctx.geom.volume()
         metrics[f"domain_{what}"] = dom
