@@ -174,8 +174,9 @@ def test_nearly_collinear_vertex_is_one_ulp_off() -> None:
 def test_square_grid_cells_and_regions() -> None:
     plc = f2.square_grid(4)
     assert plc.n_vertices == 25 and len(plc.segments) == 40 and len(plc.regions) == 16
-    with pytest.raises(ValueError, match="power of two"):
+    with pytest.raises(ValueError, match="not dyadic"):
         f2.square_grid(3)
+    assert f2.pslg_domain_area(f2.square_grid(3, size=3)) == 9
 
 
 # --------------------------------------------------------------------------- the checks fail

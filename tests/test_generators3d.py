@@ -316,9 +316,9 @@ def _quadruples(P: list[Vec], ids: list[int]):  # type: ignore[no-untyped-def]
                     yield (P[ids[i]], P[ids[j]], P[ids[k]], P[ids[m]])
 
 
-@pytest.mark.parametrize("k", [1, 2, 4])
+@pytest.mark.parametrize("k", [1, 2, 3, 4])
 def test_cube_grid_shares_internal_facets(k: int) -> None:
-    plc = f3.cube_grid(k)
+    plc = f3.cube_grid(k, size=k if k == 3 else 1)
     assert len(plc.facets) == 3 * k * k * (k + 1)
     keys = [frozenset(int(i) for i in f.polygons[0]) for f in plc.facets]
     assert len(set(keys)) == len(keys)  # each square once: shared, not duplicated
@@ -343,7 +343,7 @@ def test_cube_grid_shares_internal_facets(k: int) -> None:
         if vs[0][axis] == 0:
             low.add(i)
     assert closed_problems(_flipped(plc, low), boundary) == []
-    assert divergence_volume(plc, boundary, flip=low) == 1
+    assert divergence_volume(plc, boundary, flip=low) == (k**3 if k == 3 else 1)
     centres = {tuple(r.point) for r in plc.regions}
     assert len(centres) == k**3 and len({r.attribute for r in plc.regions}) == k**3
 

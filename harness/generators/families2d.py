@@ -193,11 +193,11 @@ def unit_square() -> PLC:
 
 
 def square_grid(k: int, size: Number = 1) -> PLC:
-    """A k x k grid of squares of side ``size / k`` (k a power of two): every grid edge is a
+    """A k x k grid of squares of side ``size / k`` (size / k dyadic): every grid edge is a
     segment, every cell a region (attribute = its index)."""
-    if k < 1 or k & (k - 1):
-        raise ValueError(f"square_grid: k = {k} must be a power of two (dyadic spacing)")
-    h = Fraction(size) / k
+    h = Fraction(size) / max(k, 1)
+    if k < 1 or h.denominator & (h.denominator - 1):
+        raise ValueError(f"square_grid: spacing size / k = {h} is not dyadic (k = {k})")
     b = PSLGBuilder()
     for i in range(k + 1):
         for j in range(k):

@@ -132,12 +132,12 @@ def unit_cube() -> PLC:
 
 
 def cube_grid(k: int = 2, size: Number = 1) -> PLC:
-    """A k x k x k grid of cubes of side size/k (k a power of two). Every unit square of the
+    """A k x k x k grid of cubes of side size/k (size / k dyadic). Every unit square of the
     grid is a facet (internal ones shared by two cubes; oriented with normal +axis, marker 1
     on the outer boundary, 2 inside); each cube is a region whose attribute is its index."""
-    if k < 1 or k & (k - 1):
-        raise ValueError(f"cube_grid: k = {k} must be a power of two (dyadic spacing)")
-    h = Fraction(size) / k
+    h = Fraction(size) / max(k, 1)
+    if k < 1 or h.denominator & (h.denominator - 1):
+        raise ValueError(f"cube_grid: spacing size / k = {h} is not dyadic (k = {k})")
     b = PLCBuilder()
     for axis in range(3):
         u, v = (axis + 1) % 3, (axis + 2) % 3
@@ -672,6 +672,9 @@ def catalogue() -> list[FamilyCase]:
                    reason="corner (1,1,1) moved one ulp in x: the facet x = 1 is not planar"),
     ]
     for k in (2, 4):
-        cases.append(FamilyCase(f"cube_grid_{k}", 3, functools.partial(cube_grid, k), F(1), options=q,
+        cases.append(FamilyCase(f"cube_grid_{k}", 3, functools.partial(cube_grid, k), F(1),
+                                options=q,
                                 reason=f"{k}^3 cubes sharing internal facets, one region each"))
+    cases.append(FamilyCase("cube_grid_3", 3, functools.partial(cube_grid, 3, 3), F(27),
+                            options=q, reason="3^3 unit cubes sharing internal facets"))
     return cases
