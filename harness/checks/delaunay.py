@@ -145,7 +145,7 @@ def _witness(ctx: CheckContext, cell: int, q: int) -> dict[str, Any]:
 
 def check_delaunay(
     mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, max_witnesses: int = 5,
-    stop_after: int | None = None, chunk: int = 50000, **_: Any,
+    stop_after: int | None = None, chunk: int = 10000, **_: Any,
 ) -> CheckResult:
     """Conforming Delaunay. ``stop_after``: stop counting after that many violations (the
     count is then a lower bound, flagged in the metrics); ``chunk``: cells per batch."""

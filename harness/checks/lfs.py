@@ -146,15 +146,11 @@ def _facet_dist(x: np.ndarray, F: Features, fi: int) -> np.ndarray:
     return out
 
 
-def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
-    """lfs of the PLC at each point of ``x`` ((k, d) floats), per Definition 5.1."""
-    F = plc_features(ctx)
-    x = np.asarray(x, dtype=np.float64).reshape(-1, ctx.dim)
+def _candidates(F: Features, x: np.ndarray, rad: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(point index, feature, distance) of every feature within ``rad[i]`` of ``x[i]``,
+    sorted by point then distance. Bounding spheres (bucketed by radius) select candidates:
+    d(x, F) >= |x - c_F| - r_F."""
     k = len(x)
-    vt = cKDTree(F.vertices)
-    dd, _ = vt.query(x, k=2)
-    d2 = dd[:, 1]
-    # candidate pairs (point, feature) by bounding spheres, bucketed by radius
     pairs_p: list[np.ndarray] = []
     pairs_f: list[np.ndarray] = []
     r = F.radius
@@ -162,8 +158,8 @@ def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
     for bkt in np.unique(bucket):
         ids = np.nonzero(bucket == bkt)[0]
         tree = cKDTree(F.centre[ids])
-        rad = d2 * (1 + 1e-9) + r[ids].max() + 1e-300
-        lists = tree.query_ball_point(x, rad, return_sorted=False)
+        lists = tree.query_ball_point(x, rad * (1 + 1e-9) + r[ids].max() + 1e-300,
+                                      return_sorted=False)
         lens = np.fromiter((len(t) for t in lists), dtype=np.int64, count=k)
         pairs_p.append(np.repeat(np.arange(k), lens))
         pairs_f.append(ids[np.fromiter((i for t in lists for i in t), dtype=np.int64,
@@ -181,24 +177,51 @@ def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
     sel = np.nonzero(kinds == 2)[0]
     if len(sel):
         fis = F.ref[pf[sel]]
-        for fi in np.unique(fis):
-            s = sel[fis == fi]
+        order = np.argsort(fis, kind="stable")
+        bounds = np.searchsorted(fis[order], np.unique(fis))
+        for fi, b0, b1 in zip(np.unique(fis), bounds, list(bounds[1:]) + [len(order)]):
+            s = sel[order[b0:b1]]
             dist[s] = _facet_dist(x[pp[s]], F, int(fi))
-    keep = dist <= d2[pp] * (1 + 1e-9)
+    keep = dist <= rad[pp] * (1 + 1e-9)
     pp, pf, dist = pp[keep], pf[keep], dist[keep]
     order = np.lexsort((dist, pp))
-    pp, pf, dist = pp[order], pf[order], dist[order]
-    starts = np.searchsorted(pp, np.arange(k + 1))
+    return pp[order], pf[order], dist[order]
+
+
+def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
+    """lfs of the PLC at each point of ``x`` ((k, d) floats), per Definition 5.1.
+
+    Iterative deepening keeps the candidate sets small: with the features within radius r of
+    a point, the first feature (by distance) disjoint from a nearer one gives lfs if it is
+    found at all (every feature nearer than it is among the candidates); otherwise lfs > r
+    and r grows fourfold, up to the distance to the second nearest input vertex, an upper
+    bound (two distinct vertices are disjoint features)."""
+    F = plc_features(ctx)
+    x = np.asarray(x, dtype=np.float64).reshape(-1, ctx.dim)
+    k = len(x)
+    dd, _ = cKDTree(F.vertices).query(x, k=2)
+    d2 = dd[:, 1]
     out = d2.copy()
+    r = d2 / 64
+    todo = np.arange(k)
     verts = F.verts
-    for i in range(k):
-        seen: list[frozenset[int]] = []
-        for j in range(starts[i], starts[i + 1]):
-            vs = verts[pf[j]]
-            if any(vs.isdisjoint(s) for s in seen):
-                out[i] = dist[j]
-                break
-            seen.append(vs)
+    while len(todo):
+        rr = np.minimum(r[todo], d2[todo])
+        pp, pf, dist = _candidates(F, x[todo], rr)
+        starts = np.searchsorted(pp, np.arange(len(todo) + 1))
+        done = np.zeros(len(todo), dtype=bool)
+        for i in range(len(todo)):
+            seen: list[frozenset[int]] = []
+            for j in range(starts[i], starts[i + 1]):
+                vs = verts[pf[j]]
+                if any(vs.isdisjoint(s) for s in seen):
+                    out[todo[i]] = dist[j]
+                    done[i] = True
+                    break
+                seen.append(vs)
+        done |= rr >= d2[todo]  # at the upper bound: lfs = d2 (already set)
+        todo = todo[~done]
+        r[todo] *= 4
     return out
 
 
