@@ -255,7 +255,8 @@ def call_mesh2d(plc: PLC, radius_edge: float | None, budget: float) -> Any:
     """Worker side: ``incremesh.mesh2d`` with a time and Steiner budget, as a harness Mesh.
 
     Exact positions come from the documented definition of each segment vertex,
-    ``vertices[a] + s (vertices[b] - vertices[a])``. An incomplete run returns only its
+    ``a + s (b - a)`` with (a, b) input vertex ids (``vertex_segment_ab``) and
+    ``s = vertex_segment_s``. An incomplete run returns only its
     vertices and ``info`` (complete, stop reason): converting a huge partial mesh would cost
     more than the call."""
     import incremesh
@@ -278,7 +279,7 @@ def call_mesh2d(plc: PLC, radius_edge: float | None, budget: float) -> Any:
     exact_v: list[tuple[Fraction, ...]] = []
     for i in range(len(V)):
         if kind[i] == 1:
-            a, b = (tuple(Fraction(float(c)) for c in V[int(j)]) for j in ab[i])
+            a, b = (tuple(Fraction(float(c)) for c in plc.vertices[int(j)]) for j in ab[i])
             t = Fraction(float(sp[i]))
             exact_v.append(tuple(ai + t * (bi - ai) for ai, bi in zip(a, b)))
         else:
