@@ -34,7 +34,7 @@ def test_non_delaunay_pair_2d() -> None:
     good = Mesh(KITE, orient_cells(KITE, [[3, 1, 2], [3, 2, 0]]))
     assert check_delaunay(good).passed and check_constrained_delaunay(good).passed
     r = check_delaunay(bad)
-    assert not r.passed and r.metrics["violations"] == 2
+    assert not r.passed and r.metrics["violating_cells"] == 2
     w = r.witness["violations"][0]
     assert exact.incircle(*[KITE[i] for i in w["cell_vertices"]], KITE[w["vertex"]]) == 1
     r2 = check_constrained_delaunay(bad)
@@ -126,6 +126,6 @@ def test_random_delaunay_passes_and_one_flip_fails(seed: int) -> None:
 def test_chunks_and_stop_after() -> None:
     bad = Mesh(KITE, orient_cells(KITE, [[0, 3, 1], [0, 1, 2]]))
     r = check_delaunay(bad, chunk=1)
-    assert r.metrics["violations"] == 2 and not r.metrics["violations_is_lower_bound"]
+    assert r.metrics["violating_cells"] == 2 and not r.metrics["violations_is_lower_bound"]
     r = check_delaunay(bad, chunk=1, stop_after=1)
-    assert not r.passed and r.metrics["violations"] == 1 and r.metrics["violations_is_lower_bound"]
+    assert not r.passed and r.metrics["violating_cells"] == 1 and r.metrics["violations_is_lower_bound"]

@@ -147,7 +147,8 @@ def check_delaunay(
     mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, max_witnesses: int = 5,
     stop_after: int | None = None, chunk: int = 10000, **_: Any,
 ) -> CheckResult:
-    """Conforming Delaunay. ``stop_after``: stop counting after that many violations (the
+    """Conforming Delaunay. Counts the cells whose open circumball holds a vertex; the
+    witness lists (cell, vertex) pairs. ``stop_after``: stop after that many such cells (the
     count is then a lower bound, flagged in the metrics); ``chunk``: cells per batch."""
     name = "delaunay"
     try:
@@ -161,29 +162,50 @@ def check_delaunay(
     tree = cKDTree(approx)
     rq = _query_radius(centre, radius, rerr, approx, ctx.dim)
     live = np.nonzero(~flat)[0]
-    n_tests = n_on = n_bad = 0
+    n_tests = n_on = 0
+    bad_cells: list[np.ndarray] = []
     bad_pairs: list[tuple[int, int]] = []
+    n_bad = 0
     stopped = False
-    for lo in range(0, len(live), chunk):  # chunks bound the memory of the candidate pairs
-        part = live[lo : lo + chunk]
-        lists = tree.query_ball_point(centre[part], rq[part], return_sorted=False)
-        lens = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
-        cell_of = np.repeat(part, lens)
-        q = np.fromiter((i for x in lists for i in x), dtype=np.int64, count=int(lens.sum()))
+    kq = min(ctx.dim + 1 + 8, ctx.n)
+
+    def test(cell_of: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Exact tests of (cell, vertex) pairs (own vertices dropped); the violating cells."""
+        nonlocal n_tests, n_on
         own = (ctx.cells[cell_of] == q[:, None]).any(axis=1)
         cell_of, q = cell_of[~own], q[~own]
         s = _in_ball(ctx, ctx.cells[cell_of], q) if len(q) else np.zeros(0, np.int8)
         n_tests += len(q)
         n_on += int((s == 0).sum())
         hit = np.nonzero(s > 0)[0]
-        n_bad += len(hit)
-        bad_pairs += [(int(cell_of[k]), int(q[k])) for k in hit[: max(0, max_witnesses - len(bad_pairs))]]
+        room = max(0, max_witnesses - len(bad_pairs))
+        bad_pairs.extend((int(cell_of[k]), int(q[k])) for k in hit[:room])
+        return np.unique(cell_of[hit])
+
+    for lo in range(0, len(live), chunk):  # chunks bound the memory of the candidate pairs
+        part = live[lo : lo + chunk]
+        # 1. the vertices nearest to each centre first: a cell far from Delaunay (a sliver
+        #    with a huge ball) is caught here without listing everything in its ball
+        dist, idx = tree.query(centre[part], k=kq, distance_upper_bound=float(rq[part].max()))
+        dist, idx = dist.reshape(len(part), -1), idx.reshape(len(part), -1)
+        ok = (dist <= rq[part][:, None]) & (idx < ctx.n)
+        rows, cols = np.nonzero(ok)
+        found = test(part[rows], idx[rows, cols])
+        # 2. the full ball of every cell not yet caught (all its candidates, exactly)
+        rest = np.setdiff1d(part, found)
+        lists = tree.query_ball_point(centre[rest], rq[rest], return_sorted=False)
+        lens = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
+        cell_of = np.repeat(rest, lens)
+        q = np.fromiter((i for x in lists for i in x), dtype=np.int64, count=int(lens.sum()))
+        found2 = test(cell_of, q)
+        bad_cells += [found, found2]
+        n_bad += len(found) + len(found2)
         if stop_after is not None and n_bad >= stop_after:
             stopped = lo + chunk < len(live)
             break
     metrics = {
         "cells": len(ctx.cells), "exact_tests": int(n_tests),
-        "cospherical_vertices": int(n_on), "violations": int(n_bad),
+        "cospherical_vertices": int(n_on), "violating_cells": int(n_bad),
         "violations_is_lower_bound": bool(stopped),
         "flat_cells": int(flat.sum()),
         "cells_with_exact_centre": int(np.count_nonzero(rerr == 4 * U * radius) - flat.sum()),
@@ -191,8 +213,8 @@ def check_delaunay(
     problems = []
     witness: dict[str, Any] = {}
     if n_bad:
-        problems.append(f"{n_bad}{'+' if stopped else ''} (cell, vertex) pairs with the vertex "
-                        "strictly inside the cell's circumball")
+        problems.append(f"{n_bad}{'+' if stopped else ''} cells have a vertex strictly inside "
+                        "their circumball")
         witness["violations"] = [_witness(ctx, c, v) for c, v in bad_pairs]
     if flat.any():
         problems.append(f"{int(flat.sum())} flat cells have no circumball")
