@@ -159,6 +159,7 @@ class Mesher2D {
   std::vector<uint8_t> inserted_;
   std::vector<std::vector<int32_t>> vsub_;       // alive subsegments at each vertex
   std::vector<std::vector<int32_t>> vin_segs_;   // input segments at each input vertex
+  std::vector<uint8_t> acute_;                   // input vertex with a small angle between segments
 
   std::vector<SubSeg> subs_;
   std::vector<uint8_t> unsplittable_;
@@ -231,7 +232,7 @@ int Mesher2D::split(int sub) {
   const SegParam pa = param(s.a, s.iseg), pb = param(s.b, s.iseg);
   SegParam m;
   const bool ia = vkind_[s.a] == K_INPUT, ib = vkind_[s.b] == K_INPUT;
-  if (ia != ib) {
+  if (ia != ib && acute_[ia ? s.a : s.b]) {
     // Concentric shells: put the split point at a power-of-two distance from the input vertex,
     // so that subsegments around a small input angle get equal lengths (isosceles triangles).
     const int z = ia ? s.a : s.b, w = ia ? s.b : s.a;
@@ -737,6 +738,23 @@ void Mesher2D::run(Mesh2DOutput* out) {
     add_subseg(segs_[2 * s], segs_[2 * s + 1], s);
     vin_segs_[segs_[2 * s]].push_back(s);
     vin_segs_[segs_[2 * s + 1]].push_back(s);
+  }
+  // input vertices where two segments meet at less than small_angle_deg: concentric shells
+  acute_.assign(static_cast<size_t>(nin_), 0);
+  const double cmax = std::cos(opt_.small_angle_deg * M_PI / 180.0);
+  for (int z = 0; z < nin_; ++z) {
+    const auto& l = vin_segs_[z];
+    for (size_t i = 0; i < l.size() && !acute_[z]; ++i)
+      for (size_t j = i + 1; j < l.size() && !acute_[z]; ++j) {
+        const int x1 = segs_[2 * l[i]] == z ? segs_[2 * l[i] + 1] : segs_[2 * l[i]];
+        const int x2 = segs_[2 * l[j]] == z ? segs_[2 * l[j] + 1] : segs_[2 * l[j]];
+        const double* Z = ps_.coords(z);
+        const double* X1 = ps_.coords(x1);
+        const double* X2 = ps_.coords(x2);
+        const double d1x = X1[0] - Z[0], d1y = X1[1] - Z[1], d2x = X2[0] - Z[0], d2y = X2[1] - Z[1];
+        const double c = (d1x * d2x + d1y * d2y) / (std::hypot(d1x, d1y) * std::hypot(d2x, d2y));
+        if (c > cmax) acute_[z] = 1;
+      }
   }
   st_.input_vertices = nin_;
   insert_input_vertices();
