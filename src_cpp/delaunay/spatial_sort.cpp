@@ -32,8 +32,14 @@ struct SplitMix64 {
   }
 };
 
-// Bits per coordinate of the quantisation grid: 3 * 21 = 63 and 2 * 31 = 62 bits.
-int grid_bits(int dim) { return dim == 3 ? 21 : 31; }
+// Bits per coordinate of the quantisation grid: enough for about 512 cells per point (finer
+// grids only slow the key computation down), at most 3 * 21 = 63 and 2 * 31 = 62 bits.
+int grid_bits(int n, int dim) {
+  int log2n = 0;
+  while (log2n < 62 && (int64_t{1} << log2n) < n) ++log2n;
+  const int bits = (log2n + 9 + dim - 1) / dim;
+  return std::min(std::max(bits, 1), dim == 3 ? 21 : 31);
+}
 
 // Hilbert keys of all points, on a grid over their bounding box (one scale for all axes
 // so that the curve's locality follows the geometry of anisotropic point sets).
@@ -51,7 +57,7 @@ std::vector<uint64_t> hilbert_keys(const double* xyz, int n, int dim) {
   }
   double extent = 0;
   for (int k = 0; k < dim; ++k) extent = std::max(extent, hi[k] - lo[k]);
-  const int bits = grid_bits(dim);
+  const int bits = grid_bits(n, dim);
   const double cells = std::ldexp(1.0, bits);  // 2^bits
   const double scale = (extent > 0 && std::isfinite(extent)) ? cells / extent : 0.0;
   const uint32_t top = static_cast<uint32_t>((uint64_t{1} << bits) - 1);

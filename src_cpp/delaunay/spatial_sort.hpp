@@ -25,8 +25,9 @@ namespace incremesh {
 // dim in {2, 3}, dim*bits <= 64. Consecutive indices are neighbouring grid cells.
 uint64_t hilbert_index(const uint32_t* q, int dim, int bits);
 
-// Indices 0..n-1 sorted along a Hilbert curve over the bounding box of the points
-// (xyz holds n points of dim coordinates, row-major). Stable on ties (by index).
+// Indices 0..n-1 sorted along a Hilbert curve over a grid on the bounding box of the points
+// (about 512 cells per point; xyz holds n points of dim coordinates, row-major). Ties (points
+// in one cell) are broken by index.
 std::vector<int32_t> hilbert_order(const double* xyz, int n, int dim);
 
 // The BRIO insertion order: a permutation of 0..n-1. dim in {2, 3}.

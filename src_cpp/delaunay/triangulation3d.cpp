@@ -40,6 +40,14 @@ struct EdgeAfterTable {
 };
 const EdgeAfterTable EDGE_AFTER;
 
+inline void prefetch(const void* p) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+
 inline uint64_t edge_key(int32_t x, int32_t y) {
   return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
 }
@@ -332,6 +340,11 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
     stack_.pop_back();
     cavity_.push_back(t);
     const int32_t* adj = &tet_adj_[4 * static_cast<size_t>(t)];
+    // The neighbours' rows are usually not in cache: ask for all four at once.
+    for (int f = 0; f < 4; ++f) {
+      prefetch(&tet_mark_[static_cast<size_t>(adj[f] >> 2)]);
+      prefetch(&tet_v_[4 * static_cast<size_t>(adj[f] >> 2)]);
+    }
     for (int f = 0; f < 4; ++f) {
       const int32_t n = adj[f] >> 2;
       uint32_t& mark = tet_mark_[static_cast<size_t>(n)];
