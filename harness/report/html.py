@@ -312,6 +312,20 @@ def _case_table(recs: list[dict[str, Any]], dim: int) -> str:
     return "<table>" + "".join(rows) + "</table>"
 
 
+def _theorem_5_2(recs: list[dict[str, Any]]) -> str:
+    """Whether the input meets the hypotheses of Theorem 5.2, as the termination check says."""
+    for r in recs:
+        for c in r["checks"].get("results", []):
+            t = (c.get("metrics") or {}).get("theorem_5_2")
+            if isinstance(t, dict) and t.get("computed"):
+                if t.get("satisfied"):
+                    return "input meets the hypotheses of Theorem 5.2 (termination with the paper's bounds)"
+                v = t.get("violations") or []
+                why = "; ".join(str(x) for x in v[:3]) if v else "see the termination check"
+                return f"input is outside the hypotheses of Theorem 5.2: {_e(why)[:300]}"
+    return ""
+
+
 def _engine_tally(recs: list[dict[str, Any]], engines: list[str]) -> str:
     """One row per engine: verdict counts, cells meshed, median and total engine time."""
     head = "".join(
@@ -439,6 +453,9 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
             f"{_fmt(b['radius_edge'])} (min angle {_fmt(b['min_angle_deg'], 1)}&deg;), max {'area' if c['dim'] == 2 else 'volume'} "
             f"{_fmt(b['max_size'])} &middot; exact validation: {_e(c.get('validation') or '-')[:200]} &middot; expected: {_e(c['expected'])}{(' &mdash; ' + _e(c['reason'])) if c.get('reason') else ''}</p>"
         )
+        thm = _theorem_5_2(crs)
+        if thm:
+            parts.append(f"<p class=muted>{thm}</p>")
         parts.append(_case_table(crs, c["dim"]))
         for r in crs:
             if r["checks"]["status"] != "not-run":
