@@ -14,6 +14,8 @@ ints), its sign conventions cross-checked against :mod:`harness.checks.exact`.
 from __future__ import annotations
 
 import itertools
+import threading
+import time
 from fractions import Fraction
 
 import incremesh
@@ -400,6 +402,27 @@ def test_brio_order_is_a_deterministic_permutation() -> None:
     assert step < 0.2 * np.linalg.norm(np.diff(pts, axis=0), axis=1).mean()
     o2 = _core.brio_order(pts[:, :2])
     assert sorted(o2.tolist()) == list(range(5000))
+
+
+def test_the_gil_is_released_during_the_computation() -> None:
+    pts = np.random.default_rng(8).random((60_000, 3))
+    done = threading.Event()
+    span: list[float] = []
+
+    def work() -> None:
+        t0 = time.perf_counter()
+        incremesh.delaunay3d(pts)
+        span.append(time.perf_counter() - t0)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    stamps = [time.perf_counter()]
+    worker.start()
+    while not done.is_set():
+        stamps.append(time.perf_counter())
+    worker.join()
+    # Holding the GIL would stall this loop for the whole call.
+    assert max(np.diff(stamps)) < 0.5 * span[0]
 
 
 # ---- bad input ----------------------------------------------------------------------
