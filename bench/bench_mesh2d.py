@@ -41,12 +41,19 @@ def run_case(name: str, v: np.ndarray, s: np.ndarray, angle: float, area: float 
 
     sw = f"pq{angle:g}" + (f"a{area:.12f}" if area else "") + "Q"
     t_tri, tri = _best(lambda: triangle.triangulate({"vertices": v, "segments": s}, sw), repeat)
+    # -D: Triangle's conforming Delaunay mode, the promise incremesh makes (no vertex in any
+    # circumcircle); plain -q is constrained Delaunay, a weaker promise.
+    t_trd, trd = _best(lambda: triangle.triangulate({"vertices": v, "segments": s}, sw + "D"), repeat)
     t_us, ours = _best(lambda: incremesh.mesh2d(v, s, min_angle=angle, max_area=area), repeat)
     row = {
         "case": name, "min_angle": angle, "max_area": area, "triangle_switches": sw,
-        "ours_s": t_us, "triangle_s": t_tri, "time_ratio": t_us / t_tri if t_tri > 0 else float("nan"),
+        "ours_s": t_us, "triangle_s": t_tri, "triangle_D_s": t_trd,
+        "time_ratio": t_us / t_tri if t_tri > 0 else float("nan"),
+        "time_ratio_D": t_us / t_trd if t_trd > 0 else float("nan"),
         "ours_vertices": len(ours.vertices), "triangle_vertices": len(tri["vertices"]),
+        "triangle_D_vertices": len(trd["vertices"]),
         "vertex_ratio": len(ours.vertices) / len(tri["vertices"]),
+        "vertex_ratio_D": len(ours.vertices) / len(trd["vertices"]),
         "ours_triangles": len(ours.triangles), "triangle_triangles": len(tri["triangles"]),
         "ours_complete": ours.complete, "ours_unrefined": len(ours.unrefined),
     }
@@ -64,11 +71,14 @@ def main() -> None:
     rows = [run_case("unit_square", sq_v, sq_s, 30.0, area, a.repeat) for area in a.areas]
     av, as_ = _read_poly(CORPUS / "triangle__A.poly")
     rows.append(run_case("A.poly", av, as_, 30.0, None, max(a.repeat, 5)))
-    hdr = f"{'case':12} {'max_area':>9} {'ours s':>8} {'tri s':>8} {'t ratio':>7} {'ours V':>8} {'tri V':>8} {'V ratio':>7}"
-    print(hdr)
+    print("CPU seconds; ratios are ours / Triangle -q (constrained) and / Triangle -qD (conforming)")
+    print(f"{'case':12} {'max_area':>9} {'ours s':>8} {'tri s':>8} {'triD s':>8} {'t/q':>6} {'t/qD':>6} "
+          f"{'ours V':>8} {'tri V':>8} {'triD V':>8} {'V/q':>6} {'V/qD':>6}")
     for r in rows:
         print(f"{r['case']:12} {r['max_area'] or 0:9.0e} {r['ours_s']:8.3f} {r['triangle_s']:8.3f} "
-              f"{r['time_ratio']:7.2f} {r['ours_vertices']:8d} {r['triangle_vertices']:8d} {r['vertex_ratio']:7.3f}")
+              f"{r['triangle_D_s']:8.3f} {r['time_ratio']:6.2f} {r['time_ratio_D']:6.2f} {r['ours_vertices']:8d} "
+              f"{r['triangle_vertices']:8d} {r['triangle_D_vertices']:8d} {r['vertex_ratio']:6.3f} "
+              f"{r['vertex_ratio_D']:6.3f}")
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=2))
 

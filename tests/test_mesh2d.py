@@ -369,3 +369,25 @@ def test_offcenters_pass_the_same_exact_checks(path: str) -> None:
     r = incremesh.mesh2d(v, s, holes=h if len(h) else None, min_angle=30, offcenters=True, max_steiner=100000)
     assert r.complete
     assert check_all(r, v, r.segments, Q(1)) == []
+
+
+def test_time_limit_stops_honestly_and_gil_is_released() -> None:
+    import threading
+
+    v = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
+    s = np.array([[0, 1], [1, 2], [2, 3], [3, 0]])
+    ticks = []
+    stop = threading.Event()
+
+    def ticker() -> None:
+        while not stop.is_set():
+            ticks.append(1)
+            stop.wait(0.01)
+
+    th = threading.Thread(target=ticker)
+    th.start()
+    r = incremesh.mesh2d(v, s, min_angle=30, max_area=1e-7, time_limit=0.3)
+    stop.set()
+    th.join()
+    assert not r.complete and r.stop_reason == "time_limit"
+    assert len(ticks) >= 5  # the other thread ran while the mesher worked
