@@ -18,7 +18,9 @@ import datetime as _dt
 import json
 import os
 import platform
+import signal
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from fractions import Fraction
@@ -159,6 +161,17 @@ def _lost_record(case: Case, eng: str, msg: str) -> dict[str, Any]:
     }  # fmt: skip
 
 
+def _stop_on_sigterm() -> Any:
+    """Turn SIGTERM into KeyboardInterrupt (main thread only) so a killed run still reports."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, handler)
+
+
 def totals(records: list[dict[str, Any]]) -> dict[str, Any]:
     by: dict[str, dict[str, int]] = {}
     for r in records:
@@ -203,16 +216,30 @@ def run(ns: argparse.Namespace) -> int:
     print(f"{len(cases)} cases x engines = {len(tasks)} records; budget {budget:g} s, out {out}")
     t0 = time.perf_counter()
     records: list[dict[str, Any]] = []
-    for rec in _iter_records(tasks, ns, budget, check_budget):
-        save_picture(rec, out)
-        records.append(rec)
-        cnt = rec["counts"] or {}
-        t = f"{rec['time_s']:.3f}s" if rec["time_s"] is not None else "-"
-        print(
-            f"[{len(records)}/{len(tasks)}] {rec['case']:18s} {rec['engine']:12s} {rec['status']:8s} "
-            f"{rec['verdict']:9s} cells={cnt.get('cells', '-'):<8} t={t} {rec['message'][:70]}",
-            flush=True,
-        )
+    interrupted = False
+    previous = _stop_on_sigterm()
+    try:
+        for rec in _iter_records(tasks, ns, budget, check_budget):
+            save_picture(rec, out)
+            records.append(rec)
+            cnt = rec["counts"] or {}
+            t = f"{rec['time_s']:.3f}s" if rec["time_s"] is not None else "-"
+            print(
+                f"[{len(records)}/{len(tasks)}] {rec['case']:18s} {rec['engine']:12s} "
+                f"{rec['status']:8s} {rec['verdict']:9s} cells={cnt.get('cells', '-'):<8} t={t} "
+                f"{rec['message'][:70]}",
+                flush=True,
+            )
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: write the report of what has finished
+        interrupted = True
+        print(f"interrupted after {len(records)} of {len(tasks)} records; writing a partial report")
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+    done = {(r["case"], r["engine"]) for r in records}
+    cases = (
+        [c for c in cases if any((c.name, e) in done for e in engines)] if interrupted else cases
+    )
     order = {(c.name, e): i for i, (c, e) in enumerate(tasks)}
     records.sort(key=lambda r: order.get((r["case"], r["engine"]), 1 << 30))
     summary = {
@@ -234,6 +261,7 @@ def run(ns: argparse.Namespace) -> int:
                 "cpus": os.cpu_count(),
             },
             "wall_s": time.perf_counter() - t0,
+            "interrupted": interrupted,
         },
         "cases": [c.to_json() for c in cases],
         "records": records,
@@ -255,4 +283,4 @@ def run(ns: argparse.Namespace) -> int:
     # Third-party engines' findings are reported, not fatal; ours must pass and be as expected.
     ours = [r for r in records if r["engine"].startswith("incremesh")]
     bad = any(r["verdict"] == "fail" or r.get("as_expected") is False for r in ours)
-    return 1 if bad or problems else 0
+    return 1 if bad or problems or interrupted else 0

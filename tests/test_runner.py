@@ -103,3 +103,26 @@ def test_without_dask_runs_serially(tmp_path, monkeypatch, capsys):
     assert "running serially" in capsys.readouterr().out
     assert validate_summary(summary) == []
     assert rc == _expected_rc(summary)
+
+
+def test_interrupted_run_still_writes_partial_report(tmp_path, monkeypatch):
+    from harness import runner
+
+    real = runner.make_record
+    calls = []
+
+    def stop_after_one(case, eng, budget, check_budget):
+        if calls:
+            raise KeyboardInterrupt
+        calls.append(1)
+        return real(case, eng, budget, check_budget)
+
+    monkeypatch.setattr(runner, "make_record", stop_after_one)
+    rc, _out, summary = _run(
+        tmp_path, "--workers", "0", "--cases", "square", "cube", "--engines", "triangle", "tetgen"
+    )
+    assert rc == 1
+    assert summary["run"]["interrupted"] is True
+    assert [(r["case"], r["engine"]) for r in summary["records"]] == [("square", "triangle")]
+    assert [c["name"] for c in summary["cases"]] == ["square"]
+    assert validate_summary(summary) == []

@@ -143,6 +143,14 @@ def _child_env() -> dict[str, str]:
     return env
 
 
+def _kill_group(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, 9)
+    except ProcessLookupError:
+        pass
+    proc.communicate()
+
+
 def run_child(task: dict[str, Any], budget: float) -> tuple[str, Any, str, float]:
     """Run ``harness.compare._worker`` on a pickled ``task`` with a wall-clock ``budget``.
 
@@ -164,13 +172,12 @@ def run_child(task: dict[str, Any], budget: float) -> tuple[str, Any, str, float
         try:
             _out, err = proc.communicate(timeout=budget)
         except subprocess.TimeoutExpired:
-            try:
-                os.killpg(proc.pid, 9)
-            except ProcessLookupError:
-                pass
-            proc.communicate()
+            _kill_group(proc)
             wall = time.perf_counter() - t0
             return "timeout", None, f"exceeded the {budget:g} s budget (killed)", wall
+        except BaseException:  # interrupted: never leave the child (in its own session) behind
+            _kill_group(proc)
+            raise
         wall = time.perf_counter() - t0
         tail = err.decode("utf-8", "replace").strip().splitlines()[-3:]
         if proc.returncode != 0 or not os.path.exists(dst):
