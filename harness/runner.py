@@ -68,6 +68,11 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--no-embedded", action="store_true", help="only the corpus manifests' cases")
     p.add_argument("--slow", action="store_true", help="include manifest rows tagged slow")
+    p.add_argument(
+        "--rerender",
+        action="store_true",
+        help="only re-render OUT/index.html from an existing OUT/summary.json",
+    )
     p.add_argument("--cases", nargs="+", default=None, help="only cases with these names")
     p.set_defaults(func=run)
 
@@ -190,7 +195,31 @@ def totals(records: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+def rerender(out: str) -> int:
+    """Re-render ``out/index.html`` from ``out/summary.json`` (validated first)."""
+    from harness.report.html import write_html
+
+    path = os.path.join(out, "summary.json")
+    try:
+        with open(path) as fh:
+            summary = json.load(fh)
+    except (OSError, ValueError) as exc:
+        print(f"harness run --rerender: cannot read {path}: {exc}", file=sys.stderr)
+        return 2
+    problems = validate_summary(summary)
+    if problems:
+        print(
+            f"harness run --rerender: {path} is not valid:\n  " + "\n  ".join(problems[:20]),
+            file=sys.stderr,
+        )
+        return 2
+    print(f"wrote {write_html(summary, out)}")
+    return 0
+
+
 def run(ns: argparse.Namespace) -> int:
+    if ns.rerender:
+        return rerender(ns.out)
     engines = ns.engines or list(ENGINES)
     for e in engines:
         if e not in ENGINES:

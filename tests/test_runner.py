@@ -126,3 +126,15 @@ def test_interrupted_run_still_writes_partial_report(tmp_path, monkeypatch):
     assert [(r["case"], r["engine"]) for r in summary["records"]] == [("square", "triangle")]
     assert [c["name"] for c in summary["cases"]] == ["square"]
     assert validate_summary(summary) == []
+
+
+def test_rerender_from_summary(tmp_path):
+    _rc, out, summary = _run(
+        tmp_path, "--workers", "0", "--cases", "square", "--engines", "triangle"
+    )
+    (out / "index.html").unlink()
+    assert main(["run", "--out", str(out), "--rerender"]) == 0
+    assert "square" in (out / "index.html").read_text()
+    summary["schema"] = "other/0"
+    (out / "summary.json").write_text(json.dumps(summary))
+    assert main(["run", "--out", str(out), "--rerender"]) == 2
