@@ -92,7 +92,9 @@ Delaunay2DResult delaunay2d_ids(const PointStore& store, const std::vector<int32
     res.status = Delaunay2DStatus::AllCollinear;
     return res;
   }
-  PlaneGeometry geom = PlaneGeometry::planar(store);
+  bool inputs_only = store.dim() == 2;
+  for (int i = 0; i < n && inputs_only; ++i) inputs_only = store.is_input(ids[i]);
+  PlaneGeometry geom = PlaneGeometry::planar(store, inputs_only);
   if (store.dim() == 3) {
     const int sign = orient2d_projected(store, ids[ra], ids[rb], ids[rc], axis);
     geom = PlaneGeometry::in_face(store, axis, sign);
@@ -123,6 +125,7 @@ Delaunay2DResult delaunay2d_ids(const PointStore& store, const std::vector<int32
     return res;
   }
   Triangulation2D tri(geom);
+  tri.reserve(store.size());
   tri.init(ids[order[ia]], ids[order[ib]], ids[order[ic]]);
 
   std::vector<int32_t> pos_of(static_cast<size_t>(store.size()), -1);

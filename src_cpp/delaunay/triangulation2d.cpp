@@ -19,9 +19,10 @@ inline int prv(int e) { return e == 0 ? 2 : e - 1; }
 // ---------------------------------------------------------------------------------------
 // PlaneGeometry
 
-PlaneGeometry PlaneGeometry::planar(const PointStore& store) {
+PlaneGeometry PlaneGeometry::planar(const PointStore& store, bool inputs_only) {
   PlaneGeometry g;
   g.store_ = &store;
+  g.inputs_only_ = inputs_only;
   g.axis_ = -1;
   g.sign_ = 1;
   return g;
@@ -36,12 +37,15 @@ PlaneGeometry PlaneGeometry::in_face(const PointStore& store, int axis, int sign
 }
 
 int PlaneGeometry::orient(int a, int b, int c) const {
+  if (inputs_only_) return orient2d(store_->coords(a), store_->coords(b), store_->coords(c));
   if (axis_ < 0) return orient2d(*store_, a, b, c);
   return sign_ * orient2d_projected(*store_, a, b, c, axis_);
 }
 
 int PlaneGeometry::in_circle(int a, int b, int c, int p) const {
-  if (axis_ < 0) return incircle_ccw(*store_, a, b, c, p);  // real triangles are ccw
+  if (inputs_only_)  // real triangles are ccw
+    return incircle_ccw(store_->coords(a), store_->coords(b), store_->coords(c), store_->coords(p));
+  if (axis_ < 0) return incircle_ccw(*store_, a, b, c, p);
   return encroaches_triangle(*store_, a, b, c, p);
 }
 
@@ -62,18 +66,32 @@ void Triangulation2D::ensure_vertex(int v) {
   }
 }
 
+void Triangulation2D::reserve(int n) {
+  const size_t slots = 2 * static_cast<size_t>(std::max(n, 0)) + 16;
+  tri_v_.reserve(3 * slots);
+  tri_adj_.reserve(3 * slots);
+  tri_gen_.reserve(slots);
+  tri_cons_.reserve(slots);
+  stamp_.reserve(slots);
+  ensure_vertex(std::max(n, 1) - 1);
+}
+
 int Triangulation2D::new_triangle(int a, int b, int c) {
   int t;
   if (!free_.empty()) {
     t = free_.back();
     free_.pop_back();
   } else {
-    t = static_cast<int>(tri_gen_.size());
-    tri_v_.resize(3 * (t + 1));
-    tri_adj_.resize(3 * (t + 1), -1);
-    tri_gen_.push_back(0);
-    tri_cons_.push_back(0);
-    stamp_.push_back(0);
+    t = num_slots_++;
+    if (num_slots_ > static_cast<int>(tri_gen_.size())) {
+      // grow every per-slot array together, geometrically
+      const size_t n = std::max<size_t>(64, 2 * tri_gen_.size());
+      tri_v_.resize(3 * n, DEAD);
+      tri_adj_.resize(3 * n, -1);
+      tri_gen_.resize(n, 0);
+      tri_cons_.resize(n, 0);
+      stamp_.resize(n, 0);
+    }
   }
   tri_v_[3 * t] = a;
   tri_v_[3 * t + 1] = b;

@@ -43,8 +43,9 @@ namespace incremesh {
 // predicate layer; this class only chooses which predicate and fixes the orientation.
 class PlaneGeometry {
  public:
-  // Points of a dim-2 store, orient2d / incircle.
-  static PlaneGeometry planar(const PointStore& store);
+  // Points of a dim-2 store, orient2d / incircle. With inputs_only the caller promises that
+  // every vertex is an Input point, and the raw-coordinate predicates are called directly.
+  static PlaneGeometry planar(const PointStore& store, bool inputs_only = false);
   // Exactly coplanar points of a dim-3 store: orient2d_projected(., axis) * sign, and
   // encroaches_triangle as the in-circle test. `axis` must be a coordinate whose projection is
   // injective on the plane (orient2d_projected of a reference triangle nonzero).
@@ -61,6 +62,7 @@ class PlaneGeometry {
   const PointStore* store_ = nullptr;
   int axis_ = -1;  // -1: planar
   int sign_ = 1;
+  bool inputs_only_ = false;
 };
 
 enum class CavityStatus : uint8_t {
@@ -104,7 +106,9 @@ class Triangulation2D {
   const std::vector<int32_t>& created() const { return created_; }
 
   // --- queries -------------------------------------------------------------------------
-  int capacity() const { return static_cast<int>(tri_gen_.size()); }  // triangle slots
+  int capacity() const { return num_slots_; }  // triangle slots in use (live or free)
+  // Reserve storage for about n vertices (2n triangles).
+  void reserve(int n);
   bool alive(int t) const { return tri_v_[3 * t] != DEAD; }
   bool is_ghost(int t) const {
     return tri_v_[3 * t] == INFINITE_VERTEX || tri_v_[3 * t + 1] == INFINITE_VERTEX ||
@@ -159,6 +163,7 @@ class Triangulation2D {
   uint32_t epoch_ = 1;
   int last_ = -1;
   int num_vertices_ = 0;
+  int num_slots_ = 0;
   int walk_rot_ = 0;
 
   // reusable buffers of the last find_cavity / commit
