@@ -5,7 +5,8 @@ so that its peak memory (``ru_maxrss``) is its own; the parent prints one table 
 run with times, ratios to CGAL, tet counts and memory.
 
 Measured per child: ``time`` = wall time of the engine call only (input preparation such as
-building CGAL ``Point_3`` objects or meshpy's point list is excluded); ``peak`` = the child's
+building CGAL ``Point_3`` objects or meshpy's point list is excluded); ``cpu`` = the user +
+system CPU time of that call (less sensitive to other load on the machine); ``peak`` = the child's
 ru_maxrss at the end; ``base`` = its RSS just before the call (interpreter, numpy, the points
 in the engine's input form); ``delta`` = peak - base, the memory the engine itself needed.
 For incremesh the delta includes the returned (m, 4) int64 array; CGAL keeps its cells
@@ -52,12 +53,18 @@ def rss_kb() -> int:
     return 0
 
 
+def cpu_s() -> float:
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def run_engine(engine: str, pts: np.ndarray) -> dict[str, Any]:
     """Runs one engine in this process; returns time, tets and memory figures."""
     if engine == "incremesh":
         import incremesh
 
         base = rss_kb()
+        c0 = cpu_s()
         t0 = time.perf_counter()
         tets = incremesh.delaunay3d(pts)
         elapsed = time.perf_counter() - t0
@@ -69,6 +76,7 @@ def run_engine(engine: str, pts: np.ndarray) -> dict[str, Any]:
         plist = [Point_3(float(x), float(y), float(z)) for x, y, z in pts.tolist()]
         dt = Delaunay_triangulation_3()
         base = rss_kb()
+        c0 = cpu_s()
         t0 = time.perf_counter()
         dt.insert(plist)
         elapsed = time.perf_counter() - t0
@@ -79,14 +87,16 @@ def run_engine(engine: str, pts: np.ndarray) -> dict[str, Any]:
         info = tet.MeshInfo()
         info.set_points(pts.tolist())
         base = rss_kb()
+        c0 = cpu_s()
         t0 = time.perf_counter()
         mesh = tet.build(info, options=tet.Options(switches="Q"))
         elapsed = time.perf_counter() - t0
         count = len(mesh.elements)
     else:
         raise ValueError(engine)
+    cpu = cpu_s() - c0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return {"time": elapsed, "tets": int(count), "peak_kb": peak, "base_kb": base}
+    return {"time": elapsed, "cpu": cpu, "tets": int(count), "peak_kb": peak, "base_kb": base}
 
 
 @dataclass
@@ -95,6 +105,7 @@ class Row:
     engine: str
     ok: bool
     time: float = float("nan")
+    cpu: float = float("nan")
     tets: int = 0
     peak_mb: float = float("nan")
     delta_mb: float = float("nan")
@@ -117,6 +128,7 @@ def child(engine: str, case: str) -> Row:
         engine,
         True,
         r["time"],
+        r["cpu"],
         r["tets"],
         r["peak_kb"] / 1024,
         (r["peak_kb"] - r["base_kb"]) / 1024,
@@ -137,19 +149,22 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     rows = [child(e, c) for c in ns.cases.split(",") for e in ns.engines.split(",")]
     print(
-        f"{'case':>16} {'engine':>10} {'time s':>8} {'x CGAL':>7} {'tets':>10} {'peak MB':>8} "
-        f"{'delta MB':>9} {'x CGAL':>7}"
+        f"{'case':>16} {'engine':>10} {'time s':>8} {'x CGAL':>7} {'cpu s':>8} {'x CGAL':>7} "
+        f"{'tets':>10} {'peak MB':>8} {'delta MB':>9} {'x CGAL':>7}"
     )
     for r in rows:
         if not r.ok:
             print(f"{r.case:>16} {r.engine:>10} unavailable/failed: {r.error}")
             continue
         ref = next((x for x in rows if x.case == r.case and x.engine == "cgal" and x.ok), None)
-        tr = f"{r.time / ref.time:7.2f}" if ref else f"{'-':>7}"
-        mr = f"{r.delta_mb / ref.delta_mb:7.2f}" if ref else f"{'-':>7}"
+
+        def ratio(mine: float, theirs: float | None) -> str:
+            return f"{mine / theirs:7.2f}" if theirs else f"{'-':>7}"
+
         print(
-            f"{r.case:>16} {r.engine:>10} {r.time:8.3f} {tr} {r.tets:>10} {r.peak_mb:8.0f} "
-            f"{r.delta_mb:9.0f} {mr}"
+            f"{r.case:>16} {r.engine:>10} {r.time:8.3f} {ratio(r.time, ref and ref.time)} "
+            f"{r.cpu:8.3f} {ratio(r.cpu, ref and ref.cpu)} {r.tets:>10} {r.peak_mb:8.0f} "
+            f"{r.delta_mb:9.0f} {ratio(r.delta_mb, ref and ref.delta_mb)}"
         )
     return 0
 
