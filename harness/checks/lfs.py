@@ -26,6 +26,7 @@ with its standard error and the ratio (mesh vertices) / I.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import Any
 
@@ -52,6 +53,8 @@ class Features:
     edges: np.ndarray  # (k, 2) edge pieces (refs of kind 1)
     vertices: np.ndarray  # (n, d) input vertex coordinates
     facet_data: list[dict[str, Any]]
+    facet_normals: np.ndarray  # (f, 3) unit normals (floats; distances only)
+    facet_origins: np.ndarray  # (f, 3) a vertex of each facet
 
 
 def plc_features(ctx: CheckContext) -> Features:
@@ -100,8 +103,11 @@ def plc_features(ctx: CheckContext) -> Features:
             ev = f.verts[reg.edges] if len(reg.edges) else np.zeros((0, 2), np.int64)
             facet_data.append({"normal": nrm, "origin": o, "keep": f.keep, "cycles": cyc,
                                "edges": ev})
-    feats = Features(np.asarray(kind), np.asarray(ref), verts, np.asarray(centre, float).reshape(-1, ctx.dim),
-                     np.asarray(radius, float), E, V, facet_data)
+    normals = np.asarray([fd["normal"] for fd in facet_data], float).reshape(-1, 3)
+    origins = np.asarray([fd["origin"] for fd in facet_data], float).reshape(-1, 3)
+    feats = Features(np.asarray(kind), np.asarray(ref), verts,
+                     np.asarray(centre, float).reshape(-1, ctx.dim), np.asarray(radius, float),
+                     E, V, facet_data, normals, origins)
     ctx.cache["lfs_features"] = feats
     return feats
 
@@ -138,11 +144,16 @@ def _facet_dist(x: np.ndarray, F: Features, fi: int) -> np.ndarray:
     inside = _in_region_float(proj[:, fd["keep"]], fd["cycles"])
     out = np.abs(h)
     rest = np.nonzero(~inside)[0]
-    if len(rest):
-        best = np.full(len(rest), np.inf)
-        for u, v in fd["edges"]:
-            best = np.minimum(best, _seg_dist(x[rest], F.vertices[u][None], F.vertices[v][None]))
-        out[rest] = best
+    if len(rest) and len(fd["edges"]):
+        e = fd["edges"]
+        a, b = F.vertices[e[:, 0]], F.vertices[e[:, 1]]  # (m, d)
+        xr = x[rest][:, None, :]  # (k, 1, d)
+        ab = (b - a)[None]
+        L = (ab * ab).sum(-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t = np.clip(((xr - a[None]) * ab).sum(-1) / L, 0.0, 1.0)
+        t = np.where(L > 0, t, 0.0)
+        out[rest] = np.linalg.norm(xr - (a[None] + t[..., None] * ab), axis=-1).min(axis=1)
     return out
 
 
@@ -162,12 +173,30 @@ def _candidates(F: Features, x: np.ndarray, rad: np.ndarray) -> tuple[np.ndarray
                                       return_sorted=False)
         lens = np.fromiter((len(t) for t in lists), dtype=np.int64, count=k)
         pairs_p.append(np.repeat(np.arange(k), lens))
-        pairs_f.append(ids[np.fromiter((i for t in lists for i in t), dtype=np.int64,
+        pairs_f.append(ids[np.fromiter(itertools.chain.from_iterable(lists), dtype=np.int64,
                                        count=int(lens.sum()))])
     pp = np.concatenate(pairs_p)
     pf = np.concatenate(pairs_f)
-    dist = np.full(len(pp), np.inf)
+    # cheaper lower bounds drop most far candidates: the distance to a facet's plane, to an
+    # edge's line
     kinds = F.kind[pf]
+    lb = np.zeros(len(pp))
+    sel = np.nonzero(kinds == 2)[0]
+    if len(sel):
+        nrm = F.facet_normals[F.ref[pf[sel]]]
+        org = F.facet_origins[F.ref[pf[sel]]]
+        lb[sel] = np.abs(((x[pp[sel]] - org) * nrm).sum(1))
+    sel = np.nonzero(kinds == 1)[0]
+    if len(sel):
+        e = F.edges[F.ref[pf[sel]]]
+        a, b = F.vertices[e[:, 0]], F.vertices[e[:, 1]]
+        u = b - a
+        u /= np.maximum(np.linalg.norm(u, axis=1), 1e-300)[:, None]
+        w = x[pp[sel]] - a
+        lb[sel] = np.linalg.norm(w - (w * u).sum(1)[:, None] * u, axis=1)
+    keep = lb <= rad[pp] * (1 + 1e-6) + 1e-300
+    pp, pf, kinds = pp[keep], pf[keep], kinds[keep]
+    dist = np.full(len(pp), np.inf)
     sel = kinds == 0
     dist[sel] = np.linalg.norm(x[pp[sel]] - F.vertices[F.ref[pf[sel]]], axis=1)
     sel = np.nonzero(kinds == 1)[0]
@@ -188,21 +217,23 @@ def _candidates(F: Features, x: np.ndarray, rad: np.ndarray) -> tuple[np.ndarray
     return pp[order], pf[order], dist[order]
 
 
-def lfs_at(ctx: CheckContext, x: np.ndarray) -> np.ndarray:
+def lfs_at(ctx: CheckContext, x: np.ndarray, guess: np.ndarray | None = None) -> np.ndarray:
     """lfs of the PLC at each point of ``x`` ((k, d) floats), per Definition 5.1.
 
     Iterative deepening keeps the candidate sets small: with the features within radius r of
     a point, the first feature (by distance) disjoint from a nearer one gives lfs if it is
     found at all (every feature nearer than it is among the candidates); otherwise lfs > r
     and r grows fourfold, up to the distance to the second nearest input vertex, an upper
-    bound (two distinct vertices are disjoint features)."""
+    bound (two distinct vertices are disjoint features). ``guess`` (optional, per point) is
+    the first radius tried; it changes the work, never the result."""
     F = plc_features(ctx)
     x = np.asarray(x, dtype=np.float64).reshape(-1, ctx.dim)
     k = len(x)
     dd, _ = cKDTree(F.vertices).query(x, k=2)
     d2 = dd[:, 1]
     out = d2.copy()
-    r = d2 / 64
+    r = d2 / 256 if guess is None else np.minimum(np.maximum(np.asarray(guess, float), 0), d2)
+    r = np.where(r > 0, r, d2 / 256)
     todo = np.arange(k)
     verts = F.verts
     while len(todo):
@@ -247,11 +278,11 @@ def check_lfs(
         ctx = get_context(mesh, plc, ctx)
         if len(plc.vertices) < 2 or ctx.n < 2:
             return not_applicable(NAME, "fewer than two input or output vertices")
-        lfs = lfs_at(ctx, ctx.approx)
+        dd, _ = cKDTree(ctx.approx).query(ctx.approx, k=2)
+        lfs0 = dd[:, 1]
+        lfs = lfs_at(ctx, ctx.approx, guess=32 * lfs0)  # a first radius: work, not result
     except (MeshFormatError, DomainError) as exc:
         return CheckResult(NAME, False, message=str(exc))
-    dd, _ = cKDTree(ctx.approx).query(ctx.approx, k=2)
-    lfs0 = dd[:, 1]
     used = np.zeros(ctx.n, dtype=bool)
     used[ctx.cells.ravel()] = True
     with np.errstate(divide="ignore", invalid="ignore"):
