@@ -99,3 +99,16 @@ def test_box_with_a_slit_facet_3d() -> None:
     # disjoint: lfs = 0.25 (the cube's faces are at 0.5)
     assert lfs_at(ctx, np.array([[0.5, 0.5, 0.5]])) == pytest.approx([0.25])
     assert isinstance(p, PLC)
+
+
+def test_first_radius_changes_work_not_result() -> None:
+    p = cube_plc()
+    mem = np.array([[0.25, 0.25, 0.5], [0.75, 0.25, 0.5], [0.75, 0.75, 0.5], [0.25, 0.75, 0.5]])
+    p.vertices = np.vstack([p.vertices, mem])
+    p.facets.append(Facet([np.arange(8, 12)]))
+    ctx = CheckContext(cube_grid(1), p)
+    rng = np.random.default_rng(2)
+    x = rng.random((300, 3))
+    ref = lfs_at(ctx, x)
+    for g in (rng.random(300) * 1e-3, rng.random(300), np.full(300, 10.0)):
+        assert np.array_equal(lfs_at(ctx, x, guess=g), ref)
