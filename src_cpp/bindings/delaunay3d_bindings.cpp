@@ -90,6 +90,10 @@ py::object py_delaunay3d(const py::object& points, const std::string& order, boo
       throw py::value_error("delaunay3d: point " + std::to_string(run->bad_b) + " duplicates point " +
                             std::to_string(run->bad_a) + " (pass merge_duplicates=True to merge them)");
   }
+  {
+    py::gil_scoped_release nogil;
+    run->release();  // before the output exists: lower peak memory
+  }
   const py::ssize_t m = static_cast<py::ssize_t>(run->num_tets());
   py::array_t<int64_t> tets({m, static_cast<py::ssize_t>(4)});
   {

@@ -127,9 +127,15 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
   return run;
 }
 
+void Delaunay3DRun::release() {
+  if (!tri_ || released_) return;
+  tri_->release_topology();
+  released_ = true;
+}
+
 void Delaunay3DRun::write_tets(int64_t* out) {
   if (!tri_) return;
-  tri_->release_topology();
+  release();
   const int32_t slots = tri_->num_slots();
   size_t row = 0;
   for (int32_t t = 0; t < slots; ++t) {

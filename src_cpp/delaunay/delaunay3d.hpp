@@ -38,8 +38,11 @@ class Delaunay3DRun {
   std::vector<int64_t> index_map;
 
   int64_t num_tets() const { return tri_ ? tri_->num_finite_tets() : 0; }
-  // Writes num_tets() rows of 4 indices into the caller's points (positively oriented).
-  // Frees the adjacency first to keep the peak memory low: call once.
+  // Frees all but the tetrahedra's vertices (and the index map): call before allocating
+  // the output so that the peak memory holds only the vertices and the output.
+  void release();
+  // Writes num_tets() rows of 4 indices into the caller's points (positively oriented),
+  // in slot order (deterministic). Calls release() first if needed.
   void write_tets(int64_t* out);
   const Triangulation3D* triangulation() const { return tri_.get(); }
 
@@ -48,6 +51,7 @@ class Delaunay3DRun {
   std::unique_ptr<PointStore> store_;
   std::unique_ptr<Triangulation3D> tri_;
   std::vector<int64_t> original_;  // store id -> index of the caller's point
+  bool released_ = false;
 };
 
 // xyz: n points, 3 coordinates each (row-major), every coordinate finite with |x| <= 2^100

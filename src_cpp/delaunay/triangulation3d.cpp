@@ -544,7 +544,11 @@ void Triangulation3D::finite_tets(int64_t* out) const {
 
 void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(tet_adj_);
+  std::vector<uint32_t>().swap(tet_gen_);
   std::vector<uint32_t>().swap(tet_mark_);
+  std::vector<int32_t>().swap(local_);
+  std::vector<int32_t>().swap(edge_table_);
+  std::vector<std::pair<uint64_t, int32_t>>().swap(edge_list_);
   std::vector<uint64_t>().swap(vert_local_);
   initialized_ = false;
 }

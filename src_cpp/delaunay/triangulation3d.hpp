@@ -143,7 +143,7 @@ class Triangulation3D {
   bool is_valid(int level, std::string* why = nullptr) const;
 
   // Slots and their contents.
-  int32_t num_slots() const { return static_cast<int32_t>(tet_gen_.size()); }
+  int32_t num_slots() const { return static_cast<int32_t>(tet_v_.size() / 4); }
   bool is_alive(int32_t t) const { return tet_v_[4 * static_cast<size_t>(t)] != DEAD; }
   bool is_finite(int32_t t) const {
     return is_alive(t) && tet_v_[4 * static_cast<size_t>(t) + 3] != INFINITE_VERTEX;
@@ -160,9 +160,10 @@ class Triangulation3D {
   // Writes the finite tetrahedra, 4 vertex ids each, in slot order (num_finite_tets()
   // rows). Deterministic.
   void finite_tets(int64_t* out) const;
-  // Frees the adjacency, generations and marks (keeps the vertices) to lower peak
-  // memory before the caller copies out the tetrahedra; the triangulation is then
-  // read-only (only vertex(), is_alive(), is_finite(), finite_tets() remain valid).
+  // Frees everything but the vertices (adjacency, generations, marks, scratch) to lower the
+  // peak memory before the caller copies out the tetrahedra; the triangulation is then
+  // read-only (only vertex(), is_alive(), is_finite(), num_slots(), finite_tets() and the
+  // counters remain valid).
   void release_topology();
 
  private:
