@@ -447,16 +447,21 @@ void Triangulation3D::commit(InsertResult* out) {
 void Triangulation3D::pair_new_faces() {
   constexpr int MAX_LOCAL = 64;
   const size_t nb = created_.size();
+  // The boundary is a triangulated sphere: nb triangles have nb / 2 + 2 vertices.
+  if (nb / 2 + 2 > static_cast<size_t>(MAX_LOCAL)) {
+    pair_new_faces_by_sorting();
+    return;
+  }
   if (vert_local_.size() < static_cast<size_t>(ps_.size())) {
     vert_local_.resize(static_cast<size_t>(ps_.size()), 0);
   }
-  if (++vert_round_ == 0) {  // wrap-around: forget every old local id
-    std::fill(vert_local_.begin(), vert_local_.end(), uint64_t{0});
+  if (++vert_round_ >= (1u << 24)) {  // wrap-around: forget every old local id
+    std::fill(vert_local_.begin(), vert_local_.end(), 0u);
     vert_round_ = 1;
   }
-  const uint64_t round = static_cast<uint64_t>(vert_round_) << 32;
+  const uint32_t round = vert_round_ << 8;
   local_.resize(4 * nb);
-  int32_t count = 1;  // local id 0 is the infinite vertex
+  uint32_t count = 1;  // local id 0 is the infinite vertex; count stays <= MAX_LOCAL
   for (size_t b = 0; b < nb; ++b) {
     const int32_t* nv = &tet_v_[4 * static_cast<size_t>(created_[b])];
     for (int i = 0; i < 4; ++i) {
@@ -465,43 +470,45 @@ void Triangulation3D::pair_new_faces() {
       if (i == created_f_[b]) {
         id = -1;  // the new point: not on the boundary
       } else if (w != INFINITE_VERTEX) {
-        uint64_t& slot = vert_local_[static_cast<size_t>(w)];
-        if ((slot & ~uint64_t{0xFFFFFFFFu}) != round) slot = round | static_cast<uint32_t>(count++);
-        id = static_cast<int32_t>(slot & 0xFFFFFFFFu);
+        uint32_t& slot = vert_local_[static_cast<size_t>(w)];
+        if ((slot & ~0xFFu) != round) slot = round | count++;
+        id = static_cast<int32_t>(slot & 0xFFu);
       }
       local_[4 * b + static_cast<size_t>(i)] = id;
     }
   }
-  if (count <= MAX_LOCAL) {
-    edge_table_.resize(MAX_LOCAL * MAX_LOCAL);
-    for (size_t b = 0; b < nb; ++b) {
-      const int f = created_f_[b];
-      const int32_t* loc = &local_[4 * b];
-      for (int i = 0; i < 4; ++i) {
-        if (i == f) continue;
-        const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
-        edge_table_[static_cast<size_t>(x * MAX_LOCAL + y)] = 4 * created_[b] + i;
-      }
-    }
-    for (size_t b = 0; b < nb; ++b) {
-      const int f = created_f_[b];
-      const int32_t* loc = &local_[4 * b];
-      int32_t* nadj = &tet_adj_[4 * static_cast<size_t>(created_[b])];
-      for (int i = 0; i < 4; ++i) {
-        if (i == f) continue;
-        const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
-        nadj[i] = edge_table_[static_cast<size_t>(y * MAX_LOCAL + x)];
-      }
-    }
-    return;
-  }
-  edge_list_.clear();
+  edge_table_.resize(MAX_LOCAL * MAX_LOCAL);
   for (size_t b = 0; b < nb; ++b) {
     const int f = created_f_[b];
     const int32_t* loc = &local_[4 * b];
     for (int i = 0; i < 4; ++i) {
       if (i == f) continue;
       const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
+      edge_table_[static_cast<size_t>(x * MAX_LOCAL + y)] = 4 * created_[b] + i;
+    }
+  }
+  for (size_t b = 0; b < nb; ++b) {
+    const int f = created_f_[b];
+    const int32_t* loc = &local_[4 * b];
+    int32_t* nadj = &tet_adj_[4 * static_cast<size_t>(created_[b])];
+    for (int i = 0; i < 4; ++i) {
+      if (i == f) continue;
+      const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
+      nadj[i] = edge_table_[static_cast<size_t>(y * MAX_LOCAL + x)];
+    }
+  }
+}
+
+// Large cavity: sort the directed edges (by vertex ids) and look each reverse edge up.
+void Triangulation3D::pair_new_faces_by_sorting() {
+  const size_t nb = created_.size();
+  edge_list_.clear();
+  for (size_t b = 0; b < nb; ++b) {
+    const int f = created_f_[b];
+    const int32_t* nv = &tet_v_[4 * static_cast<size_t>(created_[b])];
+    for (int i = 0; i < 4; ++i) {
+      if (i == f) continue;
+      const int32_t x = nv[EDGE_AFTER.j[i][f]], y = nv[EDGE_AFTER.k[i][f]];
       edge_list_.emplace_back(edge_key(x, y), 4 * created_[b] + i);
     }
   }
@@ -549,7 +556,7 @@ void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(local_);
   std::vector<int32_t>().swap(edge_table_);
   std::vector<std::pair<uint64_t, int32_t>>().swap(edge_list_);
-  std::vector<uint64_t>().swap(vert_local_);
+  std::vector<uint32_t>().swap(vert_local_);
   initialized_ = false;
 }
 

@@ -178,6 +178,7 @@ class Triangulation3D {
   int32_t new_slot();
   void kill_slot(int32_t t);
   void pair_new_faces();
+  void pair_new_faces_by_sorting();
   int32_t locate_by_scan(int32_t v);
   uint32_t next_stamp();
 
@@ -207,9 +208,10 @@ class Triangulation3D {
   // pairing of the new faces through the directed edges they share (see pair_new_faces).
   std::vector<int32_t> created_;
   std::vector<int8_t> created_f_;
-  // Per vertex: (round << 32) | local id, valid when the round is vert_round_ (one array,
-  // so one memory access per boundary vertex).
-  std::vector<uint64_t> vert_local_;
+  // Per vertex: (round << 8) | local id, valid when the round is vert_round_ (24 bits; one
+  // small array, so one memory access per boundary vertex). Local ids count up to at most
+  // nb / 2 + 2; beyond MAX_LOCAL = 64 the ids are not used (pair_new_faces sorts instead).
+  std::vector<uint32_t> vert_local_;
   uint32_t vert_round_ = 0;
   std::vector<int32_t> local_;        // 4 per new tetrahedron: local ids of its vertices
   std::vector<int32_t> edge_table_;   // dense MAX_LOCAL x MAX_LOCAL directed-edge table
