@@ -36,7 +36,8 @@ class TriangleEngine(Engine):
         return True, "triangle (PyPI)"
 
     def switches(self, plc: PLC, bounds: Bounds) -> str:
-        s = "pDQ"
+        # Without segments (a point set) there is no boundary to eat up to: mesh the hull.
+        s = "pDQ" if len(plc.segments) else "pcDQ"
         if bounds.min_angle_deg is not None:
             s += "q" + fixed(bounds.min_angle_deg, 6)
         if bounds.max_size is not None:
@@ -62,7 +63,7 @@ class TriangleEngine(Engine):
         markers = out.get("segment_markers")
         return Mesh(
             vertices=np.asarray(out["vertices"], dtype=np.float64),
-            cells=np.asarray(out["triangles"], dtype=np.int64),
+            cells=np.asarray(out.get("triangles", np.zeros((0, 3))), dtype=np.int64),
             dim=2,
             edges=None if edges is None else np.asarray(edges, dtype=np.int64),
             edge_markers=None
@@ -204,7 +205,9 @@ class CgalConform2Engine(Engine):
         # The domain, as Triangle defines it: faces reachable from the outside or from a hole
         # seed without crossing a segment are removed (a combinatorial flood, no geometry).
         starts = [f for f in cdt.all_faces() if cdt.is_infinite(f)]
-        out = _eaten(cdt, M2, starts)
+        # Without segments (a point set) the domain is the convex hull: only the infinite
+        # faces are out.
+        out = _eaten(cdt, M2, starts) if len(plc.segments) else set(starts)
         for h in plc.holes if plc.holes is not None else []:
             f = cdt.locate(Point_2(float(h[0]), float(h[1])))
             if f not in out:

@@ -167,6 +167,9 @@ class CgalMesh3Engine(Engine):
             from CGAL.CGAL_Polyhedron_3 import Polyhedron_3
         except ImportError as exc:
             raise EngineUnavailable(str(exc)) from exc
+        if not plc.facets:
+            # (CGAL's polyhedron builder segfaults on a surface without facets.)
+            raise ValueError("CGAL Mesh_3 meshes a closed facet surface; the input has no facets")
         sv, st = plc_surface(plc, oriented=True)
         diag = float(np.linalg.norm(sv.max(axis=0) - sv.min(axis=0)))
         # CGAL's cell_size bounds the circumradius. Of all tets with circumradius R the regular

@@ -93,6 +93,8 @@ class Ours2DEngine(Engine):
         if not hasattr(im, "mesh2d"):
             raise EngineUnavailable("incremesh.mesh2d not implemented yet")
         kw: dict[str, Any] = {"time_limit": float(budget)}
+        if not len(plc.segments):
+            kw["convex_hull"] = True  # a point set: mesh its hull, as Triangle's -c
         if plc.holes is not None and len(plc.holes):
             kw["holes"] = plc.holes
         if bounds.radius_edge is not None:

@@ -151,7 +151,8 @@ def _plot_hist(
     ax.set_xlabel(xlabel)
     ax.set_ylabel("fraction of cells")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
 
 
 def _plot_quality(records: list[dict[str, Any]], dim: int, path: str, bound: float | None) -> bool:
@@ -206,7 +207,8 @@ def _plot_lfs(records: list[dict[str, Any]], path: str) -> bool:
     axes[1].set_ylabel("max lfs / lfs_0  (empirical 1 + C1)")
     axes[1].set_yscale("log")
     axes[1].grid(True, alpha=0.3)
-    axes[1].legend(fontsize=7)
+    if axes[1].get_legend_handles_labels()[0]:
+        axes[1].legend(fontsize=7)
     fig.suptitle("Local feature size ratio (Corollary 5.3)")
     fig.tight_layout()
     fig.savefig(path)
