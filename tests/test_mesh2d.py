@@ -193,8 +193,9 @@ def test_corpus_mesh_is_exact_conforming_delaunay_with_quality(path: str, angle:
     v, s, h = read_poly(path)
     hull = os.path.basename(path) == "triangle__box.poly"  # Triangle's example is meant for -c
     r = incremesh.mesh2d(v, s, holes=h if len(h) else None, min_angle=angle, max_steiner=200000, time_limit=30,
-                         convex_hull=hull)
+                         convex_hull=hull, self_check=True)
     assert r.complete, r.stop_reason
+    assert r.stats["self_check"] == "ok"
     assert len(r.triangles) > 0
     assert check_all(r, v, r.segments, b2) == []
     # unrefined triangles are only those excused by a small input angle

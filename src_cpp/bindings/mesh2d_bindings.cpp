@@ -78,7 +78,7 @@ py::array_t<S> arr2(const std::vector<T>& v, int cols) {
 
 py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_area, int64_t max_steiner,
-                   double time_limit, double small_angle, bool convex_hull, bool offcenters) {
+                   double time_limit, double small_angle, bool convex_hull, bool offcenters, bool self_check) {
   Arr V = Arr::ensure(vertices);
   if (!V || V.ndim() != 2 || V.shape(1) != 2) {
     PyErr_Clear();
@@ -113,6 +113,7 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
   opt.small_angle_deg = small_angle;
   opt.convex_hull = convex_hull;
   opt.offcenters = offcenters;
+  opt.self_check = self_check;
   Mesh2DOutput out;
   {
     py::gil_scoped_release nogil;
@@ -150,6 +151,7 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
   s["predicate_calls"] = t.predicate_calls;
   s["predicate_exact"] = t.predicate_exact;
   s["seconds"] = t.seconds;
+  s["self_check"] = t.self_check;
   d["stats"] = s;
   return d;
 }
@@ -157,7 +159,7 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
 void register_mesh2d(py::module_& m) {
   m.def("mesh2d_raw", &py_mesh2d, py::arg("vertices"), py::arg("segments"), py::arg("holes"), py::arg("regions"),
         py::arg("max_radius_edge"), py::arg("max_area"), py::arg("max_steiner"), py::arg("time_limit"),
-        py::arg("small_angle"), py::arg("convex_hull"), py::arg("offcenters"), "Internal: the 2D mesher; use incremesh.mesh2d.");
+        py::arg("small_angle"), py::arg("convex_hull"), py::arg("offcenters"), py::arg("self_check") = false, "Internal: the 2D mesher; use incremesh.mesh2d.");
 }
 
 incremesh::BindingRegistrar reg_mesh2d("mesh2d", &register_mesh2d);

@@ -763,6 +763,10 @@ void Mesher2D::run(Mesh2DOutput* out) {
   remark();
   if (!stopped_) refine();
   if (needs_remark_) remark();
+  if (opt_.self_check) {
+    std::string why;
+    st_.self_check = tri_.is_valid(1, &why) ? "ok" : (why.empty() ? "invalid" : why);
+  }
   out->complete = !stopped_;
   out->stop_reason = stopped_ ? stop_reason_ : "complete";
   uint64_t calls1 = 0, exact1 = 0;

@@ -37,6 +37,7 @@ struct Mesh2DOptions {
   double small_angle_deg = 60.0;                // input angles below this are protected
   bool convex_hull = false;                     // -c: convex hull edges become segments
   bool offcenters = false;                      // Ungor off-centres instead of circumcentres
+  bool self_check = false;                      // run Triangulation2D::is_valid(1) at the end
 };
 
 struct Mesh2DInput {
@@ -70,6 +71,7 @@ struct Mesh2DStats {
   int64_t unsplittable_segments = 0;
   uint64_t predicate_calls = 0, predicate_exact = 0;
   double seconds = 0;
+  std::string self_check;  // "" not run, "ok", or is_valid's message
 };
 
 struct Mesh2DOutput {

@@ -74,6 +74,7 @@ def mesh2d(
     small_angle: float = 60.0,
     convex_hull: bool = False,
     offcenters: bool = False,
+    self_check: bool = False,
 ) -> Mesh2DResult:
     """Quality conforming Delaunay mesh of a planar straight-line graph.
 
@@ -88,7 +89,8 @@ def mesh2d(
     to ``segments`` of the result; always so without segments); otherwise the exterior is
     eaten up to the segments. ``offcenters=True`` inserts Ungor's off-centres (Triangle's
     default) instead of the paper's circumcentres (same exact checks; not fewer vertices on
-    the inputs measured so far).
+    the inputs measured so far). ``self_check=True`` runs the triangulation's own exact
+    validity check (adjacency, orientation, local Delaunay) at the end: ``stats["self_check"]``.
     Bad input raises ``ValueError`` naming the vertex, segment or seed.
     """
     v = np.asarray(vertices, dtype=np.float64)
@@ -136,5 +138,6 @@ def mesh2d(
         small_angle=float(small_angle),
         convex_hull=bool(convex_hull),
         offcenters=bool(offcenters),
+        self_check=bool(self_check),
     )
     return Mesh2DResult(**d)
