@@ -192,3 +192,16 @@ def test_ill_defined_domain_is_reported_not_raised() -> None:
     p.holes = np.array([[0.5, 0.0]])  # on a segment
     r = check_validity(square_grid(1), p)
     assert r.passed and "hole point 0" in r.metrics["domain_area_undefined"]
+
+
+def test_star_wrapping_twice_fails() -> None:
+    # a fan of 7 triangles around the origin whose outer vertices form the heptagram {7/2}:
+    # every cell positive, every interior edge on two cells on opposite sides, the boundary
+    # a closed manifold polygon; only the winding of the star (2) shows the double cover
+    ang = 4 * np.pi * np.arange(7) / 7
+    V = np.vstack([[0.0, 0.0], np.stack([np.cos(ang), np.sin(ang)], axis=1)])
+    cells = np.array([[0, 1 + k, 1 + (k + 1) % 7] for k in range(7)])
+    r = check_validity(Mesh(V, cells))
+    assert not r.passed
+    assert r.witness["winding"] == {"vertex": 0, "winding": 2, "point": [0.0, 0.0]}
+    assert check_validity(square_grid(3)).metrics["interior_vertices_not_winding_once"] == 0

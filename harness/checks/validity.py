@@ -11,6 +11,8 @@ Owns: :func:`check_validity`. Exact tests (integer numerators, see :mod:`harness
   ``strict_manifold=True`` (default), manifold: every boundary ridge (a vertex in 2D, an edge
   in 3D) lies on exactly two boundary facets, except, given a PLC, where the input itself is
   pinched (the ridge lies on an input edge in 3D / at an input vertex in 2D);
+- (2D) the star of every interior vertex winds exactly once around it (catches a fan that
+  wraps twice, which passes every local test);
 - with a PLC: the exact total area/volume equals the exact area/volume of the PLC's domain
   (:mod:`harness.checks._domain`); both values are reported.
 """
@@ -32,6 +34,23 @@ NAME = "validity"
 def _cell_witness(ctx: CheckContext, c: int) -> dict[str, Any]:
     vs = ctx.cells[c].tolist()
     return {"cell": int(c), "vertices": vs, "points": [ctx.approx[v].tolist() for v in vs]}
+
+
+def _interior_winding(ctx: CheckContext, boundary_edges: np.ndarray) -> np.ndarray:
+    """Winding number of each interior vertex's star around it (2D, positive cells); 1 for
+    vertices on the boundary or in no cell (not tested)."""
+    P, c = ctx.M.ints, ctx.cells
+    wind = np.zeros(ctx.n, dtype=np.int64)
+    for i in range(3):
+        v, a, b = c[:, i], c[:, (i + 1) % 3], c[:, (i + 2) % 3]
+        vy, ay, by = P[v, 1], P[a, 1], P[b, 1]
+        cross = np.asarray((ay <= vy) & (by > vy), dtype=bool)
+        np.add.at(wind, v, cross.astype(np.int64))
+    skip = np.ones(ctx.n, dtype=bool)
+    skip[c.ravel()] = False
+    skip[np.asarray(boundary_edges, dtype=np.int64).ravel()] = True
+    wind[skip] = 1  # boundary and unused vertices are not tested
+    return wind
 
 
 def check_validity(
@@ -143,6 +162,19 @@ def check_validity(
             "(strict_manifold=False accepts pinched domains)"
         )
         witness["nonmanifold_ridge"] = {"ridge": list(nonman[0]), "boundary_facets": ridge_count[nonman[0]]}
+    if d == 2 and not len(neg) and not len(flat) and not len(over):
+        # 2D: the star of every interior vertex must wind exactly once around it (a star
+        # wrapping twice passes every local test above): with positive cells (v, a, b), the
+        # ray from v towards +x crosses edge ab iff a_y <= v_y < b_y (half-open rule), exactly
+        wind = _interior_winding(ctx, topo.facets[bnd])
+        wrong = np.nonzero(wind != 1)[0]
+        metrics["interior_vertices_not_winding_once"] = len(wrong)
+        if len(wrong):
+            v = int(wrong[0])
+            problems.append(f"{len(wrong)} interior vertices whose star of cells does not wind "
+                            "exactly once around them (overlapping cells)")
+            witness["winding"] = {"vertex": v, "winding": int(wind[v]),
+                                  "point": ctx.approx[v].tolist()}
     used = np.zeros(ctx.n, dtype=bool)
     used[cells.ravel()] = True
     metrics["unused_vertices"] = int((~used).sum())
