@@ -129,3 +129,21 @@ def test_chunks_and_stop_after() -> None:
     assert r.metrics["violating_cells"] == 2 and not r.metrics["violations_is_lower_bound"]
     r = check_delaunay(bad, chunk=1, stop_after=1)
     assert not r.passed and r.metrics["violating_cells"] == 1 and r.metrics["violations_is_lower_bound"]
+
+
+@given(st.integers(min_value=0, max_value=10**6))
+def test_random_delaunay_3d_passes_and_moving_a_vertex_inside_fails(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    pts = np.unique(np.round(rng.random((25, 3)) * 2**10) / 2**10, axis=0)
+    m = delaunay_mesh(pts)
+    assert check_delaunay(m).passed
+    assert check_constrained_delaunay(m).passed
+    # move a vertex (keeping the combinatorics) to the circumcentre of a cell without it:
+    # that cell's ball now strictly contains it
+    c = m.cells[0]
+    centre = exact.circumcenter3d(*[pts[i] for i in c])
+    v = next(i for i in range(len(pts)) if i not in c)
+    moved = pts.copy()
+    moved[v] = [float(x) for x in centre]
+    r = check_delaunay(Mesh(moved, m.cells))
+    assert not r.passed

@@ -4,8 +4,12 @@ boundary, and a total area/volume that differs from the PLC's domain by as littl
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from harness.checks import check_validity, run_all
 from harness.checks.samples import (
@@ -205,3 +209,12 @@ def test_star_wrapping_twice_fails() -> None:
     assert not r.passed
     assert r.witness["winding"] == {"vertex": 0, "winding": 2, "point": [0.0, 0.0]}
     assert check_validity(square_grid(3)).metrics["interior_vertices_not_winding_once"] == 0
+
+
+@given(st.sets(st.integers(0, 47), min_size=1, max_size=5))
+def test_removing_cells_changes_the_volume(removed: set) -> None:
+    m = cube_grid(2)  # 48 tets
+    keep = [c for c in range(48) if c not in removed]
+    r = check_validity(Mesh(m.vertices, m.cells[keep]), cube_plc(), strict_manifold=False)
+    assert not r.passed
+    assert r.witness["measure"]["domain"] - r.witness["measure"]["mesh"] == Fraction(len(removed), 48)
