@@ -167,15 +167,18 @@ void Triangulation3D::kill_slot(int32_t t) {
   tet_v_[4 * static_cast<size_t>(t) + 1] = free_head_;
   free_head_ = t;
   ++tet_gen_[static_cast<size_t>(t)];
+  tet_mark_[static_cast<size_t>(t)] = MARK_NONE;
 }
 
-uint32_t Triangulation3D::next_stamp() {
-  stamp_ += 2;
-  if (stamp_ >= 0xFFFFFFF0u) {  // wrap-around: forget every old mark
-    std::fill(tet_mark_.begin(), tet_mark_.end(), 0u);
-    stamp_ = 2;
+// Marks are set by find_cavity only on the cavity and on the tetrahedra tested outside it
+// (the neighbours across the boundary faces); commit clears them as it kills the cavity and
+// relinks the neighbours, and an abandoned search is cleared by the next one. So the array
+// is all zero outside a pending insertion, and one byte per slot suffices.
+void Triangulation3D::clear_marks() {
+  for (int32_t t : cavity_) tet_mark_[static_cast<size_t>(t)] = MARK_NONE;
+  for (int32_t packed : boundary_) {
+    tet_mark_[static_cast<size_t>(tet_adj_[static_cast<size_t>(packed)] >> 2)] = MARK_NONE;
   }
-  return stamp_;
 }
 
 // --- initial tetrahedron ---------------------------------------------------------------
@@ -328,10 +331,10 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
     return InsertStatus::Duplicate;
   }
   // Depth-first search of the open-ball conflicts from t0 (the conflict region is
-  // connected). Marks: in_cavity, or tested_out for a tetrahedron already found outside,
-  // so that each neighbour is tested once.
-  const uint32_t in_cavity = next_stamp();
-  const uint32_t tested_out = in_cavity + 1;
+  // connected). Marks: in the cavity, or tested outside it, so that each neighbour is
+  // tested once.
+  constexpr uint8_t in_cavity = MARK_IN_CAVITY;
+  constexpr uint8_t tested_out = MARK_TESTED_OUT;
   stack_.clear();
   stack_.push_back(t0);
   tet_mark_[static_cast<size_t>(t0)] = in_cavity;
@@ -347,7 +350,7 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
     }
     for (int f = 0; f < 4; ++f) {
       const int32_t n = adj[f] >> 2;
-      uint32_t& mark = tet_mark_[static_cast<size_t>(n)];
+      uint8_t& mark = tet_mark_[static_cast<size_t>(n)];
       if (mark == in_cavity) continue;
       if (mark != tested_out) {
         const int32_t* nv = &tet_v_[4 * static_cast<size_t>(n)];
@@ -368,6 +371,7 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
 }
 
 InsertStatus Triangulation3D::find_cavity(int32_t v, int32_t hint, int32_t* duplicate_of) {
+  if (cavity_vertex_ >= 0) clear_marks();  // an abandoned cavity
   cavity_vertex_ = -1;
   cavity_.clear();
   boundary_.clear();
@@ -401,6 +405,7 @@ void Triangulation3D::commit(InsertResult* out) {
     const size_t t = static_cast<size_t>(packed >> 2);
     const int f = packed & 3;
     const int32_t outside = tet_adj_[static_cast<size_t>(packed)];
+    tet_mark_[static_cast<size_t>(outside >> 2)] = MARK_NONE;
     const int32_t n = new_slot();
     created_[b] = n;
     created_f_[b] = static_cast<int8_t>(f);
@@ -552,7 +557,7 @@ void Triangulation3D::finite_tets(int64_t* out) const {
 void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(tet_adj_);
   std::vector<uint32_t>().swap(tet_gen_);
-  std::vector<uint32_t>().swap(tet_mark_);
+  std::vector<uint8_t>().swap(tet_mark_);
   std::vector<int32_t>().swap(local_);
   std::vector<int32_t>().swap(edge_table_);
   std::vector<std::pair<uint64_t, int32_t>>().swap(edge_list_);

@@ -95,6 +95,7 @@ class Triangulation3D {
   static constexpr int32_t INFINITE_VERTEX = -1;
   static constexpr int32_t DEAD = -2;
   static constexpr int32_t NO_TET = -1;
+  static constexpr uint8_t MARK_NONE = 0, MARK_IN_CAVITY = 1, MARK_TESTED_OUT = 2;
 
   // The triangulation keeps a reference to the store; vertices are store ids.
   explicit Triangulation3D(const PointStore& points);
@@ -180,7 +181,7 @@ class Triangulation3D {
   void pair_new_faces();
   void pair_new_faces_by_sorting();
   int32_t locate_by_scan(int32_t v);
-  uint32_t next_stamp();
+  void clear_marks();
 
   const PointStore& ps_;
   StaticBounds static_bounds_;  // valid once set_static_filter_extent was called
@@ -190,13 +191,12 @@ class Triangulation3D {
   std::vector<int32_t> tet_v_;
   std::vector<int32_t> tet_adj_;
   std::vector<uint32_t> tet_gen_;
-  std::vector<uint32_t> tet_mark_;  // cavity-search marks: stamp_ in cavity, stamp_+1 tested out
+  std::vector<uint8_t> tet_mark_;  // cavity-search marks (MARK_*), zero between insertions
   int32_t free_head_ = NO_TET;
   int64_t num_alive_ = 0;
   int64_t num_ghosts_ = 0;
   int64_t num_vertices_ = 0;
   int32_t last_ = NO_TET;    // walk start: a tetrahedron created by the last insertion
-  uint32_t stamp_ = 0;
   uint32_t walk_rot_ = 0;    // rotates the first face tested by the walk (no cycling)
 
   // The pending cavity (find_cavity -> commit).
