@@ -319,6 +319,30 @@ def test_find_cavity_changes_nothing_and_commit_reports_the_change() -> None:
     assert stats["inserted"] == 18 and stats["walk_fallbacks"] == 0
 
 
+@given(st.lists(st.booleans(), min_size=10, max_size=40), st.integers(0, 2**32 - 1))
+def test_abandoned_cavities_leave_no_trace(abandon: list[bool], seed: int) -> None:
+    ipts = np.random.default_rng(seed).integers(0, 4, size=(len(abandon) + 4, 3))
+    ipts[:4] = [(0, 0, 0), (5, 0, 0), (0, 5, 0), (0, 0, 5)]
+    tri = _core._Triangulation3D(ipts.astype(np.float64))
+    assert tri.init(0, 1, 2, 3)
+    pending = list(range(4, len(ipts)))
+    for drop in abandon:
+        v = pending[0]
+        status = tri.find_cavity(v)[0]
+        if status == "duplicate":
+            pending.pop(0)
+            continue
+        if drop:  # abandon: try the vertices in another order
+            pending.append(pending.pop(0))
+            continue
+        tri.commit()
+        pending.pop(0)
+    assert tri.is_valid(1) == (True, "")
+    tets = tri.tets()
+    used = np.unique(tets)  # the inserted vertices: check against them only
+    check_delaunay_exact(ipts[used], np.searchsorted(used, tets))
+
+
 def test_inserting_a_duplicate_reports_the_existing_vertex() -> None:
     pts = np.array(
         [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (0.25, 0.25, 0.25), (0.25, 0.25, 0.25)]
