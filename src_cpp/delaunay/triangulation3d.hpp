@@ -117,7 +117,8 @@ class Triangulation3D {
 
   // Bowyer–Watson insertion of store vertex v, in two steps so that a caller can inspect
   // the cavity and abandon the insertion without any change:
-  //   find_cavity(v) locates v and collects the cavity (no change to the triangulation);
+  //   find_cavity(v) locates v and collects the cavity (no change to the triangulation;
+  //   returns Inserted when a cavity is ready, Duplicate when v's point is a vertex);
   //   commit() then replaces the cavity by the tent of new tetrahedra.
   // Any other mutation between the two invalidates the cavity. hint: a live slot to start
   // the walk from (NO_TET: the last tetrahedron created).
