@@ -66,7 +66,7 @@ double segment_midpoint_param(double t0, double t1, double* err) {
   const double t = s * 0.5;
   // |t - (t0+t1)/2| = |s/2 - t + r/2| <= |s/2 - t| + |r|/2; the halving is exact for normal s.
   // Doubling is exact, so t * 2 == s says the halving was exact.
-  const double halving = (t * 2.0 == s) ? 0.0 : 0x1p-1075;
+  const double halving = (t * 2.0 == s) ? 0.0 : 0x1p-1074;
   if (err) *err = std::fabs(r) * 0.5 + halving;
   return t;
 }

@@ -153,6 +153,55 @@ inline ErrF operator/(const ErrF& a, const ErrF& b) {
                  kTinyAbs};
 }
 
+// ExactCheckF: the second stage. Evaluates the same polynomial in plain doubles but verifies,
+// operation by operation, that nothing was rounded: a sum's rounding error is recovered exactly
+// by Knuth's two-sum, a product's by Dekker's two-product (valid when no factor exceeds 2^995
+// in magnitude and the product is 0 with a zero factor or at least 2^-969, so that neither the
+// splitting overflows nor the partial products underflow). If every operation was exact, the
+// computed value IS the exact value and its sign is certified. This decides the degenerate
+// cases of grid and other low-bit inputs (integers, dyadic coordinates) at a fraction of the
+// cost of the arbitrary-precision stage; anything else falls through to BigFloat.
+struct ExactCheckF {
+  double v;
+  bool exact;
+};
+
+inline ExactCheckF xf_input(double x) { return {x, true}; }
+inline bool two_sum_exact(double a, double b, double s) {
+  const double bv = s - a;
+  const double av = s - bv;
+  return ((a - av) + (b - bv)) == 0.0;
+}
+inline bool two_product_exact(double a, double b, double p) {
+  if (!(std::fabs(a) <= 0x1p995) || !(std::fabs(b) <= 0x1p995)) return false;
+  if (p == 0.0) return a == 0.0 || b == 0.0;
+  if (!(std::fabs(p) >= 0x1p-969)) return false;
+  constexpr double kSplit = 134217729.0;  // 2^27 + 1
+  const double ca = kSplit * a, ah = ca - (ca - a), al = a - ah;
+  const double cb = kSplit * b, bh = cb - (cb - b), bl = b - bh;
+  const double err = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+  return err == 0.0;
+}
+inline ExactCheckF operator+(const ExactCheckF& a, const ExactCheckF& b) {
+  const double s = a.v + b.v;
+  return {s, a.exact && b.exact && std::isfinite(s) && two_sum_exact(a.v, b.v, s)};
+}
+inline ExactCheckF operator-(const ExactCheckF& a, const ExactCheckF& b) {
+  const double s = a.v - b.v;
+  return {s, a.exact && b.exact && std::isfinite(s) && two_sum_exact(a.v, -b.v, s)};
+}
+inline ExactCheckF operator*(const ExactCheckF& a, const ExactCheckF& b) {
+  const double p = a.v * b.v;
+  return {p, a.exact && b.exact && two_product_exact(a.v, b.v, p)};
+}
+inline ExactCheckF operator-(const ExactCheckF& a) { return {-a.v, a.exact}; }
+// +1/-1/0 when every operation was exact (0 is then a certified zero); kUndecided otherwise.
+constexpr int kUndecided = 2;
+inline int certified_sign(const ExactCheckF& r) {
+  if (!r.exact) return kUndecided;
+  return (r.v > 0) - (r.v < 0);
+}
+
 inline double final_bound(const ErrF& r) { return r.e * (1.0 + 0x1p-40); }
 
 inline int certified_sign(const ErrF& r) {

@@ -85,7 +85,23 @@ struct Staged {
   bool exact;  // whether the exact stage ran
 };
 
-// Input points only: StaticF filter (K = the formula's depth, see filters.hpp), then BigFloat.
+// The exact stages for input points: ExactCheckF (exact when nothing rounds), then BigFloat.
+template <int N, class F>
+int exact_raw(const double* const (&pts)[N], int dim, F f) {
+  {
+    ExactCheckF P[N][3] = {};
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < dim; ++i) P[j][i] = xf_input(pts[j][i]);
+    const int s = certified_sign(f(P));
+    if (s != kUndecided) return s;
+  }
+  BigFloat P[N][3];
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < dim; ++i) P[j][i] = BigFloat(pts[j][i]);
+  return f(P).sign();
+}
+
+// Input points only: StaticF filter (K = the formula's depth, see filters.hpp), then the exact stages.
 template <int N, int K, class F>
 Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
   {
@@ -95,10 +111,7 @@ Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
     const int s = certified_sign(f(P), K);
     if (s != 0) return {s, false};
   }
-  BigFloat P[N][3];
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < dim; ++i) P[j][i] = BigFloat(pts[j][i]);
-  return {f(P).sign(), true};
+  return {exact_raw<N>(pts, dim, f), true};
 }
 
 // Any point kinds: StaticF when all are input points, ErrF otherwise, then BigFloat.
@@ -116,6 +129,12 @@ Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
     for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
     const int s = filter_sign(f(P));
     if (s != 0) return {s, false};
+  }
+  {
+    ExactCheckF P[N][3] = {};
+    for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+    const int s = certified_sign(f(P));
+    if (s != kUndecided) return {s, true};
   }
   BigFloat P[N][3];
   for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
@@ -199,29 +218,16 @@ Staged encroaches_triangle_staged(const PointDef* const (&pts)[4]) {
 // ---- exact stages for the inlined raw fast paths ---------------------------------------
 namespace detail {
 int orient2d_exact(const double* a, const double* b, const double* c) {
-  BigFloat P[3][2] = {{BigFloat(a[0]), BigFloat(a[1])}, {BigFloat(b[0]), BigFloat(b[1])}, {BigFloat(c[0]), BigFloat(c[1])}};
-  return kOrient2d(P).sign();
+  return exact_raw<3>({a, b, c}, 2, kOrient2d);
 }
 int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
-  const double* pts[4] = {a, b, c, d};
-  BigFloat P[4][3];
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 3; ++i) P[j][i] = BigFloat(pts[j][i]);
-  return kOrient3d(P).sign();
+  return exact_raw<4>({a, b, c, d}, 3, kOrient3d);
 }
 int incircle_raw_exact(const double* a, const double* b, const double* c, const double* d) {
-  const double* pts[4] = {a, b, c, d};
-  BigFloat P[4][2];
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 2; ++i) P[j][i] = BigFloat(pts[j][i]);
-  return kIncircle(P).sign();
+  return exact_raw<4>({a, b, c, d}, 2, kIncircle);
 }
 int insphere_raw_exact(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  const double* pts[5] = {a, b, c, d, e};
-  BigFloat P[5][3];
-  for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 3; ++i) P[j][i] = BigFloat(pts[j][i]);
-  return kInsphere(P).sign();
+  return exact_raw<5>({a, b, c, d, e}, 3, kInsphere);
 }
 }  // namespace detail
 
