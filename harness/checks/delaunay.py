@@ -113,8 +113,14 @@ def _circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray,
         if x is None:
             flat[k] = True
             continue
-        centre[k] = [float(t) for t in x]
-        radius[k] = float(exact.squared_distance(x, pts[0])) ** 0.5
+        try:
+            centre[k] = [float(t) for t in x]
+            radius[k] = float(exact.squared_distance(x, pts[0])) ** 0.5
+        except OverflowError:
+            # A nearly flat cell whose exact ball is too large for floats: every vertex is a
+            # candidate (an infinite query radius), each then decided exactly.
+            centre[k] = [float(t) for t in pts[0]]
+            radius[k] = np.inf
         rerr[k] = 4 * U * radius[k]
     return centre, radius, rerr, flat
 
