@@ -42,3 +42,14 @@ def test_fuzz_regressions_check_without_error(name: str) -> None:
     cells = incremesh.delaunay2d(plc.vertices) if d == 2 else incremesh.delaunay3d(plc.vertices)
     results = {r.name: r for r in run_all(Mesh(vertices=plc.vertices, cells=cells, dim=d))}
     assert results["delaunay"].passed and results["validity"].passed
+
+
+def test_lfs_histogram_of_nearly_equal_ratios() -> None:
+    # Regression (harness run on wedge_15deg): lfs/lfs_0 ratios within an ulp of each other
+    # made numpy refuse 20 bins and the lfs check raise.
+    from harness.checks.lfs import ratio_histogram
+
+    counts, edges = ratio_histogram(np.array([1.0, 1.0 + 2.0**-52, 1.0]))
+    assert counts.sum() == 3 and len(edges) == len(counts) + 1
+    counts, _ = ratio_histogram(np.linspace(1, 2, 41))
+    assert len(counts) == 20

@@ -268,6 +268,15 @@ def _sample_cells(ctx: CheckContext, count: int, seed: int) -> tuple[np.ndarray,
     return pts, total
 
 
+def ratio_histogram(values: np.ndarray, bins: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """numpy's histogram, falling back to one bin when the values span too few ulps for
+    ``bins`` finite-sized bins (numpy raises ValueError then)."""
+    try:
+        return np.histogram(values, bins=bins)
+    except ValueError:
+        return np.histogram(values, bins=1)
+
+
 def check_lfs(
     mesh: Any, plc: Any = None, *, ctx: CheckContext | None = None, samples: int = 4096,
     seed: int = 0, max_lfs_ratio: float | None = None, **_: Any,
@@ -289,7 +298,7 @@ def check_lfs(
         ratio = np.where(lfs0 > 0, lfs / lfs0, np.inf)
     ratio_u = ratio[used] if used.any() else ratio
     worst = int(np.nonzero(used)[0][np.argmax(ratio_u)]) if used.any() else int(np.argmax(ratio))
-    hc, he = np.histogram(ratio_u[np.isfinite(ratio_u)], bins=20)
+    hc, he = ratio_histogram(ratio_u[np.isfinite(ratio_u)])
     metrics: dict[str, Any] = {
         "vertices": int(ctx.n),
         "lfs_ratio_max": float(ratio_u.max()),
