@@ -40,6 +40,9 @@ struct EdgeAfterTable {
 };
 const EdgeAfterTable EDGE_AFTER;
 
+// OTHER[f]: the three local indices other than f.
+constexpr int8_t OTHER[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+
 inline void prefetch(const void* p) {
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(p);
@@ -467,14 +470,17 @@ void Triangulation3D::pair_new_faces() {
   const uint32_t round = vert_round_ << 8;
   local_.resize(4 * nb);
   uint32_t count = 1;  // local id 0 is the infinite vertex; count stays <= MAX_LOCAL
+  // Loops run over the three positions other than the new point's (OTHER[f]): no
+  // data-dependent branch in the inner loops.
   for (size_t b = 0; b < nb; ++b) {
     const int32_t* nv = &tet_v_[4 * static_cast<size_t>(created_[b])];
-    for (int i = 0; i < 4; ++i) {
+    const int f = created_f_[b];
+    local_[4 * b + static_cast<size_t>(f)] = -1;  // the new point: not on the boundary
+    for (int r = 0; r < 3; ++r) {
+      const int i = OTHER[f][r];
       const int32_t w = nv[i];
       int32_t id = 0;
-      if (i == created_f_[b]) {
-        id = -1;  // the new point: not on the boundary
-      } else if (w != INFINITE_VERTEX) {
+      if (w != INFINITE_VERTEX) {
         uint32_t& slot = vert_local_[static_cast<size_t>(w)];
         if ((slot & ~0xFFu) != round) slot = round | count++;
         id = static_cast<int32_t>(slot & 0xFFu);
@@ -486,8 +492,8 @@ void Triangulation3D::pair_new_faces() {
   for (size_t b = 0; b < nb; ++b) {
     const int f = created_f_[b];
     const int32_t* loc = &local_[4 * b];
-    for (int i = 0; i < 4; ++i) {
-      if (i == f) continue;
+    for (int r = 0; r < 3; ++r) {
+      const int i = OTHER[f][r];
       const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
       edge_table_[static_cast<size_t>(x * MAX_LOCAL + y)] = 4 * created_[b] + i;
     }
@@ -496,8 +502,8 @@ void Triangulation3D::pair_new_faces() {
     const int f = created_f_[b];
     const int32_t* loc = &local_[4 * b];
     int32_t* nadj = &tet_adj_[4 * static_cast<size_t>(created_[b])];
-    for (int i = 0; i < 4; ++i) {
-      if (i == f) continue;
+    for (int r = 0; r < 3; ++r) {
+      const int i = OTHER[f][r];
       const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
       nadj[i] = edge_table_[static_cast<size_t>(y * MAX_LOCAL + x)];
     }
