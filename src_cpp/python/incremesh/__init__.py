@@ -28,3 +28,4 @@ __all__ = [
 from .delaunay2d import delaunay2d, triangulate_in_plane  # noqa: E402, F401
 from .delaunay3d import delaunay3d  # noqa: E402
 from .mesh2d import Mesh2DResult, mesh2d  # noqa: E402, F401
+from . import plc  # noqa: E402, F401
