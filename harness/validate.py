@@ -344,6 +344,7 @@ class _FacetGeom:
         self.frame: tuple[int, int, int] | None = None
         self.axis = 2
         self.normal: IPoint = (0, 0, 0)
+        self.offset = 0
         self.loops: list[list[IPoint]] = []
         self.loop_ids: list[list[int]] = []
         self.chords: list[tuple[IPoint, IPoint]] = []
@@ -389,6 +390,7 @@ class _FacetGeom:
             if n != (0, 0, 0):
                 self.frame = (o, p, q)
                 self.normal = n
+                self.offset = _dot(n, pts[o])  # det3(O, P, Q, X) == n . X - offset
                 self.axis = _best_axis(n)
                 break
         if self.frame is None:
@@ -429,6 +431,13 @@ class _FacetGeom:
     def locate(self, p3: IPoint, w: int = 1) -> str:
         """'boundary', 'inside' or 'outside' for a point p3/w exactly on the facet's plane."""
         p2 = _drop(p3, self.axis)
+        if len(self.polys) == 1 and len(self.loops) == 1 and len(self.loops[0]) == 3:
+            a, b, c = self.loops[0]  # a plain triangle: three exact orientations decide
+            s1, s2, s3 = _h_orient2d(a, b, p2, w), _h_orient2d(b, c, p2, w), \
+                _h_orient2d(c, a, p2, w)
+            if (s1 >= 0 and s2 >= 0 and s3 >= 0) or (s1 <= 0 and s2 <= 0 and s3 <= 0):
+                return "inside" if s1 and s2 and s3 else "boundary"
+            return "outside"
         for lp in self.loops:
             for i in range(len(lp)):
                 if _h_on_closed_segment(p2, w, lp[i], lp[(i + 1) % len(lp)]):
@@ -890,9 +899,9 @@ def _intersections_3d(pts: list[IPoint], scale: int, v: np.ndarray, rep: Validat
         g = geoms[f]
         if x in g.vset:
             continue
-        assert g.frame is not None
-        o, p, q = g.frame
-        if orient3d(pts[o], pts[p], pts[q], pts[x]) != 0:
+        X = pts[x]
+        nx, ny, nz = g.normal
+        if nx * X[0] + ny * X[1] + nz * X[2] != g.offset:
             continue
         if g.locate(pts[x]) == "inside":
             col.add(IntersectionError(f"vertex {x} lies inside facet {g.fid} but is not one of "
@@ -908,8 +917,8 @@ def _intersections_3d(pts: list[IPoint], scale: int, v: np.ndarray, rep: Validat
     sa = orient3d_filtered(fo, fp, fq, v[edges[ei, 0]])
     sb = orient3d_filtered(fo, fp, fq, v[edges[ei, 1]])
     same_side = sa * sb > 0  # both ends certified strictly on one side: no contact
-    ei, fi = ei[~same_side], fi[~same_side]
-    for e, f in zip(ei.tolist(), fi.tolist()):
+    ei, fi, sa, sb = ei[~same_side], fi[~same_side], sa[~same_side], sb[~same_side]
+    for e, f, fa, fb in zip(ei.tolist(), fi.tolist(), sa.tolist(), sb.tolist()):
         a, b = int(edges[e, 0]), int(edges[e, 1])
         g = geoms[f]
         if (a, b) in g.edges:
@@ -920,9 +929,16 @@ def _intersections_3d(pts: list[IPoint], scale: int, v: np.ndarray, rep: Validat
             # one shared vertex: off the plane, the edge meets it only there; in the plane, its
             # far end is inside (vertex check) or it leaves across a facet edge (edge check)
             continue
-        O, P, Q = (pts[k] for k in g.frame)
-        da = det3(O, P, Q, pts[a])
-        db = det3(O, P, Q, pts[b])
+        nx, ny, nz = g.normal
+        A, B = pts[a], pts[b]
+        # no shared vertex: only a strict crossing matters; use certified signs when the filter
+        # gave them, the exact plane test otherwise
+        if not (ina and inb) and (
+                fa or _sgn(nx * A[0] + ny * A[1] + nz * A[2] - g.offset)) * (
+                fb or _sgn(nx * B[0] + ny * B[1] + nz * B[2] - g.offset)) >= 0:
+            continue
+        da = nx * A[0] + ny * A[1] + nz * A[2] - g.offset  # = det3(O, P, Q, A)
+        db = nx * B[0] + ny * B[1] + nz * B[2] - g.offset
         if da == 0 and db == 0:
             if ina and inb:  # a chord between two facet vertices: is its midpoint inside?
                 mid = tuple(x + y for x, y in zip(pts[a], pts[b]))
