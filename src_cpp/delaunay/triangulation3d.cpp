@@ -42,6 +42,7 @@ const EdgeAfterTable EDGE_AFTER;
 
 // OTHER[f]: the three local indices other than f.
 constexpr int8_t OTHER[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+constexpr int8_t ALL_FACES[4] = {0, 1, 2, 3};
 
 inline void prefetch(const void* p) {
 #if defined(__GNUC__) || defined(__clang__)
@@ -265,16 +266,22 @@ int32_t Triangulation3D::locate_with(const Geom& g, int32_t v, int32_t hint) {
     const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
     if (tv[3] == INFINITE_VERTEX) return t;
     ++stats_.walk_steps;
-    const unsigned start = (walk_rot_++) & 3u;
     int cross = -1;
-    for (unsigned r = 0; r < 4; ++r) {
-      const int f = static_cast<int>((start + r) & 3u);
-      if (f == entry) continue;
-      int32_t w[4] = {tv[0], tv[1], tv[2], tv[3]};
-      w[f] = v;
-      if (g.orient(w[0], w[1], w[2], w[3]) < 0) {
-        cross = f;
-        break;
+    if (entry < 0) {
+      const unsigned start = (walk_rot_++) & 3u;
+      for (unsigned r = 0; r < 4 && cross < 0; ++r) {
+        const int f = static_cast<int>((start + r) & 3u);
+        int32_t w[4] = {tv[0], tv[1], tv[2], tv[3]};
+        w[f] = v;
+        if (g.orient(w[0], w[1], w[2], w[3]) < 0) cross = f;
+      }
+    } else {  // the three faces other than the entry face, from a rotating start
+      const unsigned start = (walk_rot_++) % 3u;
+      for (unsigned r = 0; r < 3 && cross < 0; ++r) {
+        const int f = OTHER[entry][(start + r) % 3u];
+        int32_t w[4] = {tv[0], tv[1], tv[2], tv[3]};
+        w[f] = v;
+        if (g.orient(w[0], w[1], w[2], w[3]) < 0) cross = f;
       }
     }
     if (cross < 0) return t;
@@ -338,12 +345,16 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
   // tested once.
   constexpr uint8_t in_cavity = MARK_IN_CAVITY;
   constexpr uint8_t tested_out = MARK_TESTED_OUT;
+  // The stack holds 4t + e, e the face through which t was reached (its neighbour there is
+  // in the cavity: no need to look), or ~t0 for the first tetrahedron (all four faces).
   stack_.clear();
-  stack_.push_back(t0);
+  stack_.push_back(~t0);
   tet_mark_[static_cast<size_t>(t0)] = in_cavity;
   while (!stack_.empty()) {
-    const int32_t t = stack_.back();
+    const int32_t top = stack_.back();
     stack_.pop_back();
+    const int32_t t = top < 0 ? ~top : top >> 2;
+    const int entry = top < 0 ? -1 : top & 3;
     cavity_.push_back(t);
     const int32_t* adj = &tet_adj_[4 * static_cast<size_t>(t)];
     // The neighbours' rows are usually not in cache: ask for all four at once.
@@ -351,7 +362,10 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
       prefetch(&tet_mark_[static_cast<size_t>(adj[f] >> 2)]);
       prefetch(&tet_v_[4 * static_cast<size_t>(adj[f] >> 2)]);
     }
-    for (int f = 0; f < 4; ++f) {
+    const int8_t* faces = entry < 0 ? ALL_FACES : OTHER[entry];
+    const int nfaces = entry < 0 ? 4 : 3;
+    for (int r = 0; r < nfaces; ++r) {
+      const int f = faces[r];
       const int32_t n = adj[f] >> 2;
       uint8_t& mark = tet_mark_[static_cast<size_t>(n)];
       if (mark == in_cavity) continue;
@@ -361,7 +375,7 @@ InsertStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
                                                   : conflict_with(g, n, v);
         if (in) {
           mark = in_cavity;
-          stack_.push_back(n);
+          stack_.push_back(adj[f]);  // 4n + (the face of n that faces t)
           continue;
         }
         mark = tested_out;
