@@ -104,8 +104,8 @@ py::dict py_stats() {
   for (int i = 0; i < static_cast<int>(Pred::Count); ++i) {
     const Pred p = static_cast<Pred>(i);
     py::dict e;
-    e["calls"] = pred_stats(p).calls;
-    e["exact"] = pred_stats(p).exact;
+    e["calls"] = static_cast<uint64_t>(pred_stats(p).calls);
+    e["exact"] = static_cast<uint64_t>(pred_stats(p).exact);
     d[pred_name(p)] = e;
   }
   return d;

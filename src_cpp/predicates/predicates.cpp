@@ -17,7 +17,10 @@ namespace incremesh {
 PredStats g_pred_stats[static_cast<int>(Pred::Count)];
 
 void reset_pred_stats() {
-  for (auto& s : g_pred_stats) s = PredStats{};
+  for (auto& s : g_pred_stats) {
+    s.calls.reset();
+    s.exact.reset();
+  }
 }
 
 const char* pred_name(Pred p) {

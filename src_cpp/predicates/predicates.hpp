@@ -38,6 +38,7 @@
 //                                orientations is the raw determinant sign, not the ball test.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include "predicates/filters.hpp"
@@ -75,11 +76,28 @@ enum class Pred : int {
 };
 const char* pred_name(Pred p);
 
-struct PredStats {
-  uint64_t calls = 0;
-  uint64_t exact = 0;
+// A statistics counter that may be bumped from several threads without a data race: relaxed
+// atomic load and store, no read-modify-write (as cheap as a plain increment). Under truly
+// concurrent use some increments may be lost, so counts are then lower bounds; a single
+// thread (every mesher run) counts exactly.
+class Counter {
+ public:
+  Counter& operator++() {
+    v_.store(v_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    return *this;
+  }
+  operator uint64_t() const { return v_.load(std::memory_order_relaxed); }
+  void reset() { v_.store(0, std::memory_order_relaxed); }
+
+ private:
+  std::atomic<uint64_t> v_{0};
 };
-// Global counters (the library is single-threaded per mesh; Python holds the GIL).
+
+struct PredStats {
+  Counter calls;
+  Counter exact;
+};
+// Global counters, shared by every triangulation and mesher in the process.
 extern PredStats g_pred_stats[static_cast<int>(Pred::Count)];
 inline PredStats& pred_stats(Pred p) { return g_pred_stats[static_cast<int>(p)]; }
 void reset_pred_stats();
