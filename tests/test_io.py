@@ -302,3 +302,19 @@ def test_unknown_extension(tmp_path: Path) -> None:
 
 def test_errors_are_input_errors() -> None:
     assert issubclass(ParseError, InputError) and issubclass(InputError, ValueError)
+
+
+def test_ply_without_end_header_is_rejected_not_hung(tmp_path: Path) -> None:
+    """meshio loops forever on a PLY header that never ends; we check the header first."""
+    p = tmp_path / "t.ply"
+    p.write_bytes(ply_bytes("binary_big_endian", CUBE_V, CUBE_TRIS)[:120])
+    with pytest.raises(ParseError, match="no 'end_header'"):
+        hio.read(p)
+
+
+def test_ply_counts_larger_than_body(tmp_path: Path) -> None:
+    p = tmp_path / "t.ply"
+    p.write_bytes(ply_bytes("binary_little_endian", CUBE_V, CUBE_TRIS).replace(
+        b"element vertex 8", b"element vertex 800000"))
+    with pytest.raises(ParseError, match="declares at least"):
+        hio.read(p)

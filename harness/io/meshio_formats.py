@@ -25,17 +25,78 @@ from harness.io.surface import SurfaceData
 _SURFACE_TYPES = ("triangle", "quad", "polygon")
 
 
+_PLY_SIZES = {"char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort": 2, "int16": 2,
+              "uint16": 2, "int": 4, "uint": 4, "int32": 4, "uint32": 4, "float": 4,
+              "float32": 4, "double": 8, "float64": 8}
+
+
+def check_ply_header(path: Path) -> None:
+    """Reject PLY headers meshio would hang or over-allocate on (it loops forever when
+    ``end_header`` is missing): the header must end, name a known format and property types,
+    and declare no more elements than the body can hold."""
+    data = path.read_bytes()
+    if not data.startswith(b"ply"):
+        raise ParseError("not a PLY file (no 'ply' magic)", str(path), 1)
+    k = data.find(b"end_header")
+    if k < 0:
+        raise ParseError("PLY header has no 'end_header'", str(path))
+    nl = data.find(b"\n", k)
+    body = data[nl + 1:] if nl >= 0 else b""
+    try:
+        head = data[:k].decode("ascii").splitlines()
+    except UnicodeDecodeError:
+        raise ParseError("PLY header is not ASCII", str(path)) from None
+    fmt = None
+    min_bytes = 0
+    n_items = 0
+    count = 0
+    for no, line in enumerate(head, start=1):
+        t = line.split()
+        if not t or t[0] in ("ply", "comment", "obj_info"):
+            continue
+        if t[0] == "format":
+            if len(t) < 2 or t[1] not in ("ascii", "binary_little_endian", "binary_big_endian"):
+                raise ParseError(f"unknown PLY format {line!r}", str(path), no)
+            fmt = t[1]
+        elif t[0] == "element":
+            if len(t) < 3 or not t[2].isdigit():
+                raise ParseError(f"bad PLY element line {line!r}", str(path), no)
+            count = int(t[2])
+            n_items += count
+        elif t[0] == "property":
+            if len(t) >= 5 and t[1] == "list":
+                if t[2] not in _PLY_SIZES or t[3] not in _PLY_SIZES:
+                    raise ParseError(f"bad PLY list property {line!r}", str(path), no)
+                min_bytes += count * _PLY_SIZES[t[2]]
+            elif len(t) >= 3 and t[1] in _PLY_SIZES:
+                min_bytes += count * _PLY_SIZES[t[1]]
+            else:
+                raise ParseError(f"bad PLY property {line!r}", str(path), no)
+        else:
+            raise ParseError(f"unknown PLY header keyword {t[0]!r}", str(path), no)
+    if fmt is None:
+        raise ParseError("PLY header has no format line", str(path))
+    if fmt == "ascii":
+        if n_items > len(body.split(b"\n")):
+            raise ParseError(f"PLY header declares {n_items} element lines, the body has fewer",
+                             str(path))
+    elif min_bytes > len(body):
+        raise ParseError(f"PLY header declares at least {min_bytes} bytes of data, the body has "
+                         f"{len(body)}", str(path))
+
+
 def _meshio_read(path: Path, fmt: str) -> Any:
     import meshio
+
+    if fmt == "ply":
+        check_ply_header(path)
 
     reader = {"ply": meshio.ply.read, "medit": meshio.medit.read}[fmt]
     try:
         with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
             warnings.simplefilter("ignore")
             return reader(str(path))
-    except (KeyboardInterrupt, SystemExit):
-        raise
-    except BaseException as exc:  # noqa: BLE001 - meshio raises many types on bad files
+    except Exception as exc:  # noqa: BLE001 - meshio raises many types on bad files
         msg = str(exc).strip().splitlines()[0][:200] if str(exc).strip() else ""
         raise ParseError(f"malformed {fmt} file (meshio: {type(exc).__name__}: {msg})",
                          str(path)) from None
