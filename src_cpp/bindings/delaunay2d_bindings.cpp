@@ -6,9 +6,9 @@
 #include <pybind11/pybind11.h>
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
+#include "bindings/points.hpp"
 #include "bindings/registry.hpp"
 #include "core/point_store.hpp"
 #include "delaunay/delaunay2d.hpp"
@@ -19,23 +19,6 @@ namespace incremesh {
 namespace {
 
 using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-void check_coord(const char* fn, int i, int k, double x) {
-  const StoreStatus s = PointStore::check_value(x);
-  if (s == StoreStatus::NonFinite)
-    throw py::value_error(std::string(fn) + ": point " + std::to_string(i) + " coordinate " + std::to_string(k) +
-                          " is " + fmt(x) + "; coordinates must be finite");
-  if (s == StoreStatus::OutOfRange)
-    throw py::value_error(std::string(fn) + ": point " + std::to_string(i) + " coordinate " + std::to_string(k) +
-                          " is " + fmt(x) + ", outside the accepted range |x| <= 2**100");
-}
 
 py::object finish(const char* fn, const Delaunay2DResult& r, bool merge, int n) {
   switch (r.status) {
@@ -65,15 +48,9 @@ py::object finish(const char* fn, const Delaunay2DResult& r, bool merge, int n) 
   return py::make_tuple(tris, map);
 }
 
-bool parse_order(const std::string& order) {
-  if (order == "given") return true;
-  if (order == "brio") return false;
-  throw py::value_error("order must be 'brio' or 'given', got '" + order + "'");
-}
-
 py::object py_delaunay2d(const py::object& points, const std::string& order, bool merge_duplicates) {
   const char* fn = "delaunay2d";
-  const bool given = parse_order(order);
+  const bool given = py_points::parse_order(order);
   Arr a = Arr::ensure(points);
   if (!a || a.ndim() != 2 || a.shape(1) != 2) {
     PyErr_Clear();
@@ -86,8 +63,8 @@ py::object py_delaunay2d(const py::object& points, const std::string& order, boo
   std::vector<int32_t> ids(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     double x[2] = {v(i, 0), v(i, 1)};
-    check_coord(fn, i, 0, x[0]);
-    check_coord(fn, i, 1, x[1]);
+    py_points::check_point_coord(fn, i, 0, x[0]);
+    py_points::check_point_coord(fn, i, 1, x[1]);
     ids[i] = store.add_input(x);
   }
   Delaunay2DResult r;
@@ -106,7 +83,7 @@ py::object py_delaunay2d(const py::object& points, const std::string& order, boo
 py::object py_triangulate_in_plane(const py::array_t<int64_t>& kinds, const py::object& defs_o,
                                    const py::object& params_o, const std::string& order, bool merge_duplicates) {
   const char* fn = "triangulate_in_plane";
-  const bool given = parse_order(order);
+  const bool given = py_points::parse_order(order);
   Arr defs = Arr::ensure(defs_o), params = Arr::ensure(params_o);
   const int n = static_cast<int>(kinds.shape(0));
   if (!defs || defs.ndim() != 2 || defs.shape(0) != n || defs.shape(1) != 9 || !params || params.ndim() != 2 ||
@@ -119,7 +96,7 @@ py::object py_triangulate_in_plane(const py::array_t<int64_t>& kinds, const py::
   std::vector<int32_t> ids(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const int nd = k(i) == 0 ? 3 : (k(i) == 1 ? 6 : 9);
-    for (int c = 0; c < nd; ++c) check_coord(fn, i, c % 3, d(i, c));
+    for (int c = 0; c < nd; ++c) py_points::check_point_coord(fn, i, c % 3, d(i, c));
     double P[3][3];
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) P[r][c] = d(i, 3 * r + c);
@@ -151,11 +128,11 @@ std::string py_delaunay2d_is_valid(const py::object& points, const std::string& 
   std::vector<int32_t> ids(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     double x[2] = {v(i, 0), v(i, 1)};
-    check_coord("delaunay2d", i, 0, x[0]);
-    check_coord("delaunay2d", i, 1, x[1]);
+    py_points::check_point_coord("delaunay2d", i, 0, x[0]);
+    py_points::check_point_coord("delaunay2d", i, 1, x[1]);
     ids[i] = store.add_input(x);
   }
-  Delaunay2DResult r = delaunay2d_ids(store, ids, parse_order(order), true, 0, level, corrupt);
+  Delaunay2DResult r = delaunay2d_ids(store, ids, py_points::parse_order(order), true, 0, level, corrupt);
   if (r.status != Delaunay2DStatus::Ok) finish("delaunay2d", r, true, n);
   return r.invalid;
 }

@@ -8,10 +8,10 @@
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bindings/points.hpp"
 #include "bindings/registry.hpp"
 #include "core/point_store.hpp"
 #include "delaunay/delaunay3d.hpp"
@@ -25,51 +25,10 @@ namespace {
 
 using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-// Checks shape (n, dim) and every coordinate; returns the contiguous array.
-Arr checked_points(const py::object& points, int dim, const char* fn) {
-  Arr a = Arr::ensure(points);
-  if (!a || a.ndim() != 2 || a.shape(1) != dim) {
-    PyErr_Clear();
-    throw py::value_error(std::string(fn) + ": points must be an (n, " + std::to_string(dim) +
-                          ") array of floats");
-  }
-  const double* x = a.data();
-  const py::ssize_t n = a.shape(0);
-  for (py::ssize_t i = 0; i < n; ++i) {
-    for (int k = 0; k < dim; ++k) {
-      const double v = x[i * dim + k];
-      const StoreStatus s = PointStore::check_value(v);
-      if (s == StoreStatus::NonFinite) {
-        throw py::value_error(std::string(fn) + ": point " + std::to_string(i) + " coordinate " +
-                              std::to_string(k) + " is " + fmt(v) + "; coordinates must be finite");
-      }
-      if (s == StoreStatus::OutOfRange) {
-        throw py::value_error(std::string(fn) + ": point " + std::to_string(i) + " coordinate " +
-                              std::to_string(k) + " is " + fmt(v) +
-                              ", outside the accepted range |x| <= 2**100");
-      }
-    }
-  }
-  return a;
-}
-
-bool parse_order(const std::string& order) {
-  if (order == "given") return true;
-  if (order == "brio") return false;
-  throw py::value_error("order must be 'brio' or 'given', got '" + order + "'");
-}
-
 py::object py_delaunay3d(const py::object& points, const std::string& order, bool merge_duplicates) {
   const char* fn = "delaunay3d";
-  const bool given = parse_order(order);
-  Arr a = checked_points(points, 3, fn);
+  const bool given = py_points::parse_order(order);
+  Arr a = py_points::checked_points(points, 3, fn);
   const int64_t n = a.shape(0);
   if (n >= (int64_t{1} << 30)) throw py::value_error("delaunay3d: at most 2**30 points");
   std::unique_ptr<Delaunay3DRun> run;
@@ -136,7 +95,7 @@ uint64_t py_hilbert_index(const std::vector<uint32_t>& q, int bits) {
 class PyTriangulation3D {
  public:
   explicit PyTriangulation3D(const py::object& points) : store_(3) {
-    Arr a = checked_points(points, 3, "_Triangulation3D");
+    Arr a = py_points::checked_points(points, 3, "_Triangulation3D");
     for (py::ssize_t i = 0; i < a.shape(0); ++i) store_.add_input(a.data() + 3 * i);
     tri_ = std::make_unique<Triangulation3D>(store_);
   }
@@ -186,7 +145,7 @@ class PyTriangulation3D {
   // Tests only: gives the vertices new coordinates (same count) without touching the
   // combinatorics, to make is_valid see a broken triangulation.
   void replace_points(const py::object& points) {
-    Arr a = checked_points(points, 3, "_Triangulation3D");
+    Arr a = py_points::checked_points(points, 3, "_Triangulation3D");
     if (a.shape(0) != store_.size()) throw py::value_error("replace_points: the number of points must not change");
     store_ = PointStore(3);
     for (py::ssize_t i = 0; i < a.shape(0); ++i) store_.add_input(a.data() + 3 * i);

@@ -5,9 +5,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include <sstream>
 #include <string>
 
+#include "bindings/points.hpp"
 #include "bindings/registry.hpp"
 #include "mesh2d/mesh2d.hpp"
 
@@ -19,12 +19,7 @@ namespace {
 using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using IArr = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+const auto fmt = py_points::format_double;
 
 [[noreturn]] void raise(const Mesh2DInput& in, const Mesh2DOutput& o) {
   const int a = o.bad_a, b = o.bad_b;

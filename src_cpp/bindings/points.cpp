@@ -15,13 +15,44 @@ namespace py = pybind11;
 namespace incremesh {
 namespace py_points {
 
-namespace {
-std::string fmt(double x) {
+std::string format_double(double x) {
   std::ostringstream os;
   os.precision(17);
   os << x;
   return os.str();
 }
+
+void check_point_coord(const char* fn, long long i, int k, double x) {
+  const StoreStatus s = PointStore::check_value(x);
+  if (s == StoreStatus::NonFinite)
+    throw py::value_error(std::string(fn) + ": point " + std::to_string(i) + " coordinate " + std::to_string(k) +
+                          " is " + format_double(x) + "; coordinates must be finite");
+  if (s == StoreStatus::OutOfRange)
+    throw py::value_error(std::string(fn) + ": point " + std::to_string(i) + " coordinate " + std::to_string(k) +
+                          " is " + format_double(x) + ", outside the accepted range |x| <= 2**100");
+}
+
+PointArray checked_points(const py::object& points, int dim, const char* fn) {
+  PointArray a = PointArray::ensure(points);
+  if (!a || a.ndim() != 2 || a.shape(1) != dim) {
+    PyErr_Clear();
+    throw py::value_error(std::string(fn) + ": points must be an (n, " + std::to_string(dim) + ") array of floats");
+  }
+  const double* x = a.data();
+  const py::ssize_t n = a.shape(0);
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (int k = 0; k < dim; ++k) check_point_coord(fn, static_cast<long long>(i), k, x[i * dim + k]);
+  return a;
+}
+
+bool parse_order(const std::string& order) {
+  if (order == "given") return true;
+  if (order == "brio") return false;
+  throw py::value_error("order must be 'brio' or 'given', got '" + order + "'");
+}
+
+namespace {
+const auto fmt = format_double;
 
 py::tuple tuple_of(const double* x, int dim) {
   py::tuple t(dim);

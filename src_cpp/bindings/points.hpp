@@ -6,7 +6,10 @@
 // the argument and the coordinate otherwise.
 #pragma once
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+
+#include <string>
 
 #include "predicates/predicates.hpp"
 
@@ -32,6 +35,17 @@ Arg parse_point(pybind11::handle h, const char* fn, const char* name);
 // Parses a sequence of `dim` (2 or 3; -1 = either) floats into out; same checks.
 int parse_coords(pybind11::handle h, const char* fn, const char* name, double* out, int dim = -1);
 void check_param(double x, const char* fn, const char* name);
+
+// Shared by the array-taking bindings (kernels, meshers):
+using PointArray = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
+// A double with all 17 significant digits, for messages.
+std::string format_double(double x);
+// Raises ValueError "<fn>: point <i> coordinate <k> is <x>; ..." unless x is accepted.
+void check_point_coord(const char* fn, long long i, int k, double x);
+// `points` as a contiguous (n, dim) float64 array with every coordinate checked.
+PointArray checked_points(const pybind11::object& points, int dim, const char* fn);
+// "given" -> true, "brio" -> false, anything else raises ValueError.
+bool parse_order(const std::string& order);
 
 }  // namespace py_points
 }  // namespace incremesh
