@@ -278,7 +278,7 @@ def test_ply_all_encodings(tmp_path: Path, fmt: str) -> None:
 def test_ply_garbage_is_parse_error(tmp_path: Path) -> None:
     p = tmp_path / "g.ply"
     p.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n")
-    with pytest.raises(ParseError, match=r"g\.ply: malformed ply file"):
+    with pytest.raises(ParseError, match=r"g\.ply: PLY header declares 3 element lines"):
         hio.read(p)
 
 
