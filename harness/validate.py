@@ -39,8 +39,12 @@ Complexity. Stages 1-3 and 5 are O(n log n + total polygon size). Stage 4 first 
 candidate pairs with a uniform-grid bounding-box prefilter (numpy; a box covering more than 512
 cells is tested against all boxes directly), O(N + K) expected for N features and K pairs of
 overlapping boxes, then runs O(1) exact tests per candidate (O(m) for a polygon of m sides).
-For triangulated surfaces of mechanical parts K is about 20-40 per triangle: a 10^4-triangle
-surface validates in a few seconds (measured numbers in tests/test_validate.py's docstring).
+Candidates are then thinned with a certified floating-point filter (below) before the exact
+tests. Measured (validate(plc, volume=True, angles=False), 2 shared, loaded cores, wall clock):
+attene-cdt__bracket.off 2,936 triangles 3.2 s; cgal__fandisk.off 12,946 triangles 5.8-9.2 s;
+manifold__112932.stl 7,880 triangles 24-31 s (large exactly flat regions: most candidates are
+exactly coplanar, so the filter cannot decide them and the exact path runs). Angles
+(``angles=True``) add roughly as much again.
 
 Facet regions follow TetGen: a facet is the union of the areas enclosed by its polygons (loops
 of >= 3 vertices; two-vertex polygons are segments inside it, one-vertex polygons vertices

@@ -42,7 +42,7 @@ def test_meshio_formats_round_trip(tmp_path: Path, ext: str) -> None:
     assert np.array_equal(blocks["tetra"], TETS)
     assert np.array_equal(blocks["triangle"], FACES)
     key = {".vtu": "marker", ".mesh": "medit:ref", ".msh": "gmsh:physical"}[ext]
-    tri_block = [i for i, c in enumerate(m.cells) if c.type == "triangle"][0]
+    tri_block = next(i for i, c in enumerate(m.cells) if c.type == "triangle")
     assert np.array_equal(np.asarray(m.cell_data[key][tri_block]), FACE_MARKERS)
 
 
