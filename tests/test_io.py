@@ -318,3 +318,74 @@ def test_ply_counts_larger_than_body(tmp_path: Path) -> None:
         b"element vertex 8", b"element vertex 800000"))
     with pytest.raises(ParseError, match="declares at least"):
         hio.read(p)
+
+
+# ----------------------------------------------------------------------------- welding, merging
+
+
+def off_text(v: list, faces: list) -> str:
+    return (f"OFF\n{len(v)} {len(faces)} 0\n" + "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in v)
+            + "".join(f"{len(f)} " + " ".join(map(str, f)) + "\n" for f in faces))
+
+
+def test_merge_duplicates_reports_the_map(tmp_path: Path) -> None:
+    v = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.0), (-0.0, 1.0, 0.0),
+         (1.0, 1.0, 0.0)]
+    p = write(tmp_path, "w.off", off_text(v, [(0, 1, 2), (3, 5, 4)]))
+    plc = hio.read(p, merge_duplicates=True)
+    assert plc.info["vertex_map"].tolist() == [0, 1, 2, 1, 2, 3]
+    assert [f.polygons[0].tolist() for f in plc.facets] == [[0, 1, 2], [1, 3, 2]]
+    assert hio.read(p).n_vertices == 6  # without the option nothing is welded
+
+
+def test_merge_coplanar_cube_gives_six_squares(tmp_path: Path) -> None:
+    p = write(tmp_path, "c.off", off_text([tuple(map(float, c)) for c in CUBE_V], CUBE_TRIS))
+    plc = hio.read(p, merge_coplanar=True)
+    assert len(plc.facets) == 6
+    assert all(sorted(f.polygons[0].tolist()) == sorted(q) for f, q in zip(plc.facets, CUBE_QUADS))
+    assert plc.info["facet_faces"] == [[0, 1], [2, 3], [4, 5], [6, 7], [8, 9], [10, 11]]
+
+
+def test_merge_coplanar_square_annulus_gets_a_hole_point(tmp_path: Path) -> None:
+    """Figure 8's face: a square ring triangulated in 8 triangles merges into one facet with
+    an outer loop, an inner loop, and a hole point strictly inside the inner square."""
+    v = [(0.0, 0.0, 0.0), (4.0, 0.0, 0.0), (4.0, 4.0, 0.0), (0.0, 4.0, 0.0),
+         (1.0, 1.0, 0.0), (3.0, 1.0, 0.0), (3.0, 3.0, 0.0), (1.0, 3.0, 0.0)]
+    tris = []
+    for k in range(4):
+        a, b, c, d = k, (k + 1) % 4, 4 + (k + 1) % 4, 4 + k
+        tris += [(a, b, c), (a, c, d)]
+    plc = hio.read(write(tmp_path, "ring.off", off_text(v, tris)), merge_coplanar=True)
+    assert len(plc.facets) == 1
+    f = plc.facets[0]
+    assert sorted(f.polygons[0].tolist()) == [0, 1, 2, 3]
+    assert sorted(f.polygons[1].tolist()) == [4, 5, 6, 7]
+    (hx, hy, hz), = f.holes.tolist()
+    assert 1 < hx < 3 and 1 < hy < 3 and hz == 0.0
+    from harness.validate import validate
+
+    assert validate(plc, angles=False).ok
+
+
+def test_merge_coplanar_keeps_folds_and_bends(tmp_path: Path) -> None:
+    # (0,1,2) and (0,1,3) are coplanar but on the same side of their edge: a fold, not merged;
+    # (0,1,4) is not coplanar with them
+    v = [(0.0, 0.0, 0.0), (2.0, 0.0, 0.0), (1.0, 1.0, 0.0), (1.0, 2.0, 0.0), (1.0, -1.0, 0.5)]
+    plc = hio.read(write(tmp_path, "f.off", off_text(v, [(0, 1, 2), (0, 1, 3), (0, 1, 4)])),
+                   merge_coplanar=True)
+    assert len(plc.facets) == 3  # the edge (0, 1) has 3 triangles: never merged across
+    v2 = [(0.0, 0.0, 0.0), (2.0, 0.0, 0.0), (1.0, 1.0, 0.0), (1.0, 2.0, 0.0)]
+    plc2 = hio.read(write(tmp_path, "g.off", off_text(v2, [(0, 1, 2), (0, 1, 3)])),
+                    merge_coplanar=True)
+    assert len(plc2.facets) == 2  # same-side fold
+
+
+def test_merge_coplanar_needs_exact_coplanarity(tmp_path: Path) -> None:
+    v = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 1.0, 2.0**-50)]
+    plc = hio.read(write(tmp_path, "n.off", off_text(v, [(0, 1, 2), (1, 3, 2)])),
+                   merge_coplanar=True)
+    assert len(plc.facets) == 2
+    v[3] = (1.0, 1.0, 0.0)
+    plc = hio.read(write(tmp_path, "n.off", off_text(v, [(0, 1, 2), (1, 3, 2)])),
+                   merge_coplanar=True)
+    assert len(plc.facets) == 1 and sorted(plc.facets[0].polygons[0].tolist()) == [0, 1, 2, 3]
