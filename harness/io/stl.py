@@ -11,7 +11,6 @@ binary files, widened exactly to float64).
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -127,10 +126,7 @@ def _read_ascii(data: bytes, path: str) -> tuple[list[float], list[int], list[in
             while i < n and toks[i][1].lower() == "vertex":
                 i += 1
                 for _ in range(3):
-                    x = number()
-                    if math.isnan(x):
-                        pass  # kept: validation reports non-finite coordinates by vertex
-                    corners.append(x)
+                    corners.append(number())  # non-finite values are validation's to report
                 k += 1
             if k < 3:
                 raise ParseError(f"facet with {k} vertices (need at least 3)", path, line_no)
