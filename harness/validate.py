@@ -40,11 +40,13 @@ candidate pairs with a uniform-grid bounding-box prefilter (numpy; a box coverin
 cells is tested against all boxes directly), O(N + K) expected for N features and K pairs of
 overlapping boxes, then runs O(1) exact tests per candidate (O(m) for a polygon of m sides).
 Candidates are then thinned with a certified floating-point filter (below) before the exact
-tests. Measured (validate(plc, volume=True, angles=False), 2 shared, loaded cores, wall clock):
-attene-cdt__bracket.off 2,936 triangles 3.2 s; cgal__fandisk.off 12,946 triangles 5.8-9.2 s;
-manifold__112932.stl 7,880 triangles 24-31 s (large exactly flat regions: most candidates are
-exactly coplanar, so the filter cannot decide them and the exact path runs). Angles
-(``angles=True``) add roughly as much again.
+tests. Measured wall clock, ``validate(plc, volume=True)`` without / with angles, on the 2-core
+machine at load average ~1 (``python -c`` loop over the files, 13 Dec 2026):
+attene-cdt__bracket.off 2,936 triangles 0.9 s / 2.1 s; cgal__fandisk.off 12,946 triangles
+2.7 s / 6.6 s; cgal__u_arch.off 24,726 triangles 6.9 s / 14.1 s; manifold__112932.stl 7,880
+triangles 10.5 s / 16.6 s (1.6 M candidate pairs: long triangles over large exactly flat
+regions, which the filter cannot decide, so the exact path runs). Under heavy load from other
+jobs we saw 3-10 times these figures.
 
 Facet regions follow TetGen: a facet is the union of the areas enclosed by its polygons (loops
 of >= 3 vertices; two-vertex polygons are segments inside it, one-vertex polygons vertices
