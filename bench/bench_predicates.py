@@ -22,7 +22,6 @@ import argparse
 import json
 
 import numpy as np
-
 from incremesh import _core
 from incremesh import predicates as P
 

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from incremesh import plc as L
 
 from harness.checks import exact
 from harness.generators import families3d
-from incremesh import plc as L
 
 CASES = families3d.catalogue()
 

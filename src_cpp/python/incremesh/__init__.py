@@ -7,25 +7,31 @@ The compiled core lives in :mod:`incremesh._core`; this package is its thin Pyth
 - :class:`SegmentPoint`, :class:`FacePoint` -- Steiner points that lie exactly on their segment
   or face.
 - :mod:`incremesh.constructions` -- midpoints and circumcentres with error bounds.
+- :func:`delaunay2d`, :func:`delaunay3d`, :func:`triangulate_in_plane` -- exact Delaunay kernels.
+- :func:`mesh2d` -- the 2D quality mesher (Section 3 of the paper).
+- :mod:`incremesh.plc` -- the library's exact input checks and containment relations.
 """
 
-from incremesh import predicates
+from incremesh import plc, predicates
 from incremesh._core import FacePoint, SegmentPoint
 from incremesh.constructions import circumcenter, facet_circumcenter, segment_midpoint
+from incremesh.delaunay2d import delaunay2d, triangulate_in_plane
+from incremesh.delaunay3d import delaunay3d
+from incremesh.mesh2d import Mesh2DResult, mesh2d
 
 __version__ = "0.1.0"
 
 __all__ = [
     "FacePoint",
+    "Mesh2DResult",
     "SegmentPoint",
     "circumcenter",
+    "delaunay2d",
+    "delaunay3d",
     "facet_circumcenter",
+    "mesh2d",
+    "plc",
     "predicates",
     "segment_midpoint",
+    "triangulate_in_plane",
 ]
-
-# Kernels and meshers register below (one import per module).
-from .delaunay2d import delaunay2d, triangulate_in_plane  # noqa: E402, F401
-from .delaunay3d import delaunay3d  # noqa: E402
-from .mesh2d import Mesh2DResult, mesh2d  # noqa: E402, F401
-from . import plc  # noqa: E402, F401

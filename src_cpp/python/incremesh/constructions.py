@@ -16,7 +16,8 @@ Euclidean distance between the returned point and the ideal construction.
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 from incremesh import _core
 

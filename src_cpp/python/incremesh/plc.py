@@ -13,8 +13,9 @@ improper intersections, closed boundaries, input angles); this is the library's 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
