@@ -12,7 +12,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DINCREMESH_SANITIZE=ON
 cmake --build "$build" -j 2
 (cd "$build" && ctest --output-on-failure)
 
-pkg="$build/pkg"
+pkg="$(cd "$build" && pwd)/pkg"  # absolute: compared with the module path below
 rm -rf "$pkg" && mkdir -p "$pkg"
 cp -r src_cpp/python/incremesh "$pkg/"
 rm -f "$pkg"/incremesh/_core*.so
