@@ -116,8 +116,8 @@ constexpr int depth_of(F f) {
 // +1/-1 when certified, 0 when the filter cannot decide; k from depth_of.
 inline int certified_sign(const StaticF& r, int k) {
   const double bound = r.p * (static_cast<double>(k + 3) * kUnitRoundoff) + kUnderflowBound;
-  if (r.v > bound) return 1;
-  if (-r.v > bound) return -1;
+  // One well-predicted branch, then a branch-free sign (false for NaN).
+  if (std::fabs(r.v) > bound) return (r.v > 0) - (r.v < 0);
   return 0;
 }
 inline int certified_sign(const Tight& r, int k) { return certified_sign(loosen(r), k); }
@@ -206,8 +206,7 @@ inline double final_bound(const ErrF& r) { return r.e * (1.0 + 0x1p-40); }
 
 inline int certified_sign(const ErrF& r) {
   const double bound = final_bound(r);
-  if (r.v > bound) return 1;  // false for NaN and for an infinite bound
-  if (-r.v > bound) return -1;
+  if (std::fabs(r.v) > bound) return (r.v > 0) - (r.v < 0);  // false for NaN and an infinite bound
   return 0;
 }
 

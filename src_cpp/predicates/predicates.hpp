@@ -39,6 +39,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 
 #include "predicates/filters.hpp"
@@ -204,31 +205,27 @@ StaticBounds static_bounds_for_extent(double max_coordinate_difference);
 inline int orient3d_static(const StaticBounds& sb, const double* a, const double* b, const double* c, const double* d) {
   ++pred_stats(Pred::Orient3d).calls;
   const double det = formulas::orient3d_expr(a, b, c, d);
-  if (det > sb.orient3d) return 1;
-  if (det < -sb.orient3d) return -1;
+  if (std::fabs(det) > sb.orient3d) return (det > 0) - (det < 0);
   return detail::orient3d_input(a, b, c, d);
 }
 inline int insphere_pos_static(const StaticBounds& sb, const double* a, const double* b, const double* c,
                                const double* d, const double* e) {
   ++pred_stats(Pred::Insphere).calls;
   const double det = formulas::insphere_expr(a, b, c, d, e);
-  if (det > sb.insphere) return -1;
-  if (det < -sb.insphere) return 1;
+  if (std::fabs(det) > sb.insphere) return (det < 0) - (det > 0);
   return -detail::insphere_raw(a, b, c, d, e);
 }
 inline int orient2d_static(const StaticBounds& sb, const double* a, const double* b, const double* c) {
   ++pred_stats(Pred::Orient2d).calls;
   const double det = formulas::orient2d_expr(a, b, c);
-  if (det > sb.orient2d) return 1;
-  if (det < -sb.orient2d) return -1;
+  if (std::fabs(det) > sb.orient2d) return (det > 0) - (det < 0);
   return detail::orient2d_input(a, b, c);
 }
 inline int incircle_ccw_static(const StaticBounds& sb, const double* a, const double* b, const double* c,
                                const double* d) {
   ++pred_stats(Pred::Incircle).calls;
   const double det = formulas::incircle_expr(a, b, c, d);
-  if (det > sb.incircle) return 1;
-  if (det < -sb.incircle) return -1;
+  if (std::fabs(det) > sb.incircle) return (det > 0) - (det < 0);
   return detail::incircle_raw(a, b, c, d);
 }
 
