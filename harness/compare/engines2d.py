@@ -74,6 +74,15 @@ class TriangleEngine(Engine):
         )
 
 
+def _cgal_mesh2_available() -> tuple[bool, str]:
+    """Both CGAL Mesh_2 engines need the same SWIG module."""
+    try:
+        from CGAL import CGAL_Mesh_2  # noqa: F401
+    except ImportError as exc:
+        return False, f"python package 'cgal' (CGAL SWIG bindings) not installed ({exc})"
+    return True, "cgal (PyPI, SWIG bindings)"
+
+
 class CgalMesh2Engine(Engine):
     name = "cgal-mesh2"
     dims = (2,)
@@ -85,11 +94,7 @@ class CgalMesh2Engine(Engine):
     promised = frozenset({"validity", "conformity", "constrained_delaunay", "quality"})
 
     def available(self) -> tuple[bool, str]:
-        try:
-            from CGAL import CGAL_Mesh_2  # noqa: F401
-        except ImportError as exc:
-            return False, f"python package 'cgal' (CGAL SWIG bindings) not installed ({exc})"
-        return True, "cgal (PyPI, SWIG bindings)"
+        return _cgal_mesh2_available()
 
     def mesh(self, plc: PLC, bounds: Bounds, budget: float) -> Mesh:
         try:
@@ -188,11 +193,7 @@ class CgalConform2Engine(Engine):
     promised = frozenset({"validity", "conformity", "delaunay", "constrained_delaunay"})
 
     def available(self) -> tuple[bool, str]:
-        try:
-            from CGAL import CGAL_Mesh_2  # noqa: F401
-        except ImportError as exc:
-            return False, f"python package 'cgal' (CGAL SWIG bindings) not installed ({exc})"
-        return True, "cgal (PyPI, SWIG bindings)"
+        return _cgal_mesh2_available()
 
     def mesh(self, plc: PLC, bounds: Bounds, budget: float) -> Mesh:
         try:
