@@ -9,8 +9,11 @@
 //
 // Evaluation is staged (Geogram/Shewchuk style, our own code):
 //   1. a floating-point filter with a proven error bound (filters.hpp): the semi-static
-//      StaticF filter when all arguments are input points, the dynamic ErrF filter otherwise;
-//   2. the exact stage (bigfloat.hpp) when the filter cannot certify the sign.
+//      StaticF filter when all arguments are input points, the dynamic ErrF filter otherwise
+//      (and, for callers that know their points' extent, the static *_static variants);
+//   2. the exact stage when the filter cannot certify the sign: first ExactCheckF (plain
+//      doubles, proven by error-free transformations to have rounded nothing: decides grid
+//      and other low-bit degeneracies cheaply), then BigFloat (bigfloat.hpp), exact always.
 // Each public predicate counts its calls and its exact-stage evaluations (stats()).
 //
 // Accepted range: every coordinate and every parameter t, u, v must be finite with
