@@ -311,5 +311,11 @@ def run(ns: argparse.Namespace) -> int:
         print("not as expected: " + ", ".join(tot["unexpected"]))
     # Third-party engines' findings are reported, not fatal; ours must pass and be as expected.
     ours = [r for r in records if r["engine"].startswith("incremesh")]
-    bad = any(r["verdict"] == "fail" or r.get("as_expected") is False for r in ours)
+    # A case expected to end incomplete (a budget stops refinement) fails its quality checks
+    # by design; what must hold there is that our engine returned on its own budget.
+    bad = any(
+        r.get("as_expected") is False
+        or (r["verdict"] == "fail" and str(r.get("expected", "")).strip().lower() != "incomplete")
+        for r in ours
+    )
     return 1 if bad or problems or interrupted else 0

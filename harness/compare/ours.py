@@ -22,6 +22,11 @@ from harness.mesh import Mesh
 from harness.plc import PLC
 
 
+# Our meshers get this share of the harness's budget as their own time limit, so that they stop
+# themselves and return an honest incomplete result before the harness would kill them.
+OWN_BUDGET_SHARE = 0.8
+
+
 def _import_incremesh() -> Any:
     try:
         import incremesh
@@ -92,7 +97,7 @@ class Ours2DEngine(Engine):
         im = _import_incremesh()
         if not hasattr(im, "mesh2d"):
             raise EngineUnavailable("incremesh.mesh2d not implemented yet")
-        kw: dict[str, Any] = {"time_limit": float(budget)}
+        kw: dict[str, Any] = {"time_limit": OWN_BUDGET_SHARE * float(budget)}
         if not len(plc.segments):
             kw["convex_hull"] = True  # a point set: mesh its hull, as Triangle's -c
         if plc.holes is not None and len(plc.holes):
@@ -189,7 +194,7 @@ class Ours3DEngine(Engine):
         if not ok:
             raise EngineUnavailable(why)
         im = _import_incremesh()
-        kw: dict[str, Any] = {"time_limit": float(budget)}
+        kw: dict[str, Any] = {"time_limit": OWN_BUDGET_SHARE * float(budget)}
         if bounds.radius_edge is not None:
             kw["max_radius_edge"] = float(bounds.radius_edge)
         if bounds.max_size is not None:

@@ -42,11 +42,15 @@ def _as_expected(case: Case, engine: str, status: str, verdict: str, message: st
     ``meshes``/``mesh``/``valid``/``ok``: the engine returned a mesh. ``passes``: and it passed
     every promised check. ``error:Name``: the input must be refused with that named error --
     a claim about our library only (third-party engines may accept what we reject), so other
-    engines get None. ``TBD`` or anything else: None.
+    engines get None. ``incomplete``: our library must stop on its own budget and return its
+    (valid, honestly flagged incomplete) mesh instead of being killed; a claim about our
+    library only. ``TBD`` or anything else: None.
     """
     exp = case.expected.strip().lower()
     if status == "skipped":
         return None
+    if exp == "incomplete":
+        return status == "ok" if engine.startswith("incremesh") else None
     if exp in ("meshes", "mesh", "valid", "ok"):
         return status == "ok"
     if exp == "passes":
@@ -161,6 +165,7 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
     rec["as_expected"] = _as_expected(
         case, engine_name, rec["status"], rec["verdict"], rec["message"]
     )
+    rec["expected"] = case.expected
     return rec
 
 
