@@ -297,3 +297,21 @@ def test_ours_2d_adapter_rebuilds_exact_segment_points(monkeypatch):
     assert m.edge_markers.tolist() == [0, 0, 1, 2]
     assert m.info["unrefined"] == [1] and m.info["unrefined_reason"] == ["small_input_angle"]
     assert m.info["complete"] is True and m.info["stats"]["segment_vertices"] == 1
+
+
+def test_ours_small_angle_triangles_are_excused_not_failed() -> None:
+    # Regression (harness run): the adapter reported excused triangles under a key the quality
+    # check does not read, so small-angle inputs failed quality although the mesher's promise
+    # excuses them. A 5-degree wedge: its apex triangle is kept and must be excused.
+    pytest.importorskip("incremesh")
+    from harness.checks import run_all
+    from harness.compare.ours import Ours2DEngine
+    from harness.plc import PLC
+
+    t = math.radians(5.0)
+    V = np.array([[0.0, 0.0], [1.0, 0.0], [math.cos(t), math.sin(t)]])
+    plc = PLC(dim=2, vertices=V, segments=[[0, 1], [1, 2], [2, 0]])
+    mesh = Ours2DEngine().mesh(plc, Bounds(radius_edge=math.sqrt(2.0)), 20.0)
+    assert mesh.info["small_angle_cells"], mesh.info
+    quality = next(r for r in run_all(mesh, plc, bounds=Bounds(radius_edge=math.sqrt(2.0))) if r.name == "quality")
+    assert quality.passed, quality.message

@@ -146,10 +146,15 @@ class Ours2DEngine(Engine):
             info["unrefined_triangles"] = len(ids)
             info["unrefined"] = ids.tolist()
             if len(why) == len(ids):
-                names = getattr(im, "UNREFINED_REASONS", None) or getattr(
-                    getattr(im, "mesh2d", None), "UNREFINED_REASONS", {}
-                )
+                import importlib
+
+                names = getattr(importlib.import_module("incremesh.mesh2d"), "UNREFINED_REASONS", {})
                 info["unrefined_reason"] = [str(names.get(int(w), int(w))) for w in why]
+                # Triangles a small input angle forces are excused by the quality check (the
+                # mesher's documented promise); those left by a budget or precision are not.
+                info["small_angle_cells"] = [
+                    int(i) for i, w in zip(ids, why) if names.get(int(w)) == "small_input_angle"
+                ]
         if stats is not None:
             try:
                 info["stats"] = {
