@@ -21,7 +21,6 @@ from harness.compare.base import Bounds, Engine, EngineUnavailable
 from harness.mesh import Mesh
 from harness.plc import PLC
 
-
 # Our meshers get this share of the harness's budget as their own time limit, so that they stop
 # themselves and return an honest incomplete result before the harness would kill them.
 OWN_BUDGET_SHARE = 0.8
