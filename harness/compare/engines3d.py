@@ -34,6 +34,20 @@ def _drop_unreferenced(vertices: np.ndarray, cells: np.ndarray, *others: np.ndar
     return out
 
 
+
+def _orient_like_us(V: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """Reorder third-party tets to our orientation convention (orient3d = +1).
+
+    Engines use one convention for all their tets; the majority sign of the float volumes tells
+    which. This only relabels the engine's output: the validity check then decides every tet's
+    orientation exactly, so a tet the engine got wrong still fails there.
+    """
+    if len(C) == 0:
+        return C
+    a, b, c, d = (V[C[:, k]] for k in range(4))
+    vol = np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
+    return C[:, [0, 1, 3, 2]] if np.median(vol) < 0 else C
+
 class TetGenEngine(Engine):
     name = "tetgen"
     dims = (3,)
@@ -111,11 +125,7 @@ class TetGenEngine(Engine):
             C = np.asarray(C, dtype=np.int64).reshape(-1, 4)
             F, FM = None, None
         # TetGen orders each tet so that orient3d is negative in our convention; flip to positive.
-        if len(C):
-            a, b, c, d = (V[C[:, k]] for k in range(4))
-            vol = np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
-            if np.median(vol) < 0:
-                C = C[:, [0, 1, 3, 2]]
+        C = _orient_like_us(V, C)
         return Mesh(
             vertices=V,
             cells=C,
@@ -209,11 +219,7 @@ class CgalMesh3Engine(Engine):
             [b.data for b in m.cells if b.type == "tetra"] or [np.zeros((0, 4))]
         ).astype(np.int64)
         V, C = _drop_unreferenced(V, C)
-        if len(C):
-            a, b, c, d = (V[C[:, k]] for k in range(4))
-            vol = np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
-            if np.median(vol) < 0:
-                C = C[:, [0, 1, 3, 2]]
+        C = _orient_like_us(V, C)
         return Mesh(
             vertices=V,
             cells=C,
