@@ -28,7 +28,9 @@ intersections are meaningless between duplicated vertices):
    vertices; an edge crossing a facet, or running through its interior between two of its
    vertices, without being one of its edges. Facet-facet intersections reduce to these (the
    boundary of the intersection of two polygons is made of edge/facet contacts), except
-   identical facets, caught in stage 2;
+   identical facets, caught in stage 2, and coplanar facets sharing all of the intersection's
+   boundary (a facet repeating another's uncarved inner loop): two coplanar facets listing a
+   common edge must lie on opposite sides of it;
 5. with ``volume=True``: every facet-boundary edge is shared by an even number >= 2 of facets
    (:class:`OpenBoundaryError` names the edge and its facet: a dangling facet). Domains cut
    into several regions by internal facets (TetGen's example.poly) have edges with 3 facets;
@@ -641,6 +643,7 @@ def validate(plc: PLC, *, volume: bool = False, split_nonplanar: bool = False,
     # ---- stage 4: intersections
     if plc.dim == 3:
         _intersections_3d(pts, scale, v, rep, geoms, col)
+        _coplanar_overlaps(pts, rep, geoms, col)
     else:
         _intersections_2d(pts, v, rep, col)
     if col.errors:
@@ -962,6 +965,69 @@ def _intersections_3d(pts: list[IPoint], scale: int, v: np.ndarray, rep: Validat
             approx = tuple(float(Fraction(x, w << scale)) for x in num)
             col.add(IntersectionError(f"edge ({a}, {b}) crosses facet {g.fid} at about "
                                       f"{tuple(round(c, 9) for c in approx)}"))
+
+
+def _beside_edge(m2: IPoint, n3: IPoint, geoms: list[_FacetGeom], pts: list[IPoint],
+                 axis: int) -> Fraction:
+    """A step t > 0 such that no side or point of the given facets meets the open segment from
+    the edge midpoint m (doubled coordinates m2 = A + B) to m + t n, n = n3 in the plane:
+    half the smallest positive ray parameter at which the ray meets one (exact Fractions, in
+    the projection dropping ``axis``)."""
+    mx, my = (Fraction(c, 2) for c in _drop(m2, axis))
+    nx, ny = _drop(n3, axis)
+    hits: list[Fraction] = []
+    for g in geoms:
+        for x in g.verts:  # points of the ray line
+            px, py = _drop(pts[x], axis)
+            if (px - mx) * ny - (py - my) * nx == 0:
+                t = ((px - mx) * nx + (py - my) * ny) / Fraction(nx * nx + ny * ny)
+                if t > 0:
+                    hits.append(t)
+        for poly in g.polys:
+            k = len(poly)
+            for i in range(k if k >= 3 else (1 if k == 2 else 0)):
+                px, py = _drop(pts[poly[i]], axis)
+                qx, qy = _drop(pts[poly[(i + 1) % k]], axis)
+                dx, dy = qx - px, qy - py
+                den = nx * dy - ny * dx  # cross(n, d)
+                if den == 0:
+                    continue  # parallel: only its end points can be on the ray (above)
+                t = ((px - mx) * dy - (py - my) * dx) / den
+                u = ((px - mx) * ny - (py - my) * nx) / den
+                if t > 0 and 0 <= u <= 1:
+                    hits.append(t)
+    return min(hits) / 2 if hits else Fraction(1)
+
+
+def _coplanar_overlaps(pts: list[IPoint], rep: ValidationReport, geoms: list[_FacetGeom],
+                       col: _Collector) -> None:
+    """Two coplanar facets that both list an edge overlap when their regions lie on the same
+    side of it (e.g. one facet repeating an inner loop of another that no hole point carves:
+    no edge crosses anything, so the other checks cannot see it). Exact: each side of the
+    edge is sampled at m +- t n (m its midpoint, n the in-plane perpendicular, t from
+    :func:`_beside_edge`, so nothing of either facet lies in between) and located in both."""
+    for e, fs_arr in enumerate(rep.edge_facets):
+        fs = fs_arr.tolist()
+        if len(fs) < 2:
+            continue
+        a, b = (int(x) for x in rep.edges[e])
+        A, B = pts[a], pts[b]
+        for i in range(len(fs)):
+            for j in range(i + 1, len(fs)):
+                g, h = geoms[fs[i]], geoms[fs[j]]
+                assert h.frame is not None
+                if any(_dot(g.normal, pts[x]) != g.offset for x in h.frame):
+                    continue  # not coplanar
+                m2 = tuple(x + y for x, y in zip(A, B))
+                n3 = _cross(g.normal, _sub(B, A))
+                t = _beside_edge(m2, n3, [g, h], pts, g.axis)
+                for sgn in (1, -1):
+                    num, w = _homog(tuple(Fraction(c, 2) + sgn * t * d for c, d in zip(m2, n3)))
+                    if g.locate(num, w) == "inside" and h.locate(num, w) == "inside":
+                        col.add(IntersectionError(
+                            f"facets {g.fid} and {h.fid} overlap: they are coplanar and lie on "
+                            f"the same side of their common edge ({a}, {b})"))
+                        break
 
 
 def _check_closed(plc: PLC, col: _Collector, multi_region: bool) -> None:

@@ -1,10 +1,20 @@
-// plc_bindings.cpp: incremesh._core.analyze_plc, the library's exact input checks (plc.hpp).
-// The Python wrapper (incremesh/plc.py) turns a failure into a named exception.
+// plc_bindings.cpp: incremesh._core.analyze_plc, the library's exact input checks (plc.hpp,
+// intersections.hpp) and the Theorem 5.2 classification (angles.hpp). The Python wrapper
+// (incremesh/plc.py) turns a failure into a named exception (incremesh/errors.py).
+//
+// Facets arrive flattened (compressed rows, so 10^5-facet surfaces cross the boundary as a
+// few arrays): facet f has polygons facet_ptr[f] .. facet_ptr[f+1]-1, polygon p has vertices
+// poly_verts[poly_ptr[p] .. poly_ptr[p+1]-1], and hole points holes[hole_ptr[f] ..
+// hole_ptr[f+1]-1] (rows of 3).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <limits>
+
 #include "bindings/registry.hpp"
+#include "plc/angles.hpp"
 #include "plc/plc.hpp"
 
 namespace py = pybind11;
@@ -12,37 +22,108 @@ namespace py = pybind11;
 namespace incremesh {
 namespace {
 
-py::dict py_analyze_plc(py::array_t<double, py::array::c_style | py::array::forcecast> vertices,
-                        py::array_t<int64_t, py::array::c_style | py::array::forcecast> segments,
-                        const std::vector<std::vector<std::vector<int64_t>>>& facets) {
+using IntArray = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
+using RealArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+int32_t to_id(int64_t x) {
+  // Out-of-range ids stay out of range (negative), so analyze_plc names them as bad indices.
+  if (x < std::numeric_limits<int32_t>::min() || x > std::numeric_limits<int32_t>::max()) return -1;
+  return static_cast<int32_t>(x);
+}
+
+py::dict angle_dict(const PlcAngle& a) {
+  py::dict d;
+  d["degrees"] = a.degrees;
+  d["at"] = a.at;
+  d["a"] = a.a;
+  d["b"] = a.b;
+  return d;
+}
+
+py::dict feature_dict(const PlcFeature& f) {
+  py::dict d;
+  d["kind"] = plc_feature_kind_name(f.kind);
+  d["id"] = f.id;
+  return d;
+}
+
+py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_ptr, IntArray poly_ptr,
+                        IntArray poly_verts, IntArray hole_ptr, RealArray holes, bool intersections, bool angles,
+                        double time_limit) {
   if (vertices.ndim() != 2 || (vertices.shape(1) != 2 && vertices.shape(1) != 3))
     throw py::value_error("analyze_plc: vertices must be an (n, 2) or (n, 3) array");
+  if (segments.size() % 2) throw py::value_error("analyze_plc: segments must be a (k, 2) array");
+  const py::ssize_t nf = facet_ptr.size() > 0 ? facet_ptr.size() - 1 : 0;
+  if (hole_ptr.size() != facet_ptr.size()) throw py::value_error("analyze_plc: hole_ptr must have one entry per facet_ptr");
+  if (holes.size() % 3) throw py::value_error("analyze_plc: hole points must be rows of 3");
   Plc plc;
   plc.dim = static_cast<int>(vertices.shape(1));
   plc.xyz.assign(vertices.data(), vertices.data() + vertices.size());
-  if (segments.size() % 2) throw py::value_error("analyze_plc: segments must be a (k, 2) array");
-  for (py::ssize_t i = 0; i < segments.size(); ++i) plc.segments.push_back(static_cast<int32_t>(segments.data()[i]));
-  for (const auto& f : facets) {
-    PlcFacet F;
-    for (const auto& poly : f) F.polygons.emplace_back(poly.begin(), poly.end());
-    if (F.polygons.empty()) F.polygons.emplace_back();
-    plc.facets.push_back(std::move(F));
+  for (py::ssize_t i = 0; i < segments.size(); ++i) plc.segments.push_back(to_id(segments.data()[i]));
+  const int64_t* fp = facet_ptr.data();
+  const int64_t* pp = poly_ptr.data();
+  const int64_t* pv = poly_verts.data();
+  const int64_t* hp = hole_ptr.data();
+  const py::ssize_t np_ = poly_ptr.size() > 0 ? poly_ptr.size() - 1 : 0;
+  plc.facets.resize(static_cast<size_t>(nf));
+  for (py::ssize_t f = 0; f < nf; ++f) {
+    PlcFacet& F = plc.facets[static_cast<size_t>(f)];
+    if (fp[f] < 0 || fp[f] > fp[f + 1] || fp[f + 1] > np_ || hp[f] < 0 || hp[f] > hp[f + 1] || 3 * hp[f + 1] > holes.size())
+      throw py::value_error("analyze_plc: inconsistent facet arrays at facet " + std::to_string(f));
+    for (int64_t p = fp[f]; p < fp[f + 1]; ++p) {
+      if (pp[p] < 0 || pp[p] > pp[p + 1] || pp[p + 1] > poly_verts.size())
+        throw py::value_error("analyze_plc: inconsistent polygon arrays at polygon " + std::to_string(p));
+      F.polygons.emplace_back();
+      for (int64_t k = pp[p]; k < pp[p + 1]; ++k) F.polygons.back().push_back(to_id(pv[k]));
+    }
+    F.holes.assign(holes.data() + 3 * hp[f], holes.data() + 3 * hp[f + 1]);
   }
   PlcRelations rel;
   PlcResult r;
+  PlcAngles ang;
+  double t_checks = 0, t_inter = 0, t_angles = 0;
   {
     py::gil_scoped_release release;
-    r = analyze_plc(plc, &rel);
+    using clock = std::chrono::steady_clock;
+    auto t0 = clock::now();
+    PlcCheckOptions opt;
+    opt.intersections = false;
+    r = analyze_plc(plc, &rel, opt);
+    auto t1 = clock::now();
+    t_checks = std::chrono::duration<double>(t1 - t0).count();
+    if (r.status == PlcStatus::Ok && intersections) {
+      r = check_intersections(plc, rel, time_limit);
+      t_inter = std::chrono::duration<double>(clock::now() - t1).count();
+    }
+    if (r.status == PlcStatus::Ok && angles) {
+      auto t2 = clock::now();
+      ang = classify_angles(plc, rel);
+      t_angles = std::chrono::duration<double>(clock::now() - t2).count();
+    }
   }
   py::dict d;
   d["status"] = plc_status_name(r.status);
   d["message"] = r.message;
   d["element"] = r.element;
   d["other"] = r.other;
+  d["extra"] = r.extra;
+  d["feature_a"] = feature_dict(r.a);
+  d["feature_b"] = feature_dict(r.b);
+  d["edge_a"] = r.edge_a;
+  d["edge_b"] = r.edge_b;
+  d["complete"] = r.complete;
+  py::dict secs;
+  secs["checks"] = t_checks;
+  secs["intersections"] = t_inter;
+  secs["angles"] = t_angles;
+  d["seconds"] = secs;
   if (r.status != PlcStatus::Ok) return d;
   py::array_t<int64_t> frames({static_cast<py::ssize_t>(plc.facets.size()), static_cast<py::ssize_t>(3)});
-  for (size_t f = 0; f < plc.facets.size(); ++f)
+  py::array_t<int64_t> axes(static_cast<py::ssize_t>(plc.facets.size()));
+  for (size_t f = 0; f < plc.facets.size(); ++f) {
     for (int k = 0; k < 3; ++k) frames.mutable_at(f, k) = plc.facets[f].frame[k];
+    axes.mutable_at(f) = plc.facets[f].axis;
+  }
   py::array_t<int64_t> edges({static_cast<py::ssize_t>(rel.edges.size()), static_cast<py::ssize_t>(2)});
   py::array_t<int64_t> edge_segment(static_cast<py::ssize_t>(rel.edges.size()));
   py::list edge_facets;
@@ -53,17 +134,39 @@ py::dict py_analyze_plc(py::array_t<double, py::array::c_style | py::array::forc
     edge_facets.append(py::cast(rel.edges[e].facets));
   }
   d["frames"] = frames;
+  d["axes"] = axes;
   d["edges"] = edges;
   d["edge_segment"] = edge_segment;
   d["edge_facets"] = edge_facets;
   d["vertex_edges"] = py::cast(rel.vertex_edges);
   d["vertex_facets"] = py::cast(rel.vertex_facets);
   d["containing_dim"] = py::cast(rel.containing_dim);
+  if (angles) {
+    py::dict a;
+    a["segment_segment"] = angle_dict(ang.segment_segment);
+    a["segment_facet"] = angle_dict(ang.segment_facet);
+    a["facet_facet"] = angle_dict(ang.facet_facet);
+    a["dihedral"] = angle_dict(ang.dihedral);
+    a["segment_segment_ok"] = ang.segment_segment_ok;
+    a["segment_facet_ok"] = ang.segment_facet_ok;
+    a["facet_facet_ok"] = ang.facet_facet_ok;
+    a["dihedral_ok"] = ang.dihedral_ok;
+    a["meets_hypotheses"] = ang.meets_hypotheses;
+    d["angles"] = a;
+  }
   return d;
 }
 
 void register_plc(py::module_& m) {
-  m.def("analyze_plc", &py_analyze_plc, py::arg("vertices"), py::arg("segments"), py::arg("facets"));
+  m.def("analyze_plc", &py_analyze_plc, py::arg("vertices"), py::arg("segments"), py::arg("facet_ptr"),
+        py::arg("poly_ptr"), py::arg("poly_verts"), py::arg("hole_ptr"), py::arg("holes"),
+        py::arg("intersections") = true, py::arg("angles") = false, py::arg("time_limit") = -1.0);
+  py::dict t;
+  t["segment_segment"] = kTheorem52SegmentSegmentDeg;
+  t["segment_facet"] = kTheorem52SegmentFacetDeg;
+  t["facet_facet"] = kTheorem52FacetFacetDeg;
+  t["dihedral"] = kTheorem52DihedralDeg;
+  m.attr("THEOREM_5_2_THRESHOLDS") = t;
 }
 
 BindingRegistrar reg("2_plc", &register_plc);

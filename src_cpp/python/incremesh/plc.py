@@ -1,73 +1,66 @@
-"""The library's own exact input checks and containment relations (``src_cpp/plc/``).
+"""The library's own exact input door and the Theorem 5.2 classification (``src_cpp/plc/``).
 
-:func:`analyze_plc` checks a piecewise linear complex with the library's predicates and
-returns the relations the meshers use: every edge (input segment or facet edge) with the
-facets it bounds, per vertex its edges and facets, the containing dimension of each input
-vertex (Definition 2.2: 0, input vertices being polytopes of dimension 0), and per facet the
-three input vertices of its exact frame (the face points of that facet are defined on it).
+:func:`analyze_plc` checks a piecewise linear complex (2D: a PSLG; 3D: TetGen facets made of
+polygons, with hole points, plus free segments) with the library's exact predicates — no
+tolerance anywhere — and returns the relations the meshers use: every edge (input segment or
+facet polygon side) with the facets it bounds, per vertex its edges and facets, the containing
+dimension of each input vertex (Definition 2.2: 0, input vertices being polytopes of dimension
+0), and per facet the three input vertices of its exact frame and its projection axis.
 
-A problem raises a named :class:`PLCError` subclass whose message names the element(s).
-The harness validates independently and more completely (``harness.validate``: also
-improper intersections, closed boundaries, input angles); this is the library's door.
+Checks, in order; the first problem raises a named :class:`~incremesh.errors.PLCError`
+subclass (all ``ValueError``) whose message names the features and their ids:
+
+1. coordinates finite (:class:`NonFiniteCoordinate`) and ``|x| <= 2**100``
+   (:class:`CoordinateOutOfRange`); indices valid (:class:`BadIndex`); no empty facet or
+   polygon (:class:`DegenerateFacet`);
+2. :class:`DuplicateVertex`, :class:`ZeroLengthEdge`, :class:`DuplicateSegment`,
+   :class:`DuplicateFacet` (same vertex set);
+3. facets with >= 3 distinct, not all collinear vertices (:class:`DegenerateFacet`), exactly
+   planar (:class:`NonPlanarFacet`, which says how to split such facets);
+4. improper intersections (:class:`ImproperIntersection` and its subclasses): a vertex inside
+   an edge (:class:`VertexInEdge`) or a facet (:class:`VertexInFacet`) that does not list it;
+   segments crossing or overlapping (:class:`SegmentsIntersect`); a segment crossing a facet,
+   running through its interior, or crossing one of its edges (:class:`SegmentFacetIntersect`);
+   facets crossing, overlapping when coplanar, or a facet crossing itself
+   (:class:`FacetsIntersect`).
+
+A facet's region follows TetGen: the innermost loop around a point decides, and a loop is cut
+out when a hole point lies in it (``src_cpp/plc/facet_region.hpp``). The harness validates
+independently with exact rationals (``harness.validate``); the two agree on every corpus file
+and family (``tests/test_plc_intersections.py``).
+
+Speed: candidates come from a bounding-box tree, then exact tests. TIMINGS-TO-MEASURE
+
+:func:`classify` measures the input angles of Theorem 5.2 (the smallest segment-segment,
+segment-facet and facet-facet ray angles and the smallest dihedral angle, each with the two
+features realising it) and whether the input meets the theorem's hypotheses.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from incremesh import _core
+from incremesh.errors import (
+    ERROR_BY_STATUS,
+    BadIndexError,
+    DegenerateFacetError,
+    DuplicateVertexError,
+    NonFiniteError,
+    NonPlanarFacetError,
+    OutOfRangeError,
+    PLCError,
+    ZeroLengthEdgeError,
+)
 
-
-class PLCError(ValueError):
-    """An input the library cannot mesh; ``element``/``other`` name the ids involved."""
-
-    def __init__(self, message: str, element: int = -1, other: int = -1) -> None:
-        super().__init__(message)
-        self.element = element
-        self.other = other
-
-
-class NonFiniteError(PLCError):
-    pass
-
-
-class OutOfRangeError(PLCError):
-    pass
-
-
-class BadIndexError(PLCError):
-    pass
-
-
-class DuplicateVertexError(PLCError):
-    pass
-
-
-class ZeroLengthEdgeError(PLCError):
-    pass
-
-
-class DegenerateFacetError(PLCError):
-    pass
-
-
-class NonPlanarFacetError(PLCError):
-    pass
-
-
-_ERRORS: dict[str, type[PLCError]] = {
-    "non_finite": NonFiniteError,
-    "out_of_range": OutOfRangeError,
-    "bad_index": BadIndexError,
-    "duplicate_vertex": DuplicateVertexError,
-    "zero_length_edge": ZeroLengthEdgeError,
-    "degenerate_facet": DegenerateFacetError,
-    "non_planar_facet": NonPlanarFacetError,
-}
+THRESHOLDS: dict[str, float] = dict(_core.THEOREM_5_2_THRESHOLDS)
+"""Theorem 5.2's bounds in degrees: segment_segment (> 60), segment_facet and facet_facet
+(> arccos(1 / (2 sqrt 2)) = 69.295...), dihedral (>= 90)."""
 
 
 @dataclass
@@ -79,34 +72,184 @@ class PLCRelations:
     vertex_edges: list[list[int]]
     vertex_facets: list[list[int]]
     containing_dim: np.ndarray  # (n,)
+    axes: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))  # (f,) projection axis
+    # False when time_limit stopped the intersection check: the input is then not certified
+    # (stop_reason says where it stopped).
+    complete: bool = True
+    stop_reason: str = "complete"
+    seconds: dict[str, float] = field(default_factory=dict)  # C++ time per part
+    angles: PLCAngles | None = None  # with analyze_plc(..., angles=True)
 
 
-def analyze_plc(vertices: Any, segments: Any = None,
-                facets: Sequence[Sequence[Sequence[int]]] | None = None) -> PLCRelations:
-    """Check a PLC exactly and compute its relations.
+@dataclass
+class PLCAngle:
+    """One minimum angle of Theorem 5.2: ``degrees`` (nan if no such pair), where it is
+    realised (``at``: a vertex; for dihedral angles an edge, index into ``edges``) and the two
+    features (``a``, ``b``: two edge ids for segment_segment; an edge id and a facet id for
+    segment_facet; two facet ids for facet_facet and dihedral)."""
 
-    ``vertices`` (n, 2) or (n, 3); ``segments`` (k, 2) vertex ids; ``facets`` (3D) a list of
-    facets, each a list of polygons (vertex-id loops; 2 ids: an edge in the facet; 1: a point).
-    Accepts a :class:`harness.plc.PLC` as the only argument too.
-    """
-    if hasattr(vertices, "vertices") and hasattr(vertices, "facets"):
-        plc = vertices
-        vertices, segments = plc.vertices, plc.segments
-        facets = [[list(map(int, p)) for p in f.polygons] for f in plc.facets]
-    V = np.ascontiguousarray(vertices, dtype=np.float64)
-    S = np.zeros((0, 2), np.int64) if segments is None else np.asarray(segments, dtype=np.int64).reshape(-1, 2)
-    F = [[list(map(int, p)) for p in f] for f in (facets or [])]
-    r = _core.analyze_plc(V, S, F)
-    if r["status"] != "ok":
-        raise _ERRORS[r["status"]](r["message"], r["element"], r["other"])
-    return PLCRelations(
-        frames=np.asarray(r["frames"]), edges=np.asarray(r["edges"]), edge_segment=np.asarray(r["edge_segment"]),
-        edge_facets=r["edge_facets"], vertex_edges=r["vertex_edges"], vertex_facets=r["vertex_facets"],
-        containing_dim=np.asarray(r["containing_dim"], dtype=np.int8),
+    degrees: float = math.nan
+    at: int = -1
+    a: int = -1
+    b: int = -1
+
+
+@dataclass
+class PLCAngles:
+    """The input angles of Theorem 5.2 and whether the input meets its hypotheses."""
+
+    segment_segment: PLCAngle
+    segment_facet: PLCAngle
+    facet_facet: PLCAngle
+    dihedral: PLCAngle
+    segment_segment_ok: bool
+    segment_facet_ok: bool
+    facet_facet_ok: bool
+    dihedral_ok: bool
+    meets_hypotheses: bool
+    thresholds: dict[str, float] = field(default_factory=lambda: dict(THRESHOLDS))
+
+    @property
+    def violations(self) -> list[str]:
+        """One line per hypothesis the input breaks, naming the angle and its features."""
+        out = []
+        for name, ok, rel in (("segment_segment", self.segment_segment_ok, ">"),
+                              ("segment_facet", self.segment_facet_ok, ">"),
+                              ("facet_facet", self.facet_facet_ok, ">"),
+                              ("dihedral", self.dihedral_ok, ">=")):
+            if not ok:
+                a: PLCAngle = getattr(self, name)
+                out.append(f"{name} angle {a.degrees:.4f} degrees (needs {rel} "
+                           f"{self.thresholds[name]:.4f}) at {a.at} between {a.a} and {a.b}")
+        return out
+
+
+def _flatten_facets(facets: Any, holes: Sequence[Any] | None
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(facet_ptr, poly_ptr, poly_verts, hole_ptr, holes) in compressed rows."""
+    if isinstance(facets, np.ndarray) and facets.ndim == 2:  # one loop per row
+        f, k = facets.shape
+        fptr = np.arange(f + 1, dtype=np.int64)
+        pptr = np.arange(f + 1, dtype=np.int64) * k
+        verts = np.ascontiguousarray(facets, dtype=np.int64).reshape(-1)
+        facet_list: list[Any] = []
+    else:
+        facet_list = list(facets or [])
+        fptr_l, pptr_l, chunks = [0], [0], []
+        for fac in facet_list:
+            polys = fac.polygons if hasattr(fac, "polygons") else fac
+            for p in polys:
+                arr = np.asarray(p, dtype=np.int64).reshape(-1)
+                chunks.append(arr)
+                pptr_l.append(pptr_l[-1] + len(arr))
+            fptr_l.append(len(pptr_l) - 1)
+        fptr = np.asarray(fptr_l, dtype=np.int64)
+        pptr = np.asarray(pptr_l, dtype=np.int64)
+        verts = np.concatenate(chunks) if chunks else np.zeros(0, np.int64)
+    n_f = len(fptr) - 1
+    hole_rows: list[np.ndarray] = []
+    hptr = np.zeros(n_f + 1, dtype=np.int64)
+    for f in range(n_f):
+        h = None
+        if holes is not None and f < len(holes):
+            h = holes[f]
+        elif facet_list and hasattr(facet_list[f], "holes"):
+            h = facet_list[f].holes
+        arr = np.zeros((0, 3)) if h is None else np.asarray(h, dtype=np.float64).reshape(-1, 3)
+        hole_rows.append(arr)
+        hptr[f + 1] = hptr[f] + len(arr)
+    hole_arr = np.concatenate(hole_rows) if hole_rows else np.zeros((0, 3))
+    return fptr, pptr, verts, hptr, np.ascontiguousarray(hole_arr, dtype=np.float64).reshape(-1, 3)
+
+
+def _angles(d: dict[str, Any]) -> PLCAngles:
+    def one(k: str) -> PLCAngle:
+        a = d[k]
+        return PLCAngle(float(a["degrees"]), int(a["at"]), int(a["a"]), int(a["b"]))
+
+    return PLCAngles(
+        segment_segment=one("segment_segment"), segment_facet=one("segment_facet"),
+        facet_facet=one("facet_facet"), dihedral=one("dihedral"),
+        segment_segment_ok=bool(d["segment_segment_ok"]), segment_facet_ok=bool(d["segment_facet_ok"]),
+        facet_facet_ok=bool(d["facet_facet_ok"]), dihedral_ok=bool(d["dihedral_ok"]),
+        meets_hypotheses=bool(d["meets_hypotheses"]),
     )
 
 
+def analyze_plc(vertices: Any, segments: Any = None, facets: Any = None, *,
+                holes: Sequence[Any] | None = None, intersections: bool = True,
+                angles: bool = False, time_limit: float | None = None) -> PLCRelations:
+    """Check a PLC exactly and compute its relations; raise a named error on bad input.
+
+    ``vertices`` (n, 2) or (n, 3); ``segments`` (k, 2) vertex ids; ``facets`` (3D) a list of
+    facets, each a list of polygons (vertex-id loops; 2 ids: an edge in the facet; 1: a
+    point), or an (f, k) integer array of single-loop facets (e.g. triangles). ``holes``: per
+    facet, its hole points ((h, 3) array-likes). A :class:`harness.plc.PLC` is accepted as the
+    only argument (its facets' holes included).
+
+    ``intersections=False`` skips stage 4 (the relations of a possibly improper input);
+    ``angles=True`` also classifies the angles of Theorem 5.2 (``.angles``, see
+    :func:`classify`); ``time_limit`` (seconds) bounds stage 4: when it runs out the result
+    has ``complete=False`` and ``stop_reason`` says where it stopped (nothing is raised).
+    """
+    if hasattr(vertices, "vertices") and hasattr(vertices, "facets"):
+        plc = vertices
+        vertices, segments, facets = plc.vertices, plc.segments, plc.facets
+    V = np.ascontiguousarray(vertices, dtype=np.float64)
+    if V.ndim != 2 or V.shape[1] not in (2, 3):
+        raise ValueError(f"analyze_plc: vertices must be an (n, 2) or (n, 3) array, got shape {V.shape}")
+    S = np.zeros((0, 2), np.int64) if segments is None else np.asarray(segments, dtype=np.int64).reshape(-1, 2)
+    fptr, pptr, pverts, hptr, hpts = _flatten_facets(facets, holes)
+    if time_limit is not None and not time_limit > 0:
+        raise ValueError(f"analyze_plc: time_limit must be > 0 seconds, got {time_limit}")
+    r = _core.analyze_plc(V, S, fptr, pptr, pverts, hptr, hpts, intersections, angles,
+                          -1.0 if time_limit is None else float(time_limit))
+    if r["status"] != "ok":
+        fa, fb = r["feature_a"], r["feature_b"]
+        feats = tuple((f["kind"], int(f["id"])) for f in (fa, fb) if f["kind"])
+        raise ERROR_BY_STATUS[r["status"]](r["message"], r["element"], r["other"], feats)
+    return PLCRelations(
+        frames=np.asarray(r["frames"]).reshape(-1, 3), edges=np.asarray(r["edges"]).reshape(-1, 2),
+        edge_segment=np.asarray(r["edge_segment"]), edge_facets=r["edge_facets"],
+        vertex_edges=r["vertex_edges"], vertex_facets=r["vertex_facets"],
+        containing_dim=np.asarray(r["containing_dim"], dtype=np.int8), axes=np.asarray(r["axes"]),
+        complete=bool(r["complete"]), stop_reason="complete" if r["complete"] else r["message"],
+        seconds=dict(r["seconds"]), angles=_angles(r["angles"]) if angles else None,
+    )
+
+
+def classify(vertices: Any, segments: Any = None, facets: Any = None, *,
+             holes: Sequence[Any] | None = None) -> PLCAngles:
+    """The input angles of Theorem 5.2 (degrees, with the features realising each minimum)
+    and whether the input meets the theorem's hypotheses.
+
+    Measured after the full exact validation of :func:`analyze_plc` (same arguments; a bad
+    input raises its named error): the smallest angle between two edges at a vertex
+    (``segment_segment``, needs > 60), between an edge and a facet through its end not listing
+    it (``segment_facet``, needs > arccos(1/(2 sqrt 2)) = 69.295...), between rays into two
+    facets meeting at a vertex but sharing no edge there (``facet_facet``, same bound), and
+    the smallest dihedral angle between facets listing a common edge (``dihedral``, needs
+    >= 90). Angles are doubles (measures); the facet geometry they rest on (which sectors
+    around a vertex, which sides of an edge belong to a facet) is decided exactly.
+    """
+    rel = analyze_plc(vertices, segments, facets, holes=holes, angles=True)
+    assert rel.angles is not None
+    return rel.angles
+
+
 __all__ = [
-    "BadIndexError", "DegenerateFacetError", "DuplicateVertexError", "NonFiniteError", "NonPlanarFacetError",
-    "OutOfRangeError", "PLCError", "PLCRelations", "ZeroLengthEdgeError", "analyze_plc",
+    "THRESHOLDS",
+    "BadIndexError",
+    "DegenerateFacetError",
+    "DuplicateVertexError",
+    "NonFiniteError",
+    "NonPlanarFacetError",
+    "OutOfRangeError",
+    "PLCAngle",
+    "PLCAngles",
+    "PLCError",
+    "PLCRelations",
+    "ZeroLengthEdgeError",
+    "analyze_plc",
+    "classify",
 ]

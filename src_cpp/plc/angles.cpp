@@ -1,0 +1,276 @@
+// angles.cpp: the input angles of Theorem 5.2 (angles.hpp).
+#include "plc/angles.hpp"
+
+#include <algorithm>
+#include <memory>
+
+#include "plc/facet_region.hpp"
+#include "predicates/predicates.hpp"
+
+namespace incremesh {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = 180.0 / kPi;
+
+struct V3 {
+  double x = 0, y = 0, z = 0;
+};
+V3 sub(const double* a, const double* b, int dim) {
+  return {a[0] - b[0], a[1] - b[1], dim == 3 ? a[2] - b[2] : 0.0};
+}
+double dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V3 cross(const V3& a, const V3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 scale(const V3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+V3 unit(const V3& a) {
+  const double n = std::sqrt(dot(a, a));
+  return n > 0 ? scale(a, 1 / n) : a;
+}
+// atan2(y, x) in degrees for y >= 0, exactly 90 when x == 0 (right angles of axis-aligned
+// inputs come out as 90, not one ulp off).
+double atan2_deg(double y, double x) { return x == 0 && y > 0 ? 90.0 : std::atan2(y, x) * kDeg; }
+// The angle between two unit vectors, in degrees (atan2: accurate for small angles too).
+double angle_deg(const V3& a, const V3& b) {
+  const V3 c = cross(a, b);
+  return atan2_deg(std::sqrt(dot(c, c)), dot(a, b));
+}
+
+// Keeps the smallest angle seen (the first one on ties: deterministic witnesses).
+void keep_min(PlcAngle* best, double deg, int32_t at, int32_t a, int32_t b) {
+  if (!std::isnan(deg) && (std::isnan(best->degrees) || deg < best->degrees)) *best = {deg, at, a, b};
+}
+
+// An orthonormal frame of a facet's plane, oriented like the facet's projection: the sign of
+// the normal is chosen so that counterclockwise in (u, w) is counterclockwise in the
+// projection along `axis` (orient2d_projected of (a, a + u, a + w) is +1), and so that the
+// facet's left side of an edge direction d is n x d.
+struct Frame {
+  V3 n, u, w;
+};
+Frame facet_frame(const Plc& plc, const PlcFacet& F) {
+  const double* o = plc.point(F.frame[0]);
+  const V3 u = sub(plc.point(F.frame[1]), o, 3), v = sub(plc.point(F.frame[2]), o, 3);
+  V3 n = unit(cross(u, v));
+  const double nk = F.axis == 0 ? n.x : (F.axis == 1 ? -n.y : n.z);  // orient2d_projected's sign on axis k
+  if (nk < 0) n = scale(n, -1);
+  Frame fr;
+  fr.n = n;
+  fr.u = unit(u);
+  fr.w = cross(fr.n, fr.u);
+  return fr;
+}
+
+// The facet near one of its vertices x: the sectors between consecutive facet edges at x
+// that belong to the facet's region, as pairs of unit rays (counterclockwise from r0 to r1,
+// spanning `span` radians from angle a0 in the frame), or the whole disk (`full`).
+struct Sector {
+  V3 r0, r1;
+  double a0 = 0, span = 0;
+};
+struct Wedges {
+  bool full = false;
+  std::vector<Sector> in;
+};
+
+class AngleClassifier {
+ public:
+  AngleClassifier(const Plc& plc, const PlcRelations& rel) : plc_(plc), rel_(rel), regions_(plc.facets.size()) {
+    frames_.reserve(plc.facets.size());
+    for (const PlcFacet& F : plc.facets) frames_.push_back(facet_frame(plc, F));
+  }
+
+  PlcAngles run() {
+    PlcAngles out;
+    segment_segment(&out.segment_segment);
+    if (plc_.dim == 3 && !plc_.facets.empty()) {
+      at_vertices(&out.segment_facet, &out.facet_facet);
+      dihedral(&out.dihedral);
+    }
+    auto ok = [](const PlcAngle& a, double bound, bool strict) {
+      return std::isnan(a.degrees) || (strict ? a.degrees > bound : a.degrees >= bound);
+    };
+    out.segment_segment_ok = ok(out.segment_segment, kTheorem52SegmentSegmentDeg, true);
+    out.segment_facet_ok = ok(out.segment_facet, kTheorem52SegmentFacetDeg, true);
+    out.facet_facet_ok = ok(out.facet_facet, kTheorem52FacetFacetDeg, true);
+    out.dihedral_ok = ok(out.dihedral, kTheorem52DihedralDeg, false);
+    out.meets_hypotheses = out.segment_segment_ok && out.segment_facet_ok && out.facet_facet_ok && out.dihedral_ok;
+    return out;
+  }
+
+ private:
+  const double* P(int32_t v) const { return plc_.point(v); }
+  int dim() const { return plc_.dim; }
+  const FacetRegion& region(int32_t f) {
+    auto& r = regions_[static_cast<size_t>(f)];
+    if (!r) r = std::make_unique<FacetRegion>(plc_, f);
+    return *r;
+  }
+  static bool contains(const std::vector<int32_t>& sorted, int32_t x) {
+    return std::binary_search(sorted.begin(), sorted.end(), x);
+  }
+  int32_t other_end(int32_t e, int32_t x) const {
+    const PlcEdge& E = rel_.edges[static_cast<size_t>(e)];
+    return E.a == x ? E.b : E.a;
+  }
+  V3 direction(int32_t x, int32_t y) const { return unit(sub(P(y), P(x), dim())); }
+
+  void segment_segment(PlcAngle* best) {
+    std::vector<V3> d;
+    for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
+      const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+      d.clear();
+      for (int32_t e : es) d.push_back(direction(x, other_end(e, x)));
+      for (size_t i = 0; i < es.size(); ++i)
+        for (size_t j = i + 1; j < es.size(); ++j) keep_min(best, angle_deg(d[i], d[j]), x, es[i], es[j]);
+    }
+  }
+
+  // The sectors of facet f around its vertex x.
+  Wedges wedges(int32_t f, int32_t x) {
+    const PlcFacet& F = plc_.facets[static_cast<size_t>(f)];
+    std::vector<int32_t> nb;  // facet edges at x: their other ends
+    for (const auto& poly : F.polygons) {
+      const size_t m = poly.size();
+      if (m < 2) continue;
+      for (size_t i = 0; i < m; ++i) {
+        if (poly[i] != x) continue;
+        if (m == 2) {
+          nb.push_back(poly[1 - i]);
+        } else {
+          nb.push_back(poly[(i + 1) % m]);
+          nb.push_back(poly[(i + m - 1) % m]);
+        }
+      }
+    }
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    Wedges W;
+    if (nb.empty()) {  // an isolated vertex of the facet: the facet surrounds it
+      W.full = true;
+      return W;
+    }
+    // Counterclockwise order around x in the facet's projection, decided exactly: upper
+    // half-plane first, then by orientation (edges at x never share a direction).
+    const int axis = F.axis, iu = axis == 0 ? 1 : 0, iv = axis == 2 ? 1 : 2;
+    const double* px = P(x);
+    auto lower = [&](int32_t y) {
+      const double* p = P(y);
+      return !(p[iv] > px[iv] || (p[iv] == px[iv] && p[iu] > px[iu]));
+    };
+    std::sort(nb.begin(), nb.end(), [&](int32_t y, int32_t z) {
+      const bool ly = lower(y), lz = lower(z);
+      if (ly != lz) return !ly;
+      return orient2d_projected(px, P(y), P(z), axis) > 0;
+    });
+    const Frame& fr = frames_[static_cast<size_t>(f)];
+    const size_t k = nb.size();
+    for (size_t i = 0; i < k; ++i) {
+      bool left, right;
+      region(f).edge_sides(x, nb[i], &left, &right);  // the sector counterclockwise after x -> nb[i]
+      if (!left) continue;
+      Sector s;
+      s.r0 = direction(x, nb[i]);
+      s.r1 = direction(x, nb[(i + 1) % k]);
+      s.a0 = std::atan2(dot(s.r0, fr.w), dot(s.r0, fr.u));
+      const double a1 = std::atan2(dot(s.r1, fr.w), dot(s.r1, fr.u));
+      s.span = k == 1 ? 2 * kPi : std::fmod(a1 - s.a0 + 4 * kPi, 2 * kPi);
+      W.in.push_back(s);
+    }
+    return W;
+  }
+
+  // The smallest angle (degrees) between the unit ray d from x and a ray from x into the
+  // facet (NaN if the facet has no sector at x).
+  double ray_angle(const Wedges& W, const Frame& fr, const V3& d) const {
+    const double dn = dot(d, fr.n), du = dot(d, fr.u), dw = dot(d, fr.w);
+    const double planar = std::hypot(du, dw);
+    const double to_plane = atan2_deg(std::fabs(dn), planar);
+    if (W.full) return to_plane;
+    double best = NAN;
+    const double th = std::atan2(dw, du);
+    for (const Sector& s : W.in) {
+      if (planar > 0 && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span) return to_plane;
+      const double a = std::min(angle_deg(d, s.r0), angle_deg(d, s.r1));
+      if (std::isnan(best) || a < best) best = a;
+    }
+    return best;
+  }
+
+  void at_vertices(PlcAngle* sf, PlcAngle* ff) {
+    std::vector<Wedges> W;
+    for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
+      const auto& fs = rel_.vertex_facets[static_cast<size_t>(x)];
+      const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+      if (fs.empty()) continue;
+      W.clear();
+      for (int32_t f : fs) W.push_back(wedges(f, x));
+      for (size_t i = 0; i < fs.size(); ++i) {
+        const Frame& fr = frames_[static_cast<size_t>(fs[i])];
+        for (int32_t e : es) {
+          if (contains(rel_.edges[static_cast<size_t>(e)].facets, fs[i])) continue;
+          const double a = ray_angle(W[i], fr, direction(x, other_end(e, x)));
+          keep_min(sf, a, x, e, fs[i]);
+        }
+      }
+      for (size_t i = 0; i < fs.size(); ++i)
+        for (size_t j = i + 1; j < fs.size(); ++j) {
+          bool share_edge = false;
+          for (int32_t e : es) {
+            const auto& ef = rel_.edges[static_cast<size_t>(e)].facets;
+            if (contains(ef, fs[i]) && contains(ef, fs[j])) share_edge = true;
+          }
+          if (share_edge) continue;
+          double best = NAN;
+          auto take = [&](double a) {
+            if (!std::isnan(a) && (std::isnan(best) || a < best)) best = a;
+          };
+          for (int side = 0; side < 2; ++side) {
+            const size_t p = side ? j : i, q = side ? i : j;
+            const Frame& fq = frames_[static_cast<size_t>(fs[q])];
+            for (const Sector& s : W[p].in) take(std::min(ray_angle(W[q], fq, s.r0), ray_angle(W[q], fq, s.r1)));
+          }
+          keep_min(ff, best, x, fs[i], fs[j]);
+        }
+    }
+  }
+
+  void dihedral(PlcAngle* best) {
+    std::vector<V3> inward[2];
+    for (size_t e = 0; e < rel_.edges.size(); ++e) {
+      const PlcEdge& E = rel_.edges[e];
+      if (E.facets.size() < 2) continue;
+      const V3 d = direction(E.a, E.b);
+      auto directions = [&](int32_t f, std::vector<V3>* out) {
+        out->clear();
+        bool left, right;
+        region(f).edge_sides(E.a, E.b, &left, &right);
+        const V3 l = unit(cross(frames_[static_cast<size_t>(f)].n, d));  // the left side, as the region sees it
+        if (left) out->push_back(l);
+        if (right) out->push_back(scale(l, -1));
+      };
+      for (size_t i = 0; i < E.facets.size(); ++i) {
+        directions(E.facets[i], &inward[0]);
+        for (size_t j = i + 1; j < E.facets.size(); ++j) {
+          directions(E.facets[j], &inward[1]);
+          for (const V3& p : inward[0])
+            for (const V3& q : inward[1]) keep_min(best, angle_deg(p, q), static_cast<int32_t>(e), E.facets[i], E.facets[j]);
+        }
+      }
+    }
+  }
+
+  const Plc& plc_;
+  const PlcRelations& rel_;
+  std::vector<std::unique_ptr<FacetRegion>> regions_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel) {
+  AngleClassifier c(plc, rel);
+  return c.run();
+}
+
+}  // namespace incremesh
