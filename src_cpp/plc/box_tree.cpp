@@ -2,7 +2,6 @@
 #include "plc/box_tree.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 namespace incremesh {
 
@@ -19,44 +18,56 @@ Box3 Box3::of_points(const double* const* p, int n, int dim) {
   return b;
 }
 
+namespace {
+struct Item {
+  double c[3];  // the box's centre, doubled (lo + hi: no division; it only orders the split)
+  int32_t id;
+};
+}  // namespace
+
 BoxTree::BoxTree(std::vector<Box3> boxes) : boxes_(std::move(boxes)) {
+  std::vector<Item> items(boxes_.size());
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    for (int k = 0; k < 3; ++k) items[i].c[k] = boxes_[i].lo[k] + boxes_[i].hi[k];
+    items[i].id = static_cast<int32_t>(i);
+  }
   order_.resize(boxes_.size());
-  std::iota(order_.begin(), order_.end(), 0);
   if (!boxes_.empty()) {
     nodes_.reserve(2 * boxes_.size() / kLeaf + 2);
-    build(0, static_cast<int32_t>(boxes_.size()));
+    build(items.data(), 0, static_cast<int32_t>(boxes_.size()));
   }
 }
 
-int32_t BoxTree::build(int32_t begin, int32_t end) {
+int32_t BoxTree::build(void* items_ptr, int32_t begin, int32_t end) {
+  Item* items = static_cast<Item*>(items_ptr);
   const int32_t id = static_cast<int32_t>(nodes_.size());
   nodes_.push_back(Node{});
-  Box3 box = boxes_[static_cast<size_t>(order_[static_cast<size_t>(begin)])];
-  double clo[3], chi[3];  // bounds of the centres (doubled: lo + hi, no division)
-  for (int k = 0; k < 3; ++k) clo[k] = chi[k] = box.lo[k] + box.hi[k];
+  Node node;
+  node.begin = begin, node.end = end, node.left = node.right = -1;
+  node.box = boxes_[static_cast<size_t>(items[begin].id)];
+  double clo[3], chi[3];
+  for (int k = 0; k < 3; ++k) clo[k] = chi[k] = items[begin].c[k];
   for (int32_t i = begin; i < end; ++i) {
-    const Box3& b = boxes_[static_cast<size_t>(order_[static_cast<size_t>(i)])];
+    const Box3& b = boxes_[static_cast<size_t>(items[i].id)];
     for (int k = 0; k < 3; ++k) {
-      box.lo[k] = std::min(box.lo[k], b.lo[k]);
-      box.hi[k] = std::max(box.hi[k], b.hi[k]);
-      clo[k] = std::min(clo[k], b.lo[k] + b.hi[k]);
-      chi[k] = std::max(chi[k], b.lo[k] + b.hi[k]);
+      node.box.lo[k] = std::min(node.box.lo[k], b.lo[k]);
+      node.box.hi[k] = std::max(node.box.hi[k], b.hi[k]);
+      clo[k] = std::min(clo[k], items[i].c[k]);
+      chi[k] = std::max(chi[k], items[i].c[k]);
     }
   }
-  Node node{box, begin, end, -1, -1};
   if (end - begin > kLeaf) {
     int axis = 0;
     for (int k = 1; k < 3; ++k)
       if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
     const int32_t mid = begin + (end - begin) / 2;
-    // The centre coordinate only orders the split (a rounded sum is fine: it chooses, never decides).
-    auto key = [&](int32_t i) { return boxes_[static_cast<size_t>(i)].lo[axis] + boxes_[static_cast<size_t>(i)].hi[axis]; };
-    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int32_t a, int32_t b) {
-      const double ka = key(a), kb = key(b);
-      return ka != kb ? ka < kb : a < b;
+    std::nth_element(items + begin, items + mid, items + end, [axis](const Item& a, const Item& b) {
+      return a.c[axis] != b.c[axis] ? a.c[axis] < b.c[axis] : a.id < b.id;
     });
-    node.left = build(begin, mid);
-    node.right = build(mid, end);
+    node.left = build(items, begin, mid);
+    node.right = build(items, mid, end);
+  } else {
+    for (int32_t i = begin; i < end; ++i) order_[static_cast<size_t>(i)] = items[i].id;
   }
   nodes_[static_cast<size_t>(id)] = node;
   return id;
@@ -64,7 +75,6 @@ int32_t BoxTree::build(int32_t begin, int32_t end) {
 
 void BoxTree::query(const Box3& q, std::vector<int32_t>* out) const {
   if (nodes_.empty()) return;
-  const size_t first = out->size();
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -81,7 +91,6 @@ void BoxTree::query(const Box3& q, std::vector<int32_t>* out) const {
       stack[top++] = n.right;
     }
   }
-  std::sort(out->begin() + static_cast<std::ptrdiff_t>(first), out->end());
 }
 
 }  // namespace incremesh

@@ -33,7 +33,8 @@ struct Box3 {
 class BoxTree {
  public:
   explicit BoxTree(std::vector<Box3> boxes);
-  // Appends to `out` the ids of every box overlapping `q` (closed boxes), in increasing order.
+  // Appends to `out` the ids of every box overlapping `q` (closed boxes), in the tree's
+  // (deterministic) order.
   void query(const Box3& q, std::vector<int32_t>* out) const;
   int size() const { return static_cast<int>(boxes_.size()); }
   const Box3& box(int32_t i) const { return boxes_[static_cast<size_t>(i)]; }
@@ -45,7 +46,7 @@ class BoxTree {
     int32_t begin, end;   // range in order_ (leaves)
     int32_t left, right;  // children, -1 for a leaf
   };
-  int32_t build(int32_t begin, int32_t end);
+  int32_t build(void* items, int32_t begin, int32_t end);  // items: the build's scratch array
   std::vector<Box3> boxes_;
   std::vector<int32_t> order_;
   std::vector<Node> nodes_;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 #include "plc/box_tree.hpp"
@@ -18,11 +19,27 @@ using plc_text::edge_feature;
 using plc_text::edge_name;
 using plc_text::str;
 
+// Exactly collinear: every coordinate projection degenerate. The projection dropping the
+// smallest component of b - a goes first: it is the one most likely to show a nonzero
+// orientation, so most calls end after one filtered predicate.
 bool collinear(const double* a, const double* b, const double* c, int dim) {
   if (dim == 2) return orient2d(a, b, c) == 0;
+  int first = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::fabs(b[k] - a[k]) < std::fabs(b[first] - a[first])) first = k;
+  if (orient2d_projected(a, b, c, first) != 0) return false;
   for (int k = 0; k < 3; ++k)
-    if (orient2d_projected(a, b, c, k) != 0) return false;
+    if (k != first && orient2d_projected(a, b, c, k) != 0) return false;
   return true;
+}
+
+// Whether the projections of segments ab and cd dropping coordinate k are certainly apart
+// (one lies strictly on one side of the other's line): then the segments cannot meet.
+bool apart_in_projection(const double* a, const double* b, const double* c, const double* d, int k) {
+  const int c1 = orient2d_projected(a, b, c, k), c2 = orient2d_projected(a, b, d, k);
+  if (c1 * c2 > 0) return true;
+  const int c3 = orient2d_projected(c, d, a, k), c4 = orient2d_projected(c, d, b, k);
+  return c3 * c4 > 0;
 }
 
 // A coordinate in which two distinct points differ.
@@ -51,6 +68,15 @@ EdgeContact edges_contact_shared(const double* s, const double* p, const double*
 EdgeContact edges_contact(const double* a, const double* b, const double* c, const double* d, int dim) {
   int axis = -1;
   if (dim == 3) {
+    // Disjoint shadows on the coordinate plane of the two largest extents prove the edges
+    // apart without orient3d (whose exact stage runs on every coplanar pair: flat regions).
+    int drop = 0;
+    double ext[3];
+    for (int k = 0; k < 3; ++k)
+      ext[k] = std::max(std::max(a[k], b[k]), std::max(c[k], d[k])) - std::min(std::min(a[k], b[k]), std::min(c[k], d[k]));
+    for (int k = 1; k < 3; ++k)
+      if (ext[k] < ext[drop]) drop = k;
+    if (apart_in_projection(a, b, c, d, drop)) return EdgeContact::None;
     if (orient3d(a, b, c, d) != 0) return EdgeContact::None;  // skew lines never meet
     // A projection one-to-one on their common plane: the plane of a non-collinear triple.
     for (int k = 0; k < 3 && axis < 0; ++k)
@@ -125,6 +151,23 @@ class IntersectionCheck {
   int side_of_plane(int32_t f, int32_t v) const {
     const int32_t* fr = plc_.facets[static_cast<size_t>(f)].frame;
     return orient3d(P(fr[0]), P(fr[1]), P(fr[2]), P(v));
+  }
+  // For a triangle facet: both ends of the edge strictly outside one side of the triangle in
+  // the facet's projection, so the edge's shadow misses the triangle's and the edge cannot
+  // meet it. Decided by filtered orient2d_projected, it spares the exact orient3d that edges
+  // in the triangle's own plane (flat regions of a surface) would need.
+  bool outside_triangle_shadow(int32_t f, int32_t a, int32_t b) const {
+    const PlcFacet& F = plc_.facets[static_cast<size_t>(f)];
+    if (F.polygons.size() != 1 || F.polygons[0].size() != 3) return false;
+    const auto& t = F.polygons[0];
+    const int k = F.axis;
+    const int s = orient2d_projected(P(t[0]), P(t[1]), P(t[2]), k);
+    for (int i = 0; i < 3; ++i) {
+      const double* p = P(t[static_cast<size_t>(i)]);
+      const double* q = P(t[static_cast<size_t>((i + 1) % 3)]);
+      if (orient2d_projected(p, q, P(a), k) == -s && orient2d_projected(p, q, P(b), k) == -s) return true;
+    }
+    return false;
   }
   // Called before each feature's candidates are tested, with the number of pair tests done
   // since the last call: every few thousand tests, has the time limit passed?
@@ -271,6 +314,7 @@ class IntersectionCheck {
           if (region(f).inside_near(E.a, P(E.b))) return edge_facet_failure(e, f, "runs through the interior of");
           continue;
         }
+        if (outside_triangle_shadow(f, E.a, E.b)) continue;
         const int sa = side_of_plane(f, E.a);
         if (sa == 0) continue;  // an end in the plane: stages A and C decide its contacts
         const int sb = side_of_plane(f, E.b);

@@ -249,11 +249,14 @@ PlcResult check_facet(Plc& plc, int32_t f, const std::vector<int32_t>& verts) {
 // Edges (segments and facet polygon sides, merged) and the relations.
 void build_relations(const Plc& plc, PlcRelations* rel) {
   const int n = plc.n_vertices();
-  std::vector<PlcEdge> edges;
+  struct Side {
+    int32_t a, b, segment, facet;  // one occurrence: a segment (facet -1) or a facet side (segment -1)
+  };
+  std::vector<Side> sides;
   const int n_seg = static_cast<int>(plc.segments.size() / 2);
   for (int s = 0; s < n_seg; ++s) {
     const int32_t a = plc.segments[2 * s], b = plc.segments[2 * s + 1];
-    edges.push_back({std::min(a, b), std::max(a, b), s, {}});
+    sides.push_back({std::min(a, b), std::max(a, b), s, -1});
   }
   for (size_t f = 0; f < plc.facets.size(); ++f)
     for (const auto& poly : plc.facets[f].polygons) {
@@ -261,29 +264,27 @@ void build_relations(const Plc& plc, PlcRelations* rel) {
       const size_t n_edges = m >= 3 ? m : (m == 2 ? 1 : 0);
       for (size_t i = 0; i < n_edges; ++i) {
         const int32_t a = poly[i], b = poly[(i + 1) % m];
-        edges.push_back({std::min(a, b), std::max(a, b), -1, {static_cast<int32_t>(f)}});
+        sides.push_back({std::min(a, b), std::max(a, b), -1, static_cast<int32_t>(f)});
       }
     }
-  std::sort(edges.begin(), edges.end(), [](const PlcEdge& x, const PlcEdge& y) {
-    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.segment > y.segment);
+  // By (a, b), segments first, then facets in order.
+  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    if (x.segment != y.segment) return x.segment > y.segment;
+    return x.facet < y.facet;
   });
   std::vector<PlcEdge> merged;
-  for (auto& e : edges) {
-    if (!merged.empty() && merged.back().a == e.a && merged.back().b == e.b) {
-      PlcEdge& m = merged.back();
-      if (m.segment < 0) m.segment = e.segment;
-      m.facets.insert(m.facets.end(), e.facets.begin(), e.facets.end());
-    } else {
-      merged.push_back(std::move(e));
-    }
+  for (const Side& e : sides) {
+    if (merged.empty() || merged.back().a != e.a || merged.back().b != e.b) merged.push_back({e.a, e.b, -1, {}});
+    PlcEdge& m = merged.back();
+    if (e.segment >= 0 && m.segment < 0) m.segment = e.segment;
+    if (e.facet >= 0 && (m.facets.empty() || m.facets.back() != e.facet)) m.facets.push_back(e.facet);
   }
   rel->vertex_edges.assign(static_cast<size_t>(n), {});
   rel->vertex_facets.assign(static_cast<size_t>(n), {});
   rel->containing_dim.assign(static_cast<size_t>(n), 0);  // input vertices are 0-dimensional polytopes
   for (size_t e = 0; e < merged.size(); ++e) {
-    auto& fs = merged[e].facets;
-    std::sort(fs.begin(), fs.end());
-    fs.erase(std::unique(fs.begin(), fs.end()), fs.end());
     rel->vertex_edges[static_cast<size_t>(merged[e].a)].push_back(static_cast<int32_t>(e));
     rel->vertex_edges[static_cast<size_t>(merged[e].b)].push_back(static_cast<int32_t>(e));
   }

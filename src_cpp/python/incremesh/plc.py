@@ -134,30 +134,30 @@ def _flatten_facets(facets: Any, holes: Sequence[Any] | None
         verts = np.ascontiguousarray(facets, dtype=np.int64).reshape(-1)
         facet_list: list[Any] = []
     else:
-        facet_list = list(facets or [])
-        fptr_l, pptr_l, chunks = [0], [0], []
+        facet_list = list(facets) if facets is not None else []
+        polys: list[Any] = []
+        fptr_l = [0]
         for fac in facet_list:
-            polys = fac.polygons if hasattr(fac, "polygons") else fac
-            for p in polys:
-                arr = np.asarray(p, dtype=np.int64).reshape(-1)
-                chunks.append(arr)
-                pptr_l.append(pptr_l[-1] + len(arr))
-            fptr_l.append(len(pptr_l) - 1)
+            polys.extend(fac.polygons if hasattr(fac, "polygons") else fac)
+            fptr_l.append(len(polys))
         fptr = np.asarray(fptr_l, dtype=np.int64)
-        pptr = np.asarray(pptr_l, dtype=np.int64)
-        verts = np.concatenate(chunks) if chunks else np.zeros(0, np.int64)
+        lens = np.fromiter((len(p) for p in polys), dtype=np.int64, count=len(polys))
+        pptr = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
+        nonempty = [p for p in polys if len(p)]
+        verts = (np.concatenate(nonempty).astype(np.int64) if nonempty
+                 else np.zeros(0, np.int64))
     n_f = len(fptr) - 1
     hole_rows: list[np.ndarray] = []
     hptr = np.zeros(n_f + 1, dtype=np.int64)
+    count = 0
     for f in range(n_f):
-        h = None
-        if holes is not None and f < len(holes):
-            h = holes[f]
-        elif facet_list and hasattr(facet_list[f], "holes"):
-            h = facet_list[f].holes
-        arr = np.zeros((0, 3)) if h is None else np.asarray(h, dtype=np.float64).reshape(-1, 3)
-        hole_rows.append(arr)
-        hptr[f + 1] = hptr[f] + len(arr)
+        h = holes[f] if holes is not None and f < len(holes) else (
+            getattr(facet_list[f], "holes", None) if facet_list else None)
+        if h is not None and len(h):
+            arr = np.asarray(h, dtype=np.float64).reshape(-1, 3)
+            hole_rows.append(arr)
+            count += len(arr)
+        hptr[f + 1] = count
     hole_arr = np.concatenate(hole_rows) if hole_rows else np.zeros((0, 3))
     return fptr, pptr, verts, hptr, np.ascontiguousarray(hole_arr, dtype=np.float64).reshape(-1, 3)
 
