@@ -608,6 +608,34 @@ def sliver(height: Number = Fraction(1, 1024)) -> PLC:
     return _polyhedron("sliver", p, faces)
 
 
+def torus(n_major: int = 224, n_minor: int = 224, major: float = 2.0, minor: float = 1.0,
+          bits: int = DEFAULT_BITS) -> PLC:
+    """A closed triangulated torus around the z axis: an n_major x n_minor grid of quads on
+    the surface, each split into two triangles (2 n_major n_minor facets; the default is
+    100,352), every vertex rounded to the 2**-bits grid. A large valid surface for timing the
+    validators (not in the catalogue: nothing about it is degenerate)."""
+    q = float(2**bits)
+    pts = []
+    for i in range(n_major):
+        u = 2 * math.pi * i / n_major
+        for j in range(n_minor):
+            v = 2 * math.pi * j / n_minor
+            rr = major + minor * math.cos(v)
+            pts.append([round(c * q) / q for c in (rr * math.cos(u), rr * math.sin(u),
+                                                     minor * math.sin(v))])
+    facets = []
+    for i in range(n_major):
+        for j in range(n_minor):
+            a = i * n_minor + j
+            b = ((i + 1) % n_major) * n_minor + j
+            c = ((i + 1) % n_major) * n_minor + (j + 1) % n_minor
+            d = i * n_minor + (j + 1) % n_minor
+            facets.append(Facet(polygons=[np.array([a, b, c], dtype=np.int64)]))
+            facets.append(Facet(polygons=[np.array([a, c, d], dtype=np.int64)]))
+    return PLC(dim=3, vertices=np.array(pts, dtype=np.float64), facets=facets,
+               name=f"torus_{n_major}x{n_minor}")
+
+
 # --------------------------------------------------------------------------- catalogue
 
 
