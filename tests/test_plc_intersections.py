@@ -202,8 +202,9 @@ def test_error_classes_are_value_errors_exported_from_incremesh_with_the_old_nam
     for status, cls in E.ERROR_BY_STATUS.items():
         assert issubclass(cls, E.PLCError) and issubclass(cls, ValueError) and cls.status == status
         assert getattr(incremesh, cls.__name__) is cls
-    for old, new in [("NonFiniteError", E.NonFiniteCoordinate), ("OutOfRangeError", E.CoordinateOutOfRange),
-                     ("BadIndexError", E.BadIndex), ("DuplicateVertexError", E.DuplicateVertex),
+    for old, new in [("NonFiniteError", E.NonFiniteCoordinate),
+                     ("OutOfRangeError", E.CoordinateOutOfRange), ("BadIndexError", E.BadIndex),
+                     ("DuplicateVertexError", E.DuplicateVertex),
                      ("ZeroLengthEdgeError", E.ZeroLengthEdge),
                      ("DegenerateFacetError", E.DegenerateFacet),
                      ("NonPlanarFacetError", E.NonPlanarFacet)]:
@@ -241,6 +242,9 @@ def _expected_category(row: dict[str, str]) -> str:
     return HARNESS_CATEGORY[exp.split(":", 1)[1]]
 
 
+READ_AND_SPLIT = {"merge_duplicates", "merge_coplanar", "split_nonplanar"}
+
+
 def _rows(manifest: Path, base: Path) -> list[Any]:
     out, seen = [], set()
     for r in _manifest_rows(manifest):
@@ -249,11 +253,12 @@ def _rows(manifest: Path, base: Path) -> list[Any]:
         if r["expected"].strip() == "error:ParseError":  # a malformed file, not a model
             continue
         opts = _options(r)
-        key = (r["file"], tuple(sorted(opts & {"merge_duplicates", "merge_coplanar", "split_nonplanar"})))
+        key = (r["file"], tuple(sorted(opts & READ_AND_SPLIT)))
         if key in seen:
             continue
         seen.add(key)
-        out.append(pytest.param(base / r["file"], opts, r, id=r["file"] + "[" + ",".join(key[1]) + "]"))
+        name = r["file"] + "[" + ",".join(key[1]) + "]"
+        out.append(pytest.param(base / r["file"], opts, r, id=name))
     return out
 
 

@@ -166,9 +166,10 @@ class FacetsIntersect(ImproperIntersection):
 
 ERROR_BY_STATUS: dict[str, type[PLCError]] = {
     cls.status: cls
-    for cls in (NonFiniteCoordinate, CoordinateOutOfRange, BadIndex, DuplicateVertex, ZeroLengthEdge,
-                DuplicateSegment, DuplicateFacet, DegenerateFacet, NonPlanarFacet, VertexInEdge,
-                VertexInFacet, SegmentsIntersect, SegmentFacetIntersect, FacetsIntersect)
+    for cls in (NonFiniteCoordinate, CoordinateOutOfRange, BadIndex, DuplicateVertex,
+                ZeroLengthEdge, DuplicateSegment, DuplicateFacet, DegenerateFacet, NonPlanarFacet,
+                VertexInEdge, VertexInFacet, SegmentsIntersect, SegmentFacetIntersect,
+                FacetsIntersect)
 }
 
 # The names used before this module (kept working).

@@ -170,7 +170,8 @@ def _angles(d: dict[str, Any]) -> PLCAngles:
     return PLCAngles(
         segment_segment=one("segment_segment"), segment_facet=one("segment_facet"),
         facet_facet=one("facet_facet"), dihedral=one("dihedral"),
-        segment_segment_ok=bool(d["segment_segment_ok"]), segment_facet_ok=bool(d["segment_facet_ok"]),
+        segment_segment_ok=bool(d["segment_segment_ok"]),
+        segment_facet_ok=bool(d["segment_facet_ok"]),
         facet_facet_ok=bool(d["facet_facet_ok"]), dihedral_ok=bool(d["dihedral_ok"]),
         meets_hypotheses=bool(d["meets_hypotheses"]),
     )
@@ -197,8 +198,10 @@ def analyze_plc(vertices: Any, segments: Any = None, facets: Any = None, *,
         vertices, segments, facets = plc.vertices, plc.segments, plc.facets
     V = np.ascontiguousarray(vertices, dtype=np.float64)
     if V.ndim != 2 or V.shape[1] not in (2, 3):
-        raise ValueError(f"analyze_plc: vertices must be an (n, 2) or (n, 3) array, got shape {V.shape}")
-    S = np.zeros((0, 2), np.int64) if segments is None else np.asarray(segments, dtype=np.int64).reshape(-1, 2)
+        raise ValueError("analyze_plc: vertices must be an (n, 2) or (n, 3) array, "
+                         f"got shape {V.shape}")
+    S = (np.zeros((0, 2), np.int64) if segments is None
+         else np.asarray(segments, dtype=np.int64).reshape(-1, 2))
     fptr, pptr, pverts, hptr, hpts = _flatten_facets(facets, holes)
     if time_limit is not None and not time_limit > 0:
         raise ValueError(f"analyze_plc: time_limit must be > 0 seconds, got {time_limit}")
