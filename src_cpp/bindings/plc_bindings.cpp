@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <ctime>
 #include <limits>
 
 #include "bindings/registry.hpp"
@@ -24,6 +25,17 @@ namespace {
 
 using IntArray = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
 using RealArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// CPU time of the calling thread where POSIX has it (robust on a loaded machine), else wall time.
+double thread_cpu_seconds() {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+#else
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+#endif
+}
 
 int32_t to_id(int64_t x) {
   // Out-of-range ids stay out of range (negative), so analyze_plc names them as bad indices.
@@ -81,24 +93,23 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
   PlcRelations rel;
   PlcResult r;
   PlcAngles ang;
-  double t_checks = 0, t_inter = 0, t_angles = 0;
+  double t_checks = 0, t_inter = 0, t_angles = 0;  // CPU seconds of this thread
   {
     py::gil_scoped_release release;
-    using clock = std::chrono::steady_clock;
-    auto t0 = clock::now();
+    const double t0 = thread_cpu_seconds();
     PlcCheckOptions opt;
     opt.intersections = false;
     r = analyze_plc(plc, &rel, opt);
-    auto t1 = clock::now();
-    t_checks = std::chrono::duration<double>(t1 - t0).count();
+    const double t1 = thread_cpu_seconds();
+    t_checks = t1 - t0;
     if (r.status == PlcStatus::Ok && intersections) {
       r = check_intersections(plc, rel, time_limit);
-      t_inter = std::chrono::duration<double>(clock::now() - t1).count();
+      t_inter = thread_cpu_seconds() - t1;
     }
     if (r.status == PlcStatus::Ok && angles) {
-      auto t2 = clock::now();
+      const double t2 = thread_cpu_seconds();
       ang = classify_angles(plc, rel);
-      t_angles = std::chrono::duration<double>(clock::now() - t2).count();
+      t_angles = thread_cpu_seconds() - t2;
     }
   }
   py::dict d;

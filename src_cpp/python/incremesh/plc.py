@@ -77,7 +77,7 @@ class PLCRelations:
     # (stop_reason says where it stopped).
     complete: bool = True
     stop_reason: str = "complete"
-    seconds: dict[str, float] = field(default_factory=dict)  # C++ time per part
+    seconds: dict[str, float] = field(default_factory=dict)  # C++ CPU seconds per part
     angles: PLCAngles | None = None  # with analyze_plc(..., angles=True)
 
 
