@@ -29,7 +29,17 @@ out when a hole point lies in it (``src_cpp/plc/facet_region.hpp``). The harness
 independently with exact rationals (``harness.validate``); the two agree on every corpus file
 and family (``tests/test_plc_intersections.py``).
 
-Speed: candidates come from a bounding-box tree, then exact tests. TIMINGS-TO-MEASURE
+Speed: candidates come from a bounding-box tree over exact boxes, then exact tests. Measured
+with ``python bench/bench_validate.py`` on the 2-core development machine (16 Dec 2026, load
+average about 12 from other jobs, so CPU seconds — process_time, best of 3 — not wall time):
+whole ``analyze_plc`` call (Python conversion included) / its C++ intersection stage /
+``harness.validate`` (the independent exact Python validator) —
+cgal__fandisk.off (12,946 triangles) 0.31 s / 0.26 s / 10.8 s;
+cgal__u_arch.off (24,726) 0.48 s / 0.56 s / 24.5 s;
+manifold__112932.stl (7,880 long triangles over large flat regions) 0.29 s / 0.26 s / 17.6 s;
+a closed torus of 100,352 triangles (``harness.generators.families3d.torus()``) 1.5 s /
+0.81 s / 54 s. The stage-4 figure is from one run and the call's from the best of three, so
+under load the former can exceed the latter.
 
 :func:`classify` measures the input angles of Theorem 5.2 (the smallest segment-segment,
 segment-facet and facet-facet ray angles and the smallest dihedral angle, each with the two
