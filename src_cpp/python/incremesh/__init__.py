@@ -9,27 +9,33 @@ The compiled core lives in :mod:`incremesh._core`; this package is its thin Pyth
 - :mod:`incremesh.constructions` -- midpoints and circumcentres with error bounds.
 - :func:`delaunay2d`, :func:`delaunay3d`, :func:`triangulate_in_plane` -- exact Delaunay kernels.
 - :func:`mesh2d` -- the 2D quality mesher (Section 3 of the paper).
+- :func:`mesh3d` -- the 3D quality mesher (Section 4 of the paper); :mod:`incremesh.io3d` writes
+  its meshes (TetGen's .node/.ele/.face, VTK .vtu).
 - :mod:`incremesh.plc` -- the library's exact input checks and containment relations.
 """
 
-from incremesh import plc, predicates
+from incremesh import io3d, plc, predicates
 from incremesh._core import FacePoint, SegmentPoint
 from incremesh.constructions import circumcenter, facet_circumcenter, segment_midpoint
 from incremesh.delaunay2d import delaunay2d, triangulate_in_plane
 from incremesh.delaunay3d import delaunay3d
 from incremesh.mesh2d import Mesh2DResult, mesh2d
+from incremesh.mesh3d import Mesh3DResult, mesh3d
 
 __version__ = "0.1.0"
 
 __all__ = [
     "FacePoint",
     "Mesh2DResult",
+    "Mesh3DResult",
     "SegmentPoint",
     "circumcenter",
     "delaunay2d",
     "delaunay3d",
     "facet_circumcenter",
+    "io3d",
     "mesh2d",
+    "mesh3d",
     "plc",
     "predicates",
     "segment_midpoint",

@@ -1,0 +1,373 @@
+"""The 3D quality mesher: fully incremental Delaunay refinement (Section 4 of Miller-Pav-Walkington).
+
+Owns :func:`mesh3d` and its result :class:`Mesh3DResult`. The engine is C++
+(``src_cpp/mesh3d/mesh3d.hpp``, the scheduler of Definition 4.1 and the routines of Figures 6
+and 7 in ``src_cpp/refine/``); this module turns a piecewise linear complex, given as a
+:class:`harness.plc.PLC`-like object or as arrays, into the engine's input, checks the options,
+and returns numpy arrays (indices int64).
+
+What a complete result promises (``complete`` True):
+
+- every tetrahedron is positively oriented (``orient3d`` of README's convention is +1 on the
+  exact positions), and the tetrahedra tile the domain exactly: the exterior and the volume
+  holes removed (Section 6);
+- conformity: every input facet is a union of output triangles (``triangles``) and every input
+  edge a union of output edges (``subsegments``), with every Steiner point exactly on its
+  feature, as its provenance says (below);
+- the tetrahedralization is Delaunay with open balls (no vertex strictly inside any
+  tetrahedron's circumsphere), decided exactly on the exact positions;
+- every tetrahedron is within ``max_radius_edge`` and its volume bound, except those listed in
+  ``unrefined`` with a reason (:data:`UNREFINED_REASONS`);
+- each facet's own 2D mesh (``facet_triangles``) equals the 3D mesh's triangles on that facet
+  (Lemma 4.7 of the paper: the work order of Definition 4.1 inserts shared vertices into every
+  mesh in the same order, so the problem of Figure 5 cannot occur).
+
+Exact positions. ``vertices`` are roundings; the exact point of vertex ``i`` is, by
+``vertex_kind[i]``: 0 an input vertex (exactly its input coordinates), 1 a segment point
+``A + s (B - A)`` with ``(A, B) = vertex_segment_ab[i]`` (input vertex ids) and
+``s = vertex_segment_s[i]``, 2 a facet point ``O + u (P - O) + v (Q - O)`` with
+``(O, P, Q) = vertex_face_frame[i]`` (three input vertices of facet ``vertex_face[i]``) and
+``(u, v) = vertex_face_uv[i]``, 3 a volume point (exactly its doubles).
+
+Non-planar facets raise :class:`~incremesh.plc.NonPlanarFacetError` naming the facet and a
+vertex off its plane. Facets that are planar only up to rounding (exported CAD surfaces) can be
+split into exactly planar triangles first with ``harness.validate.validate(plc,
+split_nonplanar=True).plc`` (exact ear clipping), then meshed.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from incremesh import _core
+from incremesh.mesh2d import UNREFINED_REASONS
+from incremesh.plc import _ERRORS, BadIndexError
+
+__all__ = ["DEFAULTS", "UNREFINED_REASONS", "VERTEX_KINDS", "Mesh3DResult", "mesh3d"]
+
+VERTEX_KINDS = {0: "input", 1: "segment", 2: "facet", 3: "volume"}
+
+# The engine's own defaults (Mesh3DOptions in src_cpp/mesh3d/mesh3d.hpp), one source for both.
+DEFAULTS: dict[str, Any] = dict(_core.mesh3d_defaults())
+
+_INT32_MAX = 2**31 - 1
+
+
+@dataclass
+class Mesh3DResult:
+    """What :func:`mesh3d` returns; arrays are numpy, indices int64 (-1 where not applicable)."""
+
+    vertices: npt.NDArray[np.float64]  # (n, 3) rounded positions; input vertices first, same ids
+    tetrahedra: npt.NDArray[np.int64]  # (m, 4) positively oriented
+    tet_region: npt.NDArray[np.int64]  # (m,) 0 default, k + 1 for regions[k]
+    tet_attribute: npt.NDArray[np.float64]  # (m,) the region's attribute (0 by default)
+    vertex_kind: npt.NDArray[np.int8]  # (n,) VERTEX_KINDS: 0 input, 1 segment, 2 facet, 3 volume
+    vertex_segment: npt.NDArray[np.int64]  # (n,) input edge (row of ``edges``) of a segment point
+    vertex_segment_ab: npt.NDArray[np.int64]  # (n, 2) input vertex ids A, B ...
+    vertex_segment_s: npt.NDArray[np.float64]  # (n,) ... and s: exactly A + s (B - A)
+    vertex_face: npt.NDArray[np.int64]  # (n,) input facet of a facet point
+    vertex_face_frame: npt.NDArray[np.int64]  # (n, 3) input vertex ids O, P, Q ...
+    vertex_face_uv: npt.NDArray[np.float64]  # (n, 2) ... and u, v: exactly O + u (P-O) + v (Q-O)
+    triangles: npt.NDArray[np.int64]  # (k, 3) the 3D mesh's triangles lying on input facets
+    triangle_facet: npt.NDArray[np.int64]  # (k,) input facet of each
+    triangle_marker: npt.NDArray[np.int64]  # (k,) that facet's marker
+    facet_triangles: npt.NDArray[np.int64]  # (j, 3) the "in" triangles of each facet's own 2D mesh
+    facet_triangle_facet: npt.NDArray[np.int64]  # (j,) their facet
+    edges: npt.NDArray[np.int64]  # (e, 2) input edges (segments and facet polygon edges), a < b
+    edge_segment: npt.NDArray[np.int64]  # (e,) input segment of each edge, -1 for a facet edge only
+    subsegments: npt.NDArray[np.int64]  # (s, 2) output edges lying on input edges
+    subsegment_edge: npt.NDArray[np.int64]  # (s,) the input edge (row of ``edges``) of each
+    complete: bool
+    stop_reason: str  # "complete", "max_steiner" or "time_limit"
+    unrefined: npt.NDArray[np.int64]  # tetrahedra left over a bound ...
+    unrefined_reason: npt.NDArray[np.int8]  # ... and why (UNREFINED_REASONS)
+    stats: dict[str, Any] = field(default_factory=dict)
+    # Theorem 5.2's hypotheses on the input (smallest input angles and the features making
+    # them); None while the library does not classify inputs.
+    hypotheses: dict[str, Any] | None = None
+
+    def write(self, path_prefix: str | Path, *, formats: Sequence[str] = ("node", "ele", "face", "vtu"),
+              index_base: int = 0) -> list[Path]:
+        """Write ``PREFIX.node/.ele/.face`` (TetGen's formats) and ``PREFIX.vtu``; see
+        :func:`incremesh.io3d.write_mesh3d`. Returns the paths written."""
+        from incremesh.io3d import write_mesh3d
+
+        return write_mesh3d(self, path_prefix, formats=formats, index_base=index_base)
+
+
+# --------------------------------------------------------------------------- input
+
+
+def _is_plc(x: Any) -> bool:
+    return not isinstance(x, np.ndarray) and hasattr(x, "vertices") and hasattr(x, "facets")
+
+
+def _index_array(x: Any, what: str) -> npt.NDArray[np.int64]:
+    a = np.asarray(x)
+    if a.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    if not (np.issubdtype(a.dtype, np.integer) and a.ndim == 1):
+        raise ValueError(f"mesh3d: {what} must list integer vertex indices, got {a.dtype} {a.shape}")
+    return a.astype(np.int64)
+
+
+def _float_rows(x: Any, cols: int, what: str) -> npt.NDArray[np.float64]:
+    if x is None:
+        return np.zeros((0, cols), dtype=np.float64)
+    try:
+        a = np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"mesh3d: {what} must be a (k, {cols}) array of numbers ({exc})") from None
+    if a.size == 0:
+        return np.zeros((0, cols), dtype=np.float64)
+    if a.ndim == 1 and a.shape[0] == cols:
+        a = a.reshape(1, cols)
+    if a.ndim != 2 or a.shape[1] != cols:
+        raise ValueError(f"mesh3d: {what} must be a (k, {cols}) array, got shape {a.shape}")
+    return np.ascontiguousarray(a)
+
+
+def _facet_parts(f: Any, i: int) -> tuple[list[npt.NDArray[np.int64]], Any, int | None]:
+    """(polygons, hole points or None, marker or None) of one facet given in any accepted form."""
+    if hasattr(f, "polygons"):
+        polys = [_index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f.polygons)]
+        return polys, getattr(f, "holes", None), getattr(f, "marker", None)
+    if isinstance(f, np.ndarray) and f.ndim == 1 or (
+        isinstance(f, Sequence) and len(f) and all(isinstance(v, numbers.Integral) for v in f)
+    ):
+        return [_index_array(f, f"facet {i}")], None, None  # a single polygon
+    if isinstance(f, (np.ndarray, Sequence)):
+        return [_index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f)], None, None
+    raise ValueError(f"mesh3d: facet {i} must be a list of polygons (vertex index lists), got {type(f).__name__}")
+
+
+def _regions(regions: Any) -> npt.NDArray[np.float64]:
+    """Rows (x, y, z, attribute, max_volume); max_volume <= 0 means none (TetGen's -1)."""
+    if regions is None:
+        return np.zeros((0, 5))
+    rows = []
+    for k, r in enumerate(regions):
+        if hasattr(r, "point"):
+            mx = getattr(r, "max_size", None)
+            vals = [*np.asarray(r.point, dtype=np.float64).ravel(), float(getattr(r, "attribute", 0.0)),
+                    -1.0 if mx is None else float(mx)]
+        else:
+            try:
+                vals = [-1.0 if x is None else float(x) for x in r]
+            except (TypeError, ValueError):
+                raise ValueError(f"mesh3d: region {k} must be numbers (x, y, z, attribute[, max_volume]), "
+                                 f"got {r!r}") from None
+        if len(vals) not in (4, 5):
+            raise ValueError(f"mesh3d: region {k} must be (x, y, z, attribute[, max_volume]), got {len(vals)} values")
+        rows.append(vals + [-1.0] * (5 - len(vals)))
+    return np.asarray(rows, dtype=np.float64).reshape(-1, 5)
+
+
+def _raise(status: str, r: dict[str, Any]) -> None:
+    """The named exception of a bad input: the table of incremesh.plc, as analyze_plc raises."""
+    raise _ERRORS[status](f"mesh3d: {r['message']}", r["element"], r["other"])
+
+
+def _flatten(vertices: Any, facets: Any, segments: Any, facet_markers: Any,
+             facet_holes: Any) -> dict[str, np.ndarray]:
+    try:
+        v = np.asarray(vertices, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"mesh3d: vertices must be an (n, 3) array of floats ({exc})") from None
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise ValueError(f"mesh3d: vertices must be an (n, 3) array, got shape {v.shape}")
+    n = v.shape[0]
+    if segments is None or np.asarray(segments).size == 0:
+        s = np.zeros((0, 2), dtype=np.int64)
+    else:
+        s = np.asarray(segments)
+        if s.ndim != 2 or s.shape[1] != 2 or not np.issubdtype(s.dtype, np.integer):
+            raise ValueError(f"mesh3d: segments must be an (k, 2) integer array, got {s.dtype} {s.shape}")
+        s = np.ascontiguousarray(s, dtype=np.int64)
+    facets = [] if facets is None else list(facets)
+    nf = len(facets)
+    if facet_markers is not None and len(facet_markers) != nf:
+        raise ValueError(f"mesh3d: facet_markers has {len(facet_markers)} entries for {nf} facets")
+    if facet_holes is not None and len(facet_holes) != nf:
+        raise ValueError(f"mesh3d: facet_holes has {len(facet_holes)} entries for {nf} facets")
+    polys: list[np.ndarray] = []
+    poly_ptr, facet_ptr, hole_ptr = [0], [0], [0]
+    holes: list[np.ndarray] = []
+    markers = np.zeros(nf, dtype=np.int64)
+    for i, f in enumerate(facets):
+        ps, fh, fm = _facet_parts(f, i)
+        for p in ps:
+            polys.append(p)
+            poly_ptr.append(poly_ptr[-1] + len(p))
+        facet_ptr.append(len(polys))
+        if facet_holes is not None:
+            fh = facet_holes[i]
+        h = _float_rows(fh, 3, f"facet {i} holes")
+        holes.append(h)
+        hole_ptr.append(hole_ptr[-1] + len(h))
+        m = facet_markers[i] if facet_markers is not None else fm
+        if m is not None:
+            if not isinstance(m, numbers.Integral) or isinstance(m, bool):
+                raise ValueError(f"mesh3d: facet {i} marker must be an integer, got {m!r}")
+            markers[i] = int(m)
+    pv = np.concatenate(polys) if polys else np.zeros(0, dtype=np.int64)
+    # Indices beyond 32 bits cannot reach the engine; name them here as the engine would.
+    for what, arr in (("segment", s.reshape(-1)), ("facet", pv)):
+        big = np.nonzero(np.abs(arr) > _INT32_MAX)[0]
+        if len(big):
+            k = int(big[0])
+            if what == "segment":
+                elem = k // 2
+            else:
+                poly = int(np.searchsorted(poly_ptr, k, side="right")) - 1
+                elem = int(np.searchsorted(facet_ptr, poly, side="right")) - 1
+            raise BadIndexError(f"mesh3d: {what} {elem} refers to vertex {int(arr[k])}, which does not exist "
+                                f"({n} vertices)", int(arr[k]))
+    return {
+        "vertices": np.ascontiguousarray(v), "segments": s, "poly_vertices": pv,
+        "poly_ptr": np.asarray(poly_ptr, dtype=np.int64), "facet_ptr": np.asarray(facet_ptr, dtype=np.int64),
+        "facet_holes": np.concatenate(holes) if holes else np.zeros((0, 3)),
+        "facet_hole_ptr": np.asarray(hole_ptr, dtype=np.int64), "facet_markers": markers,
+    }
+
+
+# --------------------------------------------------------------------------- options
+
+
+def _number(name: str, x: Any) -> float:
+    if isinstance(x, bool) or not isinstance(x, numbers.Real) or not math.isfinite(float(x)):
+        raise ValueError(f"mesh3d: {name} must be a finite number, got {x!r}")
+    return float(x)
+
+
+def _bound(name: str, x: Any, lo: float, switch: str) -> float:
+    """A ratio bound: None -> -1 (no bound), else a number >= lo."""
+    if x is None:
+        return -1.0
+    v = _number(name, x)
+    if v < lo:
+        raise ValueError(f"mesh3d: {name} ({switch}) must be >= {lo:g}, got {x!r}")
+    return v
+
+
+def _positive(name: str, x: Any, switch: str) -> float:
+    if x is None:
+        return -1.0
+    v = _number(name, x)
+    if not v > 0:
+        raise ValueError(f"mesh3d: {name} ({switch}) must be > 0, got {x!r}")
+    return v
+
+
+def mesh3d(
+    plc: Any,
+    facets: Any = None,
+    *,
+    segments: npt.ArrayLike | None = None,
+    holes: npt.ArrayLike | None = None,
+    regions: Any = None,
+    facet_markers: Sequence[int] | None = None,
+    facet_holes: Sequence[npt.ArrayLike] | None = None,
+    max_radius_edge: float | None = DEFAULTS["max_radius_edge"],
+    max_facet_radius_edge: float | None = DEFAULTS["max_facet_radius_edge"],
+    max_volume: float | None = None,
+    max_steiner: int | None = None,
+    time_limit: float | None = None,
+    small_angle: float = DEFAULTS["small_angle"],
+    self_check: bool = False,
+    verbose: bool | int = False,
+) -> Mesh3DResult:
+    """Quality conforming Delaunay tetrahedralization of a 3D piecewise linear complex.
+
+    Input, either form:
+
+    - ``mesh3d(plc, ...)``: a :class:`harness.plc.PLC` (what ``harness.io.read(path)`` returns,
+      any object with ``vertices``, ``segments``, ``facets`` (each with ``polygons``, ``holes``,
+      ``marker``), ``holes`` and ``regions`` (each with ``point``, ``attribute``,
+      ``max_size``)). TetGen's facets: each a list of polygons, a polygon of >= 3 vertices a
+      loop, of 2 an edge inside the facet, of 1 an isolated vertex of the facet; hole points in
+      the facet's plane mark the facet's holes.
+    - ``mesh3d(vertices, facets, segments=..., holes=..., regions=..., facet_markers=...,
+      facet_holes=...)``: ``vertices`` (n, 3) floats; ``facets`` a list whose items are each a
+      list of polygons (vertex-index lists) or a single polygon (one list of indices), or an
+      (f, k) integer array of single-polygon facets; ``segments`` (k, 2) free input edges;
+      ``holes`` (h, 3) volume hole seeds; ``regions`` rows ``(x, y, z, attribute[,
+      max_volume])`` (TetGen's region list; a max_volume <= 0 means none); ``facet_markers``
+      (f,) integers copied to ``triangle_marker``; ``facet_holes`` per facet an (h, 3) array.
+
+    Options (keyword-only; TetGen's switch in brackets):
+
+    - ``max_radius_edge`` [``-q``]: bound on every tetrahedron's circumradius / shortest edge;
+      default 2.0 as TetGen's; at least 1; ``None``: no quality refinement. The paper proves
+      termination for bounds above 2 sqrt(2) on inputs meeting Theorem 5.2's angle hypotheses;
+      smaller bounds and other inputs end too, on the budgets below at worst.
+    - ``max_facet_radius_edge`` (no TetGen switch): the bound rho_2 of the facets' own 2D meshes
+      (Figure 4's rm-tri refines facet triangles above it); default 1.5 (at least sqrt(2), the
+      2D mesher's termination bound, on which the 3D analysis builds); at least 1; ``None``
+      refines facets only as conformity and the tetrahedra require.
+    - ``max_volume`` [``-a<volume>``]: bound on every tetrahedron's volume; ``None``: none.
+      Regions may carry their own bound [``-a`` with ``-A``], which applies inside them.
+    - regions' attributes [``-A``]: ``tet_region`` and ``tet_attribute`` of the result.
+    - ``max_steiner`` [``-S<n>``]: budget on Steiner points of every kind (default 10**7).
+    - ``time_limit`` (no TetGen switch): seconds of wall time; ``None``: none.
+      Running out of a budget returns the mesh so far with ``complete=False`` and the budget in
+      ``stop_reason``; it never raises and never hangs.
+    - ``small_angle`` (no TetGen switch): input angles (between segments, segment and facet,
+      facets) below this many degrees, in [0, 90], are protected: elements whose refinement a
+      small input angle forces are left and reported in ``unrefined`` (default 60).
+    - ``self_check`` [``-C``]: run the engine's exact self-checks at the end (validity,
+      conformity, local Delaunay, each facet mesh = the 3D mesh on it): ``stats["self_check"]``.
+    - ``verbose`` [``-V``]: a progress line on stderr every few seconds.
+
+    Bad input raises a named :class:`incremesh.plc.PLCError` subclass (``ValueError``) whose
+    message names the offending vertex, segment, facet or seed; a bad option raises
+    ``ValueError`` naming the option. See the module docstring for what the result promises.
+    """
+    if _is_plc(plc):
+        given = {"facets": facets, "segments": segments, "holes": holes, "regions": regions,
+                 "facet_markers": facet_markers, "facet_holes": facet_holes}
+        extra = sorted(k for k, x in given.items() if x is not None)
+        if extra:
+            raise ValueError(f"mesh3d: a PLC object carries its own {', '.join(extra)}; do not pass them too")
+        if int(getattr(plc, "dim", 3)) != 3:
+            raise ValueError(f"mesh3d: the PLC is {plc.dim}D; use incremesh.mesh2d for 2D inputs")
+        vertices = plc.vertices
+        facets, segments = plc.facets, getattr(plc, "segments", None)
+        holes, regions = getattr(plc, "holes", None), getattr(plc, "regions", None)
+    else:
+        vertices = plc
+    arrays = _flatten(vertices, facets, segments, facet_markers, facet_holes)
+    h = _float_rows(holes, 3, "holes")
+    r = _regions(regions)
+    if max_steiner is not None and (isinstance(max_steiner, bool) or not isinstance(max_steiner, numbers.Integral)
+                                    or max_steiner < 0):
+        raise ValueError(f"mesh3d: max_steiner (-S) must be an integer >= 0, got {max_steiner!r}")
+    if not isinstance(verbose, (bool, numbers.Integral)) or verbose < 0:
+        raise ValueError(f"mesh3d: verbose (-V) must be a bool or an integer >= 0, got {verbose!r}")
+    angle = _number("small_angle", small_angle)
+    if not 0 <= angle <= 90:
+        raise ValueError(f"mesh3d: small_angle must be in [0, 90] degrees, got {small_angle!r}")
+    d = _core.mesh3d_raw(
+        holes=h, regions=r,
+        max_radius_edge=_bound("max_radius_edge", max_radius_edge, 1.0, "-q"),
+        max_facet_radius_edge=_bound("max_facet_radius_edge", max_facet_radius_edge, 1.0, "rho_2"),
+        max_volume=_positive("max_volume", max_volume, "-a"),
+        max_steiner=int(DEFAULTS["max_steiner"] if max_steiner is None else max_steiner),
+        time_limit=_positive("time_limit", time_limit, "seconds"),
+        small_angle=angle, self_check=bool(self_check), verbose=int(verbose),
+        **arrays,
+    )
+    status = d.pop("status")
+    if status != "ok":
+        _raise(status, d)
+    for k in ("message", "element", "other"):
+        d.pop(k)
+    return Mesh3DResult(**d, hypotheses=None)
