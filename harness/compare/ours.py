@@ -1,12 +1,13 @@
 """Adapters for our own library (``incremesh``), behind the same interface as the others.
 
-2D: ``incremesh.mesh2d`` (issue 4). 3D: the library has, so far, only ``delaunay3d`` (the
-Delaunay tetrahedralization of a point set, not a PLC mesher); the 3D adapter reports itself
-unavailable with that reason until ``incremesh.mesh3d`` exists, and then calls it the same way.
+2D: ``incremesh.mesh2d`` (Section 3 of the paper). 3D: ``incremesh.mesh3d`` (Section 4); the
+3D adapter reports itself unavailable when the installed library has no ``mesh3d``.
 
 The exact positions of our Steiner points are rebuilt from what the library reports (segment
-vertices: input segment id and parameter ``t``, exactly ``a + t (b - a)``), so the checks can
-use exact coordinates rather than the rounded doubles.
+points exactly ``a + s (b - a)``, facet points exactly ``o + u (p - o) + v (q - o)``, with
+``a, b, o, p, q`` input vertices), so the checks use exact coordinates rather than the rounded
+doubles. Both adapters share the exact positions and the report of completion, unrefined cells
+(under the keys the quality check reads) and statistics.
 """
 
 from __future__ import annotations
@@ -43,34 +44,106 @@ def _first_attr(obj: Any, *names: str) -> Any:
     return None
 
 
-def _exact_2d(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] | None:
+def _exact_positions(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] | None:
     """Exact vertex positions from the result's exact definitions, when it reports them.
 
-    A segment vertex is exactly ``a + s (b - a)`` with ``(a, b) = vertex_segment_ab`` (input
-    vertex ids) and ``s = vertex_segment_s``; any other vertex is exactly its doubles (input
-    vertices are, and interior Steiner points are free points).
+    A segment point is exactly ``a + s (b - a)`` with ``(a, b) = vertex_segment_ab`` (input
+    vertex ids) and ``s = vertex_segment_s``; a facet point (3D) exactly ``o + u (p - o) +
+    v (q - o)`` with ``(o, p, q) = vertex_face_frame`` and ``(u, v) = vertex_face_uv``; any
+    other vertex is exactly its doubles (input vertices are, and volume or interior Steiner
+    points are free points).
     """
     seg = _first_attr(res, "vertex_segment")
     ab = _first_attr(res, "vertex_segment_ab")
     s = _first_attr(res, "vertex_segment_s")
     if seg is None or ab is None or s is None:
         return None
+    dim = plc.dim
     seg = np.asarray(seg).ravel()
     ab = np.asarray(ab, dtype=np.int64).reshape(-1, 2)
     s = np.asarray(s, dtype=np.float64).ravel()
     verts = np.asarray(_first_attr(res, "vertices"), dtype=np.float64)
     if not (len(seg) == len(ab) == len(s) == n):
         return None
+    face = frame = uv = None
+    if dim == 3:
+        face = _first_attr(res, "vertex_face")
+        frame = _first_attr(res, "vertex_face_frame")
+        uv = _first_attr(res, "vertex_face_uv")
+        if face is None or frame is None or uv is None:
+            return None
+        face = np.asarray(face).ravel()
+        frame = np.asarray(frame, dtype=np.int64).reshape(-1, 3)
+        uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
+        if not (len(face) == len(frame) == len(uv) == n):
+            return None
     P = [tuple(Fraction(float(x)) for x in p) for p in plc.vertices]
     out: list[tuple[Fraction, ...]] = []
     for i in range(n):
         if seg[i] >= 0:
             a, b = P[int(ab[i, 0])], P[int(ab[i, 1])]
             si = Fraction(float(s[i]))
-            out.append(tuple(a[k] + si * (b[k] - a[k]) for k in range(2)))
+            out.append(tuple(a[k] + si * (b[k] - a[k]) for k in range(dim)))
+        elif face is not None and face[i] >= 0:
+            o, p, q = (P[int(j)] for j in frame[i])
+            u, v = Fraction(float(uv[i, 0])), Fraction(float(uv[i, 1]))
+            out.append(tuple(o[k] + u * (p[k] - o[k]) + v * (q[k] - o[k]) for k in range(dim)))
         else:
             out.append(tuple(Fraction(float(x)) for x in verts[i]))
     return out
+
+
+def _result_info(res: Any, kw: dict[str, Any], dt: float, module: str, cells: str) -> dict[str, Any]:
+    """What both meshers report beside the mesh: timing, switches, completion, unrefined cells
+    (under the keys the checks read), statistics. ``module`` holds ``UNREFINED_REASONS``;
+    ``cells`` names the cells in the count key (``unrefined_<cells>``)."""
+    complete = _first_attr(res, "complete")
+    info: dict[str, Any] = {
+        "time_s": dt,
+        "switches": " ".join(f"{k}={v if np.isscalar(v) or v is None else '<array>'}"
+                             for k, v in kw.items()),
+        "promise": "conforming_delaunay",
+        "complete": bool(complete) if complete is not None else None,
+        "stop_reason": str(_first_attr(res, "stop_reason") or ""),
+    }
+    unref = _first_attr(res, "unrefined")
+    if unref is not None:
+        # Cells the mesher left above a bound, and why (small input angle, budget...): the
+        # checks may exempt them, the report shows them.
+        ids = np.asarray(unref, dtype=np.int64).ravel()
+        why_raw = _first_attr(res, "unrefined_reason")
+        why = np.asarray([] if why_raw is None else why_raw, dtype=np.int64).ravel()
+        info[f"unrefined_{cells}"] = len(ids)
+        info["unrefined"] = ids.tolist()
+        if len(why) == len(ids):
+            import importlib
+
+            names = getattr(importlib.import_module(module), "UNREFINED_REASONS", {})
+            info["unrefined_reason"] = [str(names.get(int(w), int(w))) for w in why]
+            # Cells a small input angle forces are excused by the quality check (the mesher's
+            # documented promise); those left by a budget or precision are not.
+            info["small_angle_cells"] = [
+                int(i) for i, w in zip(ids, why) if names.get(int(w)) == "small_input_angle"
+            ]
+    stats = _first_attr(res, "stats")
+    if stats is not None:
+        try:
+            info["stats"] = {
+                str(k): (v if np.isscalar(v) else str(v)) for k, v in dict(stats).items()
+            }
+        except (TypeError, ValueError):
+            info["stats"] = str(stats)
+    return info
+
+
+def _regions_rows(plc: PLC) -> np.ndarray:
+    """The PLC's regions as rows (point..., attribute, max size or -1)."""
+    return np.array(
+        [
+            [*map(float, r.point), float(r.attribute), -1.0 if r.max_size is None else float(r.max_size)]
+            for r in plc.regions
+        ]
+    ).reshape(len(plc.regions), plc.dim + 2)
 
 
 class Ours2DEngine(Engine):
@@ -106,16 +179,7 @@ class Ours2DEngine(Engine):
         if bounds.max_size is not None:
             kw["max_area"] = float(bounds.max_size)
         if plc.regions:
-            kw["regions"] = np.array(
-                [
-                    [
-                        *map(float, r.point),
-                        float(r.attribute),
-                        -1.0 if r.max_size is None else float(r.max_size),
-                    ]
-                    for r in plc.regions
-                ]
-            )
+            kw["regions"] = _regions_rows(plc)
         t0 = time.perf_counter()
         res = im.mesh2d(plc.vertices, plc.segments, **kw)
         dt = time.perf_counter() - t0
@@ -123,51 +187,14 @@ class Ours2DEngine(Engine):
         T = np.asarray(_first_attr(res, "triangles"), dtype=np.int64)
         sub = _first_attr(res, "subsegments", "edges")
         sub_id = _first_attr(res, "subsegment_ids", "subsegment_segment", "edge_markers")
-        stats = _first_attr(res, "stats")
-        info: dict[str, Any] = {
-            "time_s": dt,
-            "switches": " ".join(
-                f"{k}={v if np.isscalar(v) else '<array>'}" for k, v in kw.items()
-            ),
-            "promise": "conforming_delaunay",
-            "complete": bool(_first_attr(res, "complete"))
-            if _first_attr(res, "complete") is not None
-            else None,
-            "stop_reason": str(_first_attr(res, "stop_reason") or ""),
-        }
-        unref = _first_attr(res, "unrefined")
-        if unref is not None:
-            # Triangles the mesher left above a bound, and why (small input angle, budget...):
-            # the checks may exempt them, the report shows them.
-            ids = np.asarray(unref, dtype=np.int64).ravel()
-            why_raw = _first_attr(res, "unrefined_reason")
-            why = np.asarray([] if why_raw is None else why_raw, dtype=np.int64).ravel()
-            info["unrefined_triangles"] = len(ids)
-            info["unrefined"] = ids.tolist()
-            if len(why) == len(ids):
-                import importlib
-
-                names = getattr(importlib.import_module("incremesh.mesh2d"), "UNREFINED_REASONS", {})
-                info["unrefined_reason"] = [str(names.get(int(w), int(w))) for w in why]
-                # Triangles a small input angle forces are excused by the quality check (the
-                # mesher's documented promise); those left by a budget or precision are not.
-                info["small_angle_cells"] = [
-                    int(i) for i, w in zip(ids, why) if names.get(int(w)) == "small_input_angle"
-                ]
-        if stats is not None:
-            try:
-                info["stats"] = {
-                    str(k): (v if np.isscalar(v) else str(v)) for k, v in dict(stats).items()
-                }
-            except (TypeError, ValueError):
-                info["stats"] = str(stats)
+        info = _result_info(res, kw, dt, "incremesh.mesh2d", "triangles")
         return Mesh(
             vertices=V,
             cells=T,
             dim=2,
             edges=None if sub is None else np.asarray(sub, dtype=np.int64).reshape(-1, 2),
             edge_markers=None if sub_id is None else np.asarray(sub_id, dtype=np.int64).ravel(),
-            exact_vertices=_exact_2d(plc, res, len(V)),
+            exact_vertices=_exact_positions(plc, res, len(V)),
             engine=self.name,
             info=info,
         )
@@ -198,18 +225,41 @@ class Ours3DEngine(Engine):
         if not ok:
             raise EngineUnavailable(why)
         im = _import_incremesh()
-        kw: dict[str, Any] = {"time_limit": OWN_BUDGET_SHARE * float(budget)}
-        if bounds.radius_edge is not None:
-            kw["max_radius_edge"] = float(bounds.radius_edge)
+        # The PLC itself carries the volume holes, the regions (attribute, max volume), the
+        # facets' hole points and markers: incremesh.mesh3d reads them from it.
+        kw: dict[str, Any] = {
+            "time_limit": OWN_BUDGET_SHARE * float(budget),
+            "max_radius_edge": None if bounds.radius_edge is None else float(bounds.radius_edge),
+        }
         if bounds.max_size is not None:
             kw["max_volume"] = float(bounds.max_size)
         t0 = time.perf_counter()
         res = im.mesh3d(plc, **kw)
         dt = time.perf_counter() - t0
+        V = np.asarray(_first_attr(res, "vertices"), dtype=np.float64).reshape(-1, 3)
+        info = _result_info(res, kw, dt, "incremesh.mesh3d", "tetrahedra")
+        # Each facet's own 2D mesh, kept by the mesher apart from the 3D mesh (the agreement
+        # check compares the two: Lemma 4.7 of the paper).
+        ft = np.asarray(_first_attr(res, "facet_triangles"), dtype=np.int64).reshape(-1, 3)
+        ftf = np.asarray(_first_attr(res, "facet_triangle_facet"), dtype=np.int64).ravel()
+        info["facet_triangles"] = ft
+        info["facet_triangle_facet"] = ftf
+        info["hypotheses"] = _first_attr(res, "hypotheses")
+        order = np.argsort(ftf, kind="stable")
+        cuts = np.searchsorted(ftf[order], np.arange(len(plc.facets) + 1))
+        per_facet = {f: ft[order[cuts[f]:cuts[f + 1]]] for f in range(len(plc.facets))}
         return Mesh(
-            vertices=np.asarray(_first_attr(res, "vertices"), dtype=np.float64),
-            cells=np.asarray(_first_attr(res, "tetrahedra", "cells"), dtype=np.int64),
+            vertices=V,
+            cells=np.asarray(_first_attr(res, "tetrahedra"), dtype=np.int64).reshape(-1, 4),
             dim=3,
+            edges=np.asarray(_first_attr(res, "subsegments"), dtype=np.int64).reshape(-1, 2),
+            edge_markers=np.asarray(_first_attr(res, "subsegment_edge"), dtype=np.int64).ravel(),
+            faces=np.asarray(_first_attr(res, "triangles"), dtype=np.int64).reshape(-1, 3),
+            face_markers=np.asarray(_first_attr(res, "triangle_facet"), dtype=np.int64).ravel(),
+            cell_attributes=np.asarray(_first_attr(res, "tet_attribute"), dtype=np.float64).ravel()
+            if plc.regions else None,
+            exact_vertices=_exact_positions(plc, res, len(V)),
+            facet_triangulations=per_facet,
             engine=self.name,
-            info={"time_s": dt, "switches": str(kw), "promise": "conforming_delaunay"},
+            info=info,
         )
