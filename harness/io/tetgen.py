@@ -207,6 +207,53 @@ def read_smesh(path: str | Path) -> PLC:
     return _finish(nodes, path, "smesh", facets=facets, holes=holes, regions=regions)
 
 
+def _read_elements(path: Path, nodes: _Nodes, per: int, what: str,
+                   count_cols: int) -> tuple[np.ndarray, np.ndarray | None]:
+    """Rows of ``per`` vertex ids (``.ele``: tetrahedra, ``.face``: triangles) and the one
+    extra column the header announces (``.ele``: attribute, ``.face``: marker), if any."""
+    lines = Lines(read_text(path), str(path))
+    head = lines.next(f"{what} header")
+    n = lines.count(head[0], f"number of {what}s")
+    if count_cols == 2:  # .ele: <n> <nodes per tet> <attributes>
+        k = lines.int(head[1], "nodes per tetrahedron") if len(head) > 1 else per
+        if k != per:
+            raise lines.error(f"only linear tetrahedra ({per} nodes) are read, found {k}")
+        nextra = lines.count(head[2], "number of attributes") if len(head) > 2 else 0
+    else:  # .face: <n> <boundary marker flag>
+        nextra = lines.count(head[1], "boundary marker flag") if len(head) > 1 else 0
+    rows = np.empty((n, per), dtype=np.int64)
+    extra = np.empty(n) if nextra else None
+    for i in range(n):
+        toks = lines.next(f"{what} {i}")
+        lines.need(toks, 1 + per + nextra, f"{what} {i}")
+        for k in range(per):
+            rows[i, k] = _index(lines, toks[1 + k], nodes, f"{what} {i}")
+        if extra is not None:
+            extra[i] = lines.float(toks[1 + per], f"{what} {i} attribute/marker")
+    return rows, extra
+
+
+def read_tetgen_mesh(base: str | Path) -> Mesh:
+    """A tetrahedral mesh from TetGen's ``base.node`` and ``base.ele`` (and ``base.face`` if it
+    exists: boundary triangles, their markers as ``face_markers``); the ``.ele`` attribute
+    column, if any, becomes ``cell_attributes``. Vertex order and cell orientation are kept as
+    written. Raises :class:`ParseError` naming the file and line."""
+    base = Path(base)
+    base = base.with_suffix("") if base.suffix in (".node", ".ele", ".face") else base
+    node_path = base.with_suffix(".node")
+    nl = Lines(read_text(node_path), str(node_path))
+    nodes = _read_nodes(nl, (3,))
+    if nodes is None:
+        raise ParseError("a mesh .node file must list its nodes (count is 0)", str(node_path), nl.line)
+    cells, attrs = _read_elements(base.with_suffix(".ele"), nodes, 4, "tetrahedron", 2)
+    faces = markers = None
+    if base.with_suffix(".face").is_file():
+        faces, fm = _read_elements(base.with_suffix(".face"), nodes, 3, "face", 1)
+        markers = None if fm is None else fm.astype(np.int64)
+    return Mesh(vertices=nodes.vertices, cells=cells, dim=3, faces=faces, face_markers=markers,
+                cell_attributes=attrs, engine=f"file:{base}")
+
+
 def _read_triangle_rest(lines: Lines, nodes: _Nodes, path: Path) -> PLC:
     """Triangle .poly after its vertices: segments, holes, optional regional attributes."""
     head = lines.next("segment list header")
