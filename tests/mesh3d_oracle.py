@@ -15,7 +15,8 @@ short of what ``incremesh.mesh3d`` promises, as messages (empty = all properties
 
 and the checks written here, each tested on a broken mesh in test_mesh3d_oracle.py:
 
-- :func:`volume_problems`: the exact total volume equals the domain's, given by the test;
+- :func:`volume_problems`: the exact total volume equals the domain's, given by the test
+  (the validity check compares it too, where the divergence theorem defines it);
 - :func:`vertex_problems`: every input vertex is the output vertex of the same id at exactly
   its input position (isolated vertices included);
 - :func:`boundary_problems`: the reported boundary triangles (``mesh.faces`` with their facet)
@@ -104,7 +105,7 @@ def region_problems(mesh: Mesh, ctx: CheckContext, region_of: RegionOf) -> list[
     return out
 
 
-def mesh_problems(plc: PLC, bounds: Bounds, volume: Fraction, *,
+def mesh_problems(plc: PLC, bounds: Bounds, volume: Fraction | None, *,
                   region_of: RegionOf | None = None, mesh: Mesh | None = None) -> list[str]:
     """Every promised property of ``incremesh.mesh3d`` on ``plc`` (see the module docstring)."""
     m = mesh3d(plc, bounds) if mesh is None else mesh
@@ -117,7 +118,8 @@ def mesh_problems(plc: PLC, bounds: Bounds, volume: Fraction, *,
     if not ag.applicable or ag.metrics.get("facets_compared") != len(plc.facets):
         out.append(f"agreement not checked on every facet: {ag.message}")
     ctx = CheckContext(m, plc)
-    out += volume_problems(ctx, volume)
+    if volume is not None:  # else only where the validity check defines the domain's volume
+        out += volume_problems(ctx, volume)
     out += vertex_problems(m, plc)
     out += boundary_problems(m, ctx)
     if region_of is not None:

@@ -1,0 +1,145 @@
+"""Every 3D input of the corpus meshes, or is refused with its named error, as its manifest row
+says.
+
+Rows come from ``corpus/MANIFEST.tsv`` (real inputs), ``corpus/families/MANIFEST.tsv`` and
+``corpus/regressions/MANIFEST.tsv``; the options column is read as ``harness run`` reads it
+(``harness.report.cases``: TetGen switches give the bounds, words are reader and validation
+options, ``split_nonplanar`` splits non-planar facets with ``harness.validate`` first, as
+``incremesh.mesh3d``'s documentation says to). A row meshes when it describes a domain (TetGen
+switches, or the ``volume`` word); a surface-validation row (neither) is meshed only to see its
+named error, when that error is not about closing a volume.
+
+Expected outcomes: ``mesh``/``valid`` -> the run completes and meets every promise
+(tests/mesh3d_oracle.py, exact); ``error:Name`` -> ``incremesh.mesh3d`` raises an exception of
+exactly that class name whose message names an element (or of another class that the
+independent validator, ``harness.validate``, also finds in the input: the library may meet a
+different true problem first); ``incomplete`` -> the run stops on its
+own budget with ``complete=False``. Rows tagged ``slow`` run with RUN_SLOW=1.
+
+Files: those of ``corpus/`` (its sub-folders ``real``, ``families``, ``regressions``); rows of
+the real-input manifest whose file is not shipped are the extra corpus's, looked up in
+``../shared/corpus`` beside the repository (or ``$INCREMESH_EXTRA_CORPUS``) and tested when it
+is there. A shipped 3D file without a row fails the suite, and so does a family or regression
+row whose file is missing.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import re
+from pathlib import Path
+
+import incremesh
+import pytest
+
+import harness.io as hio
+from harness.report.cases import option_flags, parse_options
+from tests import mesh3d_oracle as O
+
+ROOT = Path(__file__).resolve().parent.parent
+CORPUS = ROOT / "corpus"
+EXTRA = Path(os.environ.get("INCREMESH_EXTRA_CORPUS", ROOT.parent / "shared" / "corpus"))
+MANIFESTS = ("MANIFEST.tsv", "families/MANIFEST.tsv", "regressions/MANIFEST.tsv")
+RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
+READ = ("merge_duplicates", "merge_coplanar")
+VOLUME_ERRORS = ("OpenBoundaryError",)  # about closing a volume: not asked of surface rows
+
+
+def _rows() -> list[tuple[str, dict[str, str]]]:
+    out = []
+    for rel in MANIFESTS:
+        with (CORPUS / rel).open(newline="") as fh:
+            lines = [r for r in fh if r.strip() and not r.lstrip().startswith("#")]
+        out += [(rel, r) for r in csv.DictReader(lines, delimiter="\t") if r["dim"].strip() == "3"]
+    return out
+
+
+def _is_switches(opts: str) -> bool:
+    return any(t and t.startswith("-") for t in re.split(r"[\s,;]+", opts))
+
+
+def _meshed(row: dict[str, str]) -> bool:
+    opts = row["options"]
+    if _is_switches(opts) or "volume" in option_flags(opts):
+        return True
+    exp = row["expected"]
+    return exp.startswith("error:") and exp[6:] not in VOLUME_ERRORS
+
+
+def _locate(rel: str, name: str) -> Path | None:
+    here = [CORPUS / sub / name for sub in ("", "real", "families", "regressions")]
+    for p in here + ([EXTRA / name] if rel == "MANIFEST.tsv" else []):
+        if p.is_file():
+            return p
+    return None
+
+
+def _params() -> list:
+    out = []
+    for rel, row in _rows():
+        if not _meshed(row):
+            continue
+        path = _locate(rel, row["file"])
+        shipped = path is not None and CORPUS in path.parents
+        if rel == "MANIFEST.tsv" and path is None:
+            continue  # a row of the extra corpus, which is not here
+        marks = []
+        if "slow" in option_flags(row["options"]) and not RUN_SLOW:
+            marks.append(pytest.mark.skip(reason="slow: RUN_SLOW=1"))
+        tag = "" if shipped or path is None else "extra:"
+        out.append(pytest.param(rel, row, marks=marks, id=f"{tag}{row['file']}[{row['options']}]"))
+    return out
+
+
+@pytest.mark.parametrize("rel,row", _params())
+def test_corpus_row(rel: str, row: dict[str, str]) -> None:
+    path = _locate(rel, row["file"])
+    assert path is not None, f"{row['file']} ({rel}) is missing"
+    flags = option_flags(row["options"])
+    plc = hio.read(path, **{f: True for f in flags if f in READ})
+    if "split_nonplanar" in flags:
+        from harness.validate import validate
+
+        plc = validate(plc, split_nonplanar=True).plc
+    bounds = parse_options(row["options"] if _is_switches(row["options"]) else "", 3)
+    expected = row["expected"].strip()
+    if expected.startswith("error:"):
+        with pytest.raises(Exception) as info:
+            incremesh.mesh3d(plc, max_radius_edge=bounds.radius_edge, max_steiner=10**6, time_limit=60.0)
+        got = type(info.value).__name__
+        if got != expected[6:]:  # a different true problem found first: the validator must see it
+            from harness.validate import validate
+
+            seen = {type(e).__name__ for e in validate(plc, raise_errors=False, angles=False).errors}
+            assert got in seen, f"{info.value!r}; manifest: {row['reason']}; the validator finds {seen}"
+        assert any(ch.isdigit() for ch in str(info.value)), str(info.value)
+    elif expected == "incomplete":
+        mesh = O.mesh3d(plc, bounds)
+        assert mesh.info["complete"] is False and mesh.info["stop_reason"] in ("max_steiner", "time_limit")
+    else:
+        assert expected in ("mesh", "valid"), expected
+        assert O.mesh_problems(plc, bounds, None) == [], row["reason"]
+
+
+def test_every_shipped_3d_input_has_a_meshing_row() -> None:
+    rows = {(rel, r["file"]) for rel, r in _rows() if _meshed(r)}
+    named = {name for _, name in rows}
+    missing = []
+    for sub in ("real", "families", "regressions"):
+        for p in sorted((CORPUS / sub).iterdir()):
+            if p.suffix.lower() not in hio.READ_EXTENSIONS:
+                continue
+            twin = p.with_suffix(".poly").name  # .smesh twins of listed .poly families
+            if p.name in named or (p.suffix == ".smesh" and twin in named):
+                continue
+            try:
+                dim = hio.read(p).dim
+            except Exception:  # noqa: BLE001 - unreadable files have their own error rows
+                dim = 0
+            if dim == 3:
+                missing.append(str(p.relative_to(ROOT)))
+    assert missing == []
+    for rel, name in rows:  # family and regression rows name shipped files
+        if rel != "MANIFEST.tsv":
+            assert _locate(rel, name) is not None, f"{rel}: {name} is missing"
