@@ -62,8 +62,11 @@ def vertex_problems(mesh: Mesh, plc: PLC) -> list[str]:
 
 def boundary_problems(mesh: Mesh, ctx: CheckContext) -> list[str]:
     topo = ctx.topology
-    found = {(tuple(sorted(map(int, topo.facets[t]))), f)
-             for f, info in ctx.facet_triangles().items() for t in info["triangles"]}
+    found = {
+        (tuple(sorted(map(int, topo.facets[t]))), f)
+        for f, info in ctx.facet_triangles().items()
+        for t in info["triangles"]
+    }
     faces = np.zeros((0, 3), np.int64) if mesh.faces is None else mesh.faces
     marks = np.zeros(0, np.int64) if mesh.face_markers is None else mesh.face_markers
     told = {(tuple(sorted(map(int, t))), int(f)) for t, f in zip(faces, marks)}
@@ -71,16 +74,23 @@ def boundary_problems(mesh: Mesh, ctx: CheckContext) -> list[str]:
     if len(told) != len(faces):
         out.append(f"{len(faces) - len(told)} reported boundary triangles are repeated")
     if found != told:
-        out.append(f"reported boundary triangles differ from those on the facets: "
-                   f"{sorted(found - told)[:3]} not reported, {sorted(told - found)[:3]} not on them")
-    chains = {(min(u, v), max(u, v), k) for k, (_, _, ch, _) in ctx.segment_covers().items()
-              for u, v in zip(ch[:-1], ch[1:])}
+        out.append(
+            f"reported boundary triangles differ from those on the facets: "
+            f"{sorted(found - told)[:3]} not reported, {sorted(told - found)[:3]} not on them"
+        )
+    chains = {
+        (min(u, v), max(u, v), k)
+        for k, (_, _, ch, _) in ctx.segment_covers().items()
+        for u, v in zip(ch[:-1], ch[1:])
+    }
     edges = np.zeros((0, 2), np.int64) if mesh.edges is None else mesh.edges
     emarks = np.zeros(0, np.int64) if mesh.edge_markers is None else mesh.edge_markers
     got = {(int(min(a, b)), int(max(a, b)), int(k)) for (a, b), k in zip(edges, emarks)}
     if chains != got or len(got) != len(edges):
-        out.append(f"reported subsegments differ from the input edges' chains: "
-                   f"{sorted(chains - got)[:3]} not reported, {sorted(got - chains)[:3]} not on them")
+        out.append(
+            f"reported subsegments differ from the input edges' chains: "
+            f"{sorted(chains - got)[:3]} not reported, {sorted(got - chains)[:3]} not on them"
+        )
     return out
 
 
@@ -97,7 +107,9 @@ def region_problems(mesh: Mesh, ctx: CheckContext, region_of: RegionOf) -> list[
         c = tuple(sum(p[a] for p in pts) / 4 for a in range(3))
         attr, vmax = region_of(c)  # type: ignore[arg-type]
         if float(mesh.cell_attributes[k]) != attr:
-            out.append(f"tetrahedron {k} has attribute {mesh.cell_attributes[k]}, its region {attr}")
+            out.append(
+                f"tetrahedron {k} has attribute {mesh.cell_attributes[k]}, its region {attr}"
+            )
         if vmax is not None and Fraction(int(ctx.dets[k]), 6 * ctx.D**3) > vmax:
             out.append(f"tetrahedron {k} exceeds its region's volume bound {vmax}")
         if len(out) >= 5:
@@ -105,13 +117,23 @@ def region_problems(mesh: Mesh, ctx: CheckContext, region_of: RegionOf) -> list[
     return out
 
 
-def mesh_problems(plc: PLC, bounds: Bounds, volume: Fraction | None, *,
-                  region_of: RegionOf | None = None, mesh: Mesh | None = None) -> list[str]:
+def mesh_problems(
+    plc: PLC,
+    bounds: Bounds,
+    volume: Fraction | None,
+    *,
+    region_of: RegionOf | None = None,
+    mesh: Mesh | None = None,
+) -> list[str]:
     """Every promised property of ``incremesh.mesh3d`` on ``plc`` (see the module docstring)."""
     m = mesh3d(plc, bounds) if mesh is None else mesh
     if m.info.get("complete") is not True or m.info.get("stop_reason") != "complete":
-        return [(f"incomplete: complete={m.info.get('complete')}, stop_reason="
-                f"{m.info.get('stop_reason')!r}, {len(m.vertices)} vertices")]
+        return [
+            (
+                f"incomplete: complete={m.info.get('complete')}, stop_reason="
+                f"{m.info.get('stop_reason')!r}, {len(m.vertices)} vertices"
+            )
+        ]
     results = run_all(m, plc, bounds=bounds, skip=SKIP)
     out = [f"{r.name}: {r.message}" for r in results if r.applicable and not r.passed]
     ag = next(r for r in results if r.name == "agreement")
@@ -125,4 +147,3 @@ def mesh_problems(plc: PLC, bounds: Bounds, volume: Fraction | None, *,
     if region_of is not None:
         out += region_problems(m, ctx, region_of)
     return out
-

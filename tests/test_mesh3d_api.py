@@ -40,17 +40,50 @@ from harness.plc import PLC, Facet, Region
 # The output fields issue 10 lists under "Output: Mesh3DResult", plus edge_segment (which input
 # segment each input edge is), in the dataclass's order.
 FIELDS = [
-    "vertices", "tetrahedra", "tet_region", "tet_attribute", "vertex_kind", "vertex_segment",
-    "vertex_segment_ab", "vertex_segment_s", "vertex_face", "vertex_face_frame", "vertex_face_uv",
-    "triangles", "triangle_facet", "triangle_marker", "facet_triangles", "facet_triangle_facet",
-    "edges", "edge_segment", "subsegments", "subsegment_edge", "complete", "stop_reason",
-    "unrefined", "unrefined_reason", "stats", "hypotheses",
+    "vertices",
+    "tetrahedra",
+    "tet_region",
+    "tet_attribute",
+    "vertex_kind",
+    "vertex_segment",
+    "vertex_segment_ab",
+    "vertex_segment_s",
+    "vertex_face",
+    "vertex_face_frame",
+    "vertex_face_uv",
+    "triangles",
+    "triangle_facet",
+    "triangle_marker",
+    "facet_triangles",
+    "facet_triangle_facet",
+    "edges",
+    "edge_segment",
+    "subsegments",
+    "subsegment_edge",
+    "complete",
+    "stop_reason",
+    "unrefined",
+    "unrefined_reason",
+    "stats",
+    "hypotheses",
 ]
 INT_FIELDS = {
-    "tetrahedra": 4, "tet_region": 0, "vertex_segment": 0, "vertex_segment_ab": 2, "vertex_face": 0,
-    "vertex_face_frame": 3, "triangles": 3, "triangle_facet": 0, "triangle_marker": 0,
-    "facet_triangles": 3, "facet_triangle_facet": 0, "edges": 2, "edge_segment": 0,
-    "subsegments": 2, "subsegment_edge": 0, "unrefined": 0,
+    "tetrahedra": 4,
+    "tet_region": 0,
+    "vertex_segment": 0,
+    "vertex_segment_ab": 2,
+    "vertex_face": 0,
+    "vertex_face_frame": 3,
+    "triangles": 3,
+    "triangle_facet": 0,
+    "triangle_marker": 0,
+    "facet_triangles": 3,
+    "facet_triangle_facet": 0,
+    "edges": 2,
+    "edge_segment": 0,
+    "subsegments": 2,
+    "subsegment_edge": 0,
+    "unrefined": 0,
 }
 FLOAT_FIELDS = {"vertices": 3, "tet_attribute": 0, "vertex_segment_s": 0, "vertex_face_uv": 2}
 
@@ -76,8 +109,15 @@ def test_result_fields_dtypes_and_shapes() -> None:
         a = getattr(r, name)
         assert a.dtype == np.float64 and a.ndim == (2 if cols else 1), name
     assert r.vertex_kind.dtype == np.int8 and r.unrefined_reason.dtype == np.int8
-    per_vertex = ["vertex_kind", "vertex_segment", "vertex_segment_ab", "vertex_segment_s",
-                  "vertex_face", "vertex_face_frame", "vertex_face_uv"]
+    per_vertex = [
+        "vertex_kind",
+        "vertex_segment",
+        "vertex_segment_ab",
+        "vertex_segment_s",
+        "vertex_face",
+        "vertex_face_frame",
+        "vertex_face_uv",
+    ]
     assert all(len(getattr(r, k)) == n for k in per_vertex)
     assert len(r.tet_region) == len(r.tet_attribute) == m
     assert len(r.triangles) == len(r.triangle_facet) == len(r.triangle_marker)
@@ -98,10 +138,25 @@ def test_binding_returns_every_field_but_the_python_ones() -> None:
     V, F = cube_arrays()
     pv = np.concatenate([np.asarray(f) for f in F])
     d = _core.mesh3d_raw(
-        V, np.zeros((0, 2), np.int64), pv, np.arange(0, 25, 4), np.arange(7), np.zeros((0, 3)),
-        np.zeros(7, np.int64), np.zeros(6, np.int64), np.zeros((0, 3)), np.zeros((0, 5)),
-        max_radius_edge=2.0, max_facet_radius_edge=1.5, max_volume=-1.0, max_steiner=100,
-        time_limit=-1.0, small_angle=60.0, self_check=False, verbose=0)
+        V,
+        np.zeros((0, 2), np.int64),
+        pv,
+        np.arange(0, 25, 4),
+        np.arange(7),
+        np.zeros((0, 3)),
+        np.zeros(7, np.int64),
+        np.zeros(6, np.int64),
+        np.zeros((0, 3)),
+        np.zeros((0, 5)),
+        max_radius_edge=2.0,
+        max_facet_radius_edge=1.5,
+        max_volume=-1.0,
+        max_steiner=100,
+        time_limit=-1.0,
+        small_angle=60.0,
+        self_check=False,
+        verbose=0,
+    )
     assert d["status"] == "ok"
     assert set(d) == set(FIELDS) - {"hypotheses"} | {"status", "message", "element", "other"}
 
@@ -109,16 +164,44 @@ def test_binding_returns_every_field_but_the_python_ones() -> None:
 def test_binding_rejects_malformed_arrays() -> None:
     V, _ = cube_arrays()
     z = np.zeros((0, 3))
-    args = {"max_radius_edge": 2.0, "max_facet_radius_edge": 1.5, "max_volume": -1.0, "max_steiner": 1,
-                "time_limit": -1.0, "small_angle": 60.0, "self_check": False, "verbose": 0}
+    args = {
+        "max_radius_edge": 2.0,
+        "max_facet_radius_edge": 1.5,
+        "max_volume": -1.0,
+        "max_steiner": 1,
+        "time_limit": -1.0,
+        "small_angle": 60.0,
+        "self_check": False,
+        "verbose": 0,
+    }
     with pytest.raises(ValueError, match="poly_ptr"):  # offsets past the end of poly_vertices
-        _core.mesh3d_raw(V, np.zeros((0, 2), np.int64), np.arange(3), np.array([0, 4]),
-                         np.array([0, 1]), z, np.zeros(2, np.int64), np.zeros(1, np.int64), z,
-                         np.zeros((0, 5)), **args)
+        _core.mesh3d_raw(
+            V,
+            np.zeros((0, 2), np.int64),
+            np.arange(3),
+            np.array([0, 4]),
+            np.array([0, 1]),
+            z,
+            np.zeros(2, np.int64),
+            np.zeros(1, np.int64),
+            z,
+            np.zeros((0, 5)),
+            **args,
+        )
     with pytest.raises(ValueError, match="vertices"):
-        _core.mesh3d_raw(V[:, :2], np.zeros((0, 2), np.int64), np.arange(3), np.array([0, 3]),
-                         np.array([0, 1]), z, np.zeros(2, np.int64), np.zeros(1, np.int64), z,
-                         np.zeros((0, 5)), **args)
+        _core.mesh3d_raw(
+            V[:, :2],
+            np.zeros((0, 2), np.int64),
+            np.arange(3),
+            np.array([0, 3]),
+            np.array([0, 1]),
+            z,
+            np.zeros(2, np.int64),
+            np.zeros(1, np.int64),
+            z,
+            np.zeros((0, 5)),
+            **args,
+        )
 
 
 def test_defaults_are_the_engines() -> None:
@@ -130,8 +213,19 @@ def test_defaults_are_the_engines() -> None:
     assert sig.parameters["small_angle"].default == d["small_angle"]
     keyword_only = [p for p in sig.parameters.values() if p.kind is p.KEYWORD_ONLY]
     assert {p.name for p in keyword_only} >= {
-        "segments", "holes", "regions", "facet_markers", "max_radius_edge", "max_facet_radius_edge",
-        "max_volume", "max_steiner", "time_limit", "small_angle", "self_check", "verbose"}
+        "segments",
+        "holes",
+        "regions",
+        "facet_markers",
+        "max_radius_edge",
+        "max_facet_radius_edge",
+        "max_volume",
+        "max_steiner",
+        "time_limit",
+        "small_angle",
+        "self_check",
+        "verbose",
+    }
     doc = incremesh.mesh3d.__doc__ or ""
     for switch in ("``-q``", "``-a<volume>``", "``-A``", "``-S<n>``", "``-C``", "``-V``"):
         assert switch in doc, switch
@@ -145,15 +239,35 @@ def _rich_plc() -> PLC:
     bottom facet, facet markers, a facet hole point, a volume hole and two regions: every part
     of TetGen's PLC."""
     p = annulus_slab()
-    v = np.vstack([p.vertices, [[0.25, 0.25, 0.0], [0.75, 0.5, 0.0], [0.5, 0.25, 0.0],
-                                [0.1, 0.1, 0.1], [0.2, 0.1, 0.1]]])
+    v = np.vstack(
+        [
+            p.vertices,
+            [
+                [0.25, 0.25, 0.0],
+                [0.75, 0.5, 0.0],
+                [0.5, 0.25, 0.0],
+                [0.1, 0.1, 0.1],
+                [0.2, 0.1, 0.1],
+            ],
+        ]
+    )
     n = p.n_vertices
-    facets = [Facet([np.asarray(q) for q in f.polygons], f.holes, marker=10 + i)
-              for i, f in enumerate(p.facets)]
+    facets = [
+        Facet([np.asarray(q) for q in f.polygons], f.holes, marker=10 + i)
+        for i, f in enumerate(p.facets)
+    ]
     facets[0].polygons += [np.array([n, n + 1]), np.array([n + 2])]
-    return PLC(dim=3, vertices=v, segments=[[n + 3, n + 4]], facets=facets,
-               holes=[[0.9, 0.9, 0.05]],
-               regions=[Region(np.array([0.5, 0.5, 0.1]), 3.0, 0.01), Region(np.array([0.1, 0.5, 0.1]), 4.0)])
+    return PLC(
+        dim=3,
+        vertices=v,
+        segments=[[n + 3, n + 4]],
+        facets=facets,
+        holes=[[0.9, 0.9, 0.05]],
+        regions=[
+            Region(np.array([0.5, 0.5, 0.1]), 3.0, 0.01),
+            Region(np.array([0.1, 0.5, 0.1]), 4.0),
+        ],
+    )
 
 
 def _same(a: incremesh.Mesh3DResult, b: incremesh.Mesh3DResult) -> None:
@@ -171,10 +285,15 @@ def test_plc_object_and_arrays_are_the_same_input() -> None:
     p = _rich_plc()
     a = incremesh.mesh3d(p, max_volume=0.05)
     b = incremesh.mesh3d(
-        p.vertices, [[q.tolist() for q in f.polygons] for f in p.facets], segments=p.segments,
-        holes=p.holes, regions=[[*r.point, r.attribute, r.max_size] for r in p.regions],
-        facet_markers=[f.marker for f in p.facets], facet_holes=[f.holes for f in p.facets],
-        max_volume=0.05)
+        p.vertices,
+        [[q.tolist() for q in f.polygons] for f in p.facets],
+        segments=p.segments,
+        holes=p.holes,
+        regions=[[*r.point, r.attribute, r.max_size] for r in p.regions],
+        facet_markers=[f.marker for f in p.facets],
+        facet_holes=[f.holes for f in p.facets],
+        max_volume=0.05,
+    )
     _same(a, b)
     # the free segment and the edge inside facet 0 are input edges, the segment marked as such
     e = {tuple(x): s for x, s in zip(a.edges.tolist(), a.edge_segment.tolist())}
@@ -215,23 +334,58 @@ def _dup() -> np.ndarray:
 
 
 BAD = [
-    ("nan vertex", _with(np.where(np.arange(24).reshape(8, 3) == 7, np.nan, C)), NonFiniteError, "vertex 2"),
-    ("huge vertex", _with(np.where(np.arange(24).reshape(8, 3) == 4, 2.0**101, C)), OutOfRangeError, "vertex 1"),
+    (
+        "nan vertex",
+        _with(np.where(np.arange(24).reshape(8, 3) == 7, np.nan, C)),
+        NonFiniteError,
+        "vertex 2",
+    ),
+    (
+        "huge vertex",
+        _with(np.where(np.arange(24).reshape(8, 3) == 4, 2.0**101, C)),
+        OutOfRangeError,
+        "vertex 1",
+    ),
     ("segment index", _with(segments=[[0, 9]]), BadIndexError, "segment 0"),
     ("facet index", {"vertices": C, "facets": Fc[:5] + [[3, 0, 4, 12]]}, BadIndexError, "facet 5"),
-    ("index beyond 32 bits", {"vertices": C, "facets": Fc[:2] + [[0, 1, 2**40]]}, BadIndexError, "facet 2"),
+    (
+        "index beyond 32 bits",
+        {"vertices": C, "facets": Fc[:2] + [[0, 1, 2**40]]},
+        BadIndexError,
+        "facet 2",
+    ),
     ("duplicate vertex", {"vertices": _dup(), "facets": Fc}, DuplicateVertexError, "8"),
     ("zero-length segment", _with(segments=[[2, 2]]), ZeroLengthEdgeError, "segment 0"),
-    ("collinear facet", {"vertices": np.vstack([C, [[0.5, 0, 0]]]), "facets": Fc + [[_at(0, 0, 0), 8, _at(1, 0, 0)]]},
-     DegenerateFacetError, "facet 6"),
+    (
+        "collinear facet",
+        {
+            "vertices": np.vstack([C, [[0.5, 0, 0]]]),
+            "facets": Fc + [[_at(0, 0, 0), 8, _at(1, 0, 0)]],
+        },
+        DegenerateFacetError,
+        "facet 6",
+    ),
     ("non-planar facet", {"vertices": _nudged(), "facets": Fc}, NonPlanarFacetError, "facet"),
-    ("nan volume hole", _with(holes=[[0.5, 0.5, 0.5], [0.5, np.nan, 0.5]]), NonFiniteError, "volume hole 1"),
+    (
+        "nan volume hole",
+        _with(holes=[[0.5, 0.5, 0.5], [0.5, np.nan, 0.5]]),
+        NonFiniteError,
+        "volume hole 1",
+    ),
     ("nan region point", _with(regions=[[0.5, 0.5, np.nan, 1.0]]), NonFiniteError, "region 0"),
     ("huge region point", _with(regions=[[0.5, 0.5, 2.0**120, 1.0]]), OutOfRangeError, "region 0"),
-    ("nan region attribute", _with(regions=[[0.5, 0.5, 0.5, np.inf, 1.0]]), NonFiniteError,
-     "region 0 attribute"),
-    ("nan facet hole", _with(facet_holes=[[]] * 5 + [[[0.0, np.nan, 0.5]]]), NonFiniteError,
-     "facet 5 hole 0"),
+    (
+        "nan region attribute",
+        _with(regions=[[0.5, 0.5, 0.5, np.inf, 1.0]]),
+        NonFiniteError,
+        "region 0 attribute",
+    ),
+    (
+        "nan facet hole",
+        _with(facet_holes=[[]] * 5 + [[[0.0, np.nan, 0.5]]]),
+        NonFiniteError,
+        "facet 5 hole 0",
+    ),
 ]
 
 
@@ -255,11 +409,24 @@ def test_named_error_through_a_plc_object() -> None:
 
 
 BAD_OPTIONS = [
-    ("max_radius_edge", 0.5), ("max_radius_edge", float("nan")), ("max_radius_edge", "2"),
-    ("max_radius_edge", True), ("max_facet_radius_edge", 0.9), ("max_volume", 0.0),
-    ("max_volume", -1e-3), ("max_volume", float("inf")), ("max_steiner", -1), ("max_steiner", 1.5),
-    ("max_steiner", True), ("time_limit", 0.0), ("time_limit", float("nan")), ("small_angle", -1.0),
-    ("small_angle", 91.0), ("small_angle", None), ("verbose", -1), ("verbose", "yes"),
+    ("max_radius_edge", 0.5),
+    ("max_radius_edge", float("nan")),
+    ("max_radius_edge", "2"),
+    ("max_radius_edge", True),
+    ("max_facet_radius_edge", 0.9),
+    ("max_volume", 0.0),
+    ("max_volume", -1e-3),
+    ("max_volume", float("inf")),
+    ("max_steiner", -1),
+    ("max_steiner", 1.5),
+    ("max_steiner", True),
+    ("time_limit", 0.0),
+    ("time_limit", float("nan")),
+    ("small_angle", -1.0),
+    ("small_angle", 91.0),
+    ("small_angle", None),
+    ("verbose", -1),
+    ("verbose", "yes"),
 ]
 
 
@@ -275,17 +442,34 @@ def test_options_are_keyword_only() -> None:
         incremesh.mesh3d(C, Fc, None, None)  # type: ignore[misc]
 
 
-@pytest.mark.parametrize("call,match", [
-    (lambda: incremesh.mesh3d(C[:, :2], Fc), r"\(n, 3\)"),
-    (lambda: incremesh.mesh3d(PLC(dim=2, vertices=[[0, 0], [1, 0], [0, 1]], segments=[[0, 1]])), "mesh2d"),
-    (lambda: incremesh.mesh3d(unit_cube(), holes=[[0.5, 0.5, 0.5]]), "holes"),
-    (lambda: incremesh.mesh3d(C, Fc, facet_markers=[1, 2]), "facet_markers"),
-    (lambda: incremesh.mesh3d(C, [[0.0, 1.0, 2.0]]), "facet 0"),
-    (lambda: incremesh.mesh3d(C, Fc, segments=[[0.0, 1.0]]), "segments"),
-    (lambda: incremesh.mesh3d(C, Fc, regions=[[0.5, 0.5]]), "region 0"),
-    (lambda: incremesh.mesh3d(C, Fc, facet_markers=[0.5] * 6), "facet 0 marker"),
-], ids=["2d vertices", "2d plc", "plc and arrays", "markers", "float polygon", "float segment",
-        "short region", "float marker"])
+@pytest.mark.parametrize(
+    "call,match",
+    [
+        (lambda: incremesh.mesh3d(C[:, :2], Fc), r"\(n, 3\)"),
+        (
+            lambda: incremesh.mesh3d(
+                PLC(dim=2, vertices=[[0, 0], [1, 0], [0, 1]], segments=[[0, 1]])
+            ),
+            "mesh2d",
+        ),
+        (lambda: incremesh.mesh3d(unit_cube(), holes=[[0.5, 0.5, 0.5]]), "holes"),
+        (lambda: incremesh.mesh3d(C, Fc, facet_markers=[1, 2]), "facet_markers"),
+        (lambda: incremesh.mesh3d(C, [[0.0, 1.0, 2.0]]), "facet 0"),
+        (lambda: incremesh.mesh3d(C, Fc, segments=[[0.0, 1.0]]), "segments"),
+        (lambda: incremesh.mesh3d(C, Fc, regions=[[0.5, 0.5]]), "region 0"),
+        (lambda: incremesh.mesh3d(C, Fc, facet_markers=[0.5] * 6), "facet 0 marker"),
+    ],
+    ids=[
+        "2d vertices",
+        "2d plc",
+        "plc and arrays",
+        "markers",
+        "float polygon",
+        "float segment",
+        "short region",
+        "float marker",
+    ],
+)
 def test_malformed_input_is_a_value_error(call, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         call()
@@ -328,16 +512,31 @@ def _synthetic() -> incremesh.Mesh3DResult:
     t = np.array([[0, 1, 2, 3], [1, 2, 3, 4]])
     z = np.zeros(5, np.int64)
     return incremesh.Mesh3DResult(
-        vertices=v, tetrahedra=t, tet_region=np.array([1, 2]), tet_attribute=np.array([0.5, 1e-300]),
-        vertex_kind=np.array([0, 0, 0, 0, 2], np.int8), vertex_segment=z - 1,
-        vertex_segment_ab=np.full((5, 2), -1), vertex_segment_s=np.zeros(5), vertex_face=z - 1,
-        vertex_face_frame=np.full((5, 3), -1), vertex_face_uv=np.zeros((5, 2)),
-        triangles=np.array([[0, 2, 1], [1, 2, 4]]), triangle_facet=np.array([0, 3]),
-        triangle_marker=np.array([7, -2]), facet_triangles=np.zeros((0, 3), np.int64),
-        facet_triangle_facet=np.zeros(0, np.int64), edges=np.zeros((0, 2), np.int64),
-        edge_segment=np.zeros(0, np.int64), subsegments=np.zeros((0, 2), np.int64),
-        subsegment_edge=np.zeros(0, np.int64), complete=True, stop_reason="complete",
-        unrefined=np.zeros(0, np.int64), unrefined_reason=np.zeros(0, np.int8))
+        vertices=v,
+        tetrahedra=t,
+        tet_region=np.array([1, 2]),
+        tet_attribute=np.array([0.5, 1e-300]),
+        vertex_kind=np.array([0, 0, 0, 0, 2], np.int8),
+        vertex_segment=z - 1,
+        vertex_segment_ab=np.full((5, 2), -1),
+        vertex_segment_s=np.zeros(5),
+        vertex_face=z - 1,
+        vertex_face_frame=np.full((5, 3), -1),
+        vertex_face_uv=np.zeros((5, 2)),
+        triangles=np.array([[0, 2, 1], [1, 2, 4]]),
+        triangle_facet=np.array([0, 3]),
+        triangle_marker=np.array([7, -2]),
+        facet_triangles=np.zeros((0, 3), np.int64),
+        facet_triangle_facet=np.zeros(0, np.int64),
+        edges=np.zeros((0, 2), np.int64),
+        edge_segment=np.zeros(0, np.int64),
+        subsegments=np.zeros((0, 2), np.int64),
+        subsegment_edge=np.zeros(0, np.int64),
+        complete=True,
+        stop_reason="complete",
+        unrefined=np.zeros(0, np.int64),
+        unrefined_reason=np.zeros(0, np.int8),
+    )
 
 
 @pytest.mark.parametrize("base", [0, 1])
@@ -351,11 +550,15 @@ def test_tetgen_files_read_back_with_harness_io(tmp_path: Path, base: int) -> No
     m = read_tetgen_mesh(tmp_path / "out")
     assert m.vertices.tobytes() == r.vertices.tobytes()  # bit for bit
     assert np.array_equal(m.cells, r.tetrahedra)
-    assert np.array_equal(m.faces, r.triangles) and np.array_equal(m.face_markers, r.triangle_marker)
+    assert np.array_equal(m.faces, r.triangles) and np.array_equal(
+        m.face_markers, r.triangle_marker
+    )
     assert m.cell_attributes.tobytes() == r.tet_attribute.tobytes()
     assert read(tmp_path / "out.node").vertices.tobytes() == r.vertices.tobytes()
     first = (tmp_path / "out.ele").read_text().splitlines()[1].split()
-    assert int(first[0]) == base and [int(x) for x in first[1:5]] == [x + base for x in r.tetrahedra[0]]
+    assert int(first[0]) == base and [int(x) for x in first[1:5]] == [
+        x + base for x in r.tetrahedra[0]
+    ]
 
 
 def test_vtu_reads_back(tmp_path: Path) -> None:
@@ -419,7 +622,9 @@ def _fake_tetrahedron_result() -> dict:
     vol = [np.linalg.det(np.array([v[b] - v[a], v[c] - v[a], v[d] - v[a]])) for a, b, c, d in tets]
     tets = np.array([t if s > 0 else t[[1, 0, 2, 3]] for t, s in zip(tets, vol)])
     return {
-        "vertices": v, "tetrahedra": tets, "tet_region": np.zeros(4, np.int64),
+        "vertices": v,
+        "tetrahedra": tets,
+        "tet_region": np.zeros(4, np.int64),
         "tet_attribute": np.zeros(4),
         "vertex_kind": np.array([0, 0, 0, 0, 2, 1], np.int8),
         "vertex_segment": np.array([-1, -1, -1, -1, -1, 4]),
@@ -429,13 +634,19 @@ def _fake_tetrahedron_result() -> dict:
         "vertex_face_frame": np.array([[-1, -1, -1]] * 4 + [[1, 2, 3]] + [[-1, -1, -1]]),
         "vertex_face_uv": np.array([[0, 0]] * 4 + [[third, third]] + [[0, 0]]),
         "triangles": np.array([[1, 5, 4], [5, 2, 4], [1, 4, 3], [4, 2, 3]]),
-        "triangle_facet": np.array([3, 3, 3, 3]), "triangle_marker": np.array([9, 9, 9, 9]),
+        "triangle_facet": np.array([3, 3, 3, 3]),
+        "triangle_marker": np.array([9, 9, 9, 9]),
         "facet_triangles": np.array([[1, 5, 4], [5, 2, 4], [1, 4, 3], [4, 2, 3]]),
         "facet_triangle_facet": np.array([3, 3, 3, 3]),
-        "edges": np.zeros((0, 2), np.int64), "edge_segment": np.zeros(0, np.int64),
-        "subsegments": np.array([[1, 5], [5, 2]]), "subsegment_edge": np.array([4, 4]),
-        "unrefined": np.array([2, 3]), "unrefined_reason": np.array([1, 3], np.int8),
-        "complete": True, "stop_reason": "complete", "stats": {"face_vertices": 1},
+        "edges": np.zeros((0, 2), np.int64),
+        "edge_segment": np.zeros(0, np.int64),
+        "subsegments": np.array([[1, 5], [5, 2]]),
+        "subsegment_edge": np.array([4, 4]),
+        "unrefined": np.array([2, 3]),
+        "unrefined_reason": np.array([1, 3], np.int8),
+        "complete": True,
+        "stop_reason": "complete",
+        "stats": {"face_vertices": 1},
         "hypotheses": {"satisfied": False},
     }
 
@@ -445,19 +656,26 @@ def _fake_incremesh(monkeypatch: pytest.MonkeyPatch, res: dict, calls: list) -> 
         calls.append((plc, kw))
         return res
 
-    monkeypatch.setitem(sys.modules, "incremesh", types.SimpleNamespace(mesh3d=mesh3d, __version__="t"))
+    monkeypatch.setitem(
+        sys.modules, "incremesh", types.SimpleNamespace(mesh3d=mesh3d, __version__="t")
+    )
 
 
-def test_adapter_rebuilds_exact_positions_and_reports_everything(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_adapter_rebuilds_exact_positions_and_reports_everything(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     from harness.checks import check_agreement, check_conformity, check_validity
 
-    plc = PLC(dim=3, vertices=[[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
-              facets=[Facet([np.array(f)]) for f in ((0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3))])
+    plc = PLC(
+        dim=3,
+        vertices=[[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
+        facets=[Facet([np.array(f)]) for f in ((0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3))],
+    )
     plc.facets[3].marker = 9
     calls: list = []
     _fake_incremesh(monkeypatch, _fake_tetrahedron_result(), calls)
     m = Ours3DEngine().mesh(plc, Bounds(radius_edge=None, max_size=0.125), 10)
-    (got_plc, kw), = calls
+    ((got_plc, kw),) = calls
     assert got_plc is plc  # holes, regions, facet holes and markers travel with the PLC
     assert kw["max_radius_edge"] is None and kw["max_volume"] == 0.125 and kw["time_limit"] == 8.0
     u = Fraction(1.0 / 3.0)  # the doubles u = v = s, exactly
@@ -469,8 +687,14 @@ def test_adapter_rebuilds_exact_positions_and_reports_everything(monkeypatch: py
     assert m.face_markers.tolist() == [3, 3, 3, 3] and m.edge_markers.tolist() == [4, 4]
     assert sorted(m.facet_triangulations) == [0, 1, 2, 3]
     assert len(m.facet_triangulations[3]) == 4 and len(m.facet_triangulations[0]) == 0
-    assert m.info["facet_triangles"].shape == (4, 3) and m.info["facet_triangle_facet"].tolist() == [3] * 4
-    assert m.info["unrefined"] == [2, 3] and m.info["unrefined_reason"] == ["small_input_angle", "budget"]
+    assert (
+        m.info["facet_triangles"].shape == (4, 3)
+        and m.info["facet_triangle_facet"].tolist() == [3] * 4
+    )
+    assert m.info["unrefined"] == [2, 3] and m.info["unrefined_reason"] == [
+        "small_input_angle",
+        "budget",
+    ]
     assert m.info["small_angle_cells"] == [2]  # excused by the quality check; the budget one is not
     assert m.info["complete"] is True and m.info["stop_reason"] == "complete"
     assert m.info["stats"] == {"face_vertices": 1} and m.info["hypotheses"] == {"satisfied": False}
@@ -502,4 +726,6 @@ def test_adapter_reports_a_named_input_error_in_isolation() -> None:
     plc = unit_cube()
     plc.holes = np.array([[0.5, np.inf, 0.5]])
     run = run_isolated(Ours3DEngine(), plc, Bounds(), 30)
-    assert run.status == "error" and "NonFiniteError" in run.message and "volume hole 0" in run.message
+    assert (
+        run.status == "error" and "NonFiniteError" in run.message and "volume hole 0" in run.message
+    )

@@ -41,9 +41,14 @@ def digest(r: incremesh.Mesh3DResult) -> str:
 
 
 def _child(code: str, timeout: float = 120.0) -> dict:
-    out = subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True,
-                         timeout=timeout,
-                         cwd=ROOT)
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        cwd=ROOT,
+    )
     assert out.returncode == 0, out.stderr[-2000:]
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -65,9 +70,14 @@ def test_same_input_same_output_bit_for_bit() -> None:
 
 
 def _partial_mesh_problems(plc, r: incremesh.Mesh3DResult) -> list[str]:
-    m = Mesh(r.vertices, r.tetrahedra, dim=3, exact_vertices=_exact_positions(plc, r, len(r.vertices)))
-    bad = [c for c in (check_validity(m, None, strict_manifold=False), check_delaunay(m, None))
-           if c.applicable and not c.passed]
+    m = Mesh(
+        r.vertices, r.tetrahedra, dim=3, exact_vertices=_exact_positions(plc, r, len(r.vertices))
+    )
+    bad = [
+        c
+        for c in (check_validity(m, None, strict_manifold=False), check_delaunay(m, None))
+        if c.applicable and not c.passed
+    ]
     return [f"{c.name}: {c.message}" for c in bad]
 
 
@@ -100,5 +110,7 @@ def test_time_limit_stops_honestly_and_never_hangs() -> None:
 def test_budget_on_a_small_angle_input_returns() -> None:
     plc = thin_wedge(1.0)
     r = incremesh.mesh3d(plc, max_volume=1e-7, max_steiner=200)
-    assert r.stop_reason in ("complete", "max_steiner") and r.complete == (r.stop_reason == "complete")
+    assert r.stop_reason in ("complete", "max_steiner") and r.complete == (
+        r.stop_reason == "complete"
+    )
     assert r.stop_reason == "max_steiner"  # 1e-7 on this wedge (volume 2e-3) needs thousands

@@ -106,17 +106,26 @@ def test_corpus_row(rel: str, row: dict[str, str]) -> None:
     expected = row["expected"].strip()
     if expected.startswith("error:"):
         with pytest.raises(Exception) as info:
-            incremesh.mesh3d(plc, max_radius_edge=bounds.radius_edge, max_steiner=10**6, time_limit=60.0)
+            incremesh.mesh3d(
+                plc, max_radius_edge=bounds.radius_edge, max_steiner=10**6, time_limit=60.0
+            )
         got = type(info.value).__name__
         if got != expected[6:]:  # a different true problem found first: the validator must see it
             from harness.validate import validate
 
-            seen = {type(e).__name__ for e in validate(plc, raise_errors=False, angles=False).errors}
-            assert got in seen, f"{info.value!r}; manifest: {row['reason']}; the validator finds {seen}"
+            seen = {
+                type(e).__name__ for e in validate(plc, raise_errors=False, angles=False).errors
+            }
+            assert got in seen, (
+                f"{info.value!r}; manifest: {row['reason']}; the validator finds {seen}"
+            )
         assert any(ch.isdigit() for ch in str(info.value)), str(info.value)
     elif expected == "incomplete":
         mesh = O.mesh3d(plc, bounds)
-        assert mesh.info["complete"] is False and mesh.info["stop_reason"] in ("max_steiner", "time_limit")
+        assert mesh.info["complete"] is False and mesh.info["stop_reason"] in (
+            "max_steiner",
+            "time_limit",
+        )
     else:
         assert expected in ("mesh", "valid"), expected
         assert O.mesh_problems(plc, bounds, None) == [], row["reason"]

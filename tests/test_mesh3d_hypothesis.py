@@ -42,8 +42,14 @@ def _shear(plc: PLC, a: Fraction, b: Fraction) -> PLC:
         p = (X + a * Z, Y + b * Z, Z)
         assert all(F(float(c)) == c for c in p), p
         out.append([float(c) for c in p])
-    return PLC(dim=3, vertices=np.array(out), facets=plc.facets, holes=plc.holes,
-               regions=plc.regions, name="slanted_prism")
+    return PLC(
+        dim=3,
+        vertices=np.array(out),
+        facets=plc.facets,
+        holes=plc.holes,
+        regions=plc.regions,
+        name="slanted_prism",
+    )
 
 
 @st.composite
@@ -80,8 +86,11 @@ def test_slanted_prisms_mesh_exactly(plc: PLC) -> None:
 
 
 @settings(max_examples=30)
-@given(st.one_of(dyadic_boxes().map(lambda c: c[0]), orthogonal_polyhedra(n=3, max_cells=8),
-                 slanted_prisms()))
+@given(
+    st.one_of(
+        dyadic_boxes().map(lambda c: c[0]), orthogonal_polyhedra(n=3, max_cells=8), slanted_prisms()
+    )
+)
 def test_generated_inputs_are_valid_closed_plcs(plc: PLC) -> None:
     # the strategies' promise, by the harness's independent validator
     from harness.validate import validate

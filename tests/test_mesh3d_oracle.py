@@ -28,7 +28,9 @@ def correct() -> tuple[Mesh, CheckContext]:
     m.faces = np.concatenate([tris[on[f]["triangles"]] for f in sorted(on)])
     m.face_markers = np.concatenate([np.full(len(on[f]["triangles"]), f) for f in sorted(on)])
     chains = ctx.segment_covers()
-    m.edges = np.array([[u, v] for k in sorted(chains) for u, v in zip(chains[k][2][:-1], chains[k][2][1:])])
+    m.edges = np.array(
+        [[u, v] for k in sorted(chains) for u, v in zip(chains[k][2][:-1], chains[k][2][1:])]
+    )
     m.edge_markers = np.array([k for k in sorted(chains) for _ in range(len(chains[k][2]) - 1)])
     m.facet_triangulations = {f: tris[on[f]["triangles"]] for f in sorted(on)}
     m.cell_attributes = np.zeros(len(m.cells))
@@ -64,8 +66,9 @@ def test_moved_or_renumbered_input_vertex_fails() -> None:
     assert O.vertex_problems(m2, cube_plc())
 
 
-@pytest.mark.parametrize("how", ["drop face", "wrong facet", "repeat face", "drop subsegment",
-                                 "wrong edge"])
+@pytest.mark.parametrize(
+    "how", ["drop face", "wrong facet", "repeat face", "drop subsegment", "wrong edge"]
+)
 def test_misreported_boundary_fails(how: str) -> None:
     m, _ = correct()
     if how == "drop face":
@@ -74,7 +77,10 @@ def test_misreported_boundary_fails(how: str) -> None:
         m.face_markers = m.face_markers.copy()
         m.face_markers[0] = (m.face_markers[0] + 1) % 6
     elif how == "repeat face":
-        m.faces, m.face_markers = np.vstack([m.faces, m.faces[:1]]), np.append(m.face_markers, m.face_markers[0])
+        m.faces, m.face_markers = (
+            np.vstack([m.faces, m.faces[:1]]),
+            np.append(m.face_markers, m.face_markers[0]),
+        )
     elif how == "drop subsegment":
         m.edges, m.edge_markers = m.edges[1:], m.edge_markers[1:]
     else:
@@ -100,4 +106,7 @@ def test_incomplete_run_or_missing_facet_mesh_fails() -> None:
     m2.info = {"complete": False, "stop_reason": "max_steiner"}
     assert O.mesh_problems(plc, Bounds(), Fraction(1), mesh=m2)[0].startswith("incomplete")
     m3, _ = correct()  # the harness checks are part of the oracle: a quality bound it misses
-    assert any(p.startswith("quality") for p in O.mesh_problems(plc, Bounds(radius_edge=0.8), Fraction(1), mesh=m3))
+    assert any(
+        p.startswith("quality")
+        for p in O.mesh_problems(plc, Bounds(radius_edge=0.8), Fraction(1), mesh=m3)
+    )

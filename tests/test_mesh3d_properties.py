@@ -42,8 +42,9 @@ def _cube_facets(b: PLCBuilder, lo: tuple, hi: tuple, skip: tuple = ()) -> None:
     x0, y0, z0 = lo
     x1, y1, z1 = hi
     c = [(x, y, z) for z in (z0, z1) for y in (y0, y1) for x in (x0, x1)]
-    for k, quad in enumerate(((0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2),
-                              (1, 3, 7, 5))):
+    for k, quad in enumerate(
+        ((0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5))
+    ):
         if k not in skip:
             b.facet([[c[i] for i in quad]], marker=k + 1)
 
@@ -73,8 +74,11 @@ def cube_with_holed_facet() -> PLC:
     b = PLCBuilder()
     _cube_facets(b, (0, 0, 0), (1, 1, 1))
     h = F(1, 2)
-    b.facet([_square(h, F(1, 4), F(3, 4)), _square(h, F(3, 8), F(5, 8))[::-1]], holes=[(h, h, h)],
-            marker=9)
+    b.facet(
+        [_square(h, F(1, 4), F(3, 4)), _square(h, F(3, 8), F(5, 8))[::-1]],
+        holes=[(h, h, h)],
+        marker=9,
+    )
     return b.build("cube_holed_facet")
 
 
@@ -142,8 +146,9 @@ SLANTED = {"slanted_tetrahedron", "slanted_octahedron", "slanted_sheared_box", "
 
 
 @pytest.mark.parametrize("name,build,bounds,volume,region_of", CASES, ids=[c[0] for c in CASES])
-def test_named_input_meets_every_promise(name: str, build: Callable[[], PLC], bounds: Bounds,
-                                         volume: Fraction, region_of: object) -> None:
+def test_named_input_meets_every_promise(
+    name: str, build: Callable[[], PLC], bounds: Bounds, volume: Fraction, region_of: object
+) -> None:
     plc = build()
     mesh = O.mesh3d(plc, bounds)
     assert O.mesh_problems(plc, bounds, volume, region_of=region_of, mesh=mesh) == []  # type: ignore[arg-type]
@@ -163,6 +168,10 @@ def test_named_inputs_are_valid_plcs() -> None:
 
     for name, build, *_ in CASES:
         plc = build()
-        closed = name not in ("cube_with_holed_facet", "figure5_square_face", "two_boxes_sharing_a_face",
-                              "free_segment_and_isolated_vertices") and not name.startswith("cube_grid")
+        closed = name not in (
+            "cube_with_holed_facet",
+            "figure5_square_face",
+            "two_boxes_sharing_a_face",
+            "free_segment_and_isolated_vertices",
+        ) and not name.startswith("cube_grid")
         validate(plc, volume=closed)

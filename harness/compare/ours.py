@@ -93,7 +93,9 @@ def _exact_positions(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] |
     return out
 
 
-def _result_info(res: Any, kw: dict[str, Any], dt: float, module: str, cells: str) -> dict[str, Any]:
+def _result_info(
+    res: Any, kw: dict[str, Any], dt: float, module: str, cells: str
+) -> dict[str, Any]:
     """What both meshers report beside the mesh: timing, switches, completion, unrefined cells
     (under the keys the checks read), statistics. ``module`` holds ``UNREFINED_REASONS``;
     ``cells`` names the cells in the count key (``unrefined_<cells>``)."""
@@ -140,7 +142,11 @@ def _regions_rows(plc: PLC) -> np.ndarray:
     """The PLC's regions as rows (point..., attribute, max size or -1)."""
     return np.array(
         [
-            [*map(float, r.point), float(r.attribute), -1.0 if r.max_size is None else float(r.max_size)]
+            [
+                *map(float, r.point),
+                float(r.attribute),
+                -1.0 if r.max_size is None else float(r.max_size),
+            ]
             for r in plc.regions
         ]
     ).reshape(len(plc.regions), plc.dim + 2)

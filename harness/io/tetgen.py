@@ -244,7 +244,8 @@ def read_tetgen_mesh(base: str | Path) -> Mesh:
     nl = Lines(read_text(node_path), str(node_path))
     nodes = _read_nodes(nl, (3,))
     if nodes is None:
-        raise ParseError("a mesh .node file must list its nodes (count is 0)", str(node_path), nl.line)
+        raise ParseError("a mesh .node file must list its nodes (count is 0)", str(node_path),
+                         nl.line)
     cells, attrs = _read_elements(base.with_suffix(".ele"), nodes, 4, "tetrahedron", 2)
     faces = markers = None
     if base.with_suffix(".face").is_file():

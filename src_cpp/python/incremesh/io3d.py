@@ -78,8 +78,13 @@ def _column(a: Any, n: int, what: str, dtype: Any) -> np.ndarray | None:
     return arr
 
 
-def write_node(path: str | Path, vertices: npt.ArrayLike, *, markers: npt.ArrayLike | None = None,
-               index_base: int = 0) -> Path:
+def write_node(
+    path: str | Path,
+    vertices: npt.ArrayLike,
+    *,
+    markers: npt.ArrayLike | None = None,
+    index_base: int = 0,
+) -> Path:
     """TetGen ``.node``: the (n, 3) ``vertices``, optionally with one integer marker each."""
     v = _rows(vertices, 3, "vertices", np.float64)
     m = _column(markers, len(v), "markers", np.int64)
@@ -91,8 +96,13 @@ def write_node(path: str | Path, vertices: npt.ArrayLike, *, markers: npt.ArrayL
     return Path(path)
 
 
-def write_ele(path: str | Path, tetrahedra: npt.ArrayLike, *, attributes: npt.ArrayLike | None = None,
-              index_base: int = 0) -> Path:
+def write_ele(
+    path: str | Path,
+    tetrahedra: npt.ArrayLike,
+    *,
+    attributes: npt.ArrayLike | None = None,
+    index_base: int = 0,
+) -> Path:
     """TetGen ``.ele``: (m, 4) vertex ids, optionally one attribute (e.g. the region's) each."""
     t = _rows(tetrahedra, 4, "tetrahedra", np.int64)
     a = _column(attributes, len(t), "attributes", np.float64)
@@ -104,8 +114,13 @@ def write_ele(path: str | Path, tetrahedra: npt.ArrayLike, *, attributes: npt.Ar
     return Path(path)
 
 
-def write_face(path: str | Path, triangles: npt.ArrayLike, *, markers: npt.ArrayLike | None = None,
-               index_base: int = 0) -> Path:
+def write_face(
+    path: str | Path,
+    triangles: npt.ArrayLike,
+    *,
+    markers: npt.ArrayLike | None = None,
+    index_base: int = 0,
+) -> Path:
     """TetGen ``.face``: (k, 3) vertex ids, optionally one boundary marker each."""
     t = _rows(triangles, 3, "triangles", np.int64)
     m = _column(markers, len(t), "markers", np.int64)
@@ -123,13 +138,19 @@ def _data_array(fh: IO[str], name: str, values: np.ndarray, vtk_type: str, comps
     fh.write(f'        <DataArray type="{vtk_type}" Name="{name}"{ncomp} format="ascii">\n')
     flat = values.reshape(-1)
     for k in range(0, len(flat), 12):
-        fh.write("          " + " ".join(fmt(x) for x in flat[k:k + 12]) + "\n")
+        fh.write("          " + " ".join(fmt(x) for x in flat[k : k + 12]) + "\n")
     fh.write("        </DataArray>\n")
 
 
-def write_vtu(path: str | Path, vertices: npt.ArrayLike, tetrahedra: npt.ArrayLike, *,
-              triangles: npt.ArrayLike | None = None, cell_data: dict[str, Sequence[Any]] | None = None,
-              point_data: dict[str, npt.ArrayLike] | None = None) -> Path:
+def write_vtu(
+    path: str | Path,
+    vertices: npt.ArrayLike,
+    tetrahedra: npt.ArrayLike,
+    *,
+    triangles: npt.ArrayLike | None = None,
+    cell_data: dict[str, Sequence[Any]] | None = None,
+    point_data: dict[str, npt.ArrayLike] | None = None,
+) -> Path:
     """VTK XML unstructured grid (ASCII): tetrahedra, then the optional triangles as cells.
 
     ``cell_data`` maps a name to (values for the tetrahedra, values for the triangles or None);
@@ -140,16 +161,20 @@ def write_vtu(path: str | Path, vertices: npt.ArrayLike, tetrahedra: npt.ArrayLi
     t = _rows(tetrahedra, 4, "tetrahedra", np.int64)
     tri = _rows(np.zeros((0, 3)) if triangles is None else triangles, 3, "triangles", np.int64)
     conn = np.concatenate([t.reshape(-1), tri.reshape(-1)])
-    offsets = np.concatenate([4 * np.arange(1, len(t) + 1), 4 * len(t) + 3 * np.arange(1, len(tri) + 1)])
+    offsets = np.concatenate(
+        [4 * np.arange(1, len(t) + 1), 4 * len(t) + 3 * np.arange(1, len(tri) + 1)]
+    )
     types = np.concatenate([np.full(len(t), 10), np.full(len(tri), 5)])  # VTK_TETRA, VTK_TRIANGLE
 
     def kind(a: np.ndarray) -> str:
         return "Int64" if np.issubdtype(a.dtype, np.integer) else "Float64"
 
     with _atomic(path) as fh:
-        fh.write('<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="1.0" '
-                 'byte_order="LittleEndian" header_type="UInt64">\n  <UnstructuredGrid>\n'
-                 f'    <Piece NumberOfPoints="{len(v)}" NumberOfCells="{len(t) + len(tri)}">\n')
+        fh.write(
+            '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="1.0" '
+            'byte_order="LittleEndian" header_type="UInt64">\n  <UnstructuredGrid>\n'
+            f'    <Piece NumberOfPoints="{len(v)}" NumberOfCells="{len(t) + len(tri)}">\n'
+        )
         fh.write("      <Points>\n")
         _data_array(fh, "Points", v, "Float64", 3)
         fh.write("      </Points>\n      <Cells>\n")
@@ -162,7 +187,9 @@ def write_vtu(path: str | Path, vertices: npt.ArrayLike, tetrahedra: npt.ArrayLi
             for name, vals in point_data.items():
                 a = np.asarray(vals)
                 if len(a) != len(v):
-                    raise ValueError(f"point data {name!r} has {len(a)} values for {len(v)} vertices")
+                    raise ValueError(
+                        f"point data {name!r} has {len(a)} values for {len(v)} vertices"
+                    )
                 _data_array(fh, name, a, kind(a))
             fh.write("      </PointData>\n")
         if cell_data:
@@ -170,7 +197,9 @@ def write_vtu(path: str | Path, vertices: npt.ArrayLike, tetrahedra: npt.ArrayLi
             for name, (on_tets, on_tris) in cell_data.items():
                 a, b = np.asarray(on_tets), np.asarray([] if on_tris is None else on_tris)
                 if len(a) != len(t) or (len(tri) and len(b) != len(tri)):
-                    raise ValueError(f"cell data {name!r} must have one value per tetrahedron and triangle")
+                    raise ValueError(
+                        f"cell data {name!r} must have one value per tetrahedron and triangle"
+                    )
                 both = np.concatenate([a, b.astype(a.dtype)]) if len(tri) else a
                 _data_array(fh, name, both, kind(a))
             fh.write("      </CellData>\n")
@@ -178,8 +207,9 @@ def write_vtu(path: str | Path, vertices: npt.ArrayLike, tetrahedra: npt.ArrayLi
     return Path(path)
 
 
-def write_mesh3d(result: Any, path_prefix: str | Path, *, formats: Sequence[str] = FORMATS,
-                 index_base: int = 0) -> list[Path]:
+def write_mesh3d(
+    result: Any, path_prefix: str | Path, *, formats: Sequence[str] = FORMATS, index_base: int = 0
+) -> list[Path]:
     """Write a :class:`incremesh.Mesh3DResult` as ``PREFIX.node``, ``.ele`` (with the region
     attribute column when the input had regions), ``.face`` (boundary triangles with their
     facets' markers) and ``.vtu``; ``formats`` selects among them. Returns the paths written."""
@@ -192,18 +222,41 @@ def write_mesh3d(result: Any, path_prefix: str | Path, *, formats: Sequence[str]
     if "node" in formats:
         out.append(write_node(prefix + ".node", result.vertices, index_base=index_base))
     if "ele" in formats:
-        out.append(write_ele(prefix + ".ele", result.tetrahedra,
-                             attributes=result.tet_attribute if regions else None, index_base=index_base))
+        out.append(
+            write_ele(
+                prefix + ".ele",
+                result.tetrahedra,
+                attributes=result.tet_attribute if regions else None,
+                index_base=index_base,
+            )
+        )
     if "face" in formats:
-        out.append(write_face(prefix + ".face", result.triangles, markers=result.triangle_marker,
-                              index_base=index_base))
+        out.append(
+            write_face(
+                prefix + ".face",
+                result.triangles,
+                markers=result.triangle_marker,
+                index_base=index_base,
+            )
+        )
     if "vtu" in formats:
         k = len(result.triangles)
-        out.append(write_vtu(
-            prefix + ".vtu", result.vertices, result.tetrahedra, triangles=result.triangles,
-            cell_data={"region": (result.tet_region, np.full(k, -1)),
-                       "attribute": (result.tet_attribute, np.zeros(k)),
-                       "facet": (np.full(len(result.tetrahedra), -1), result.triangle_facet),
-                       "marker": (np.zeros(len(result.tetrahedra), dtype=np.int64), result.triangle_marker)},
-            point_data={"vertex_kind": np.asarray(result.vertex_kind, dtype=np.int64)}))
+        out.append(
+            write_vtu(
+                prefix + ".vtu",
+                result.vertices,
+                result.tetrahedra,
+                triangles=result.triangles,
+                cell_data={
+                    "region": (result.tet_region, np.full(k, -1)),
+                    "attribute": (result.tet_attribute, np.zeros(k)),
+                    "facet": (np.full(len(result.tetrahedra), -1), result.triangle_facet),
+                    "marker": (
+                        np.zeros(len(result.tetrahedra), dtype=np.int64),
+                        result.triangle_marker,
+                    ),
+                },
+                point_data={"vertex_kind": np.asarray(result.vertex_kind, dtype=np.int64)},
+            )
+        )
     return out

@@ -1,4 +1,4 @@
-"""The 3D quality mesher: fully incremental Delaunay refinement (Section 4 of Miller-Pav-Walkington).
+"""The 3D quality mesher: fully incremental Delaunay refinement (Miller-Pav-Walkington, Section 4).
 
 Owns :func:`mesh3d` and its result :class:`Mesh3DResult`. The engine is C++
 (``src_cpp/mesh3d/mesh3d.hpp``, the scheduler of Definition 4.1 and the routines of Figures 6
@@ -94,8 +94,13 @@ class Mesh3DResult:
     # them); None while the library does not classify inputs.
     hypotheses: dict[str, Any] | None = None
 
-    def write(self, path_prefix: str | Path, *, formats: Sequence[str] = ("node", "ele", "face", "vtu"),
-              index_base: int = 0) -> list[Path]:
+    def write(
+        self,
+        path_prefix: str | Path,
+        *,
+        formats: Sequence[str] = ("node", "ele", "face", "vtu"),
+        index_base: int = 0,
+    ) -> list[Path]:
         """Write ``PREFIX.node/.ele/.face`` (TetGen's formats) and ``PREFIX.vtu``; see
         :func:`incremesh.io3d.write_mesh3d`. Returns the paths written."""
         from incremesh.io3d import write_mesh3d
@@ -115,7 +120,9 @@ def _index_array(x: Any, what: str) -> npt.NDArray[np.int64]:
     if a.size == 0:
         return np.zeros(0, dtype=np.int64)
     if not (np.issubdtype(a.dtype, np.integer) and a.ndim == 1):
-        raise ValueError(f"mesh3d: {what} must list integer vertex indices, got {a.dtype} {a.shape}")
+        raise ValueError(
+            f"mesh3d: {what} must list integer vertex indices, got {a.dtype} {a.shape}"
+        )
     return a.astype(np.int64)
 
 
@@ -140,13 +147,17 @@ def _facet_parts(f: Any, i: int) -> tuple[list[npt.NDArray[np.int64]], Any, int 
     if hasattr(f, "polygons"):
         polys = [_index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f.polygons)]
         return polys, getattr(f, "holes", None), getattr(f, "marker", None)
-    if isinstance(f, np.ndarray) and f.ndim == 1 or (
-        isinstance(f, Sequence) and len(f) and all(isinstance(v, numbers.Integral) for v in f)
+    if (
+        isinstance(f, np.ndarray)
+        and f.ndim == 1
+        or (isinstance(f, Sequence) and len(f) and all(isinstance(v, numbers.Integral) for v in f))
     ):
         return [_index_array(f, f"facet {i}")], None, None  # a single polygon
     if isinstance(f, (np.ndarray, Sequence)):
         return [_index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f)], None, None
-    raise ValueError(f"mesh3d: facet {i} must be a list of polygons (vertex index lists), got {type(f).__name__}")
+    raise ValueError(
+        f"mesh3d: facet {i} must be a list of polygons (vertex index lists), got {type(f).__name__}"
+    )
 
 
 def _regions(regions: Any) -> npt.NDArray[np.float64]:
@@ -157,16 +168,24 @@ def _regions(regions: Any) -> npt.NDArray[np.float64]:
     for k, r in enumerate(regions):
         if hasattr(r, "point"):
             mx = getattr(r, "max_size", None)
-            vals = [*np.asarray(r.point, dtype=np.float64).ravel(), float(getattr(r, "attribute", 0.0)),
-                    -1.0 if mx is None else float(mx)]
+            vals = [
+                *np.asarray(r.point, dtype=np.float64).ravel(),
+                float(getattr(r, "attribute", 0.0)),
+                -1.0 if mx is None else float(mx),
+            ]
         else:
             try:
                 vals = [-1.0 if x is None else float(x) for x in r]
             except (TypeError, ValueError):
-                raise ValueError(f"mesh3d: region {k} must be numbers (x, y, z, attribute[, max_volume]), "
-                                 f"got {r!r}") from None
+                raise ValueError(
+                    f"mesh3d: region {k} must be numbers (x, y, z, attribute[, max_volume]), "
+                    f"got {r!r}"
+                ) from None
         if len(vals) not in (4, 5):
-            raise ValueError(f"mesh3d: region {k} must be (x, y, z, attribute[, max_volume]), got {len(vals)} values")
+            raise ValueError(
+                f"mesh3d: region {k} must be (x, y, z, attribute[, max_volume]), "
+                f"got {len(vals)} values"
+            )
         rows.append(vals + [-1.0] * (5 - len(vals)))
     return np.asarray(rows, dtype=np.float64).reshape(-1, 5)
 
@@ -176,8 +195,9 @@ def _raise(status: str, r: dict[str, Any]) -> None:
     raise _ERRORS[status](f"mesh3d: {r['message']}", r["element"], r["other"])
 
 
-def _flatten(vertices: Any, facets: Any, segments: Any, facet_markers: Any,
-             facet_holes: Any) -> dict[str, np.ndarray]:
+def _flatten(
+    vertices: Any, facets: Any, segments: Any, facet_markers: Any, facet_holes: Any
+) -> dict[str, np.ndarray]:
     try:
         v = np.asarray(vertices, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -190,7 +210,9 @@ def _flatten(vertices: Any, facets: Any, segments: Any, facet_markers: Any,
     else:
         s = np.asarray(segments)
         if s.ndim != 2 or s.shape[1] != 2 or not np.issubdtype(s.dtype, np.integer):
-            raise ValueError(f"mesh3d: segments must be an (k, 2) integer array, got {s.dtype} {s.shape}")
+            raise ValueError(
+                f"mesh3d: segments must be an (k, 2) integer array, got {s.dtype} {s.shape}"
+            )
         s = np.ascontiguousarray(s, dtype=np.int64)
     facets = [] if facets is None else list(facets)
     nf = len(facets)
@@ -229,13 +251,20 @@ def _flatten(vertices: Any, facets: Any, segments: Any, facet_markers: Any,
             else:
                 poly = int(np.searchsorted(poly_ptr, k, side="right")) - 1
                 elem = int(np.searchsorted(facet_ptr, poly, side="right")) - 1
-            raise BadIndexError(f"mesh3d: {what} {elem} refers to vertex {int(arr[k])}, which does not exist "
-                                f"({n} vertices)", int(arr[k]))
+            raise BadIndexError(
+                f"mesh3d: {what} {elem} refers to vertex {int(arr[k])}, which does not exist "
+                f"({n} vertices)",
+                int(arr[k]),
+            )
     return {
-        "vertices": np.ascontiguousarray(v), "segments": s, "poly_vertices": pv,
-        "poly_ptr": np.asarray(poly_ptr, dtype=np.int64), "facet_ptr": np.asarray(facet_ptr, dtype=np.int64),
+        "vertices": np.ascontiguousarray(v),
+        "segments": s,
+        "poly_vertices": pv,
+        "poly_ptr": np.asarray(poly_ptr, dtype=np.int64),
+        "facet_ptr": np.asarray(facet_ptr, dtype=np.int64),
         "facet_holes": np.concatenate(holes) if holes else np.zeros((0, 3)),
-        "facet_hole_ptr": np.asarray(hole_ptr, dtype=np.int64), "facet_markers": markers,
+        "facet_hole_ptr": np.asarray(hole_ptr, dtype=np.int64),
+        "facet_markers": markers,
     }
 
 
@@ -332,11 +361,19 @@ def mesh3d(
     ``ValueError`` naming the option. See the module docstring for what the result promises.
     """
     if _is_plc(plc):
-        given = {"facets": facets, "segments": segments, "holes": holes, "regions": regions,
-                 "facet_markers": facet_markers, "facet_holes": facet_holes}
+        given = {
+            "facets": facets,
+            "segments": segments,
+            "holes": holes,
+            "regions": regions,
+            "facet_markers": facet_markers,
+            "facet_holes": facet_holes,
+        }
         extra = sorted(k for k, x in given.items() if x is not None)
         if extra:
-            raise ValueError(f"mesh3d: a PLC object carries its own {', '.join(extra)}; do not pass them too")
+            raise ValueError(
+                f"mesh3d: a PLC object carries its own {', '.join(extra)}; do not pass them too"
+            )
         if int(getattr(plc, "dim", 3)) != 3:
             raise ValueError(f"mesh3d: the PLC is {plc.dim}D; use incremesh.mesh2d for 2D inputs")
         vertices = plc.vertices
@@ -347,8 +384,11 @@ def mesh3d(
     arrays = _flatten(vertices, facets, segments, facet_markers, facet_holes)
     h = _float_rows(holes, 3, "holes")
     r = _regions(regions)
-    if max_steiner is not None and (isinstance(max_steiner, bool) or not isinstance(max_steiner, numbers.Integral)
-                                    or max_steiner < 0):
+    if max_steiner is not None and (
+        isinstance(max_steiner, bool)
+        or not isinstance(max_steiner, numbers.Integral)
+        or max_steiner < 0
+    ):
         raise ValueError(f"mesh3d: max_steiner (-S) must be an integer >= 0, got {max_steiner!r}")
     if not isinstance(verbose, (bool, numbers.Integral)) or verbose < 0:
         raise ValueError(f"mesh3d: verbose (-V) must be a bool or an integer >= 0, got {verbose!r}")
@@ -356,13 +396,16 @@ def mesh3d(
     if not 0 <= angle <= 90:
         raise ValueError(f"mesh3d: small_angle must be in [0, 90] degrees, got {small_angle!r}")
     d = _core.mesh3d_raw(
-        holes=h, regions=r,
+        holes=h,
+        regions=r,
         max_radius_edge=_bound("max_radius_edge", max_radius_edge, 1.0, "-q"),
         max_facet_radius_edge=_bound("max_facet_radius_edge", max_facet_radius_edge, 1.0, "rho_2"),
         max_volume=_positive("max_volume", max_volume, "-a"),
         max_steiner=int(DEFAULTS["max_steiner"] if max_steiner is None else max_steiner),
         time_limit=_positive("time_limit", time_limit, "seconds"),
-        small_angle=angle, self_check=bool(self_check), verbose=int(verbose),
+        small_angle=angle,
+        self_check=bool(self_check),
+        verbose=int(verbose),
         **arrays,
     )
     status = d.pop("status")
