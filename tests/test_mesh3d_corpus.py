@@ -11,7 +11,8 @@ named error, when that error is not about closing a volume.
 
 Expected outcomes: ``mesh``/``valid`` -> the run completes and meets every promise
 (tests/mesh3d_oracle.py, exact); ``error:Name`` -> ``incremesh.mesh3d`` raises an exception of
-exactly that class name whose message names an element (or of another class that the
+that class (by name, or its library counterpart: ``LIBRARY_NAMES``) whose message names an
+element (or of another class that the
 independent validator, ``harness.validate``, also finds in the input: the library may meet a
 different true problem first); ``incomplete`` -> the run stops on its
 own budget with ``complete=False``. Rows tagged ``slow`` run with RUN_SLOW=1.
@@ -44,6 +45,18 @@ MANIFESTS = ("MANIFEST.tsv", "families/MANIFEST.tsv", "regressions/MANIFEST.tsv"
 RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
 READ = ("merge_duplicates", "merge_coplanar")
 VOLUME_ERRORS = ("OpenBoundaryError",)  # about closing a volume: not asked of surface rows
+# The manifests name the harness validator's errors (harness/errors.py); the library's classes
+# for the same diagnosis, where the name differs (matched against the raised class's bases).
+LIBRARY_NAMES = {
+    "IntersectionError": ("ImproperIntersection",),
+    "CoordinateError": ("NonFiniteError", "OutOfRangeError"),
+    "InvalidIndexError": ("BadIndexError",),
+}
+
+
+def _is_named(exc: BaseException, name: str) -> bool:
+    names = {c.__name__ for c in type(exc).__mro__}
+    return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
 
 
 def _rows() -> list[tuple[str, dict[str, str]]]:
@@ -109,14 +122,13 @@ def test_corpus_row(rel: str, row: dict[str, str]) -> None:
             incremesh.mesh3d(
                 plc, max_radius_edge=bounds.radius_edge, max_steiner=10**6, time_limit=60.0
             )
-        got = type(info.value).__name__
-        if got != expected[6:]:  # a different true problem found first: the validator must see it
+        if not _is_named(info.value, expected[6:]):
+            # a different true problem found first: the independent validator must see it too
             from harness.validate import validate
 
-            seen = {
-                type(e).__name__ for e in validate(plc, raise_errors=False, angles=False).errors
-            }
-            assert got in seen, (
+            errors = validate(plc, raise_errors=False, angles=False).errors
+            seen = {type(e).__name__ for e in errors}
+            assert any(_is_named(info.value, n) for n in seen), (
                 f"{info.value!r}; manifest: {row['reason']}; the validator finds {seen}"
             )
         assert any(ch.isdigit() for ch in str(info.value)), str(info.value)
