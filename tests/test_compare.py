@@ -89,7 +89,7 @@ def test_engine_skips_other_dimension():
     assert "3D" in run.message
 
 
-def test_ours_3d_says_only_delaunay3d_exists():
+def test_ours_3d_is_available_iff_the_library_has_mesh3d():
     ok, why = get_engine("incremesh3d").available()
     im = sys.modules.get("incremesh")
     if ok:

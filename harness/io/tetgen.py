@@ -10,7 +10,8 @@ ignored, as TetGen does); a short record, a bad number or an out-of-range index 
 :class:`ParseError` naming the file and line.
 
 Also writes these formats (``write_poly``, ``write_smesh``, ``write_node``) for round trips and
-the mesh files ``.node/.ele/.face`` (TetGen) and ``.node/.ele/.poly`` (Triangle), atomically.
+the mesh files ``.node/.ele/.face`` (TetGen) and ``.node/.ele/.poly`` (Triangle), atomically,
+and reads TetGen's mesh files back (``read_tetgen_mesh``: ``.node/.ele`` and ``.face``).
 """
 
 from __future__ import annotations
