@@ -31,10 +31,11 @@ import os
 import re
 from pathlib import Path
 
-import incremesh
 import pytest
 
 import harness.io as hio
+from harness.compare.base import run_isolated
+from harness.compare.ours import Ours3DEngine
 from harness.report.cases import option_flags, parse_options
 from tests import mesh3d_oracle as O
 
@@ -44,6 +45,7 @@ EXTRA = Path(os.environ.get("INCREMESH_EXTRA_CORPUS", ROOT.parent / "shared" / "
 MANIFESTS = ("MANIFEST.tsv", "families/MANIFEST.tsv", "regressions/MANIFEST.tsv")
 RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
 READ = ("merge_duplicates", "merge_coplanar")
+BUDGET = 120.0  # seconds per row; the mesher gets 80% of it as its own time limit
 VOLUME_ERRORS = ("OpenBoundaryError",)  # about closing a volume: not asked of surface rows
 # The manifests name the harness validator's errors (harness/errors.py); the library's classes
 # for the same diagnosis, where the name differs (matched against the raised class's bases).
@@ -54,8 +56,23 @@ LIBRARY_NAMES = {
 }
 
 
-def _is_named(exc: BaseException, name: str) -> bool:
-    names = {c.__name__ for c in type(exc).__mro__}
+def _class_names(leaf: str) -> set[str]:
+    """The names of the library error class called ``leaf`` and of its bases ({leaf} if the
+    library has no class of that name)."""
+    import importlib
+
+    for mod in ("incremesh.errors", "incremesh.plc"):
+        try:
+            cls = getattr(importlib.import_module(mod), leaf, None)
+        except ImportError:
+            continue
+        if isinstance(cls, type):
+            return {c.__name__ for c in cls.__mro__}
+    return {leaf}
+
+
+def _is_named(leaf: str, name: str) -> bool:
+    names = _class_names(leaf)
     return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
 
 
@@ -117,30 +134,30 @@ def test_corpus_row(rel: str, row: dict[str, str]) -> None:
         plc = validate(plc, split_nonplanar=True).plc
     bounds = parse_options(row["options"] if _is_switches(row["options"]) else "", 3)
     expected = row["expected"].strip()
+    # In a child process (harness.compare.base.run_isolated): a crash of the engine is this
+    # row's failure, not the end of the test session.
+    run = run_isolated(Ours3DEngine(), plc, bounds, BUDGET)
     if expected.startswith("error:"):
-        with pytest.raises(Exception) as info:
-            incremesh.mesh3d(
-                plc, max_radius_edge=bounds.radius_edge, max_steiner=10**6, time_limit=60.0
-            )
-        if not _is_named(info.value, expected[6:]):
+        assert run.status == "error", f"{run.status}: {run.message}; manifest: {row['reason']}"
+        leaf = run.message.split(":", 1)[0]
+        if not _is_named(leaf, expected[6:]):
             # a different true problem found first: the independent validator must see it too
             from harness.validate import validate
 
             errors = validate(plc, raise_errors=False, angles=False).errors
             seen = {type(e).__name__ for e in errors}
-            assert any(_is_named(info.value, n) for n in seen), (
-                f"{info.value!r}; manifest: {row['reason']}; the validator finds {seen}"
+            assert any(_is_named(leaf, n) for n in seen), (
+                f"{run.message}; manifest: {row['reason']}; the validator finds {seen}"
             )
-        assert any(ch.isdigit() for ch in str(info.value)), str(info.value)
-    elif expected == "incomplete":
-        mesh = O.mesh3d(plc, bounds)
-        assert mesh.info["complete"] is False and mesh.info["stop_reason"] in (
-            "max_steiner",
-            "time_limit",
-        )
+        assert any(ch.isdigit() for ch in run.message), run.message
+        return
+    assert run.status == "ok" and run.mesh is not None, f"{run.status}: {run.message}"
+    if expected == "incomplete":
+        assert run.mesh.info["complete"] is False
+        assert run.mesh.info["stop_reason"] in ("max_steiner", "time_limit")
     else:
         assert expected in ("mesh", "valid"), expected
-        assert O.mesh_problems(plc, bounds, None) == [], row["reason"]
+        assert O.mesh_problems(plc, bounds, None, mesh=run.mesh) == [], row["reason"]
 
 
 def test_every_shipped_3d_input_has_a_meshing_row() -> None:
