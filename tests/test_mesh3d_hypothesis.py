@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from harness.compare.base import Bounds
 from harness.generators.families3d import box
 from harness.generators.strategies import orthogonal_polyhedra, prisms
-from harness.plc import PLC
+from harness.plc import PLC, Facet, Region
 from tests import mesh3d_oracle as O
 
 F = Fraction
@@ -35,19 +35,26 @@ def dyadic_boxes(draw: st.DrawFn) -> tuple[PLC, Fraction]:
 
 
 def _shear(plc: PLC, a: Fraction, b: Fraction) -> PLC:
-    """(x, y, z) -> (x + a z, y + b z, z), exactly (refused if a coordinate would round)."""
-    out = []
-    for x, y, z in plc.vertices:
-        X, Y, Z = F(float(x)), F(float(y)), F(float(z))
-        p = (X + a * Z, Y + b * Z, Z)
-        assert all(F(float(c)) == c for c in p), p
-        out.append([float(c) for c in p])
+    """(x, y, z) -> (x + a z, y + b z, z), exactly (refused if a coordinate would round), on
+    the vertices and on every hole point (facet holes, volume holes) and region point."""
+
+    def move(pts: np.ndarray) -> np.ndarray:
+        out = []
+        for x, y, z in np.asarray(pts, dtype=np.float64).reshape(-1, 3):
+            X, Y, Z = F(float(x)), F(float(y)), F(float(z))
+            p = (X + a * Z, Y + b * Z, Z)
+            assert all(F(float(c)) == c for c in p), p
+            out.append([float(c) for c in p])
+        return np.array(out, dtype=np.float64).reshape(-1, 3)
+
+    facets = [Facet(f.polygons, move(f.holes), f.marker) for f in plc.facets]
+    regions = [Region(move(r.point)[0], r.attribute, r.max_size) for r in plc.regions]
     return PLC(
         dim=3,
-        vertices=np.array(out),
-        facets=plc.facets,
-        holes=plc.holes,
-        regions=plc.regions,
+        vertices=move(plc.vertices),
+        facets=facets,
+        holes=move(plc.holes),
+        regions=regions,
         name="slanted_prism",
     )
 
