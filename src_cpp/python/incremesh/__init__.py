@@ -9,13 +9,15 @@ The compiled core lives in :mod:`incremesh._core`; this package is its thin Pyth
 - :mod:`incremesh.constructions` -- midpoints and circumcentres with error bounds.
 - :func:`delaunay2d`, :func:`delaunay3d`, :func:`triangulate_in_plane` -- exact Delaunay kernels.
 - :func:`mesh2d` -- the 2D quality mesher (Section 3 of the paper).
+- :func:`mesh3d` -- the 3D quality mesher (Section 4 of the paper); :mod:`incremesh.io3d` writes
+  its meshes (TetGen's .node/.ele/.face, VTK .vtu).
 - :mod:`incremesh.plc` -- the library's exact input checks (improper intersections included),
   containment relations and the Theorem 5.2 classification of the input angles.
 - :mod:`incremesh.errors` -- the named exceptions for bad input (all ``ValueError``), also
   importable from ``incremesh`` itself.
 """
 
-from incremesh import errors, plc, predicates
+from incremesh import errors, io3d, plc, predicates
 from incremesh._core import FacePoint, SegmentPoint
 from incremesh.constructions import circumcenter, facet_circumcenter, segment_midpoint
 from incremesh.delaunay2d import delaunay2d, triangulate_in_plane
@@ -41,6 +43,7 @@ from incremesh.errors import (
     ZeroLengthEdge,
 )
 from incremesh.mesh2d import Mesh2DResult, mesh2d
+from incremesh.mesh3d import Mesh3DResult, mesh3d
 
 __version__ = "0.1.0"
 
@@ -56,6 +59,7 @@ __all__ = [
     "FacetsIntersect",
     "ImproperIntersection",
     "Mesh2DResult",
+    "Mesh3DResult",
     "NonFiniteCoordinate",
     "NonPlanarFacet",
     "PLCError",
@@ -71,7 +75,9 @@ __all__ = [
     "delaunay3d",
     "errors",
     "facet_circumcenter",
+    "io3d",
     "mesh2d",
+    "mesh3d",
     "plc",
     "predicates",
     "segment_midpoint",

@@ -1,0 +1,183 @@
+"""Every 3D input of the corpus meshes, or is refused with its named error, as its manifest row
+says.
+
+Rows come from ``corpus/MANIFEST.tsv`` (real inputs), ``corpus/families/MANIFEST.tsv`` and
+``corpus/regressions/MANIFEST.tsv``; the options column is read as ``harness run`` reads it
+(``harness.report.cases``: TetGen switches give the bounds, words are reader and validation
+options, ``split_nonplanar`` splits non-planar facets with ``harness.validate`` first, as
+``incremesh.mesh3d``'s documentation says to). A row meshes when it describes a domain (TetGen
+switches, or the ``volume`` word); a surface-validation row (neither) is meshed only to see its
+named error, when that error is not about closing a volume.
+
+Expected outcomes: ``mesh``/``valid`` -> the run completes and meets every promise
+(tests/mesh3d_oracle.py, exact); ``error:Name`` -> ``incremesh.mesh3d`` raises an exception of
+that class (by name, or its library counterpart: ``LIBRARY_NAMES``) whose message names an
+element (or of another class that the
+independent validator, ``harness.validate``, also finds in the input: the library may meet a
+different true problem first); ``incomplete`` -> the run stops on its
+own budget with ``complete=False``. Rows tagged ``slow`` run with RUN_SLOW=1.
+
+Files: those of ``corpus/`` (its sub-folders ``real``, ``families``, ``regressions``); rows of
+the real-input manifest whose file is not shipped are the extra corpus's, looked up in
+``../shared/corpus`` beside the repository (or ``$INCREMESH_EXTRA_CORPUS``) and tested when it
+is there. A shipped 3D file without a row fails the suite, and so does a family or regression
+row whose file is missing.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+import harness.io as hio
+from harness.compare.base import run_isolated
+from harness.compare.ours import Ours3DEngine
+from harness.report.cases import option_flags, parse_options
+from tests import mesh3d_oracle as O
+
+ROOT = Path(__file__).resolve().parent.parent
+CORPUS = ROOT / "corpus"
+EXTRA = Path(os.environ.get("INCREMESH_EXTRA_CORPUS", ROOT.parent / "shared" / "corpus"))
+MANIFESTS = ("MANIFEST.tsv", "families/MANIFEST.tsv", "regressions/MANIFEST.tsv")
+RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
+READ = ("merge_duplicates", "merge_coplanar")
+BUDGET = 120.0  # seconds per row; the mesher gets 80% of it as its own time limit
+VOLUME_ERRORS = ("OpenBoundaryError",)  # about closing a volume: not asked of surface rows
+# The manifests name the harness validator's errors (harness/errors.py); the library's classes
+# for the same diagnosis, where the name differs (matched against the raised class's bases).
+LIBRARY_NAMES = {
+    "IntersectionError": ("ImproperIntersection",),
+    "CoordinateError": ("NonFiniteError", "OutOfRangeError"),
+    "InvalidIndexError": ("BadIndexError",),
+}
+
+
+def _class_names(leaf: str) -> set[str]:
+    """The names of the library error class called ``leaf`` and of its bases ({leaf} if the
+    library has no class of that name)."""
+    import importlib
+
+    for mod in ("incremesh.errors", "incremesh.plc"):
+        try:
+            cls = getattr(importlib.import_module(mod), leaf, None)
+        except ImportError:
+            continue
+        if isinstance(cls, type):
+            return {c.__name__ for c in cls.__mro__}
+    return {leaf}
+
+
+def _is_named(leaf: str, name: str) -> bool:
+    names = _class_names(leaf)
+    return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
+
+
+def _rows() -> list[tuple[str, dict[str, str]]]:
+    out = []
+    for rel in MANIFESTS:
+        with (CORPUS / rel).open(newline="") as fh:
+            lines = [r for r in fh if r.strip() and not r.lstrip().startswith("#")]
+        out += [(rel, r) for r in csv.DictReader(lines, delimiter="\t") if r["dim"].strip() == "3"]
+    return out
+
+
+def _is_switches(opts: str) -> bool:
+    return any(t and t.startswith("-") for t in re.split(r"[\s,;]+", opts))
+
+
+def _meshed(row: dict[str, str]) -> bool:
+    opts = row["options"]
+    if _is_switches(opts) or "volume" in option_flags(opts):
+        return True
+    exp = row["expected"]
+    return exp.startswith("error:") and exp[6:] not in VOLUME_ERRORS
+
+
+def _locate(rel: str, name: str) -> Path | None:
+    here = [CORPUS / sub / name for sub in ("", "real", "families", "regressions")]
+    for p in here + ([EXTRA / name] if rel == "MANIFEST.tsv" else []):
+        if p.is_file():
+            return p
+    return None
+
+
+def _params() -> list:
+    out = []
+    for rel, row in _rows():
+        if not _meshed(row):
+            continue
+        path = _locate(rel, row["file"])
+        shipped = path is not None and CORPUS in path.parents
+        if rel == "MANIFEST.tsv" and path is None:
+            continue  # a row of the extra corpus, which is not here
+        marks = []
+        if "slow" in option_flags(row["options"]) and not RUN_SLOW:
+            marks.append(pytest.mark.skip(reason="slow: RUN_SLOW=1"))
+        tag = "" if shipped or path is None else "extra:"
+        out.append(pytest.param(rel, row, marks=marks, id=f"{tag}{row['file']}[{row['options']}]"))
+    return out
+
+
+@pytest.mark.parametrize("rel,row", _params())
+def test_corpus_row(rel: str, row: dict[str, str]) -> None:
+    path = _locate(rel, row["file"])
+    assert path is not None, f"{row['file']} ({rel}) is missing"
+    flags = option_flags(row["options"])
+    plc = hio.read(path, **{f: True for f in flags if f in READ})
+    if "split_nonplanar" in flags:
+        from harness.validate import validate
+
+        plc = validate(plc, split_nonplanar=True).plc
+    bounds = parse_options(row["options"] if _is_switches(row["options"]) else "", 3)
+    expected = row["expected"].strip()
+    # In a child process (harness.compare.base.run_isolated): a crash of the engine is this
+    # row's failure, not the end of the test session.
+    run = run_isolated(Ours3DEngine(), plc, bounds, BUDGET)
+    if expected.startswith("error:"):
+        assert run.status == "error", f"{run.status}: {run.message}; manifest: {row['reason']}"
+        leaf = run.message.split(":", 1)[0]
+        if not _is_named(leaf, expected[6:]):
+            # a different true problem found first: the independent validator must see it too
+            from harness.validate import validate
+
+            errors = validate(plc, raise_errors=False, angles=False).errors
+            seen = {type(e).__name__ for e in errors}
+            assert any(_is_named(leaf, n) for n in seen), (
+                f"{run.message}; manifest: {row['reason']}; the validator finds {seen}"
+            )
+        assert any(ch.isdigit() for ch in run.message), run.message
+        return
+    assert run.status == "ok" and run.mesh is not None, f"{run.status}: {run.message}"
+    if expected == "incomplete":
+        assert run.mesh.info["complete"] is False
+        assert run.mesh.info["stop_reason"] in ("max_steiner", "time_limit")
+    else:
+        assert expected in ("mesh", "valid"), expected
+        assert O.mesh_problems(plc, bounds, None, mesh=run.mesh) == [], row["reason"]
+
+
+def test_every_shipped_3d_input_has_a_meshing_row() -> None:
+    rows = {(rel, r["file"]) for rel, r in _rows() if _meshed(r)}
+    named = {name for _, name in rows}
+    missing = []
+    for sub in ("real", "families", "regressions"):
+        for p in sorted((CORPUS / sub).iterdir()):
+            if p.suffix.lower() not in hio.READ_EXTENSIONS:
+                continue
+            twin = p.with_suffix(".poly").name  # .smesh twins of listed .poly families
+            if p.name in named or (p.suffix == ".smesh" and twin in named):
+                continue
+            try:
+                dim = hio.read(p).dim
+            except Exception:  # noqa: BLE001 - unreadable files have their own error rows
+                dim = 0
+            if dim == 3:
+                missing.append(str(p.relative_to(ROOT)))
+    assert missing == []
+    for rel, name in rows:  # family and regression rows name shipped files
+        if rel != "MANIFEST.tsv":
+            assert _locate(rel, name) is not None, f"{rel}: {name} is missing"
