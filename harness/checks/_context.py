@@ -7,7 +7,8 @@ mesh edges covering each input edge; the mesh triangles lying on each input face
 :class:`MeshFormatError` (a malformed mesh: wrong shapes, ids out of range).
 
 Every geometric fact here is exact (integer numerators over one common denominator, see
-:mod:`harness.checks.bulk`); floats only select candidates with provably safe margins.
+:mod:`harness.checks.bulk`); floats only select candidates, with the proven bounds of
+:mod:`harness.checks._filters`.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ._domain import PLCGeometry
+from ._filters import BoxIndex
 from .bulk import (
     ExactPoints,
     exact_frame,
@@ -26,6 +28,7 @@ from .bulk import (
     orient2d_dets,
     orient3d_dets,
     signs,
+    to_float,
     unit_vector,
 )
 
@@ -287,44 +290,54 @@ class CheckContext:
             self.cache["constraint_edges"] = out
         return self.cache["constraint_edges"]
 
+    @property
+    def floats(self) -> np.ndarray:
+        """The correctly rounded coordinates of the exact vertex positions (not the engine's
+        own ``mesh.vertices``): what every proven float prefilter runs on."""
+        if "floats" not in self.cache:
+            self.cache["floats"] = to_float(self.M.ints, self.D) if self.n else \
+                np.zeros((0, self.dim))
+        return self.cache["floats"]
+
+    @property
+    def index(self) -> BoxIndex:
+        """A :class:`BoxIndex` over :attr:`floats` (cached)."""
+        if "box_index" not in self.cache:
+            self.cache["box_index"] = BoxIndex(self.floats)
+        return self.cache["box_index"]
+
+    def facet_members(self, fi: int) -> np.ndarray:
+        """Sorted ids of the mesh vertices lying exactly in input facet ``fi``'s closed region
+        (decided exactly; candidates by the proven filters of :meth:`FacetGeom.members`)."""
+        key = ("facet_members", fi)
+        if key not in self.cache:
+            f = self.geom.facets[fi]
+            self.cache[key] = f.members(self.M.ints, self.floats, self.index, self.geom.approx)
+        return self.cache[key]
+
     def facet_triangles(self) -> dict[int, dict[str, Any]]:
         """For each input facet: the mesh triangles (facet ids of the topology) lying on it.
 
-        A triangle lies on facet f when its three vertices are exactly in f's plane and its
-        centroid is exactly in f's closed region. Also returns the exact projected doubled
-        area covered (``area2``, frame units) for the coverage test.
+        A triangle lies on facet f when its three vertices are exactly in f's closed region
+        (:meth:`facet_members`) and its centroid is exactly in that region (a triangle with
+        its corners in a non-convex region may still leave it). Also returns the exact
+        projected doubled area covered (``area2``, frame units) for the coverage test, and
+        (a diagnostic, floats) how many vertices lie within 2^-38 of the coordinates'
+        magnitude of the facet's plane without being exactly on it.
         """
         if self._facet_tris is None:
-            from scipy.spatial import cKDTree
-
             topo = self.topology
             tris = topo.facets
             P = self.M.ints
             out: dict[int, dict[str, Any]] = {}
-            # candidates: vertices within the facet's bounding sphere widened by a margin far
-            # above the rounding of exact positions (2^-40 of the largest coordinate), then
-            # near its plane; exact tests decide among them
-            margin = 2.0**-40 * max(self.maxabs, 1e-300)
-            tree = cKDTree(self.approx) if self.n else None
             # vertex -> incident triangles (CSR)
             flat = tris.ravel()
             order = np.argsort(flat, kind="stable")
             tri_of = order // 3
             ptr = np.searchsorted(flat[order], np.arange(self.n + 1))
+            slack = 2.0**-38 * max(self.maxabs, 1e-300)
             for f in self.geom.facets:
-                gv = self.geom.approx[f.verts]
-                c = (gv.min(0) + gv.max(0)) / 2
-                rad = float(np.linalg.norm(gv - c, axis=1).max())
-                cand = np.asarray(tree.query_ball_point(c, rad * (1 + 1e-9) + 2 * margin)
-                                  if tree is not None else [], dtype=np.int64)
-                if len(cand):
-                    nrm = unit_vector(f.normal)
-                    o = self.geom.approx[f.origin]
-                    cand = cand[np.abs((self.approx[cand] - o) @ nrm) <= margin * 4]
-                n_near = len(cand)
-                if len(cand):
-                    cand = cand[f.on_plane(P[cand], 1)]
-                n_near -= len(cand)  # within rounding of the plane but not exactly on it
+                cand = self.facet_members(f.index)
                 sel = np.zeros(0, np.int64)
                 if len(cand) and len(tris):
                     st, ln = ptr[cand], ptr[cand + 1] - ptr[cand]
@@ -347,7 +360,15 @@ class CheckContext:
                     v = P[t[:, 2]] - a
                     ar = u[:, k0] * v[:, k1] - u[:, k1] * v[:, k0]
                     area2 = int(sum(abs(x) for x in ar.tolist()))
-                out[f.index] = {"triangles": sel, "area2": area2, "on_plane_vertices": cand,
+                # diagnostic only: vertices off the plane by about a rounding
+                gv = self.geom.approx[f.verts]
+                near = self.index.query(gv.min(0) - slack, gv.max(0) + slack)
+                if len(near):
+                    nrm = unit_vector(f.normal)
+                    dist = np.abs((self.floats[near] - self.geom.approx[f.origin]) @ nrm)
+                    near = near[dist <= 4 * slack]
+                n_near = len(near) - int(np.isin(near, cand).sum())
+                out[f.index] = {"triangles": sel, "area2": area2, "facet_vertices": cand,
                                 "near_plane_vertices": n_near}
             self._facet_tris = out
         return self._facet_tris

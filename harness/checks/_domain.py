@@ -21,6 +21,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from ._filters import BoxIndex, plane_candidates
 from ._planar import DomainError, PlanarRegion, edge_chains
 from .bulk import ExactPoints
 
@@ -122,6 +123,24 @@ class FacetGeom:
         n, a = self.normal, self.origin_pt
         val = (x[:, 0] - a[0] * s) * n[0] + (x[:, 1] - a[1] * s) * n[1] + (x[:, 2] - a[2] * s) * n[2]
         return np.asarray(val == 0, dtype=bool)
+
+    def members(self, ints: np.ndarray, floats: np.ndarray, index: BoxIndex,
+                plc_floats: np.ndarray) -> np.ndarray:
+        """Sorted ids of the points lying exactly in the closed facet region.
+
+        ``ints`` (k, 3) are exact numerators in the facet's frame, ``floats`` their correctly
+        rounded values, ``index`` a :class:`BoxIndex` over ``floats`` and ``plc_floats`` the
+        correctly rounded PLC vertices. Candidates: the box of the facet's vertices (the
+        closed region lies in their convex hull; no margin, by the monotonicity of rounding),
+        then the proven plane filter; both are in :mod:`harness.checks._filters`. The exact
+        plane and region tests decide."""
+        fv = plc_floats[self.verts]
+        cand = index.query(fv.min(axis=0), fv.max(axis=0))
+        if len(cand):
+            cand = cand[plane_candidates(floats[cand], plc_floats[self.origin], self.normal)]
+        if len(cand):
+            cand = cand[self.contains(ints[cand], 1, closed=True)]
+        return cand
 
     def contains(self, x: np.ndarray, s: object = 1, closed: bool = True) -> np.ndarray:
         """Mask: points x/s are in the (closed or open) facet region."""

@@ -5,7 +5,8 @@ Owns: :class:`PlanarRegion`, used for the 2D domain of a PSLG and for each facet
 the plane into faces; the unbounded face is not part of the domain, nor is any face that
 contains a hole point; every other face is. Everything is exact integer arithmetic on frame
 numerators (see :mod:`harness.checks.bulk`), no float decides anything; floats only choose
-candidate vertices for edge splitting (a ball that provably contains every vertex on an edge).
+candidate vertices for edge splitting and (point, edge) pairs for point location, with the
+proven bounds of :mod:`harness.checks._filters`.
 
 Construction: split every edge at the input vertices lying exactly on it; sort the edges
 around each vertex by exact angle; trace faces with the face on the left (bounded faces come
@@ -21,8 +22,7 @@ from collections import defaultdict
 from functools import cmp_to_key
 
 import numpy as np
-from scipy.spatial import cKDTree
-
+from ._filters import BoxIndex, cross2_bound
 from .bulk import signs, to_float
 
 __all__ = ["DomainError", "PlanarRegion", "edge_chains", "split_edges_at_points"]
@@ -37,25 +37,26 @@ def edge_chains(
 ) -> dict[tuple[int, int], list[int]]:
     """For each edge (i, j), the chain i, ..., j of the points lying exactly on it, in order.
 
-    ``pts`` are exact numerators (object ints, (n, d)), ``approx`` their rounded values, used
-    only to find candidates: a ball around the edge's midpoint a little larger than half its
-    length contains every point of the closed edge. Keys are the edges as given (i, j).
+    ``pts`` are exact numerators (object ints, (n, d)); ``approx`` must be the correctly
+    rounded values of the points (any common positive scale), and is used only to find
+    candidates: a point of the closed edge lies in the edge's bounding box, so its rounded
+    coordinates lie in the box of the rounded end points (rounding is monotone,
+    :mod:`harness.checks._filters`), with no margin. Keys are the edges as given (i, j).
     """
     chains: dict[tuple[int, int], list[int]] = {}
     if len(edges) == 0:
         return chains
-    tree = cKDTree(approx)
+    index = BoxIndex(np.asarray(approx, dtype=np.float64).reshape(len(pts), -1))
     dim = pts.shape[1]
     for i, j in np.asarray(edges, dtype=np.int64).reshape(-1, 2):
         i, j = int(i), int(j)
-        mid = (approx[i] + approx[j]) / 2
-        r = float(np.linalg.norm(approx[i] - approx[j])) / 2
-        near = tree.query_ball_point(mid, r * (1 + 1e-6) + 1e-300)
+        lo = np.minimum(index.floats[i], index.floats[j])
+        hi = np.maximum(index.floats[i], index.floats[j])
         a, b = pts[i], pts[j]
         d = [int(x) for x in (b - a)]
         t_den = sum(x * x for x in d)
         on: list[tuple[int, int]] = []
-        for k in near:
+        for k in index.query(lo, hi):
             k = int(k)
             if k in (i, j):
                 continue
@@ -209,35 +210,34 @@ class PlanarRegion:
     # ----------------------------------------------------------------- point location
 
     # Point location is exact; a float prefilter only selects the (point, edge) pairs that
-    # can matter: an edge whose y-range provably misses the point's y cannot be crossed by
-    # its horizontal ray, and a point provably off an edge's line or box is not on it. The
-    # floats are correctly rounded values of the exact numerators over one power-of-two
-    # scale; the margin, 1e-12 of the coordinates' magnitude, exceeds their rounding and the
-    # rounding of the products compared with it (a few units of 2^-53) by a wide factor.
+    # can matter. The floats are the correctly rounded values of the exact numerators over one
+    # power-of-two scale (points and query points alike), so by the monotonicity of rounding
+    # (:mod:`harness.checks._filters`, R1) an edge whose rounded y-range misses the rounded y
+    # of a point misses it exactly, and a point outside an edge's rounded box is outside its
+    # exact box: these comparisons need no margin. A point provably off an edge's line is
+    # recognised by the float cross product exceeding its rounding bound (``cross2_bound``).
 
     def _prepare_positive(self) -> None:
         mag = max((abs(int(x)) for x in self.pts.ravel()), default=1)
         shift = max(mag.bit_length() - 60, 0)
         self._fscale = 1 << shift
         self._fpts = to_float(self.pts, self._fscale) if len(self.pts) else np.zeros((0, 2))
-        self._fmag = float(np.abs(self._fpts).max()) if len(self._fpts) else 1.0
         self._pos_edges = []
         for ci in self.positive:
             hs = np.asarray(self.cycles[ci], dtype=np.int64)
             self._pos_edges.append((self.src[hs], self.dst[hs]))
 
-    def _qfloats(self, q: np.ndarray, s: object) -> tuple[np.ndarray, float]:
-        qf = to_float(q, int(s) * self._fscale)
-        mag = max(self._fmag, float(np.abs(qf).max()) if len(qf) else 0.0, 1e-300)
-        return qf, 1e-12 * mag
+    def _qfloats(self, q: np.ndarray, s: object) -> np.ndarray:
+        """Correctly rounded floats of the points q/s on the scale of ``_fpts``."""
+        return to_float(q, int(s) * self._fscale)
 
-    def _winding(self, q: np.ndarray, s: object, qf: np.ndarray, m: float,
+    def _winding(self, q: np.ndarray, s: object, qf: np.ndarray,
                  ia: np.ndarray, ib: np.ndarray) -> np.ndarray:
         """Winding numbers of points q/s (object ints (k, 2), common scale s > 0) about the
         closed chain of directed edges ia->ib (vertex ids); crossing rule, half-open."""
         fa, fb = self._fpts[ia], self._fpts[ib]
-        lo = np.minimum(fa[:, 1], fb[:, 1]) - m
-        hi = np.maximum(fa[:, 1], fb[:, 1]) + m
+        lo = np.minimum(fa[:, 1], fb[:, 1])
+        hi = np.maximum(fa[:, 1], fb[:, 1])
         pj, pe = np.nonzero((qf[:, 1:2] >= lo[None, :]) & (qf[:, 1:2] <= hi[None, :]))
         w = np.zeros(len(q), dtype=np.int64)
         if len(pj) == 0:
@@ -260,12 +260,12 @@ class PlanarRegion:
         best_area: list[int | None] = [None] * len(q)
         if len(q) == 0:
             return best
-        qf, m = self._qfloats(q, s)
+        qf = self._qfloats(q, s)
         for k, ci in enumerate(self.positive):
             if exclude and ci in exclude:
                 continue
             ia, ib = self._pos_edges[k]
-            w = self._winding(q, s, qf, m, ia, ib)
+            w = self._winding(q, s, qf, ia, ib)
             for j in np.nonzero(w != 0)[0]:
                 ar = self.cycle_area2[ci]
                 if best_area[j] is None or ar < best_area[j]:
@@ -282,16 +282,20 @@ class PlanarRegion:
         out = np.zeros((len(q), len(self.edges)), dtype=bool)
         if len(q) == 0 or len(self.edges) == 0:
             return out
-        qf, m = self._qfloats(q, s)
+        qf = self._qfloats(q, s)
         fa, fb = self._fpts[self.edges[:, 0]], self._fpts[self.edges[:, 1]]
-        lo = np.minimum(fa, fb) - m
-        hi = np.maximum(fa, fb) + m
+        lo = np.minimum(fa, fb)
+        hi = np.maximum(fa, fb)
         inbox = ((qf[:, None, 0] >= lo[None, :, 0]) & (qf[:, None, 0] <= hi[None, :, 0])
                  & (qf[:, None, 1] >= lo[None, :, 1]) & (qf[:, None, 1] <= hi[None, :, 1]))
-        cross = ((fb[None, :, 0] - fa[None, :, 0]) * (qf[:, None, 1] - fa[None, :, 1])
-                 - (fb[None, :, 1] - fa[None, :, 1]) * (qf[:, None, 0] - fa[None, :, 0]))
-        mag = max(self._fmag, float(np.abs(qf).max()), 1e-300)
-        near = inbox & (np.abs(cross) <= 1e-12 * mag * mag)
+        ax, ay = fa[None, :, 0], fa[None, :, 1]
+        bx, by = fb[None, :, 0], fb[None, :, 1]
+        qx, qy = qf[:, None, 0], qf[:, None, 1]
+        with np.errstate(over="ignore", invalid="ignore"):
+            cross = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
+            bound = cross2_bound(ax, ay, bx, by, qx, qy)
+            # an overflowing float proves nothing: such pairs are decided exactly
+            near = inbox & ~(np.abs(cross) > bound)
         pj, pe = np.nonzero(near)
         if len(pj) == 0:
             return out

@@ -4,20 +4,22 @@ Owns: :func:`check_delaunay` and :func:`check_constrained_delaunay`.
 
 Conforming: for every cell, every mesh vertex other than its own is tested exactly (insphere /
 incircle on integer numerators) if it can be strictly inside the cell's circumball. Which
-vertices can be is decided by a cKDTree ball query around a float circumcentre with a proven
-safety margin: the centre is computed from the exact edge vectors rounded once, and a
-forward error bound (each numerator/denominator term's absolute sum times 32u, u = 2^-53;
-the terms are of degree <= 4 in correctly rounded inputs, so 32u bounds their relative error
-with room to spare) bounds the centre's error; cells for which that bound is not small
-(nearly flat cells) get their centre exactly with :mod:`harness.checks.exact`. The margin
+vertices can be is decided by a cKDTree ball query around a float circumcentre whose radius
+provably contains every vertex of the exact closed ball (the derivation is in
+:func:`_circumballs` and :func:`_query_radius`); nearly flat cells, for which the float centre
+carries no useful bound, get their centre exactly with :mod:`harness.checks.exact`. The bound
 only widens the query, so a vertex outside it is provably outside the ball: floats skip work,
 they never decide a sign.
 
 Constrained (for engines that promise a constrained Delaunay mesh, e.g. TetGen): every
-interior facet (edge in 2D, triangle in 3D) that is not on a constraint (an input segment /
-facet, known exactly from the PLC, and any ``mesh.edges`` / ``mesh.faces``) is locally
-Delaunay: the vertex across it is not strictly inside the cell's circumball (exact). By the
-constrained Delaunay lemma this is equivalent to the global constrained property.
+interior facet (edge in 2D, triangle in 3D) that is not on a constraint is locally Delaunay:
+the vertex across it is not strictly inside the cell's circumball (exact). By the constrained
+Delaunay lemma this is equivalent to the global constrained property. With a PLC, the
+constraints are the mesh facets lying exactly on input segments (2D) / facets (3D), decided
+from the exact positions; the engine's own constraint labels (``mesh.edges`` /
+``mesh.faces``) are not trusted: a labelled facet that does not lie on the input feature is
+reported (``labelled_constraints_not_on_input``) and must be locally Delaunay like any other.
+Without a PLC the labels are all there is, and are used (``constraints_from`` says so).
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from scipy.spatial import cKDTree
 from . import exact
 from ._context import CheckContext, MeshFormatError, get_context
 from ._domain import DomainError
+from ._filters import TINY
 from .bulk import incircle_signs, insphere_signs, to_float
 from .result import CheckResult, not_applicable
 
@@ -58,19 +61,53 @@ def _cross_abs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(centre (m, d), radius (m,), radius error bound (m,), flat mask) of every cell.
+    """(centre (m, d), radius (m,), error bound (m,), flat mask) of every cell.
 
-    Centres are floats; ``radius + error`` bounds the distance from the float centre to any
-    point of the exact closed circumball, up to the rounding of the centre itself, which
-    :func:`_query_radius` covers. Exactly flat cells have ``flat`` set and radius inf.
-    Cached in ``ctx.cache``.
+    The bound ``rerr`` is proven (see :func:`_circumballs`): every point q of the exact closed
+    circumball is within ``radius + rerr`` of the float ``centre``, and the exact circumradius
+    is within ``rerr`` of ``radius``. Exactly flat cells have ``flat`` set and radius inf.
+    Cached in ``ctx.cache`` (also the mask of cells whose centre was computed exactly).
     """
     if "circumballs" not in ctx.cache:
-        ctx.cache["circumballs"] = _circumballs(ctx)
+        *balls, exact_centre = _circumballs(ctx)
+        ctx.cache["circumballs"] = tuple(balls)
+        ctx.cache["circumballs_exact_centre"] = exact_centre
     return ctx.cache["circumballs"]
 
 
-def _circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _circumballs(
+    ctx: CheckContext,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Float circumballs with a proven error bound.
+
+    Inputs: the edge vectors e_i = p_i - p_0 of each cell, computed exactly and rounded once
+    (relative error u = 2^-53 per coordinate), and A = fl(p_0). The centre is p_0 + o with
+    o = N / (2 det): in 2D N = (v_y |u|^2 - u_y |v|^2, u_x |v|^2 - v_x |u|^2), det = u x v; in
+    3D N = |u|^2 (v x w) + |v|^2 (w x u) + |w|^2 (u x v), det = u . (v x w).
+
+    1. N and det are sums of monomials in the rounded inputs. Every monomial of N passes
+       through at most 12 roundings (4 of its inputs, then in 3D a square, two additions for
+       |u|^2, a product and a subtraction for the cross product, the product with |u|^2 and two
+       additions), of det at most 8; so |N - N*| <= g_12 sum |monomials| and
+       |det - det*| <= g_8 sum |monomials| (g_k = k u / (1 - k u)), where * marks the value at
+       the exact inputs. ``Nabs`` and ``dabs`` evaluate those sums of absolute values in
+       floats; GAMMA = 32 u exceeds g_12 times the underestimate of a float sum (R3 of
+       :mod:`harness.checks._filters`), so eN = GAMMA Nabs and eD = GAMMA dabs are bounds.
+    2. With |det| > eD: N/det - N*/det* = (N - N*)/det* + N (det* - det)/(det det*), so
+       |o - o*| <= (eN + 2 |o| eD) / (2 (|det| - eD)) + 2 u |o| per coordinate (the last term
+       for the rounding of the division): ``err``. Cells with |det| <= 4 eD (nearly flat)
+       take the exact route below.
+    3. centre = fl(A + o), radius = fl(|o|). |centre - c*| <= |err| + u (|A| + |centre|)
+       (the roundings of p_0 and of the sum), and |radius - |o|| <= 3 u radius (d <= 3
+       squares, d - 1 additions, a square root). A point q of the exact closed ball has
+       |q - c*| <= R* = |o*| <= radius + |err| + 3 u radius, hence
+       |q - centre| <= radius + rerr with rerr = 2 |err| + 3 u radius + u (|A| + |centre|),
+       which also bounds |R* - radius|.
+
+    Exact route: the centre c* in Fractions, ``centre`` = its correct rounding
+    (|centre - c*| <= u |centre|), radius = sqrt(fl(R*^2)) within 2 u R*; then
+    rerr = 4 u radius + 2 u |centre|. A ball too large for floats gets radius inf.
+    """
     d, c, P = ctx.dim, ctx.cells, ctx.M.ints
     m = len(c)
     A = _exact_floats(ctx, P[c[:, 0]])
@@ -105,7 +142,9 @@ def _circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     flat = np.zeros(m, dtype=bool)
     centre[ok] = A[ok] + o[ok]
     radius[ok] = np.linalg.norm(o[ok], axis=1)
-    rerr[ok] = np.linalg.norm(err[ok], axis=1) + 2 * U * radius[ok]
+    with np.errstate(over="ignore"):
+        rerr[ok] = (2 * np.linalg.norm(err[ok], axis=1) + 3 * U * radius[ok]
+                    + U * (np.linalg.norm(A[ok], axis=1) + np.linalg.norm(centre[ok], axis=1)))
     cc = exact.circumcenter2d if d == 2 else exact.circumcenter3d
     for k in np.nonzero(~ok)[0]:
         pts = [ctx.M.fraction(int(i)) for i in c[k]]
@@ -121,18 +160,25 @@ def _circumballs(ctx: CheckContext) -> tuple[np.ndarray, np.ndarray, np.ndarray,
             # candidate (an infinite query radius), each then decided exactly.
             centre[k] = [float(t) for t in pts[0]]
             radius[k] = np.inf
-        rerr[k] = 4 * U * radius[k]
-    return centre, radius, rerr, flat
+        rerr[k] = 4 * U * radius[k] + 2 * U * float(np.linalg.norm(centre[k]))
+    return centre, radius, rerr, flat, ~ok & ~flat
 
 
 def _query_radius(centre: np.ndarray, radius: np.ndarray, rerr: np.ndarray, approx: np.ndarray,
                   dim: int) -> np.ndarray:
-    """A radius around the float centre that provably contains every point (as rounded) of
-    the exact closed circumball: radius + its error bound, widened by 1e-12 relative to the
-    coordinates' magnitude, which covers the rounding of the centre, of the vertices and of
-    the distance computation (each a few units of 2^-53)."""
-    scale = np.abs(centre).max(axis=1) + float(np.abs(approx).max())
-    return (radius + rerr) * (1 + 1e-12) + 1e-12 * scale * np.sqrt(dim)
+    """A radius around each float centre that provably holds the rounded position of every
+    vertex of the exact closed circumball.
+
+    A vertex q of the ball is within ``radius + rerr`` of the centre (:func:`_circumballs`);
+    its rounded position Q = fl(q) (``approx`` are the correct roundings) is within
+    u |Q| <= u max |Q| of q. cKDTree compares float evaluations of the distance (differences,
+    d <= 3 squares, d - 1 additions; the same for its node bounds) with the query radius,
+    which err by a relative (d + 2) u at most; the factor 1 + 32 u covers them and the
+    rounding of this very sum (R3 of :mod:`harness.checks._filters`)."""
+    del dim  # the bound holds for d <= 3
+    maxnorm = float(np.linalg.norm(approx, axis=1).max()) if len(approx) else 0.0
+    with np.errstate(over="ignore", invalid="ignore"):
+        return (radius + rerr + U * maxnorm) * (1 + 32 * U) + TINY
 
 
 def _in_ball(ctx: CheckContext, cells: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -214,7 +260,7 @@ def check_delaunay(
         "cospherical_vertices": int(n_on), "violating_cells": int(n_bad),
         "violations_is_lower_bound": bool(stopped),
         "flat_cells": int(flat.sum()),
-        "cells_with_exact_centre": int(np.count_nonzero(rerr == 4 * U * radius) - flat.sum()),
+        "cells_with_exact_centre": int(ctx.cache["circumballs_exact_centre"].sum()),
     }
     problems = []
     witness: dict[str, Any] = {}
@@ -232,30 +278,36 @@ def check_delaunay(
                        f"({n_tests} exact tests)", metrics=metrics)
 
 
-def _constraint_facets(ctx: CheckContext) -> tuple[np.ndarray, str]:
-    """Topology facet ids that lie on constraints, and where the constraints came from.
+def _constraint_facets(ctx: CheckContext) -> tuple[np.ndarray, str, np.ndarray]:
+    """Topology facet ids that lie on constraints, where the constraints came from, and the
+    facets the engine labels as constraints (``mesh.edges`` / ``mesh.faces``) that are not.
 
-    With a PLC: the mesh facets lying exactly on input segments (2D) / facets (3D). Facets
-    the engine itself reports as constraints (``mesh.edges`` / ``mesh.faces``) are added:
-    an engine whose Steiner points are rounded off the input (TetGen) still constrains its
-    own reported subfacets, and these must not be required to be locally Delaunay.
+    With a PLC: the mesh facets lying exactly on input segments (2D) / facets (3D), decided
+    from the exact positions. The engine's labels are then only compared with them; a label
+    on a facet that does not lie on the input (e.g. a subfacet whose Steiner vertices an
+    engine rounded off the input's plane) is returned in the third array, not exempted.
+    Without a PLC the labels are the only constraints known and are used as such.
     """
     topo = ctx.topology
     ids: list[int] = []
     sources = []
+    given = ctx.mesh.edges if ctx.dim == 2 else ctx.mesh.faces
+    labelled = np.zeros(0, dtype=np.int64)
+    if given is not None and len(given):
+        rows = np.sort(np.asarray(given, dtype=np.int64).reshape(-1, ctx.dim), axis=1)
+        labelled = np.unique(topo.facet_ids(rows))
+        labelled = labelled[labelled >= 0]
     if ctx.plc is not None:
         if ctx.dim == 2:
             e = np.asarray(sorted(ctx.constraint_edges()), dtype=np.int64).reshape(-1, 2)
             ids += [int(k) for k in topo.facet_ids(e) if k >= 0]
         else:
             ids += [int(t) for info in ctx.facet_triangles().values() for t in info["triangles"]]
-        sources.append("plc")
-    given = ctx.mesh.edges if ctx.dim == 2 else ctx.mesh.faces
-    if given is not None and len(given):
-        rows = np.sort(np.asarray(given, dtype=np.int64).reshape(-1, ctx.dim), axis=1)
-        ids += [int(k) for k in topo.facet_ids(rows) if k >= 0]
+        cons = np.asarray(sorted(set(ids)), dtype=np.int64)
+        return cons, "plc", np.setdiff1d(labelled, cons)
+    if len(labelled):
         sources.append("mesh.edges" if ctx.dim == 2 else "mesh.faces")
-    return np.asarray(sorted(set(ids)), dtype=np.int64), "+".join(sources) or "none"
+    return labelled, "+".join(sources) or "none", np.zeros(0, dtype=np.int64)
 
 
 def check_constrained_delaunay(
@@ -265,7 +317,7 @@ def check_constrained_delaunay(
     name = "constrained_delaunay"
     try:
         ctx = get_context(mesh, plc, ctx)
-        cons, source = _constraint_facets(ctx)
+        cons, source, off_input = _constraint_facets(ctx)
     except (MeshFormatError, DomainError) as exc:
         return CheckResult(name, False, message=str(exc))
     if len(ctx.cells) == 0:
@@ -290,6 +342,7 @@ def check_constrained_delaunay(
     bad = np.nonzero((s > 0) & ~flat)[0]
     metrics = {"interior_facets_tested": len(inner), "constraint_facets": len(cons),
                "constraints_from": source, "violations": len(bad),
+               "labelled_constraints_not_on_input": len(off_input),
                "cocircular_pairs": int(((s == 0) & ~flat).sum()), "exact_tests": int(need.sum())}
     if len(bad):
         wit = []
@@ -297,6 +350,8 @@ def check_constrained_delaunay(
             w = _witness(ctx, int(c0[k]), int(opp[k]))
             w["facet"] = topo.facets[inner[k]].tolist()
             w["other_cell"] = int(c1[k])
+            if inner[k] in off_input:
+                w["engine_labels_it_a_constraint"] = True  # but it is not on the input
             wit.append(w)
         return CheckResult(name, False, message=f"{len(bad)} interior non-constraint facets are "
                            "not locally Delaunay", witness={"violations": wit}, metrics=metrics)

@@ -35,6 +35,7 @@ from scipy.spatial import cKDTree
 
 from ._context import CheckContext, MeshFormatError, get_context
 from ._domain import DomainError
+from ._filters import BoxIndex
 from .bulk import to_float, unit_vector
 from .result import CheckResult, not_applicable
 
@@ -75,18 +76,13 @@ def plc_features(ctx: CheckContext) -> Features:
     radius = [0.0] * n + [float(np.linalg.norm(V[u] - V[v])) / 2 for u, v in E]
     facet_data: list[dict[str, Any]] = []
     if ctx.dim == 3:
-        margin = 2.0**-40 * max(float(np.abs(V).max()), 1e-300)
+        index = BoxIndex(V)  # PLC vertices are exact floats: their own correct rounding
         for f in geom.facets:
             fv = V[f.verts]
-            lo, hi = fv.min(0) - margin, fv.max(0) + margin
             nrm = unit_vector(f.normal)
             o = V[f.origin]
-            near = np.all((V >= lo) & (V <= hi), axis=1) & (np.abs((V - o) @ nrm) <= 4 * margin)
-            cand = np.setdiff1d(np.nonzero(near)[0], f.verts)
             on = {int(v) for v in f.verts}
-            if len(cand):
-                inside = f.contains(geom.pts.ints[cand], 1, closed=True)
-                on |= {int(v) for v in cand[inside]}
+            on |= {int(v) for v in f.members(geom.pts.ints, V, index, V)}
             c = (fv.min(0) + fv.max(0)) / 2
             kind.append(2)
             ref.append(f.index)

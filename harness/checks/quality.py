@@ -175,8 +175,12 @@ def check_quality(
     if b.max_radius_edge is not None:
         rho = float(b.max_radius_edge)
         with np.errstate(divide="ignore", invalid="ignore"):
-            lo = (radius - rerr) / (lmin * (1 + 8 * U)) * (1 - 1e-12)
-            hi = (radius + rerr) / (lmin * (1 - 8 * U)) * (1 + 1e-12)
+            # R* is within rerr of radius (circumballs); the shortest edge, the float norm of
+            # correctly rounded edge vectors, is within 4 u of the exact one (rounding of the
+            # coordinates, d <= 3 squares, d - 1 additions, a square root); the quotient and
+            # the two bounds add a few roundings more, covered by the factors 1 -+ 8 u.
+            lo = (radius - rerr) / (lmin * (1 + 8 * U)) * (1 - 8 * U)
+            hi = (radius + rerr) / (lmin * (1 - 8 * U)) * (1 + 8 * U)
         sure_bad = (lo > rho) | flat | (lmin == 0)
         unsure = ~sure_bad & ~(hi <= rho)
         bad = sure_bad.copy()
