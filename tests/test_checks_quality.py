@@ -1,7 +1,7 @@
 """Tests of harness.checks.quality: measured ratios and angles of known cells, exact decisions
 at the bound (a cell exactly at ratio rho passes, one ulp of rho below fails), bad
 radius-edge ratios, oversized cells and small angles fail with the worst cell named, exempt
-cells reported by the mesher are counted apart."""
+cells reported by the mesher are counted and verified (see test_checks_excuses.py)."""
 
 from __future__ import annotations
 
@@ -92,14 +92,17 @@ def test_max_size_exact() -> None:
     assert not r.passed and r.metrics["size_violations"] == 8
 
 
-def test_exempt_cells_do_not_fail() -> None:
+def test_claimed_exemptions_are_counted_and_verified() -> None:
+    # a skinny triangle claimed exempt with nothing to justify it (no input): still a failure,
+    # with the claim named (the rules are tested in test_checks_excuses.py)
     V = np.array([[0.0, 0], [1, 0], [0.5, 2.0**-8]])
     m = Mesh(V, np.array([[0, 1, 2]]))
     assert not check_quality(m, bounds={"max_radius_edge": 2.0}).passed
     m.info["unimproved_cells"] = [0]
     r = check_quality(m, bounds={"max_radius_edge": 2.0})
-    assert r.passed
-    assert r.metrics["exempt_cells"] == 1 and r.metrics["radius_edge_violations_exempt"] == 1
+    assert not r.passed
+    assert r.metrics["exempt_cells"] == 1 and r.metrics["exemptions"]["unjustified"] == 1
+    assert r.witness["unjustified_exemptions"][0]["cell"] == 0
 
 
 def test_bounds_from_the_comparators() -> None:

@@ -11,9 +11,47 @@ Measures are floats (numpy), computed from the exact edge vectors rounded once. 
 - ``max_size``: decided exactly (cell determinant against the bound, integers).
 - ``min_angle``: the minimum angle (2D) / minimum dihedral angle (3D) in degrees, compared in
   floating point (cos of a degree value is irrational; this is a measure, not a predicate).
-Cells the mesher reports as justified by small input angles (``mesh.info`` key
-``"unimproved_cells"``, ``"exempt_cells"`` or ``"small_angle_cells"``: cell indices) are
-counted separately and do not fail the bounds.
+
+The rule this check enforces for exemptions (the one our meshers follow). Cells the engine
+claims exempt are not taken on trust; each excuse is verified from the input and the mesh
+alone (:mod:`harness.checks.excuses`), and an unjustified one is a violation with the cell
+and the reason as witness:
+
+* **small input angle.** A cell (triangle in 2D, tetrahedron in 3D) over the radius-edge
+  bound is excused "by a small input angle" only when two of its vertices u, w lie exactly
+  on input features A and B with u in A but not in B, w in B but not in A, A and B not
+  disjoint, and A and B meeting at an angle below the threshold theta (default 60 degrees:
+  the engine's ``small_angle`` option, read from ``mesh.info["small_angle"]`` when the
+  adapter records it). Features and their meeting angles:
+
+  - two input edges (2D: the segments; 3D: the segments and the facets' polygon edges, split
+    at the input vertices lying on them) sharing an input vertex z: the angle at z between
+    them;
+  - (3D) an input edge and a facet sharing an input vertex z, the edge not in the facet's
+    plane: the angle between the edge and the facet's plane;
+  - (3D) two facets sharing an input edge: the dihedral angle between the two facets along
+    it (a facet on both sides of the edge counts each side).
+
+  A vertex lies on a feature when its exact position does (input vertices on every edge and
+  facet through them, segment points on their edge and on every facet containing that edge,
+  facet points on their facet): collinearity, coplanarity and region membership are decided
+  exactly (:mod:`harness.checks._domain`); angles are compared with theta exactly
+  (:mod:`harness.checks._angles`).
+* **precision.** The engine could not represent the cell's refinement point in doubles.
+  Verified as: in every coordinate the cell's vertices span at most ``PRECISION_ULPS`` units
+  in the last place of the largest coordinate magnitude among them (so the doubles around
+  the cell are too few to place a new point apart from its vertices), decided exactly.
+* **budget.** The run stopped on its budget. Accepted only when the engine says
+  ``complete=False``; the check is then *incomplete*, not passed.
+* Size bounds (maximum area / volume) are never excused, whatever the reason. Any other
+  reason, or a small-angle claim without an input to verify it against, is unjustified.
+
+Cells are claimed exempt through ``mesh.info``: ``unrefined`` with ``unrefined_reason``
+(reason names ``small_input_angle``, ``precision``, ``budget``), ``small_angle_cells`` (small
+input angle), ``unimproved_cells`` / ``exempt_cells`` (no reason given: verified as a small
+input angle). A justified small-angle or precision excuse exempts the cell from the
+radius-edge bound and the angle bound; cells left by a budget make the result *incomplete*
+(``passed=False``, ``incomplete=True``), never passed.
 """
 
 from __future__ import annotations
@@ -29,11 +67,11 @@ from . import exact
 from ._context import CheckContext, MeshFormatError, get_context
 from .bulk import to_float
 from .delaunay import circumballs
+from .excuses import BUDGET, exemption_claims, verify_exemptions
 from .result import CheckResult, not_applicable
 
 NAME = "quality"
 U = 2.0**-53
-EXEMPT_KEYS = ("unimproved_cells", "exempt_cells", "small_angle_cells")
 RATIO_BINS = np.concatenate([np.linspace(0.0, 5.0, 51), [np.inf]])
 ANGLE_BINS = np.linspace(0.0, 180.0, 37)
 
@@ -129,8 +167,12 @@ def _exact_ratio_ok(ctx: CheckContext, k: int, rho: float) -> bool:
 
 def check_quality(
     mesh: Any, plc: Any = None, *, bounds: Bounds | dict | None = None,
-    ctx: CheckContext | None = None, max_witnesses: int = 5, **_: Any,
+    ctx: CheckContext | None = None, max_witnesses: int = 5, small_angle: float | None = None,
+    **_: Any,
 ) -> CheckResult:
+    """Quality against ``bounds``; exemptions the engine claims are verified (see
+    :mod:`harness.checks.excuses` for the rule). ``small_angle``: the threshold of the
+    small-angle excuse in degrees (default ``mesh.info["small_angle"]``, else 60)."""
     b = Bounds.coerce(bounds)
     try:
         ctx = get_context(mesh, plc, ctx)
@@ -150,12 +192,7 @@ def check_quality(
     angles = _angles2d(e) if d == 2 else _dihedral3d(e)
     amin, amax = angles.min(1), angles.max(1)
     size = to_float(ctx.dets, ctx.D**d) / math.factorial(d)
-    exempt = np.zeros(m, dtype=bool)
-    for key in EXEMPT_KEYS:
-        if key in mesh.info and mesh.info[key] is not None:
-            ids = np.asarray(mesh.info[key], dtype=np.int64).ravel()
-            ids = ids[(ids >= 0) & (ids < m)]
-            exempt[ids] = True
+    claims = exemption_claims(mesh.info or {}, m)
     aname = "angle" if d == 2 else "dihedral"
     metrics: dict[str, Any] = {
         "cells": m,
@@ -166,12 +203,10 @@ def check_quality(
         f"{aname}_histogram": _hist(angles.ravel(), ANGLE_BINS),
         "size": {"min": float(size.min()), "max": float(size.max()), "total": float(size.sum())},
         "edge_length": {"min": float(lmin.min()), "max": float(lmax.max())},
-        "exempt_cells": int(exempt.sum()),
+        "exempt_cells": len(claims),
     }
-    if exempt.any():
-        metrics["exempt_radius_edge_max"] = float(ratio[exempt].max())
-    problems: list[str] = []
-    witness: dict[str, Any] = {}
+    # which cells are over which bound (exactly for radius-edge and size)
+    bad_ratio = np.zeros(m, dtype=bool)
     if b.max_radius_edge is not None:
         rho = float(b.max_radius_edge)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -183,24 +218,52 @@ def check_quality(
             hi = (radius + rerr) / (lmin * (1 - 8 * U)) * (1 + 8 * U)
         sure_bad = (lo > rho) | flat | (lmin == 0)
         unsure = ~sure_bad & ~(hi <= rho)
-        bad = sure_bad.copy()
+        bad_ratio = sure_bad.copy()
         und = np.nonzero(unsure)[0]
         for k in und:
-            bad[k] = not _exact_ratio_ok(ctx, int(k), rho)
+            bad_ratio[k] = not _exact_ratio_ok(ctx, int(k), rho)
         metrics["radius_edge_exact_decisions"] = len(und)
-        viol = np.nonzero(bad & ~exempt)[0]
-        metrics["radius_edge_violations"] = len(viol)
-        metrics["radius_edge_violations_exempt"] = int((bad & exempt).sum())
-        if len(viol):
-            worst = viol[np.argsort(-ratio[viol])][:max_witnesses]
-            problems.append(f"{len(viol)} cells exceed radius-edge ratio {rho}")
-            witness["radius_edge"] = [{"cell": int(k), "vertices": c[k].tolist(),
-                                       "ratio": float(ratio[k])} for k in worst]
+    bad_size = np.zeros(m, dtype=bool)
     if b.max_size is not None:
         S = Fraction(float(b.max_size))
         lim = S.numerator * math.factorial(d) * ctx.D**d
-        big = np.asarray(ctx.dets * S.denominator > lim, dtype=bool)
-        viol = np.nonzero(big & ~exempt)[0]
+        bad_size = np.asarray(ctx.dets * S.denominator > lim, dtype=bool)
+    bad_angle = np.zeros(m, dtype=bool)
+    if b.min_angle is not None:
+        bad_angle = amin < float(b.min_angle)
+    # the engine's exemptions, verified (harness.checks.excuses): justified ones excuse the
+    # radius-edge and angle bounds, never the size bound
+    verdicts = verify_exemptions(ctx, claims, bad_ratio | bad_angle, bad_size, small_angle)
+    excused = np.zeros(m, dtype=bool)
+    budget = np.zeros(m, dtype=bool)
+    for v in verdicts:
+        if v.justified:
+            excused[v.cell] = True
+            budget[v.cell] = v.reason == BUDGET
+    unjustified = [v for v in verdicts if not v.justified]
+    by_reason: dict[str, dict[str, int]] = {}
+    for v in verdicts:
+        r = by_reason.setdefault(v.reason, {"justified": 0, "unjustified": 0})
+        r["justified" if v.justified else "unjustified"] += 1
+    metrics["exemptions"] = {"claimed": len(claims), "needed": len(verdicts),
+                             "justified": len(verdicts) - len(unjustified),
+                             "unjustified": len(unjustified), "by_reason": by_reason,
+                             "left_by_budget": int(budget.sum())}
+    if excused.any():
+        metrics["exempt_radius_edge_max"] = float(ratio[excused].max())
+    problems: list[str] = []
+    witness: dict[str, Any] = {}
+    if b.max_radius_edge is not None:
+        viol = np.nonzero(bad_ratio & ~excused)[0]
+        metrics["radius_edge_violations"] = len(viol)
+        metrics["radius_edge_violations_exempt"] = int((bad_ratio & excused).sum())
+        if len(viol):
+            worst = viol[np.argsort(-ratio[viol])][:max_witnesses]
+            problems.append(f"{len(viol)} cells exceed radius-edge ratio {b.max_radius_edge}")
+            witness["radius_edge"] = [{"cell": int(k), "vertices": c[k].tolist(),
+                                       "ratio": float(ratio[k])} for k in worst]
+    if b.max_size is not None:
+        viol = np.nonzero(bad_size)[0]
         metrics["size_violations"] = len(viol)
         if len(viol):
             worst = viol[np.argsort(-size[viol])][:max_witnesses]
@@ -208,13 +271,16 @@ def check_quality(
             witness["size"] = [{"cell": int(k), "vertices": c[k].tolist(), "size": float(size[k])}
                                for k in worst]
     if b.min_angle is not None:
-        viol = np.nonzero((amin < float(b.min_angle)) & ~exempt)[0]
+        viol = np.nonzero(bad_angle & ~excused)[0]
         metrics[f"min_{aname}_violations"] = len(viol)
         if len(viol):
             worst = viol[np.argsort(amin[viol])][:max_witnesses]
             problems.append(f"{len(viol)} cells have a {aname} angle below {b.min_angle} degrees")
             witness[f"min_{aname}"] = [{"cell": int(k), "vertices": c[k].tolist(),
                                         f"min_{aname}": float(amin[k])} for k in worst]
+    if unjustified:
+        problems.append(f"{len(unjustified)} exemptions claimed by the engine are not justified")
+        witness["unjustified_exemptions"] = [v.to_witness() for v in unjustified[:max_witnesses]]
     metrics["bounds"] = asdict(b)
     if problems:
         return CheckResult(NAME, False, message="; ".join(problems), witness=witness, metrics=metrics)
@@ -222,4 +288,13 @@ def check_quality(
            f"[{float(amin.min()):.3g}, {float(amax.max()):.3g}] degrees")
     if any(v is not None for v in asdict(b).values()):
         msg += "; within the requested bounds"
+    n_exc = int(excused.sum())
+    if n_exc:
+        msg += f" except {n_exc} cells with a verified excuse"
+    if budget.any():
+        metrics["incomplete"] = True
+        return CheckResult(NAME, False, message=f"incomplete: {int(budget.sum())} cells left "
+                           f"over a bound when the run stopped on its budget; {msg}",
+                           witness={"left_by_budget": np.nonzero(budget)[0][:max_witnesses].tolist()},
+                           metrics=metrics, incomplete=True)
     return CheckResult(NAME, True, message=msg, metrics=metrics)

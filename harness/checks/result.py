@@ -52,6 +52,10 @@ class CheckResult:
 
     ``passed`` is meaningful only when ``applicable``; a check that cannot run on this input
     (e.g. no PLC given) returns ``applicable=False, passed=True`` with the reason in ``message``.
+    ``incomplete`` marks a check that found nothing wrong but could not pass because the
+    engine stopped on its budget (e.g. cells left by the budget of a run that says
+    ``complete=False``): it is then not passed either (``passed=False``), and ``status`` is
+    ``"incomplete"`` (also in ``metrics["incomplete"]``).
     """
 
     name: str
@@ -60,6 +64,16 @@ class CheckResult:
     message: str = ""
     witness: object = None
     metrics: dict = field(default_factory=dict)
+    incomplete: bool = False
+
+    @property
+    def status(self) -> str:
+        """One of "pass", "fail", "incomplete", "n/a"."""
+        if not self.applicable:
+            return "n/a"
+        if self.passed:
+            return "pass"
+        return "incomplete" if self.incomplete else "fail"
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-serialisable dict (``json.dumps(r.to_json())`` always works)."""
@@ -67,6 +81,7 @@ class CheckResult:
             "name": self.name,
             "passed": bool(self.passed),
             "applicable": bool(self.applicable),
+            "status": self.status,
             "message": self.message,
             "witness": _jsonable(self.witness),
             "metrics": _jsonable(self.metrics),
@@ -77,7 +92,7 @@ class CheckResult:
 
     @property
     def failed(self) -> bool:
-        """True iff the check applied and did not pass."""
+        """True iff the check applied and did not pass (incomplete ones included)."""
         return self.applicable and not self.passed
 
 
