@@ -195,7 +195,7 @@ def test_3d_feature_pairs_of_a_thin_wedge() -> None:
     ctx = CheckContext(Mesh(V, np.zeros((0, 4), np.int64)), plc)
     feats = InputFeatures(ctx, 60.0)
     kinds = {}
-    for key, ev in feats.small.items():
+    for ev in feats.small.values():
         kinds.setdefault(ev["kind"], []).append(ev)
     # the two 10-degree wedge faces (triangles 0 and 1) at vertices 2 and 3
     assert len(kinds["edge-edge"]) == 2

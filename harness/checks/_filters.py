@@ -29,7 +29,7 @@ from math import isqrt
 
 import numpy as np
 
-__all__ = ["TINY", "U", "BoxIndex", "cross2_bound", "plane_candidates", "upper_sqrt"]
+__all__ = ["TINY", "BoxIndex", "U", "cross2_bound", "plane_candidates", "upper_sqrt"]
 
 U = 2.0**-53
 TINY = 2.0**-1060

@@ -22,6 +22,7 @@ from collections import defaultdict
 from functools import cmp_to_key
 
 import numpy as np
+
 from ._filters import BoxIndex, cross2_bound
 from .bulk import signs, to_float
 
