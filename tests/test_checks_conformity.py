@@ -142,3 +142,44 @@ def test_rounded_steiner_point_is_a_near_miss_not_a_gap() -> None:
     assert w["input_vertices"] == [0, 2]
     assert w["covered_up_to_rounding"]["max_relative_deviation"] < 1e-15
     assert r.metrics["input_edges_covered_only_up_to_rounding"] == 1
+
+
+def test_engine_labels_are_verified_not_trusted() -> None:
+    # 2D: subsegments with the input segment ids; the square's boundary (segments 0..3)
+    m, p = square_grid(2), square_plc()
+    # mesh vertices: (i, j) -> 3 i + j; boundary pieces of the bottom side, segment 0
+    m.edges = np.array([[0, 3], [3, 6]])
+    m.edge_markers = np.array([0, 0])
+    r = check_conformity(m, p)
+    assert r.passed and r.metrics["labels_checked"] == 2
+    m.edge_markers = np.array([0, 2])  # (3, 6) is not on segment 2 (the top side)
+    r = check_conformity(m, p)
+    assert not r.passed and r.witness["wrong_labels"]["edges"] == [
+        {"edge": [3, 6], "segment": 2, "why": "not on the segment"}]
+    m.edges, m.edge_markers = np.array([[0, 6]]), np.array([0])  # on the segment, not an edge
+    assert check_conformity(m, p).witness["wrong_labels"]["edges"][0]["why"] == "not a mesh edge"
+    # per-vertex labels: vertex 4 = (0.5, 0.5) is on no segment
+    m.edges = m.edge_markers = None
+    m.info["vertex_segment"] = [-1, -1, -1, 0, 1, -1, -1, -1, -1]
+    r = check_conformity(m, p)
+    assert [w["vertex"] for w in r.witness["wrong_labels"]["vertex_segment"]] == [4]
+
+
+def test_engine_face_labels_are_verified() -> None:
+    from harness.checks._context import CheckContext
+
+    m, p = cube_grid(1), cube_plc()
+    ctx = CheckContext(m, p)
+    ft = ctx.facet_triangles()
+    tris = np.concatenate([ctx.topology.facets[ft[k]["triangles"]] for k in sorted(ft)])
+    marks = np.concatenate([[k] * len(ft[k]["triangles"]) for k in sorted(ft)])
+    m.faces, m.face_markers = tris, marks
+    assert check_conformity(m, p).passed
+    m.face_markers = np.roll(marks, 2)  # every triangle named with another facet
+    r = check_conformity(m, p)
+    assert not r.passed and all(w["why"] == "not on the facet"
+                                for w in r.witness["wrong_labels"]["faces"])
+    m.face_markers = marks
+    m.info["vertex_facet"] = [0] * 8  # the cube's corners are not all on facet 0
+    r = check_conformity(m, p)
+    assert len(r.witness["wrong_labels"]["vertex_facet"]) == 4

@@ -147,3 +147,15 @@ def test_random_delaunay_3d_passes_and_moving_a_vertex_inside_fails(seed: int) -
     moved[v] = [float(x) for x in centre]
     r = check_delaunay(Mesh(moved, m.cells))
     assert not r.passed
+
+
+def test_engine_constraint_labels_off_the_input_are_not_trusted() -> None:
+    # the engine labels the non-Delaunay edge (0, 1) a constraint, but the input has no such
+    # segment: with the input, the label is not taken (it used to shield the edge)
+    bad = Mesh(KITE, orient_cells(KITE, [[0, 3, 1], [0, 1, 2]]))
+    plc = PLC(dim=2, vertices=KITE, segments=np.array([[0, 3], [3, 1], [1, 2], [2, 0]]))
+    bad.edges = np.array([[0, 1]])
+    r = check_constrained_delaunay(bad, plc)
+    assert not r.passed
+    assert r.metrics["labelled_constraints_not_on_input"] == 1
+    assert r.witness["violations"][0]["engine_labels_it_a_constraint"] is True
