@@ -82,10 +82,36 @@ def test_tetgen_poly_out_of_range_index_names_line(tmp_path: Path) -> None:
         hio.read(write(tmp_path, "box.poly", bad))
 
 
-def test_tetgen_poly_short_polygon_line(tmp_path: Path) -> None:
+def test_tetgen_poly_vertex_list_continues_on_following_lines(tmp_path: Path) -> None:
+    # TetGen reads a polygon's vertex list across lines until it has the declared count
+    split = POLY_3D.replace("4 9 10 11 12", "4 9 10\n  # a comment between\n11\n12")
+    plc = hio.read(write(tmp_path, "box.poly", split))
+    ref = hio.read(write(tmp_path, "ref.poly", POLY_3D))
+    assert plc.same_model(ref), plc.differences(ref)
+    assert plc.facets[1].polygons[1].tolist() == [8, 9, 10, 11]
+
+
+def test_tetgen_poly_short_polygon_takes_the_next_line_as_tetgen_does(tmp_path: Path) -> None:
+    # the short list "4 9 10 11" continues with the next line's first value, the facet hole
+    # line "1 2 2 1", whose "1" becomes the fourth corner (vertex 0): then the hole point is
+    # missing and the next facet line is read as the hole: TetGen's reading, and ours
     bad = POLY_3D.replace("4 9 10 11 12", "4 9 10 11")
-    with pytest.raises(ParseError, match=r":20: facet 1 polygon 1: expected at least 5 values"):
+    with pytest.raises(ParseError, match=r"box\.poly:\d+: "):
         hio.read(write(tmp_path, "box.poly", bad))
+    # a list that runs off the end of the file names the polygon
+    cut = POLY_3D[: POLY_3D.index("4 9 10 11 12")] + "4 9 10\n"
+    with pytest.raises(ParseError, match=r"facet 1 polygon 1: expected 4 corners, found 2"):
+        hio.read(write(tmp_path, "cut.poly", cut))
+
+
+def test_smesh_vertex_list_continues_and_the_marker_follows_the_last_vertex(
+        tmp_path: Path) -> None:
+    write(tmp_path, "t.node", "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n")
+    smesh = "0 3 0 0\n4 1\n3 0 1\n2 7\n3 0\n1 3 7\n3\n0 2 3\n3 1 2 3 8\n0\n0\n"
+    plc = hio.read(write(tmp_path, "t.smesh", smesh))
+    assert [f.polygons[0].tolist() for f in plc.facets] == [[0, 1, 2], [0, 1, 3], [0, 2, 3],
+                                                           [1, 2, 3]]
+    assert [f.marker for f in plc.facets] == [7, 7, 0, 8]  # the third's marker is absent: 0
 
 
 def test_tetgen_nonconsecutive_nodes(tmp_path: Path) -> None:

@@ -5,7 +5,7 @@ when present) on the exact output positions (segment vertices rebuilt from their
 definition vertex_segment_ab / vertex_segment_s). Properties, each a named function:
 
 * ``delaunay_violations``: no output vertex strictly inside any triangle's open circumcircle
-  (candidates by a float prefilter with a 10% radius margin, decisions exact);
+  (candidates in a box around the exact circumcentre, provably complete, decisions exact);
 * ``conformity_violations``: each input segment is the union of consecutive output edges
   through the vertices on it, every boundary edge of the triangle set lies on an input segment,
   every triangle is strictly counterclockwise;
@@ -17,16 +17,15 @@ Every checker is fed a broken mesh and must fail.
 
 from __future__ import annotations
 
-import glob
 import math
-import os
 from fractions import Fraction
+from pathlib import Path
 
 import incremesh
 import numpy as np
 import pytest
+from _corpus import corpus_files, require
 
-CORPUS = "/work/shared/corpus"
 Q = Fraction
 
 
@@ -59,17 +58,39 @@ def exact_positions(r: incremesh.Mesh2DResult, inp: np.ndarray) -> list[tuple[Fr
     return out
 
 
+def _upper_sqrt(x: Fraction) -> Fraction:
+    """A rational r >= sqrt(x) (x >= 0), by an integer square root: checked exactly."""
+    k = 128
+    r = Fraction(math.isqrt((x.numerator << (2 * k)) // x.denominator + 1) + 1, 1 << k)
+    assert r * r >= x
+    return r
+
+
 def delaunay_violations(pos: list, vf: np.ndarray, tris: np.ndarray) -> list[str]:
+    """Exact: for each triangle, the exact circumcentre c and a rational radius bound
+    R' >= R (checked exactly); a vertex strictly inside the circle lies in the box c -+ R', so
+    its correctly rounded coordinates lie in the correctly rounded box (rounding is monotone):
+    the float box test loses no candidate. ``vf`` (the engine's rounding) is not used for
+    the decision: the floats are those of the exact positions."""
+    del vf
+    fx = np.array([float(p[0]) for p in pos])
+    fy = np.array([float(p[1]) for p in pos])
     errs = []
     for k, (a, b, c) in enumerate(tris):
-        pa, pb, pc = vf[a], vf[b], vf[c]
+        pa, pb, pc = pos[a], pos[b], pos[c]
         d = 2 * ((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]))
-        bb, cc = np.dot(pb - pa, pb - pa), np.dot(pc - pa, pc - pa)
+        if d == 0:
+            errs.append(f"triangle {k} is degenerate")
+            continue
+        bb = (pb[0] - pa[0]) ** 2 + (pb[1] - pa[1]) ** 2
+        cc = (pc[0] - pa[0]) ** 2 + (pc[1] - pa[1]) ** 2
         ux = ((pc[1] - pa[1]) * bb - (pb[1] - pa[1]) * cc) / d
         uy = ((pb[0] - pa[0]) * cc - (pc[0] - pa[0]) * bb) / d
-        rad = math.hypot(ux, uy)
-        dist = np.hypot(vf[:, 0] - pa[0] - ux, vf[:, 1] - pa[1] - uy)
-        for i in np.nonzero(dist <= 1.1 * rad)[0]:
+        r = _upper_sqrt(ux * ux + uy * uy)
+        cx, cy = pa[0] + ux, pa[1] + uy
+        box = ((fx >= float(cx - r)) & (fx <= float(cx + r))
+               & (fy >= float(cy - r)) & (fy <= float(cy + r)))
+        for i in np.nonzero(box)[0]:
             if i in (a, b, c):
                 continue
             if _incircle(pos[a], pos[b], pos[c], pos[i]) > 0:
@@ -181,17 +202,22 @@ def check_all(r: incremesh.Mesh2DResult, v: np.ndarray, s: np.ndarray, b2: Fract
     return delaunay_violations(pos, vf, r.triangles) + conformity_violations(r, pos, s) + quality_violations(r, b2)
 
 
-POLYS = sorted(
-    p for p in glob.glob(os.path.join(CORPUS, "*.poly"))
-    if os.path.basename(p).startswith(("triangle__", "fem2d__", "jburkardt__"))
+# Real 2D inputs (Triangle's, fem2d's, Burkardt's: in the shared corpus, when present) at two
+# angles, and the repository's 2D families at the switch of their manifest row (-pq20.7).
+REAL_POLYS = corpus_files(["triangle__*.poly", "fem2d__*.poly", "jburkardt__*.poly"])
+FAMILY_POLYS = corpus_files(["fam2d_*.poly"], shared=False)
+CASES = require(
+    [(p, a) for p in REAL_POLYS for a in ("20.7deg", "30deg")] + [(p, "20.7deg") for p in FAMILY_POLYS],
+    "the 2D corpus meshes",
 )
+ANGLES = {"20.7deg": (None, Q(2)), "30deg": (30.0, Q(1))}
 
 
-@pytest.mark.parametrize("angle,b2", [(None, Q(2)), (30.0, Q(1))], ids=["20.7deg", "30deg"])
-@pytest.mark.parametrize("path", POLYS, ids=[os.path.basename(p) for p in POLYS])
-def test_corpus_mesh_is_exact_conforming_delaunay_with_quality(path: str, angle: float | None, b2: Fraction) -> None:
-    v, s, h = read_poly(path)
-    hull = os.path.basename(path) == "triangle__box.poly"  # Triangle's example is meant for -c
+@pytest.mark.parametrize("path,angle_id", CASES, ids=[f"{p.name}-{a}" for p, a in CASES])
+def test_corpus_mesh_is_exact_conforming_delaunay_with_quality(path: Path, angle_id: str) -> None:
+    angle, b2 = ANGLES[angle_id]
+    v, s, h = read_poly(str(path))
+    hull = path.name == "triangle__box.poly" or not len(s)  # Triangle's -c for these
     r = incremesh.mesh2d(v, s, holes=h if len(h) else None, min_angle=angle, max_steiner=200000, time_limit=30,
                          convex_hull=hull, self_check=True)
     assert r.complete, r.stop_reason
@@ -250,6 +276,27 @@ def test_checkers_fail_on_broken_meshes() -> None:
     assert conformity_violations(r2, exact_positions(r2, v), s) != []
     # 3. quality: a stricter bound than the one meshed for
     assert quality_violations(r, Q(1, 2)) != []
+
+
+def test_delaunay_checker_catches_a_near_miss_of_the_float_circle() -> None:
+    """Exact points at x ~ 2^52, where the doubles are one unit apart: the rounding of
+    c = (X + 1/2, 1/4) to (X, 1/4) moves the float circumcircle of abc off the exact one, and
+    the old prefilter (distance to the float centre within 1.1 float radii, on the rounded
+    points) dropped q, which is strictly inside the exact circle. The exact box finds it."""
+    X = Q(2**52)
+    pos = [(X, Q(0)), (X + 1, Q(0)), (X + Q(1, 2), Q(1, 4)), (X + Q(1, 2), Q(-9, 10))]
+    vf = np.array([[float(x) for x in p] for p in pos])
+    tris = np.array([[0, 1, 2]])
+    assert _incircle(*pos[:3], pos[3]) > 0  # inside, exactly
+    # the old prefilter, for the record
+    pa, pb, pc = vf[0], vf[1], vf[2]
+    d = 2 * ((pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]))
+    bb, cc = np.dot(pb - pa, pb - pa), np.dot(pc - pa, pc - pa)
+    ux = ((pc[1] - pa[1]) * bb - (pb[1] - pa[1]) * cc) / d
+    uy = ((pb[0] - pa[0]) * cc - (pc[0] - pa[0]) * bb) / d
+    dist = math.hypot(vf[3, 0] - pa[0] - ux, vf[3, 1] - pa[1] - uy)
+    assert dist > 1.1 * math.hypot(ux, uy)
+    assert delaunay_violations(pos, vf, tris) == ["vertex 3 strictly inside circumcircle of triangle 0"]
 
 
 def test_holes_and_regions() -> None:
@@ -364,9 +411,16 @@ def test_degenerate_families(angle: float | None, b2: Fraction) -> None:
         assert check_all(r, va, r.segments, b2) == []
 
 
-@pytest.mark.parametrize("path", [p for p in POLYS if p.endswith(("A.poly", "face.poly", "ring.poly"))])
-def test_offcenters_pass_the_same_exact_checks(path: str) -> None:
-    v, s, h = read_poly(path)
+OFFCENTER_POLYS = require(
+    [p for p in REAL_POLYS if p.name.endswith(("A.poly", "face.poly", "ring.poly"))]
+    + corpus_files(["fam2d_square_annulus.poly", "fam2d_ngon_annulus_16.poly"], shared=False),
+    "the off-centre meshes",
+)
+
+
+@pytest.mark.parametrize("path", OFFCENTER_POLYS, ids=[p.name for p in OFFCENTER_POLYS])
+def test_offcenters_pass_the_same_exact_checks(path: Path) -> None:
+    v, s, h = read_poly(str(path))
     r = incremesh.mesh2d(v, s, holes=h if len(h) else None, min_angle=30, offcenters=True, max_steiner=100000)
     assert r.complete
     assert check_all(r, v, r.segments, Q(1)) == []

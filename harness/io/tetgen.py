@@ -6,8 +6,11 @@ attributes and markers, segments with markers, holes, regional attributes with m
 A ``.poly``/``.smesh`` whose node count is 0 takes its vertices from the ``.node`` file of the
 same base name, as both programs do. Indices are 0- or 1-based, decided by the first vertex's
 index; vertex indices must be consecutive. Every record is one line (extra trailing values are
-ignored, as TetGen does); a short record, a bad number or an out-of-range index is a
-:class:`ParseError` naming the file and line.
+ignored, as TetGen does), except a facet polygon's vertex list (``.poly``) or a facet's
+(``.smesh``), which may continue on the following lines, as TetGen reads it: the list ends
+after its declared number of vertices, and a ``.smesh`` facet's boundary marker is the value
+after the last vertex on the same line (0 when absent). A short record, a bad number or an
+out-of-range index is a :class:`ParseError` naming the file and line.
 
 Also writes these formats (``write_poly``, ``write_smesh``, ``write_node``) for round trips and
 the mesh files ``.node/.ele/.face`` (TetGen) and ``.node/.ele/.poly`` (Triangle), atomically.
@@ -79,6 +82,27 @@ def _index(lines: Lines, tok: str, nodes: _Nodes, what: str) -> int:
         raise lines.error(f"{what}: vertex index {v} out of range "
                           f"[{nodes.base},{nodes.base + n - 1}]")
     return v - nodes.base
+
+
+def _vertex_list(lines: Lines, toks: list[str], nodes: _Nodes, what: str) -> tuple[np.ndarray, list[str]]:
+    """A vertex list ``n v1 ... vn`` starting at ``toks[0]``, continued on as many following
+    lines as it needs (TetGen's reading); returns the vertex ids (0-based) and the tokens
+    left on the line where the list ended."""
+    nc = lines.count(toks[0], f"{what} number of corners")
+    if nc == 0:
+        raise lines.error(f"{what}: a polygon needs at least 1 corner")
+    vals = toks[1:]
+    out: list[int] = []
+    while True:
+        take = vals[: nc - len(out)]
+        out += [_index(lines, t, nodes, what) for t in take]
+        vals = vals[len(take):]
+        if len(out) == nc:
+            return np.asarray(out, dtype=np.int64), vals
+        if lines.at_end():
+            raise lines.error(f"{what}: expected {nc} corners, found {len(out)} before the "
+                              "end of the file")
+        vals = lines.next(f"{what} (continued vertex list)")
 
 
 def _point(lines: Lines, toks: list[str], dim: int, what: str) -> list[float]:
@@ -165,12 +189,7 @@ def read_poly(path: str | Path) -> PLC:
         polys = []
         for p in range(npoly):
             pt = lines.next(f"facet {f} polygon {p}")
-            nc = lines.count(pt[0], f"facet {f} polygon {p} number of corners")
-            if nc == 0:
-                raise lines.error(f"facet {f} polygon {p}: a polygon needs at least 1 corner")
-            lines.need(pt, 1 + nc, f"facet {f} polygon {p}")
-            polys.append(np.asarray([_index(lines, pt[1 + k], nodes, f"facet {f} polygon {p}")
-                                     for k in range(nc)], dtype=np.int64))
+            polys.append(_vertex_list(lines, pt, nodes, f"facet {f} polygon {p}")[0])
         holes = np.empty((nhole, 3))
         for h in range(nhole):
             holes[h] = _point(lines, lines.next(f"facet {f} hole {h}"), 3, f"facet {f} hole {h}")
@@ -193,14 +212,8 @@ def read_smesh(path: str | Path) -> PLC:
     facets = []
     for f in range(nf):
         toks = lines.next(f"facet {f}")
-        nc = lines.count(toks[0], f"facet {f} number of corners")
-        if nc == 0:
-            raise lines.error(f"facet {f}: a facet needs at least 1 corner")
-        lines.need(toks, 1 + nc, f"facet {f}")
-        poly = np.asarray([_index(lines, toks[1 + k], nodes, f"facet {f}") for k in range(nc)],
-                          dtype=np.int64)
-        marker = lines.int(toks[1 + nc], f"facet {f} marker") if (fmark and len(toks) > 1 + nc) \
-            else 0
+        poly, rest = _vertex_list(lines, toks, nodes, f"facet {f}")
+        marker = lines.int(rest[0], f"facet {f} marker") if (fmark and rest) else 0
         facets.append(Facet(polygons=[poly], marker=marker))
     holes = _read_holes(lines, 3, optional=True)
     regions = _read_regions(lines, 3)
