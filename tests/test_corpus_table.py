@@ -6,8 +6,10 @@ reader options (``merge_duplicates``, ``merge_coplanar``), validation options (`
 ``split_nonplanar``, ``multi_region``) and ``slow`` (run only with RUN_SLOW=1: multi-MB files
 and surfaces whose exact validation takes more than a few seconds). ``expected`` is ``valid`` or
 ``error:<ExceptionName>``; the raised exception must be exactly that class (a subclass would
-not do: the table pins the specific diagnosis). Files come from /work/shared/corpus when it
-exists, else from corpus/real (the permissively licensed copies), else the row is skipped.
+not do: the table pins the specific diagnosis). Files come from the repository's corpus/real
+(the permissively licensed copies) and, as an optional extra where present, from
+``../shared/corpus`` relative to the project root; a row is a test case when its file is
+found, and the rows of the repository's own files must all be found (missing inputs fail).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from harness.validate import validate
 
 ROOT = Path(__file__).resolve().parent.parent
 MANIFEST = ROOT / "corpus" / "MANIFEST.tsv"
-SHARED = Path("/work/shared/corpus")
+SHARED = ROOT.parent / "shared" / "corpus"  # optional extra, not part of the repository
 REAL = ROOT / "corpus" / "real"
 RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
 READ_OPTS = {"merge_duplicates", "merge_coplanar"}
@@ -37,7 +39,7 @@ def rows() -> list[dict[str, str]]:
 
 
 def locate(name: str) -> Path | None:
-    for base in (SHARED, REAL):
+    for base in (REAL, SHARED):
         if (base / name).is_file():
             return base / name
     return None
@@ -67,12 +69,25 @@ def test_manifest_is_well_formed() -> None:
         seen.add(key)
 
 
-@pytest.mark.skipif(not SHARED.is_dir(), reason="shared corpus not present")
-def test_every_shared_file_has_a_row() -> None:
+def test_every_corpus_file_has_a_row() -> None:
+    """Every readable file of corpus/real (and of the shared corpus, where present) has a
+    row; with the shared corpus, every row names a file of one of the two."""
     listed = {r["file"] for r in rows()}
-    files = {p.name for p in SHARED.iterdir() if p.suffix.lower() in hio.READ_EXTENSIONS}
+    bases = [REAL] + ([SHARED] if SHARED.is_dir() else [])
+    files = {p.name for b in bases for p in b.iterdir() if p.suffix.lower() in hio.READ_EXTENSIONS}
+    assert files, "no corpus files found"
     assert files - listed == set()
-    assert listed - files == set()
+    if SHARED.is_dir():
+        assert listed - files == set()
+
+
+def test_repository_rows_are_all_found() -> None:
+    """The rows of files the repository ships are never left out for a missing file."""
+    present = {p.name for p in REAL.iterdir()}
+    ours = [r for r in rows() if r["file"] in present]
+    assert ours, "corpus/real has no rows"
+    assert all(locate(r["file"]) is not None for r in ours)
+    assert len(_params()) >= len(ours)
 
 
 def test_every_copied_file_is_attributed() -> None:
@@ -86,8 +101,12 @@ def test_every_copied_file_is_attributed() -> None:
 
 
 def _params() -> list:
+    """One case per row whose file is found (the repository's rows always are: see
+    test_repository_rows_are_all_found)."""
     out = []
     for r in rows():
+        if locate(r["file"]) is None:
+            continue  # a file of the optional shared corpus, absent here
         opts = {o for o in r["options"].split(",") if o}
         marks = [pytest.mark.skipif("slow" in opts and not RUN_SLOW, reason="slow: RUN_SLOW=1")]
         out.append(pytest.param(r, opts, marks=marks, id=f"{r['file']}[{r['options']}]"))
@@ -97,8 +116,7 @@ def _params() -> list:
 @pytest.mark.parametrize("row,opts", _params())
 def test_corpus_row(row: dict[str, str], opts: set[str]) -> None:
     path = locate(row["file"])
-    if path is None:
-        pytest.skip(f"{row['file']} not available")
+    assert path is not None, row["file"]
     got, dim, message = outcome(path, opts)
     assert got == row["expected"], f"{row['file']}: {got} ({message}); manifest: {row['reason']}"
     if got == "valid":

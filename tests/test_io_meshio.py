@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _corpus import locate, require
 
 import harness.io as hio
 
 meshio = pytest.importorskip("meshio")
-SHARED = Path("/work/shared/corpus")
 
 
 def test_meshio_off_rejects_polygons_by_exiting(tmp_path: Path) -> None:
@@ -38,12 +38,18 @@ def _same_surface(a: np.ndarray, ta: list, b: np.ndarray, tb: np.ndarray) -> boo
     return ka == kb
 
 
-@pytest.mark.parametrize("name", ["gmsh__lever.stl", "trimesh__octagonal_pocket.stl",
-                                  "trimesh__multibody.stl", "trimesh__soup.stl"])
-def test_our_stl_reader_agrees_with_meshio(name: str) -> None:
-    path = SHARED / name
-    if not path.exists():
-        pytest.skip("shared corpus not present")
+def _found(names: list[str]) -> list[Path]:
+    """The named corpus files that are present (the repository's copies always are)."""
+    return require([p for p in map(locate, names) if p is not None], ", ".join(names))
+
+
+STL = _found(["gmsh__lever.stl", "trimesh__octagonal_pocket.stl", "trimesh__multibody.stl",
+              "trimesh__soup.stl"])
+PLY_OFF = _found(["meshlab__non_manif_hole.ply", "wmdata__hour_glass.off"])
+
+
+@pytest.mark.parametrize("path", STL, ids=[p.name for p in STL])
+def test_our_stl_reader_agrees_with_meshio(path: Path) -> None:
     plc = hio.read(path)
     m = meshio.stl.read(str(path))
     tris = np.concatenate([c.data for c in m.cells if c.type == "triangle"])
@@ -51,12 +57,9 @@ def test_our_stl_reader_agrees_with_meshio(name: str) -> None:
                          np.asarray(m.points, dtype=np.float64), tris)
 
 
-@pytest.mark.parametrize("name", ["meshlab__non_manif_hole.ply", "wmdata__hour_glass.off"])
-def test_meshio_ply_matches_our_off_on_same_data(name: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize("path", PLY_OFF, ids=[p.name for p in PLY_OFF])
+def test_meshio_ply_matches_our_off_on_same_data(path: Path, tmp_path: Path) -> None:
     """PLY through meshio is bit-exact: write our PLC as binary PLY with meshio, read it back."""
-    path = SHARED / name
-    if not path.exists():
-        pytest.skip("shared corpus not present")
     plc = hio.read(path)
     tris = np.asarray([f.polygons[0] for f in plc.facets], dtype=np.int64)
     for binary in (False, True):

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _corpus import require
 
 import harness.io as hio
 from harness.errors import WriteError
@@ -145,10 +146,10 @@ def test_round_trip_detects_a_change(tmp_path: Path) -> None:
 
 
 def _real_small() -> list[Path]:
-    if not REAL.is_dir():
-        return []
-    return sorted(p for p in REAL.iterdir() if p.suffix.lower() in hio.READ_EXTENSIONS
-                  and p.stat().st_size < 60_000)
+    """The repository's small real inputs; none found is a failure, not a skip."""
+    files = sorted(p for p in REAL.iterdir() if p.suffix.lower() in hio.READ_EXTENSIONS
+                   and p.stat().st_size < 60_000) if REAL.is_dir() else []
+    return require(files, "the round trips of real files")
 
 
 @pytest.mark.parametrize("path", _real_small(), ids=lambda p: p.name)

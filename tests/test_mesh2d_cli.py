@@ -6,9 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _corpus import locate, require
 from incremesh.cli import main, parse_switches
 
-A_POLY = Path("/work/shared/corpus/triangle__A.poly")
+import harness.io as hio
+
+# Triangle's "A" when the shared corpus is there, else the repository's square annulus
+A_POLY = require([p for p in (locate("triangle__A.poly"), locate("fam2d_square_annulus.poly"))
+                  if p is not None], "the CLI test")[0]
 
 
 def test_parse_triangle_switches() -> None:
@@ -20,14 +25,14 @@ def test_parse_triangle_switches() -> None:
         parse_switches("-px")
 
 
-@pytest.mark.skipif(not A_POLY.exists(), reason="corpus not present")
 def test_cli_meshes_a_poly_and_writes_triangle_files(tmp_path: Path) -> None:
     out = tmp_path / "A1"
+    n_in = hio.read(A_POLY).n_vertices
     assert main([str(A_POLY), "-pq30Q", "-o", str(out)]) == 0
     node = (out.with_suffix(".node")).read_text().split("\n")
     ele = (out.with_suffix(".ele")).read_text().split("\n")
     nv, nt = int(node[0].split()[0]), int(ele[0].split()[0])
-    assert nv > 29 and nt > 29
+    assert nv > n_in and nt > n_in  # refined: more vertices and triangles than input vertices
     tris = np.array([[int(x) for x in ln.split()[1:4]] for ln in ele[1:1 + nt]])
     assert tris.min() == 1 and tris.max() <= nv
 
