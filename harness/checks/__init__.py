@@ -12,8 +12,10 @@ validity               orientation, adjacency, manifold closed boundary, exact m
 conformity             input edges = unions of mesh edges, facets = unions of triangles
 delaunay               no vertex strictly inside any open circumball (conforming)
 constrained_delaunay   every non-constraint interior facet locally Delaunay
-agreement              each facet's own triangulation = the 3D mesh's triangles on it
-quality                radius-edge, angles / dihedral angles, histograms, bounds
+agreement              each facet's own mesh = the 3D mesh's triangles on it, and those are
+                       an exact Delaunay triangulation of the vertices on the facet
+quality                radius-edge, angles / dihedral angles, histograms, bounds; the
+                       engine's claimed exemptions verified (rule in quality.py)
 lfs                    lfs (Definition 5.1) / lfs_0 per vertex, integral of lfs^-d
 termination            completed within budget; Theorem 5.2's hypotheses on the input
 =====================  ==========================================================

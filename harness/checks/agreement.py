@@ -107,7 +107,8 @@ def _boundary_chain(ctx: CheckContext, f: FacetGeom, members: np.ndarray,
     P = ctx.M.ints
     pm = ctx.plc_to_mesh
     out: dict[tuple[int, int], int] = defaultdict(int)
-    mem = [int(v) for v in members]
+    F = ctx.floats
+    index = BoxIndex(F[members])
     for (a, b), c in f.chain3d().items():
         ma, mb = int(pm[a]), int(pm[b])
         if ma < 0 or mb < 0:
@@ -116,7 +117,9 @@ def _boundary_chain(ctx: CheckContext, f: FacetGeom, members: np.ndarray,
         d = [int(x) - y for x, y in zip(P[mb], A)]
         L = sum(x * x for x in d)
         on = []
-        for v in mem:
+        # a point of the segment is in its box: no margin (monotone rounding, _filters)
+        box = index.query(np.minimum(F[ma], F[mb]), np.maximum(F[ma], F[mb]))
+        for v in members[box].tolist():
             w = [int(x) - y for x, y in zip(P[v], A)]
             if any(d[s] * w[t] != d[t] * w[s] for s in range(3) for t in range(s + 1, 3)):
                 continue
