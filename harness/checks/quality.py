@@ -38,7 +38,7 @@ and the reason as witness:
   exactly (:mod:`harness.checks._domain`); angles are compared with theta exactly
   (:mod:`harness.checks._angles`).
 * **precision.** The engine could not represent the cell's refinement point in doubles.
-  Verified as: in every coordinate the cell's vertices span at most ``PRECISION_ULPS`` units
+  Verified as: in every coordinate the cell's vertices span at most ``PRECISION_ULPS`` (16) units
   in the last place of the largest coordinate magnitude among them (so the doubles around
   the cell are too few to place a new point apart from its vertices), decided exactly.
 * **budget.** The run stopped on its budget. Accepted only when the engine says
