@@ -18,6 +18,7 @@ SUBCOMMANDS: dict[str, str] = {
     "check": "harness.check_cmd",
     "run": "harness.runner",
     "fuzz": "harness.fuzz",
+    "certify": "harness.certify",
 }
 
 

@@ -6,8 +6,10 @@ properties checked per target, and the findings written to ``--out``
 
 Targets (``harness fuzz --list``): ``delaunay3d``, ``delaunay2d``, ``in-plane`` (Delaunay
 triangulation of coplanar 3D points inside their plane), ``mesh2d`` (20.7 degrees),
-``mesh2d-q30`` (30 degrees), ``mesh3d``. A target whose library function is missing is
-skipped with a message.
+``mesh2d-q30`` (30 degrees), ``mesh3d`` (radius-edge 2). A target whose library function is
+missing is skipped with a message. Findings go to ``OUT/MANIFEST.tsv`` with the expected
+outcome ``mesh``; a row already listed there (e.g. corrected by hand to a known limitation)
+is kept as it is.
 
 How a campaign works. A Hypothesis test is built from the target's strategy and run
 programmatically (``max_examples = --examples``, ``hypothesis.seed(--seed)``, no example
@@ -36,9 +38,19 @@ parallel to the points' plane, and no point strictly inside a triangle's diametr
 Delaunay) and the exact area equal to the PSLG's domain area
 (:func:`harness.generators.families2d.pslg_domain_area`).
 
-Comparator targets (``cmp-triangle``, ``cmp-tetgen``; only when named) run another engine
-through :mod:`harness.compare` and judge it by the checks it promises, which exercises the
-checks on real meshes. Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``,
+The 3D mesher target ``mesh3d`` runs our mesher through its :mod:`harness.compare` adapter on
+the degenerate PLC strategies (:func:`harness.generators.strategies.plc3_inputs`: cospherical
+and coplanar sets, grids of cubes, slanted facets, one-ulp perturbations, thin slabs, small
+dihedral angles) with a budget of 0.4 x ``--timeout``; it is judged by
+:func:`mesh3d_problems`: the run completed, the exact structural checks and the 2D/3D
+agreement of each facet's own mesh (when the mesher reports one) pass, and the call did not
+overrun its budget (:func:`budget_problems`). ``cmp-tetgen3d`` is the same target with TetGen
+as the engine under test (judged by the checks TetGen promises), which proves the machinery
+on a real engine.
+
+Comparator targets (``cmp-triangle``, ``cmp-tetgen``, ``cmp-tetgen3d``; only when named) run
+another engine through :mod:`harness.compare` and judge it by the checks it promises, which
+exercises the checks on real meshes. Probe targets (``probe-abort``, ``probe-segfault``, ``probe-hang``,
 ``probe-raise``, ``probe-mixed``, ``probe-wrong``; only when named) misbehave on purpose on
 some inputs: they show, and the tests check, that the isolation turns each misbehaviour into
 a finding rather than the end of the campaign.
@@ -240,12 +252,18 @@ def call_delaunay(dim: int, vertices: np.ndarray) -> np.ndarray:
     return np.asarray(fn(np.ascontiguousarray(vertices, dtype=np.float64)), dtype=np.int64)
 
 
-def call_engine(engine: str, plc: PLC, radius_edge: float | None, budget: float) -> Any:
-    """Worker side: mesh ``plc`` with a :mod:`harness.compare` engine; returns its Mesh."""
+def call_engine(engine: str, plc: PLC, bounds: Any, budget: float) -> Any:
+    """Worker side: mesh ``plc`` with a :mod:`harness.compare` engine (the adapters
+    ``harness run`` uses); returns its Mesh. ``bounds`` is a
+    :class:`~harness.compare.base.Bounds` or just the radius-edge bound (a float or None)."""
     from harness.compare import get_engine
     from harness.compare.base import Bounds
 
-    return get_engine(engine).mesh(plc, Bounds(radius_edge=radius_edge), budget)
+    if not isinstance(bounds, Bounds):
+        bounds = Bounds(radius_edge=bounds)
+    mesh = get_engine(engine).mesh(plc, bounds, budget)
+    mesh.info = {**(mesh.info or {}), "budget_s": float(budget)}
+    return mesh
 
 
 FUZZ_MAX_STEINER = 200_000  # small fuzz inputs need far fewer; more means "does not terminate"
@@ -467,14 +485,15 @@ def _as_mesh(vertices: np.ndarray, cells: np.ndarray) -> Any:
 
 
 def _run_checks(plc: PLC, mesh: Any, *, with_plc: bool,
-                only: frozenset[str] | None = None) -> list[str]:
-    """:func:`harness.checks.run_all` restricted to the exact structural checks (and to
-    ``only``, the checks an engine promises); failures as messages."""
+                only: frozenset[str] | None = None,
+                keep: frozenset[str] = frozenset()) -> list[str]:
+    """:func:`harness.checks.run_all` restricted to the exact structural checks (plus
+    ``keep``, and only ``only``, the checks an engine promises); failures as messages."""
     try:
         from harness.checks import CHECKS, run_all
     except ImportError:
         return []
-    skip = {"quality", "lfs", "termination", "agreement"}
+    skip = {"quality", "lfs", "termination", "agreement"} - set(keep)
     if not with_plc:
         skip.add("conformity")
     if only is not None:
@@ -503,6 +522,36 @@ def mesh_problems(plc: PLC, mesh: Any, checks: frozenset[str] | None = None) -> 
         if area != want:
             out.append(f"mesh area {area} != domain area {want}")
     return out
+
+
+# A mesher that returns later than this multiple of the time it was given (plus a second of
+# slack for process noise) overran its budget: a finding even though it answered.
+BUDGET_OVERRUN_FACTOR = 1.5
+
+
+def budget_problems(mesh: Any) -> list[str]:
+    """The run took longer than the budget the mesher was given (``info["budget_s"]``, set
+    by :func:`call_engine`; ``info["time_s"]``, the adapter's own timing of the call)."""
+    info = getattr(mesh, "info", {}) or {}
+    budget, took = info.get("budget_s"), info.get("time_s")
+    if budget is None or took is None:
+        return []
+    if float(took) > BUDGET_OVERRUN_FACTOR * float(budget) + 1.0:
+        msg = f"budget overrun: the call took {float(took):.2f} s for a budget of "
+        return [msg + f"{float(budget):.2f} s"]
+    return []
+
+
+def mesh3d_problems(plc: PLC, mesh: Any, checks: frozenset[str] | None = None) -> list[str]:
+    """The 3D mesher targets' judgement: :func:`mesh_problems` (completion, then the exact
+    structural checks, with the 2D/3D agreement of each facet's own mesh when the mesher
+    reports one) and :func:`budget_problems`."""
+    out = budget_problems(mesh)
+    info = getattr(mesh, "info", {}) or {}
+    if info.get("complete") is False:
+        return out + mesh_problems(plc, mesh, checks)
+    return out + _run_checks(plc, mesh, with_plc=True, only=checks,
+                             keep=frozenset({"agreement"}))
 
 
 # --------------------------------------------------------------------------- targets
@@ -577,6 +626,12 @@ def _plc3_inputs() -> st.SearchStrategy[PLC]:
     return st.one_of(orthogonal_polyhedra(), prisms(), family_plcs(3))
 
 
+def _plc3_degenerate() -> st.SearchStrategy[PLC]:
+    from harness.generators.strategies import plc3_inputs
+
+    return plc3_inputs()
+
+
 def _engine_args(engine: str, radius_edge: float, plc: PLC, timeout: float
                  ) -> tuple[Any, ...]:
     return (engine, plc, radius_edge, 0.5 * timeout)
@@ -593,6 +648,27 @@ def _promised(engine: str) -> frozenset[str] | None:
 
 def _always() -> tuple[bool, str]:
     return True, ""
+
+
+def _mesher3d_args(engine: str, plc: PLC, timeout: float) -> tuple[Any, ...]:
+    return (engine, plc, 2.0, 0.4 * timeout)
+
+
+def _mesher3d_target(name: str, engine: str, comparator: bool = False) -> Target:
+    """A 3D mesher target: ``engine`` (a :mod:`harness.compare` adapter) on the degenerate
+    PLC strategies (:func:`harness.generators.strategies.plc3_inputs`), radius-edge 2, a
+    budget of 0.4 x ``--timeout`` (the worker is killed at ``--timeout``), judged by
+    :func:`mesh3d_problems` (a comparator only by the checks it promises). ``mesh3d`` runs
+    ours; ``cmp-tetgen3d`` is the same machinery with TetGen, so that it is proven to work
+    on a real engine before ours exists."""
+    checks = _promised(engine) if comparator else None
+    who = "incremesh 3D mesher" if engine == "incremesh3d" else f"comparator {engine}"
+    return Target(name, 3, _plc3_degenerate, f"{__name__}:call_engine",
+                  functools.partial(_mesher3d_args, engine),
+                  functools.partial(mesh3d_problems, checks=checks), _engine(engine),
+                  comparator=comparator, options="-pq2.0",
+                  description=f"{who} on degenerate 3D PLCs (cospherical, coplanar, cube "
+                              "grids, slanted, one-ulp, thin slabs, small dihedral angles)")
 
 
 def _targets() -> dict[str, Target]:
@@ -616,10 +692,8 @@ def _targets() -> dict[str, Target]:
                lambda plc, t: (plc, 1.0, 0.5 * t),
                mesh_problems, _lib("mesh2d"), options="-pq30",
                description="incremesh.mesh2d at 30 degrees (radius-edge 1): termination"),
-        Target("mesh3d", 3, _plc3_inputs, f"{me}:call_engine",
-               lambda plc, t: ("incremesh3d", plc, 2.0, 0.4 * t),
-               mesh_problems, _engine("incremesh3d"), options="-pq2.0",
-               description="incremesh 3D mesher on orthogonal polyhedra and 3D families"),
+        _mesher3d_target("mesh3d", "incremesh3d"),
+        _mesher3d_target("cmp-tetgen3d", "tetgen", comparator=True),
     ]
     for engine, dim, strat, re_bound in (("triangle", 2, _pslg_inputs, math.sqrt(2.0)),
                                          ("tetgen", 3, _plc3_inputs, 2.0)):
@@ -861,13 +935,34 @@ def write_finding(target: Target, kind: str, plc: PLC, outcome: Outcome, problem
     return rec
 
 
+def _manifest_rows(path: Path) -> dict[str, str]:
+    """The data rows of an existing manifest, by file name (empty if there is none)."""
+    try:
+        lines = path.read_text().splitlines()
+    except OSError:
+        return {}
+    rows = {}
+    for line in lines:
+        if not line.strip() or line.startswith(("#", "file\t")):
+            continue
+        rows[line.split("\t", 1)[0]] = line
+    return rows
+
+
 def write_regression_manifest(out: Path) -> None:
-    """``out/MANIFEST.tsv`` (file, dim, options, expected, reason) from every JSON record."""
+    """``out/MANIFEST.tsv`` (file, dim, options, expected, reason) from every JSON record.
+
+    A file the manifest already lists keeps its row as it is: a row whose expected outcome or
+    reason was corrected by hand (a known limitation, a ``slow`` tag) survives new findings."""
     rows = []
+    existing = _manifest_rows(Path(out) / "MANIFEST.tsv")
     for rec_path in sorted(Path(out).glob("fuzz_*.json")):
         try:
             rec = json.loads(rec_path.read_text())
         except (OSError, json.JSONDecodeError):
+            continue
+        if rec.get("input_file") in existing:
+            rows.append(existing[rec["input_file"]])
             continue
         dim = int(rec.get("dim", 3))
         reason = f"fuzz {rec['target']} {rec['kind']}: {rec['error'] or '; '.join(rec['problems'])}"

@@ -304,3 +304,77 @@ def test_default_targets_are_the_library_ones(tmp_path: Path,
     assert set(defaults) == {"delaunay3d", "delaunay2d", "in-plane", "mesh2d", "mesh2d-q30",
                              "mesh3d"}
     assert all(fuzz.TARGETS[n].func.startswith("harness.fuzz:call_") for n in defaults)
+
+
+# --------------------------------------------------------------------------- 3D meshers
+
+
+def test_mesh3d_and_cmp_tetgen3d_share_the_machinery() -> None:
+    ours, tg = fuzz.TARGETS["mesh3d"], fuzz.TARGETS["cmp-tetgen3d"]
+    assert ours.strategy is tg.strategy is fuzz._plc3_degenerate
+    assert ours.func == tg.func == "harness.fuzz:call_engine"
+    assert ours.args(PLC(dim=3, vertices=np.zeros((0, 3))), 10.0)[::2] == ("incremesh3d", 2.0)
+    assert tg.args(PLC(dim=3, vertices=np.zeros((0, 3))), 10.0)[::2] == ("tetgen", 2.0)
+    assert not ours.comparator and tg.comparator
+    from harness.compare import get_engine
+
+    assert ours.available() == get_engine("incremesh3d").available()
+
+
+def _tetgen_cube() -> tuple[PLC, object]:
+    from harness.generators import families3d
+
+    plc = families3d.unit_cube()
+    with fuzz.IsolatedCaller(60) as caller:
+        out = caller.call("harness.fuzz:call_engine", "tetgen", plc, 2.0, 30.0)
+    assert out.status == "ok", out.error
+    return plc, out.value
+
+
+def test_mesh3d_problems_judges_wrong_incomplete_and_overrunning_meshes() -> None:
+    import copy
+
+    plc, mesh = _tetgen_cube()
+    assert mesh.info["budget_s"] == 30.0
+    assert fuzz.mesh3d_problems(plc, mesh) == []
+    flipped = copy.deepcopy(mesh)
+    flipped.cells[0, [0, 1]] = flipped.cells[0, [1, 0]]
+    assert any(p.startswith("validity") for p in fuzz.mesh3d_problems(plc, flipped))
+    holed = copy.deepcopy(mesh)
+    holed.cells = holed.cells[1:]
+    assert fuzz.mesh3d_problems(plc, holed) != []
+    slow = copy.deepcopy(mesh)
+    slow.info["time_s"] = 46.5  # > 1.5 x 30 + 1
+    assert fuzz.mesh3d_problems(plc, slow)[0].startswith("budget overrun")
+    slow.info["time_s"] = 45.5
+    assert fuzz.mesh3d_problems(plc, slow) == []
+    partial = copy.deepcopy(mesh)
+    partial.info["complete"] = False
+    partial.info["stop_reason"] = "time_limit"
+    assert fuzz.mesh3d_problems(plc, partial)[0].startswith("incomplete: stopped on time_limit")
+
+
+def test_cmp_tetgen3d_campaign_runs_on_the_degenerate_strategies(tmp_path: Path) -> None:
+    """The mesh3d machinery, end to end, with TetGen as the engine under test."""
+    res = fuzz.run_campaign(fuzz.TARGETS["cmp-tetgen3d"], examples=6, seed=0, out=tmp_path,
+                            timeout=30, shrink=False, log=lambda _m: None)
+    assert res.status == "ran" and res.calls >= 1
+    for f in res.findings:  # TetGen's own findings, written with their manifest rows
+        assert (tmp_path / f.input_file).is_file() and f.target == "cmp-tetgen3d"
+        assert f.input_file in (tmp_path / "MANIFEST.tsv").read_text()
+
+
+def test_manifest_keeps_rows_edited_by_hand(tmp_path: Path) -> None:
+    rec = {"target": "t", "kind": "wrong", "error": "", "problems": ["p"],
+           "input_file": "fuzz_t_wrong_1.poly", "dim": 3, "options": "-pq2.0"}
+    (tmp_path / "fuzz_t_wrong_1.json").write_text(json.dumps(rec))
+    fuzz.write_regression_manifest(tmp_path)
+    rows = (tmp_path / "MANIFEST.tsv").read_text().splitlines()
+    assert rows[2] == "fuzz_t_wrong_1.poly\t3\t-pq2.0\tmesh\tfuzz t wrong: p"
+    edited = "fuzz_t_wrong_1.poly\t3\t-pq2.0 slow\tincomplete\tknown: a limitation"
+    (tmp_path / "MANIFEST.tsv").write_text("\n".join(rows[:2] + [edited]) + "\n")
+    (tmp_path / "fuzz_t_wrong_2.json").write_text(json.dumps(
+        {**rec, "input_file": "fuzz_t_wrong_2.poly"}))
+    fuzz.write_regression_manifest(tmp_path)
+    rows = (tmp_path / "MANIFEST.tsv").read_text().splitlines()
+    assert rows[2] == edited and rows[3].startswith("fuzz_t_wrong_2.poly\t3\t-pq2.0\tmesh")

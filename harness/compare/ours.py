@@ -201,6 +201,9 @@ class Ours3DEngine(Engine):
         kw: dict[str, Any] = {"time_limit": OWN_BUDGET_SHARE * float(budget)}
         if bounds.radius_edge is not None:
             kw["max_radius_edge"] = float(bounds.radius_edge)
+        rho2 = getattr(bounds, "facet_radius_edge", None)  # harness.certify's CertBounds
+        if rho2 is not None:
+            kw["max_facet_radius_edge"] = float(rho2)
         if bounds.max_size is not None:
             kw["max_volume"] = float(bounds.max_size)
         t0 = time.perf_counter()

@@ -8,8 +8,11 @@ computed exactly: coplanar adjacent squares merged into polygons, possibly with 
 the L-shape, stairs and square frame as members; prisms over 2D polygons with holes (a square
 plate with an n-gon hole approximating a circle: a mechanical part); exactly planar slanted
 facets (tetrahedron, octahedron, sheared box, ramp); small input angles and thin slivers
-(thin wedge prism, spike, sliver tetrahedron); and ``catalogue()``, the list written out to
-``corpus/families/`` by :mod:`harness.generators.writeout`.
+(thin wedge prism, spike, sliver tetrahedron); and the families with a feature of size eps = 2**-k
+(a narrow gap between two boxes, a thin slot, a short edge, a small step, a corner notch, a
+vertex near a facet, a needle: ``EPS_FAMILIES``, for ``harness certify``); exact affine images
+(``affine_image``: slanted copies of any family); and ``catalogue()``, the list written out
+to ``corpus/families/`` by :mod:`harness.generators.writeout`.
 
 Conventions (tested in ``tests/test_generators3d.py``): every coordinate is a dyadic rational
 that is a double exactly; a facet of a solid lists its outer loop counterclockwise seen from
@@ -22,10 +25,13 @@ z-coordinates are equal) or a vertical wall over one edge of the rounded polygon
 
 from __future__ import annotations
 
+import copy
 import functools
+import itertools
 import math
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
@@ -34,6 +40,7 @@ from harness.generators.families2d import (
     DEFAULT_BITS,
     FamilyCase,
     Number,
+    Point2,
     exact_float,
     ngon,
     rectangle_loop,
@@ -358,10 +365,16 @@ def critical_configurations(cells: Iterable[Cell]) -> list[tuple[str, Cell]]:
 
 def orthogonal_polyhedron(cells: Iterable[Cell], spacing: Number = 1,
                           origin: tuple[Number, Number, Number] = (0, 0, 0),
-                          name: str = "orthogonal", require_manifold: bool = False) -> PLC:
+                          name: str = "orthogonal", require_manifold: bool = False,
+                          grid: Sequence[Sequence[Number]] | None = None) -> PLC:
     """The union of the grid cubes ``cells`` (cube (i,j,k) = origin + spacing [i,i+1]x...) as a
     PLC whose facets are the maximal edge-connected sets of coplanar boundary squares with
     the same outward normal, each a polygon with holes.
+
+    ``grid`` (three increasing lists of coordinates, one per axis) makes the grid rectilinear
+    instead: cell (i, j, k) is [grid[0][i], grid[0][i+1]] x [grid[1][j], grid[1][j+1]] x ...,
+    which is how the families with a feature of size eps next to features of size 1 are
+    built; ``spacing`` and ``origin`` are then ignored.
 
     Loop vertices that are a corner of no loop (interior points of a straight run) are
     dropped, except where another facet has a corner: so two facets meeting along a line
@@ -376,8 +389,7 @@ def orthogonal_polyhedron(cells: Iterable[Cell], spacing: Number = 1,
         if bad:
             raise PinchError(f"orthogonal_polyhedron {name}: non-manifold {bad[0][0]} "
                              f"in the 2x2x2 block at {bad[0][1]} ({len(bad)} in all)")
-    h = Fraction(spacing)
-    org = _f3(*origin)
+    axes = _grid_axes(cs, spacing, origin, grid, name)
     planes: dict[tuple[int, int, int], set[tuple[int, int]]] = defaultdict(set)
     for c in cs:
         for axis in range(3):
@@ -394,7 +406,7 @@ def orthogonal_polyhedron(cells: Iterable[Cell], spacing: Number = 1,
         p[axis] = Fraction(level)
         p[(axis + 1) % 3] = uv[0]
         p[(axis + 2) % 3] = uv[1]
-        return (org[0] + h * p[0], org[1] + h * p[1], org[2] + h * p[2])
+        return (axes[0](p[0]), axes[1](p[1]), axes[2](p[2]))
 
     raw: list[tuple[list[list[Point3]], list[Point3]]] = []  # (loops, hole points)
     for key in sorted(planes):
@@ -429,6 +441,41 @@ def orthogonal_polyhedron(cells: Iterable[Cell], spacing: Number = 1,
     for loops, holes in raw:
         builder.facet([[p for p in lp if p in corners] for lp in loops], holes=holes)
     return builder.build(name)
+
+
+def _grid_axes(cells: set[Cell], spacing: Number, origin: tuple[Number, Number, Number],
+               grid: Sequence[Sequence[Number]] | None, name: str
+               ) -> list[Callable[[Fraction], Fraction]]:
+    """Per axis, the map from a grid index (an integer, or a half-integer for a hole point in
+    the middle of a cell) to its coordinate: uniform (origin + spacing * t) or rectilinear."""
+    if grid is None:
+        h = Fraction(spacing)
+        org = _f3(*origin)
+        return [lambda t, o=org[a]: o + h * t for a in range(3)]
+    if len(grid) != 3:
+        raise ValueError(f"orthogonal_polyhedron {name}: grid needs 3 coordinate lists")
+    out = []
+    for a in range(3):
+        g = [Fraction(x) for x in grid[a]]
+        if any(g[i] >= g[i + 1] for i in range(len(g) - 1)):
+            raise ValueError(f"orthogonal_polyhedron {name}: grid[{a}] is not increasing")
+        lo, hi = min(c[a] for c in cells), max(c[a] for c in cells)
+        if lo < 0 or hi + 1 >= len(g):
+            raise ValueError(f"orthogonal_polyhedron {name}: cells span index {lo}..{hi + 1} "
+                             f"on axis {a}, grid[{a}] has {len(g)} coordinates")
+
+        def coord(t: Fraction, g: list[Fraction] = g) -> Fraction:
+            i = math.floor(t)
+            return g[i] if t == i else (g[i] + g[i + 1]) / 2
+        out.append(coord)
+    return out
+
+
+def rectilinear_volume(cells: Iterable[Cell], grid: Sequence[Sequence[Number]]) -> Fraction:
+    """The exact volume of the union of rectilinear grid cells (see ``orthogonal_polyhedron``)."""
+    g = [[Fraction(x) for x in ax] for ax in grid]
+    return sum(((g[0][i + 1] - g[0][i]) * (g[1][j + 1] - g[1][j]) * (g[2][k + 1] - g[2][k])
+                for i, j, k in set(cells)), Fraction(0))
 
 
 def _cross_nonzero(a: Sequence[Fraction], b: Sequence[Fraction]) -> bool:
@@ -608,6 +655,205 @@ def sliver(height: Number = Fraction(1, 1024)) -> PLC:
     return _polyhedron("sliver", p, faces)
 
 
+# --------------------------------------------------------------------------- affine images
+
+
+def det3_int(m: Sequence[Sequence[int]]) -> int:
+    """The determinant of an integer 3x3 matrix, exactly."""
+    return (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+
+
+def affine_image(plc: PLC, matrix: Sequence[Sequence[int]], scale: Number = 1,
+                 shift: Sequence[Number] = (0, 0, 0), name: str | None = None) -> PLC:
+    """The image of ``plc`` under x -> scale * matrix x + shift, computed exactly.
+
+    ``matrix`` is an integer matrix with positive determinant, so facets stay exactly planar
+    (an affine image of a plane is a plane), incidences are kept and outward orientations stay
+    outward; volumes are multiplied by ``det(matrix) * scale**3``. Every image coordinate must
+    be a double exactly (:class:`NotDyadicError` otherwise), which holds for dyadic inputs,
+    integer matrices and dyadic ``scale`` and ``shift`` of moderate size."""
+    m = [[int(v) for v in row] for row in matrix]
+    if det3_int(m) <= 0:
+        raise ValueError(f"affine_image: det {det3_int(m)} of {m} is not positive")
+    sc = Fraction(scale)
+    sh = [Fraction(v) for v in shift]
+
+    def image(p: Sequence[float], what: str) -> tuple[float, float, float]:
+        q = [Fraction(float(c)) for c in p]
+        return tuple(exact_float(sc * sum(m[i][j] * q[j] for j in range(3)) + sh[i], what)
+                     for i in range(3))  # type: ignore[return-value]
+
+    out = copy.deepcopy(plc)
+    out.vertices = np.array([image(v, "vertex") for v in plc.vertices],
+                            dtype=np.float64).reshape(-1, 3)
+    for f in out.facets:
+        f.holes = np.array([image(h, "facet hole") for h in np.asarray(f.holes).reshape(-1, 3)],
+                           dtype=np.float64).reshape(-1, 3)
+    if plc.holes is not None:
+        out.holes = np.array([image(h, "volume hole") for h in np.asarray(plc.holes).reshape(-1, 3)],
+                             dtype=np.float64).reshape(-1, 3)
+    for r in out.regions:
+        r.point = np.array(image(r.point, "region point"), dtype=np.float64)
+    out.name = name or f"{plc.name}_affine"
+    return out
+
+
+# --------------------------------------------------------------------------- features of size eps
+
+# The families with one feature of size eps = 2**-k next to features of size 1, for the
+# certification of Theorem 5.2 / Corollary 5.3 (``harness certify``): the measured constant
+# max lfs / lfs_0 should stay bounded as eps shrinks for a pointwise optimal mesher. Each
+# small feature is *local*: it meets the rest of the input along a segment or at a point, never
+# over an area, so a mesh graded to lfs has O(1/eps) vertices (along a segment) or
+# O(log 1/eps) (at a point) and k = 10 stays meshable; two parallel facets eps apart over an
+# area would need ~eps^-2 vertices.
+
+EPS_KS = tuple(range(1, 11))
+
+
+def eps_of(k: int) -> Fraction:
+    """eps = 2**-k, exactly."""
+    if not 0 <= k <= 40:
+        raise ValueError(f"eps family: k = {k} outside 0..40")
+    return Fraction(1, 1 << k)
+
+
+def gap_boxes(k: int = 4) -> PLC:
+    """Two unit cubes A = [0,1]^3 and B = [1+eps, 2+eps] x [1,2] x [0,1], eps = 2**-k: a
+    narrow gap of width eps between the parallel edges {x = 1, y = 1} of A and
+    {x = 1 + eps, y = 1} of B (the distance between the boxes is exactly eps, attained along
+    that segment only); the faces y = 1, z = 0 and z = 1 of A and B are coplanar."""
+    e = eps_of(k)
+    b = PLCBuilder()
+    _box_facets(b, _f3(0, 0, 0), _f3(1, 1, 1))
+    _box_facets(b, _f3(1 + e, 1, 0), _f3(2 + e, 2, 1))
+    return b.build(f"gap_boxes_{k}")
+
+
+def thin_slot_depth(k: int) -> Fraction:
+    return min(Fraction(1, 2), 4 * eps_of(k))
+
+
+def thin_slot_grid(k: int) -> tuple[list[Fraction], list[Fraction], list[Fraction]]:
+    e, d, h = eps_of(k), thin_slot_depth(k), Fraction(1, 2)
+    return ([Fraction(0), h - e / 2, h + e / 2, Fraction(1)],
+            [Fraction(0), Fraction(1, 4), Fraction(3, 4), Fraction(1)],
+            [Fraction(0), 1 - d, Fraction(1)])
+
+
+def thin_slot(k: int = 4) -> PLC:
+    """The unit cube with a slot of width eps = 2**-k, length 1/2 and depth min(1/2, 4 eps)
+    cut into its top face: the box [1/2 - eps/2, 1/2 + eps/2] x [1/4, 3/4] x [1 - d, 1]
+    removed (two walls eps apart, six reflex edges)."""
+    cells = [c for c in itertools.product(range(3), range(3), range(2)) if c != (1, 1, 1)]
+    return orthogonal_polyhedron(cells, grid=thin_slot_grid(k), name=f"thin_slot_{k}")
+
+
+def short_edge_loop(k: int) -> list[Point2]:
+    e = eps_of(k)
+    one, zero = Fraction(1), Fraction(0)
+    return [(zero, zero), (one, zero), (one, one - e), (one - e, one), (zero, one)]
+
+
+def short_edge(k: int = 4) -> PLC:
+    """The unit cube with its vertical edge at x = y = 1 chamfered: the prism over the
+    pentagon (0,0), (1,0), (1,1-eps), (1-eps,1), (0,1), eps = 2**-k. Its short edges
+    (1, 1-eps, z)-(1-eps, 1, z) have length eps sqrt 2; the chamfer facet is a rectangle
+    eps sqrt 2 by 1. Angles 90 and 135 degrees (inside Theorem 5.2)."""
+    return prism(short_edge_loop(k), name=f"short_edge_{k}")
+
+
+def small_step_grid(k: int) -> tuple[list[Fraction], list[Fraction], list[Fraction]]:
+    return ([Fraction(0), Fraction(1, 2), Fraction(1)], [Fraction(0), Fraction(1)],
+            [Fraction(0), Fraction(1), 1 + eps_of(k)])
+
+
+SMALL_STEP_CELLS: tuple[Cell, ...] = ((0, 0, 0), (1, 0, 0), (1, 0, 1))
+
+
+def small_step(k: int = 4) -> PLC:
+    """The unit cube with the half x >= 1/2 of its top face raised by eps = 2**-k: a step of
+    height eps (a facet eps by 1 at x = 1/2) across the top, one reflex edge beside it."""
+    return orthogonal_polyhedron(SMALL_STEP_CELLS, grid=small_step_grid(k),
+                                 name=f"small_step_{k}")
+
+
+def corner_notch_grid(k: int) -> tuple[list[Fraction], list[Fraction], list[Fraction]]:
+    g = [Fraction(0), 1 - eps_of(k), Fraction(1)]
+    return (g, list(g), list(g))
+
+
+def corner_notch(k: int = 4) -> PLC:
+    """The unit cube minus the cube [1-eps, 1]^3, eps = 2**-k: nine edges of length eps and a
+    reflex vertex at a corner (a small feature meeting the rest at a point)."""
+    cells = [c for c in itertools.product(range(2), repeat=3) if c != (1, 1, 1)]
+    return orthogonal_polyhedron(cells, grid=corner_notch_grid(k), name=f"corner_notch_{k}")
+
+
+def vertex_near_facet(k: int = 4) -> PLC:
+    """The unit cube with a free input vertex at (1/2, 1/2, 1 - eps), eps = 2**-k, below the
+    centre of its top facet: lfs at that vertex is exactly eps."""
+    b = PLCBuilder()
+    _box_facets(b, _f3(0, 0, 0), _f3(1, 1, 1))
+    b.vertex(_f3(Fraction(1, 2), Fraction(1, 2), 1 - eps_of(k)))
+    return b.build(f"vertex_near_facet_{k}")
+
+
+def needle(k: int = 4) -> PLC:
+    """:func:`spike` with a base of legs eps = 2**-k and length 1: face angles of about eps
+    radians at the apex, so the family lies *outside* Theorem 5.2's hypotheses (a contrast
+    to the others, which all satisfy them)."""
+    plc = spike(eps_of(k), 1)
+    plc.name = f"needle_{k}"
+    return plc
+
+
+@dataclass(frozen=True)
+class EpsFamily:
+    """A family with a feature of size eps = 2**-k: ``build(k)``, the exact volume
+    ``volume(k)`` and what the small feature is."""
+
+    name: str
+    build: Callable[[int], PLC]
+    volume: Callable[[int], Fraction]
+    feature: str
+    contact: str  # how the small feature meets the rest: "segment" or "point"
+
+
+EPS_FAMILIES: dict[str, EpsFamily] = {f.name: f for f in (
+    EpsFamily("gap_boxes", gap_boxes, lambda k: Fraction(2),
+              "gap of width eps between two boxes (parallel edges eps apart)", "segment"),
+    EpsFamily("thin_slot", thin_slot,
+              lambda k: 1 - eps_of(k) * Fraction(1, 2) * thin_slot_depth(k),
+              "slot of width eps, length 1/2, depth min(1/2, 4 eps)", "segment"),
+    EpsFamily("short_edge", short_edge, lambda k: 1 - eps_of(k) ** 2 / 2,
+              "chamfer: short edges of length eps sqrt 2, a facet eps sqrt 2 wide", "segment"),
+    EpsFamily("small_step", small_step, lambda k: 1 + eps_of(k) / 2,
+              "step of height eps across the top facet", "segment"),
+    EpsFamily("corner_notch", corner_notch, lambda k: 1 - eps_of(k) ** 3,
+              "corner notch: edges of length eps around a reflex vertex", "point"),
+    EpsFamily("vertex_near_facet", vertex_near_facet, lambda k: Fraction(1),
+              "free input vertex at distance eps below a facet", "point"),
+    EpsFamily("needle", needle, lambda k: eps_of(k) ** 2 / 6,
+              "needle tetrahedron, base legs eps (small angles: outside Theorem 5.2)", "segment"),
+)}
+
+
+def eps_cases(ks: Iterable[int] = EPS_KS, slow_ks: Iterable[int] = ()) -> list[FamilyCase]:
+    """The members (family, k) of the eps families as catalogue records; members with k in
+    ``slow_ks`` are tagged ``slow`` (``harness run`` leaves them out unless ``--slow``)."""
+    out = []
+    slow = set(slow_ks)
+    for fam in EPS_FAMILIES.values():
+        for k in ks:
+            out.append(FamilyCase(f"{fam.name}_{k}", 3, functools.partial(fam.build, k),
+                                  fam.volume(k), options="-pq2.0" + (" slow" if k in slow else ""),
+                                  reason=f"{fam.feature}, eps = 2^-{k}"))
+    return out
+
+
 # --------------------------------------------------------------------------- catalogue
 
 
@@ -680,4 +926,7 @@ def catalogue() -> list[FamilyCase]:
                                 reason=f"{k}^3 cubes sharing internal facets, one region each"))
     cases.append(FamilyCase("cube_grid_3", 3, functools.partial(cube_grid, 3, 3), F(27),
                             options=q, reason="3^3 unit cubes sharing internal facets"))
+    # two members of each eps family (all ten are in harness certify): k = 3, and k = 10,
+    # whose graded meshes are large enough to be tagged slow
+    cases += eps_cases((3, 10), slow_ks=(10,))
     return cases

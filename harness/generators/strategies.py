@@ -12,7 +12,13 @@ collinear, cocircular, coplanar and cospherical subsets) and shrinks towards sma
   the grid's bounding box, with collinear chains merged into longer segments and free vertices;
 * :func:`orthogonal_cells` / :func:`orthogonal_polyhedra`: unions of grid cubes, repaired to
   be well-composed (manifold boundary), as PLCs from :func:`families3d.orthogonal_polyhedron`;
-* :func:`family_plcs`: the deterministic catalogue members that are expected to mesh.
+* :func:`family_plcs`: the deterministic catalogue members that are expected to mesh;
+* 3D PLCs for the 3D mesher (:func:`plc3_inputs` draws from all of them): cospherical and
+  coplanar free-vertex sets in a box (:func:`cospherical_plcs`, :func:`coplanar_plcs`), grids
+  of cubes with internal facets (:func:`cube_grids`), slanted facets as exact affine images
+  of family solids (:func:`slanted_polyhedra`), one-ulp perturbations that keep the input
+  valid (:func:`ulp_perturbed_plcs`), thin slabs (:func:`thin_slabs`) and small dihedral
+  angles with exactly dyadic tangents (:func:`small_dihedral_wedges`).
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
+from hypothesis import assume
 from hypothesis import strategies as st
 
 from harness.generators import families2d, families3d, perturb
@@ -240,9 +247,10 @@ def orthogonal_polyhedra(draw: st.DrawFn, n: int = 3, max_cells: int = 10) -> PL
 
 
 def family_plcs(dim: int) -> st.SearchStrategy[PLC]:
-    """Catalogue members of dimension ``dim`` that are expected to mesh."""
+    """Catalogue members of dimension ``dim`` that are expected to mesh (not those tagged
+    slow, whose meshes are too large for a fuzzing budget)."""
     cat = families3d.catalogue() if dim == 3 else families2d.catalogue()
-    ok = [c for c in cat if c.expected == "mesh"]
+    ok = [c for c in cat if c.expected == "mesh" and "slow" not in c.options.split()]
     return st.sampled_from(ok).map(lambda c: c.build())
 
 
@@ -326,3 +334,209 @@ def prisms(draw: st.DrawFn) -> PLC:
     outer, holes, points = draw(holed_polygons())
     height = draw(st.sampled_from([Fraction(1, 8), Fraction(1, 2), Fraction(1), Fraction(3)]))
     return families3d.prism(outer, holes, points, 0, height, name="prism")
+
+
+# --------------------------------------------------------------------------- 3D PLCs for mesh3d
+#
+# Each strategy below draws a *valid* closed 3D PLC (harness.validate accepts it with
+# volume=True; multi-region grids with multi_region=True) with dyadic coordinates, and records
+# what it promises in ``plc.info``: ``volume`` (the exact enclosed volume, as a string of a
+# Fraction) and, where the strategy is about one property, the exact witness of it
+# (``sphere`` centre and squared radius; ``plane`` point and normal; ``tan_dihedral``; the
+# ``nudge`` applied). tests/test_strategies3d.py checks each promise exactly.
+
+
+def _with_info(plc: PLC, **info: object) -> PLC:
+    plc.info.update({k: (str(v) if isinstance(v, Fraction) else v) for k, v in info.items()})
+    return plc
+
+
+@st.composite
+def cospherical_plcs(draw: st.DrawFn) -> PLC:
+    """A box strictly containing 4..24 exactly cospherical free vertices (integer points of a
+    sphere, Pythagorean quadruples, scaled by 2**-shift and moved by an integer offset)."""
+    r2 = draw(st.sampled_from([9, 11, 17, 27]))
+    shift = draw(st.integers(2, 6))
+    sphere = families3d.pythagorean_quadruples(r2)
+    pts = draw(st.lists(st.sampled_from(sphere), min_size=4, max_size=24, unique=True))
+    off = draw(st.tuples(*[st.integers(-3, 3)] * 3))
+    s = Fraction(1, 1 << shift)
+    half = families3d.cospherical_half_side(r2, shift)
+    c = tuple(Fraction(o) * s for o in off)
+    b = families3d.PLCBuilder()
+    families3d._box_facets(b, tuple(ci - half for ci in c), tuple(ci + half for ci in c))
+    for p in pts:
+        b.vertex(tuple(c[i] + p[i] * s for i in range(3)))
+    plc = b.build(f"cospherical_{r2}_{len(pts)}")
+    return _with_info(plc, volume=(2 * half) ** 3, sphere_centre=[str(x) for x in c],
+                      sphere_r2=str(r2 * s * s), free_vertices=len(pts))
+
+
+@st.composite
+def coplanar_plcs(draw: st.DrawFn) -> PLC:
+    """A box strictly containing 4..20 exactly coplanar free vertices ``o + x u + y v`` (grid
+    and cocircular integer (x, y), an integer frame of :data:`ORTHOGONAL_FRAMES`), not all
+    collinear."""
+    u, v = draw(st.sampled_from(ORTHOGONAL_FRAMES))
+    ipts = draw(integer_point_sets(2, max_size=20, grid=4))
+    o = draw(st.tuples(*[st.integers(-4, 4)] * 3))
+    shift = draw(st.integers(0, 6))
+    pts = [tuple(o[k] + x * u[k] + y * v[k] for k in range(3)) for x, y in ipts]
+    big = max(abs(c) for p in pts for c in p) + 1
+    half = 1 << big.bit_length()  # a power of two strictly above every |coordinate|
+    s = Fraction(1, 1 << shift)
+    b = families3d.PLCBuilder()
+    families3d._box_facets(b, (-half * s,) * 3, (half * s,) * 3)
+    for p in pts:
+        b.vertex(tuple(c * s for c in p))
+    n = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+    plc = b.build("coplanar_points")
+    return _with_info(plc, volume=(2 * half * s) ** 3, plane_point=[str(c * s) for c in o],
+                      plane_normal=list(n), free_vertices=len(pts))
+
+
+@st.composite
+def cube_grids(draw: st.DrawFn) -> PLC:
+    """A k x k x k grid of cubes (k = 1..3) with its internal facets and one region per cube,
+    of side ``size`` (dyadic, a multiple of 3 for k = 3 so the spacing stays dyadic)."""
+    k = draw(st.integers(1, 3))
+    j = draw(st.integers(0, 4))
+    size = Fraction(3 if k == 3 else 1, 1 << j)
+    plc = families3d.cube_grid(k, size)
+    return _with_info(plc, volume=size ** 3, multi_region=k > 1)
+
+
+def _slanted_bases() -> list[tuple[str, PLC, Fraction]]:
+    f3 = families3d
+    return [
+        ("box", f3.unit_cube(), Fraction(1)),
+        ("tetrahedron", f3.tetrahedron(), Fraction(1, 6)),
+        ("octahedron", f3.octahedron(), Fraction(4, 3)),
+        ("ramp", f3.ramp(), Fraction(3, 4)),
+        ("cube_minus_pyramid", f3.cube_minus_pyramid(), Fraction(23, 24)),
+        ("annulus_slab", f3.annulus_slab(), Fraction(1, 4)),
+        ("l_shape", f3.orthogonal_polyhedron(f3.l_shape_cells(), name="l_shape"), Fraction(6)),
+    ]
+
+
+@st.composite
+def affine_matrices(draw: st.DrawFn, max_entry: int = 2) -> tuple[tuple[int, ...], ...]:
+    """Integer 3x3 matrices with entries in [-max_entry, max_entry] and positive determinant
+    (drawn as the identity plus a perturbation, so small shears are common)."""
+    e = st.integers(-max_entry, max_entry)
+    while True:
+        m = [[(1 if i == j else 0) + draw(e) for j in range(3)] for i in range(3)]
+        if families3d.det3_int(m) > 0:
+            return tuple(tuple(r) for r in m)
+
+
+@st.composite
+def slanted_polyhedra(draw: st.DrawFn) -> PLC:
+    """A family solid (box, tetrahedron, octahedron, ramp, Figure 8's pit, annulus slab,
+    L-shape) under an exact affine map x -> 2**-j M x + t with an integer matrix M of
+    positive determinant: every facet slanted in general, still exactly planar, dyadic."""
+    name, base, vol = draw(st.sampled_from(_slanted_bases()))
+    m = draw(affine_matrices())
+    j = draw(st.integers(0, 4))
+    t = draw(st.tuples(*[st.integers(-4, 4)] * 3))
+    s = Fraction(1, 1 << j)
+    plc = families3d.affine_image(base, m, s, [Fraction(c, 8) for c in t],
+                                  name=f"slanted_{name}")
+    return _with_info(plc, volume=vol * families3d.det3_int(m) * s ** 3, matrix=list(m))
+
+
+@st.composite
+def thin_slabs(draw: st.DrawFn) -> PLC:
+    """A slab of thickness 2**-j (j = 2..5) over a dyadic rectangle, or the annulus slab of that
+    thickness (top facet with a square hole filled by a second facet)."""
+    j = draw(st.integers(2, 5))
+    t = Fraction(1, 1 << j)
+    if draw(st.booleans()):
+        a = draw(st.sampled_from([Fraction(1, 2), Fraction(1), Fraction(3, 2)]))
+        b = draw(st.sampled_from([Fraction(1, 2), Fraction(1)]))
+        plc = families3d.box(a, b, t, name=f"slab_{j}")
+        return _with_info(plc, volume=a * b * t, thickness=t)
+    plc = families3d.annulus_slab(1, Fraction(1, 2), t)
+    plc.name = f"annulus_slab_{j}"
+    return _with_info(plc, volume=t, thickness=t)
+
+
+# Cyclic permutations of the axes (determinant +1): the wedge's sharp edge along z, x or y.
+AXIS_CYCLES = (((1, 0, 0), (0, 1, 0), (0, 0, 1)), ((0, 0, 1), (1, 0, 0), (0, 1, 0)),
+               ((0, 1, 0), (0, 0, 1), (1, 0, 0)))
+
+
+@st.composite
+def small_dihedral_wedges(draw: st.DrawFn) -> PLC:
+    """A prism over the triangle (0,0), (L,0), (L, L t), t = 2**-j (j = 1..6): its two facets
+    through the sharp edge meet at the dihedral angle atan(t) (26.6 down to 0.9 degrees),
+    exactly dyadic without rounding; the edge along z, x or y."""
+    j = draw(st.integers(1, 6))
+    t = Fraction(1, 1 << j)
+    L = draw(st.sampled_from([Fraction(1), Fraction(1, 2), Fraction(2)]))
+    h = draw(st.sampled_from([Fraction(1, 4), Fraction(1), Fraction(2)]))
+    tri = [(Fraction(0), Fraction(0)), (L, Fraction(0)), (L, L * t)]
+    base = families3d.prism(tri, z0=0, z1=h, name=f"wedge_{j}")
+    perm = draw(st.sampled_from(AXIS_CYCLES))
+    plc = families3d.affine_image(base, perm, 1, (0, 0, 0), name=f"wedge_{j}")
+    return _with_info(plc, volume=h * L * L * t / 2, tan_dihedral=t, edge_axis=list(perm))
+
+
+def _triangle_facet_vertices(plc: PLC) -> list[int]:
+    """Vertices all of whose facets are triangles (moving one keeps every facet planar)."""
+    bad = {int(v) for f in plc.facets for p in f.polygons if len(p) > 3 for v in p}
+    return [v for v in range(plc.n_vertices) if v not in bad]
+
+
+def _free_vertices(plc: PLC) -> list[int]:
+    used = {int(v) for f in plc.facets for p in f.polygons for v in p}
+    return [v for v in range(plc.n_vertices) if v not in used]
+
+
+@st.composite
+def ulp_perturbed_plcs(draw: st.DrawFn) -> PLC:
+    """A valid PLC one to two ulps away from a degenerate one: a free vertex of a cospherical
+    or coplanar set moved off its sphere or plane; a vertex of a triangles-only solid moved
+    (octahedron: its six vertices leave their common sphere); or, for boxes, orthogonal
+    polyhedra and wedges, every vertex on one axis-parallel plane moved together (facets stay
+    planar; the box's cospherical corners become near-cospherical). Records ``nudge``."""
+    from harness.validate import validate
+
+    kind = draw(st.sampled_from(["free", "triangles", "plane"]))
+    if kind == "free":
+        plc = draw(st.one_of(cospherical_plcs(), coplanar_plcs()))
+        pool = _free_vertices(plc)
+    elif kind == "triangles":
+        plc = draw(st.sampled_from([families3d.octahedron, families3d.tetrahedron]))()
+        pool = _triangle_facet_vertices(plc)
+    else:
+        plc = draw(st.one_of(orthogonal_polyhedra(max_cells=6), thin_slabs(),
+                             small_dihedral_wedges(), cube_grids()))
+        pool = []
+    ulps = draw(st.sampled_from([1, -1, 2, -2]))
+    axis = draw(st.integers(0, 2))
+    if pool:
+        v = draw(st.sampled_from(pool))
+        out = perturb.nudge(plc, v, axis, ulps)
+        moved = [v]
+    else:
+        level = draw(st.sampled_from(sorted({float(c) for c in plc.vertices[:, axis]})))
+        moved = [int(i) for i in np.flatnonzero(plc.vertices[:, axis] == level)]
+        out = plc
+        for i in moved:
+            out = perturb.nudge(out, i, axis, ulps)
+        out.name = f"{plc.name}_plane{'xyz'[axis]}{ulps:+d}ulp"
+    out.info = dict(plc.info)
+    out.info.pop("volume", None)  # no longer the exact volume
+    out.info["nudge"] = {"vertices": moved, "axis": axis, "ulps": ulps, "kind": kind}
+    rep = validate(out, volume=True, multi_region=bool(plc.info.get("multi_region")),
+                   raise_errors=False, angles=False)
+    assume(rep.ok)
+    return out
+
+
+def plc3_inputs() -> st.SearchStrategy[PLC]:
+    """Every 3D PLC strategy of this module, for ``harness fuzz --target mesh3d``."""
+    return st.one_of(orthogonal_polyhedra(), prisms(), family_plcs(3), cospherical_plcs(),
+                     coplanar_plcs(), cube_grids(), slanted_polyhedra(), thin_slabs(),
+                     small_dihedral_wedges(), ulp_perturbed_plcs())
