@@ -42,24 +42,11 @@ Growth across an eps family (per engine configuration): the least-squares slope 
 ``s > GROWTH_SLOPE`` and ``s > 2 * stderr`` (significantly positive), ``bounded`` otherwise,
 ``insufficient`` with fewer than 4 measured members.
 
-Schema ``incremesh-certification/1`` (``certification.json``; adding fields keeps the
-version, removing or retyping one bumps it): top level ``schema``, ``created``, ``command``,
-``run`` (engines with availability, budgets, workers, ks, rho values, bound, host, wall_s,
-interrupted), ``inputs`` (per input: ``name``, ``family``, ``k``, ``eps``, ``volume``,
-``reason``, ``counts``, ``classification`` {``valid``, ``error``, ``satisfies_theorem_5_2``,
-``angles`` {four minima in degrees or null}, ``violations``}, ``integral`` {``status``,
-``message``, ``domain``, and :func:`~harness.certify_measure.lfs_integral`'s fields}),
-``runs`` (per input and configuration: ``input``, ``family``, ``k``, ``eps``, ``engine``,
-``config``, ``rho3``, ``rho2``, ``status`` (ok, error, crash, timeout, skipped), ``message``,
-``wall_s``, ``time_s``, ``complete``, ``measure_status``, ``measure`` (counts, float quality,
-validity, lfs), ``constant`` (the ratio or null), ``size`` {``vertices``, ``integral``,
-``vertices_per_integral``}, ``hypotheses`` {``input_angles``, ``rho3``, ``rho2``,
-``algorithm``, ``inside``}, ``findings`` (strings)), ``families`` (per eps family and
-configuration: the series and ``growth`` {``slope``, ``stderr``, ``verdict``} of the constant
-and of the size constant, ``inside``, ``findings``), ``table`` (per configuration: the
-maximum constant over inputs inside the angle hypotheses and over all inputs, the size
-constant's range, counts of runs by status), ``findings`` (every finding, with where).
-Validated by :func:`validate_certification` before it is written.
+Schema ``incremesh-certification/1`` (``certification.json``: ``schema``, ``created``,
+``command``, ``run``, ``inputs`` with their classification and integral, ``runs`` per input
+and configuration, ``families`` with the series and growth verdicts, ``table``, ``findings``),
+documented field by field in ``reports/certification/SCHEMA.md`` and validated by
+:func:`validate_certification` before it is written.
 
 Exit code: 0 without findings, 1 with findings (or an invalid document), 2 on bad arguments.
 """
@@ -124,6 +111,7 @@ class CertInput:
     build: Callable[[], PLC]
     volume: Fraction | None
     reason: str
+    claimed_theorem_5_2: bool | None = None  # what an eps family says of itself
 
     @property
     def eps(self) -> Fraction | None:
@@ -151,7 +139,7 @@ def certification_inputs(ks: Iterable[int] | None = None, families: Iterable[str
         fam = f3.EPS_FAMILIES[n]
         for k in ks:
             out.append(CertInput(f"{n}_{k}", n, int(k), _bind(fam.build, int(k)), fam.volume(k),
-                                 f"{fam.feature}, eps = 2^-{k}"))
+                                 f"{fam.feature}, eps = 2^-{k}", fam.theorem_5_2))
     if catalogue:
         member = re.compile("^({})_\\d+$".format("|".join(map(re.escape, f3.EPS_FAMILIES))))
         for c in f3.catalogue():  # eps members come from the families above, with their k
@@ -489,6 +477,7 @@ def certify(inputs: list[CertInput], configs: list[Config], *, budget: float = 3
             "volume": None if inp.volume is None else str(inp.volume), "reason": inp.reason,
             "counts": {"vertices": plc.n_vertices, "facets": len(plc.facets)},
             "classification": classify_input(plc),
+            "claimed_theorem_5_2": inp.claimed_theorem_5_2,
         }
     tasks: list[tuple[str, CertInput, Config | None]] = []
     for inp in inputs:

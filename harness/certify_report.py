@@ -158,7 +158,8 @@ def _html_table(head: list[str], rows: list[list[str]]) -> str:
 
 
 def _input_rows(doc: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    configs = [t["config"] for t in doc["table"]]
+    # configurations of an engine that is not installed (every run skipped) have no column
+    configs = [t["config"] for t in doc["table"] if set(t["by_status"]) - {"skipped"}]
     by = {(r["input"], r["config"]): r for r in doc["runs"]}
     head = ["input", "Thm 5.2 angles", "min angles ss/sf/ff/dihedral", "I"] + configs
     rows = []

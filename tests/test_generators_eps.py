@@ -33,8 +33,6 @@ from harness.plc import PLC
 from harness.validate import validate
 
 MEMBERS = [(name, k) for name in f3.EPS_FAMILIES for k in f3.EPS_KS]
-INSIDE = {"gap_boxes", "thin_slot", "short_edge", "small_step", "corner_notch",
-          "vertex_near_facet"}
 
 
 def ids(m: tuple[str, int]) -> str:
@@ -65,7 +63,7 @@ def test_eps_member_is_a_valid_closed_dyadic_plc_of_the_promised_volume(member: 
     assert divergence_volume(plc) == fam.volume(k)
     rep = validate(plc, volume=True)
     assert rep.ok
-    assert rep.satisfies_theorem_5_2 == (name in INSIDE), rep.angles.violations
+    assert rep.satisfies_theorem_5_2 == fam.theorem_5_2, rep.angles.violations
 
 
 @pytest.mark.parametrize("k", f3.EPS_KS)
@@ -161,6 +159,12 @@ def test_vertex_near_facet_lfs_is_eps_there() -> None:
 def test_needle_base_legs_are_eps(k: int) -> None:
     e, z = f3.eps_of(k), Fraction(0)
     assert set(pts(f3.needle(k))) == {(z, z, z), (e, z, z), (z, e, z), (z, z, Fraction(1))}
+
+
+def test_the_families_inside_and_outside_theorem_5_2() -> None:
+    inside = {n for n, f in f3.EPS_FAMILIES.items() if f.theorem_5_2}
+    assert inside == {"gap_boxes", "thin_slot", "short_edge", "small_step", "corner_notch",
+                      "vertex_near_facet"}
 
 
 def test_eps_cases_tag_slow_members() -> None:

@@ -813,13 +813,16 @@ def needle(k: int = 4) -> PLC:
 @dataclass(frozen=True)
 class EpsFamily:
     """A family with a feature of size eps = 2**-k: ``build(k)``, the exact volume
-    ``volume(k)`` and what the small feature is."""
+    ``volume(k)``, what the small feature is, and whether every member satisfies Theorem
+    5.2's angle hypotheses (``theorem_5_2``; :func:`harness.validate.validate` decides it,
+    and the tests check that it agrees for k = 1..10)."""
 
     name: str
     build: Callable[[int], PLC]
     volume: Callable[[int], Fraction]
     feature: str
     contact: str  # how the small feature meets the rest: "segment" or "point"
+    theorem_5_2: bool = True
 
 
 EPS_FAMILIES: dict[str, EpsFamily] = {f.name: f for f in (
@@ -837,7 +840,8 @@ EPS_FAMILIES: dict[str, EpsFamily] = {f.name: f for f in (
     EpsFamily("vertex_near_facet", vertex_near_facet, lambda k: Fraction(1),
               "free input vertex at distance eps below a facet", "point"),
     EpsFamily("needle", needle, lambda k: eps_of(k) ** 2 / 6,
-              "needle tetrahedron, base legs eps (small angles: outside Theorem 5.2)", "segment"),
+              "needle tetrahedron, base legs eps (small angles: outside Theorem 5.2)", "segment",
+              theorem_5_2=False),
 )}
 
 
