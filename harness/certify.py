@@ -39,7 +39,9 @@ the same quantities are measured and shown, never counted as findings.
 Growth across an eps family (per engine configuration): the least-squares slope ``s`` of
 ``log2(constant)`` against ``k = log2(1/eps)`` over the members with k >= ``GROWTH_FROM``
 (``constant ~ eps^-s``) with its standard error; the verdict is ``growing`` when
-``s > GROWTH_SLOPE`` and ``s > 2 * stderr`` (significantly positive), ``bounded`` otherwise,
+``s > GROWTH_SLOPE`` and ``s > 2 * stderr`` (significantly positive), ``shrinking`` when
+significantly negative the same way (for the size constant: the mesh does not follow the
+small feature, it has fewer vertices than lfs asks for), ``bounded`` otherwise, and
 ``insufficient`` with fewer than 4 measured members.
 
 Schema ``incremesh-certification/1`` (``certification.json``: ``schema``, ``created``,
@@ -88,7 +90,7 @@ GROWTH_FROM = 5  # the growth fit uses the members with k >= GROWTH_FROM
 GROWTH_SLOPE = 0.1  # constant ~ eps^-s with s above this (and significant): growing
 RUN_STATUSES = ("ok", "error", "crash", "timeout", "skipped")
 MEASURE_STATUSES = ("ok", "error", "crash", "timeout", "not-run")
-VERDICTS = ("bounded", "growing", "insufficient")
+VERDICTS = ("bounded", "growing", "shrinking", "insufficient")
 DOMAIN_RADIUS_EDGE = 2.0  # the TetGen tetrahedralization the size integral subdivides
 
 
@@ -373,7 +375,8 @@ def growth(ks: list[int], values: list[float | None]) -> dict[str, Any]:
     slope = float((xm * (y - y.mean())).sum() / (xm * xm).sum())
     resid = y - (y.mean() + slope * xm)
     stderr = float(math.sqrt(float((resid * resid).sum()) / (len(x) - 2) / float((xm * xm).sum())))
-    verdict = "growing" if slope > GROWTH_SLOPE and slope > 2 * stderr else "bounded"
+    significant = abs(slope) > GROWTH_SLOPE and abs(slope) > 2 * stderr
+    verdict = ("growing" if slope > 0 else "shrinking") if significant else "bounded"
     return {"slope": slope, "stderr": stderr, "verdict": verdict, "points": len(pts)}
 
 

@@ -220,6 +220,10 @@ def render(doc: dict[str, Any], out: str) -> None:
         "rho_3 > 2 sqrt 2, rho_2 > sqrt 2, the paper's algorithm) a failure or a constant "
         "growing as eps shrinks is a finding; outside them the constant is measured and shown."
     )
+    if any(e["name"] == "cgal-mesh3" and e["available"] for e in run["engines"]):
+        intro += (" CGAL Mesh_3, as packaged on PyPI, seeds its random generator itself and "
+                  "exposes no seed, so its rows vary somewhat from run to run; the other "
+                  "engines' rows and the integrals are deterministic.")
     fam_head, fam_rows = FAMILY_HEAD, _family_rows(doc)
     in_head, in_rows = _input_rows(doc)
     findings = doc["findings"]

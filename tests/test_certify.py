@@ -88,6 +88,7 @@ def test_growth_verdicts() -> None:
     grows = C.growth(ks, [2.0 ** (0.5 * k) for k in ks])
     assert grows["verdict"] == "growing" and grows["slope"] == pytest.approx(0.5)
     assert C.growth(ks, [None] * 7 + [1.0, 2.0, 3.0])["verdict"] == "insufficient"
+    assert C.growth(ks, [2.0 ** -k for k in ks])["verdict"] == "shrinking"
     # noisy but not significantly growing
     noisy = C.growth(ks, [4.0, 4.0, 4.0, 4.0, 3.0, 5.0, 3.0, 5.0, 3.0, 5.0])
     assert noisy["verdict"] == "bounded"
