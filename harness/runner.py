@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from harness.compare import ENGINES, get_engine
-from harness.report.cases import Case, corpus_cases, default_cases
+from harness.report.cases import Case, corpus_cases, default_cases, extra_cases
 from harness.report.checking import checks_available
 from harness.report.record import make_record, save_picture
 from harness.report.schema import SCHEMA_ID, validate_summary
@@ -69,6 +69,13 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--no-embedded", action="store_true", help="only the corpus manifests' cases")
     p.add_argument("--slow", action="store_true", help="include manifest rows tagged slow")
     p.add_argument(
+        "--extras",
+        default=None,
+        metavar="DIR",
+        help="folder holding the files of CORPUS/MANIFEST.extra.tsv (default: "
+        "$INCREMESH_EXTRA_CORPUS, else ../shared/corpus beside the project); used when it exists",
+    )
+    p.add_argument(
         "--rerender",
         action="store_true",
         help="only re-render OUT/index.html from an existing OUT/summary.json",
@@ -90,13 +97,25 @@ def _jsonify(o: Any) -> Any:
 
 
 def collect_cases(ns: argparse.Namespace) -> tuple[list[Case], list[str], list[str]]:
-    """(cases, manifests read, notes on manifest rows left out)."""
+    """(cases, manifests read, notes on manifest rows left out).
+
+    The extra manifest's cases are included when its folder exists; what of it could not be
+    found is stored in ``ns.extras_status`` (an :class:`~harness.report.cases.Extras`).
+    """
     cases: list[Case] = []
     manifests: list[str] = []
     notes: list[str] = []
+    ns.extras_status = None
     corpus = ns.corpus if ns.corpus is not None else ("corpus" if os.path.isdir("corpus") else None)
     if corpus is not None and not ns.quick:
         cases, manifests, notes = corpus_cases(corpus, slow=ns.slow)
+        extra, ns.extras_status, extra_notes = extra_cases(
+            corpus, slow=ns.slow, folder=getattr(ns, "extras", None)
+        )
+        if ns.extras_status.present:
+            manifests.append(ns.extras_status.manifest)
+        cases += extra
+        notes += extra_notes
     if not ns.no_embedded:
         names = {c.name for c in cases}
         cases += [c for c in default_cases(quick=ns.quick) if c.name not in names]
@@ -234,6 +253,9 @@ def run(ns: argparse.Namespace) -> int:
     cases, manifests, notes = collect_cases(ns)
     if notes:
         print(f"{len(notes)} manifest rows left out (slow, or surfaces rather than domains)")
+    extras = getattr(ns, "extras_status", None)
+    if extras is not None and extras.line():
+        print(extras.line())
     described = [get_engine(e).describe() for e in engines]
     for d in described:
         print(
@@ -282,6 +304,7 @@ def run(ns: argparse.Namespace) -> int:
             "scheduler": ns.scheduler,
             "manifests": manifests,
             "left_out": notes,
+            "extras": extras.to_json() if extras is not None else None,
             "engines": described,
             "checks": {"available": chk_ok, "detail": chk_why},
             "host": {

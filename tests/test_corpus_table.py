@@ -6,8 +6,11 @@ reader options (``merge_duplicates``, ``merge_coplanar``), validation options (`
 ``split_nonplanar``, ``multi_region``) and ``slow`` (run only with RUN_SLOW=1: multi-MB files
 and surfaces whose exact validation takes more than a few seconds). ``expected`` is ``valid`` or
 ``error:<ExceptionName>``; the raised exception must be exactly that class (a subclass would
-not do: the table pins the specific diagnosis). Files come from /work/shared/corpus when it
-exists, else from corpus/real (the permissively licensed copies), else the row is skipped.
+not do: the table pins the specific diagnosis). Rows of ``corpus/MANIFEST.tsv`` name files of
+the repository (``corpus/real``: permissively licensed copies and our own inputs) and must all
+be there; rows of ``corpus/MANIFEST.extra.tsv`` name files kept outside it, in
+``../shared/corpus`` relative to the project root (or ``$INCREMESH_EXTRA_CORPUS``), and run
+when that folder exists.
 """
 
 from __future__ import annotations
@@ -20,27 +23,35 @@ import pytest
 
 import harness.io as hio
 from harness.errors import InputError
+from harness.report.cases import EXTRA_MANIFEST, default_extras_dir
 from harness.validate import validate
 
 ROOT = Path(__file__).resolve().parent.parent
 MANIFEST = ROOT / "corpus" / "MANIFEST.tsv"
-SHARED = Path("/work/shared/corpus")
+EXTRA = ROOT / "corpus" / EXTRA_MANIFEST
+SHARED = Path(default_extras_dir(str(ROOT / "corpus")))
 REAL = ROOT / "corpus" / "real"
 RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
 READ_OPTS = {"merge_duplicates", "merge_coplanar"}
 CHECK_OPTS = {"volume", "split_nonplanar", "multi_region"}
 
 
+def _read(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as fh:
+        lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
+    return list(csv.DictReader(lines, delimiter="\t"))
+
+
 def rows() -> list[dict[str, str]]:
-    with MANIFEST.open(newline="") as fh:
-        return list(csv.DictReader(fh, delimiter="\t"))
+    """The repository's rows, then the extra rows (each marked with ``_extra``)."""
+    return [{**r, "_extra": ""} for r in _read(MANIFEST)] + [
+        {**r, "_extra": "1"} for r in _read(EXTRA)
+    ]
 
 
-def locate(name: str) -> Path | None:
-    for base in (SHARED, REAL):
-        if (base / name).is_file():
-            return base / name
-    return None
+def locate(row: dict[str, str]) -> Path | None:
+    path = (SHARED if row["_extra"] else REAL) / row["file"]
+    return path if path.is_file() else None
 
 
 def outcome(path: Path, options: set[str]) -> tuple[str, int, str]:
@@ -57,7 +68,7 @@ def outcome(path: Path, options: set[str]) -> tuple[str, int, str]:
 def test_manifest_is_well_formed() -> None:
     seen = set()
     for r in rows():
-        assert set(r) == {"file", "dim", "options", "expected", "reason"}
+        assert set(r) == {"file", "dim", "options", "expected", "reason", "_extra"}
         assert r["dim"] in ("2", "3") and r["reason"].strip()
         assert r["expected"] == "valid" or r["expected"].startswith("error:"), r
         opts = {o for o in r["options"].split(",") if o}
@@ -67,17 +78,22 @@ def test_manifest_is_well_formed() -> None:
         seen.add(key)
 
 
-@pytest.mark.skipif(not SHARED.is_dir(), reason="shared corpus not present")
+def test_repository_rows_name_repository_files_and_extra_rows_do_not() -> None:
+    for r in rows():
+        assert (REAL / r["file"]).is_file() != bool(r["_extra"]), r["file"]
+
+
+@pytest.mark.skipif(not SHARED.is_dir(), reason="the optional extra corpus is not present")
 def test_every_shared_file_has_a_row() -> None:
     listed = {r["file"] for r in rows()}
     files = {p.name for p in SHARED.iterdir() if p.suffix.lower() in hio.READ_EXTENSIONS}
     assert files - listed == set()
-    assert listed - files == set()
+    assert {r["file"] for r in rows() if r["_extra"]} - files == set()
 
 
 def test_every_copied_file_is_attributed() -> None:
     text = (REAL / "ATTRIBUTION.md").read_text()
-    listed = {r["file"] for r in rows()}
+    listed = {r["file"] for r in rows() if not r["_extra"]}
     for p in REAL.iterdir():
         if p.name == "ATTRIBUTION.md":
             continue
@@ -90,15 +106,16 @@ def _params() -> list:
     for r in rows():
         opts = {o for o in r["options"].split(",") if o}
         marks = [pytest.mark.skipif("slow" in opts and not RUN_SLOW, reason="slow: RUN_SLOW=1")]
+        if r["_extra"]:
+            marks.append(pytest.mark.skipif(not SHARED.is_dir(), reason="optional extra corpus"))
         out.append(pytest.param(r, opts, marks=marks, id=f"{r['file']}[{r['options']}]"))
     return out
 
 
 @pytest.mark.parametrize("row,opts", _params())
 def test_corpus_row(row: dict[str, str], opts: set[str]) -> None:
-    path = locate(row["file"])
-    if path is None:
-        pytest.skip(f"{row['file']} not available")
+    path = locate(row)
+    assert path is not None, f"{row['file']} is listed but not present"
     got, dim, message = outcome(path, opts)
     assert got == row["expected"], f"{row['file']}: {got} ({message}); manifest: {row['reason']}"
     if got == "valid":

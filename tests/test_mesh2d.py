@@ -26,7 +26,7 @@ import incremesh
 import numpy as np
 import pytest
 
-CORPUS = "/work/shared/corpus"
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 Q = Fraction
 
 
@@ -181,10 +181,21 @@ def check_all(r: incremesh.Mesh2DResult, v: np.ndarray, s: np.ndarray, b2: Fract
     return delaunay_violations(pos, vf, r.triangles) + conformity_violations(r, pos, s) + quality_violations(r, b2)
 
 
-POLYS = sorted(
-    p for p in glob.glob(os.path.join(CORPUS, "*.poly"))
-    if os.path.basename(p).startswith(("triangle__", "fem2d__", "jburkardt__"))
-)
+def _corpus_polys() -> list[str]:
+    """Our real 2D inputs (corpus/real/ours__*.poly), and the 2D PSLGs of the optional extra
+    corpus (../shared/corpus beside the project) when it is there."""
+    from harness.report.cases import default_extras_dir
+
+    ours = glob.glob(os.path.join(ROOT, "corpus", "real", "ours__*.poly"))
+    assert ours, "corpus/real/ours__*.poly missing"
+    extra = [
+        p for p in glob.glob(os.path.join(default_extras_dir(os.path.join(ROOT, "corpus")), "*.poly"))
+        if os.path.basename(p).startswith(("triangle__", "fem2d__", "jburkardt__"))
+    ]
+    return sorted(ours) + sorted(extra)
+
+
+POLYS = _corpus_polys()
 
 
 @pytest.mark.parametrize("angle,b2", [(None, Q(2)), (30.0, Q(1))], ids=["20.7deg", "30deg"])

@@ -166,7 +166,8 @@ def test_read_manifest_with_poly_file(tmp_path):
         pytest.skip(sq.load_error)
     assert sq.plc is not None and sq.plc.n_vertices == 4 and len(sq.plc.segments) == 4
     assert sq.bounds.max_size == 0.05 and sq.reason == "unit square"
-    assert missing.plc is None and missing.load_status == "skipped"
+    # a repository manifest lists only files it ships: a missing one is an error record
+    assert missing.plc is None and missing.load_status == "error"
     assert "not present" in missing.load_error and "missing.poly" in missing.load_error
 
 

@@ -257,17 +257,27 @@ def _resolve(base: str, fname: str) -> str:
     return os.path.join(base, fname)
 
 
-def read_manifest(path: str, *, slow: bool = False) -> tuple[list[Case], list[str]]:
+def read_manifest(
+    path: str,
+    *,
+    slow: bool = False,
+    files_dir: str | None = None,
+    missing: list[str] | None = None,
+) -> tuple[list[Case], list[str]]:
     """The meshing cases listed in one ``MANIFEST.tsv``, and notes on the rows left out.
 
-    Paths are relative to the manifest's folder (or its ``real/``, ``families/``,
-    ``regressions/`` sub-folders). Rows tagged ``slow`` are left out unless ``slow``; 3D
-    surface rows of a validation manifest (options without ``volume``) are left out, since
-    they describe surfaces, not domains to mesh. A row's expected outcome ``valid`` or
-    ``mesh`` means it must mesh, ``error:Name`` that it must be refused with that error,
+    Paths are relative to ``files_dir`` (default: the manifest's folder), or its ``real/``,
+    ``families/``, ``regressions/`` sub-folders. Rows tagged ``slow`` are left out unless
+    ``slow``; 3D surface rows of a validation manifest (options without ``volume``) are left
+    out, since they describe surfaces, not domains to mesh. A row's expected outcome ``valid``
+    or ``mesh`` means it must mesh, ``error:Name`` that it must be refused with that error,
     ``TBD`` that nothing is expected yet. Every input is checked by ``harness.validate``.
+
+    A listed file that is not there is a case with a load error (a repository manifest must
+    list only files it ships), unless ``missing`` is given: then its name is appended there
+    and the row is left out (an extra manifest, whose files are optional).
     """
-    base = os.path.dirname(os.path.abspath(path))
+    base = os.path.abspath(files_dir) if files_dir else os.path.dirname(os.path.abspath(path))
     cases: list[Case] = []
     notes: list[str] = []
     names: dict[str, int] = {}
@@ -293,8 +303,12 @@ def read_manifest(path: str, *, slow: bool = False) -> tuple[list[Case], list[st
         full = _resolve(base, fname)
         if os.path.isfile(full):
             plc, status, err = _read_input(full, flags)
-        else:  # listed but not shipped (e.g. not permissively licensed): nothing to judge
-            plc, status, err = None, "skipped", f"file not present: {os.path.relpath(full)}"
+        elif missing is not None:  # an optional extra that is not here
+            if fname not in missing:
+                missing.append(fname)
+            continue
+        else:  # a repository manifest lists a file the repository does not have
+            plc, status, err = None, "error", f"file not present: {os.path.relpath(full)}"
         if plc is not None:
             dim = plc.dim
         stem = os.path.splitext(os.path.basename(fname))[0]
@@ -321,10 +335,72 @@ def read_manifest(path: str, *, slow: bool = False) -> tuple[list[Case], list[st
     return cases, notes
 
 
+EXTRA_MANIFEST = "MANIFEST.extra.tsv"
+EXTRA_ENV = "INCREMESH_EXTRA_CORPUS"
+
+
+def default_extras_dir(corpus: str) -> str:
+    """Where the extra manifest's files are looked for: ``$INCREMESH_EXTRA_CORPUS`` if set,
+    else ``../shared/corpus`` relative to the project root (the folder holding ``corpus``)."""
+    env = os.environ.get(EXTRA_ENV)
+    if env:
+        return env
+    root = os.path.dirname(os.path.abspath(corpus))
+    return os.path.join(os.path.dirname(root), "shared", "corpus")
+
+
+@dataclass
+class Extras:
+    """What became of ``corpus/MANIFEST.extra.tsv``: its rows' files live outside the repository."""
+
+    manifest: str  # the extra manifest's path ("" when the corpus has none)
+    folder: str  # where its files were looked for
+    present: bool  # the folder exists
+    rows: int = 0  # rows in the manifest
+    missing: list[str] = field(default_factory=list)  # listed files not found in the folder
+
+    def line(self) -> str:
+        """One line for a run's output: what of the extras could not be found."""
+        if not self.manifest:
+            return ""
+        if not self.present:
+            return (f"extras: {os.path.relpath(self.folder)} not found; the {self.rows} rows of "
+                    f"{os.path.relpath(self.manifest)} were not run")  # fmt: skip
+        if self.missing:
+            shown = ", ".join(self.missing[:5]) + (", ..." if len(self.missing) > 5 else "")
+            return (f"extras: {len(self.missing)} files of {os.path.relpath(self.manifest)} not "
+                    f"found in {os.path.relpath(self.folder)}: {shown}")  # fmt: skip
+        return ""
+
+    def to_json(self) -> dict[str, Any]:
+        return {"manifest": self.manifest, "folder": self.folder, "present": self.present,
+                "rows": self.rows, "missing": list(self.missing)}  # fmt: skip
+
+
+def extra_cases(
+    corpus: str, *, slow: bool = False, folder: str | None = None
+) -> tuple[list[Case], Extras, list[str]]:
+    """Cases of ``corpus/MANIFEST.extra.tsv`` whose files are in ``folder`` (default
+    :func:`default_extras_dir`); returns (cases, what could not be found, notes on rows left
+    out). Nothing happens when the folder does not exist: the extras are optional."""
+    path = os.path.join(corpus, EXTRA_MANIFEST)
+    if not os.path.isfile(path):
+        return [], Extras("", "", False), []
+    folder = folder or default_extras_dir(corpus)
+    with open(path) as fh:
+        nrows = sum(1 for r in fh if r.strip() and not r.lstrip().startswith("#")) - 1
+    ex = Extras(path, folder, os.path.isdir(folder), max(0, nrows))
+    if not ex.present:
+        return [], ex, []
+    cases, notes = read_manifest(path, slow=slow, files_dir=folder, missing=ex.missing)
+    return cases, ex, notes
+
+
 def corpus_cases(corpus: str, *, slow: bool = False) -> tuple[list[Case], list[str], list[str]]:
     """Cases of the manifests under ``corpus`` (MANIFEST.tsv, families/, regressions/).
 
-    Returns (cases, manifest paths read, notes on rows left out).
+    Returns (cases, manifest paths read, notes on rows left out). The extra manifest is read
+    by :func:`extra_cases`.
     """
     found = []
     cases: list[Case] = []
