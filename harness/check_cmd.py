@@ -1,10 +1,14 @@
 """``harness check --input PLC_FILE --mesh MESH_FILE [--json OUT]``.
 
-Owns the subcommand: read the input (``harness.io.read``) and the mesh (``harness.io.read_mesh``
-when the io module provides it, otherwise ``meshio``), run every applicable check of
-``harness.checks.run_all``, print a table, optionally write the results as JSON, and exit
-1 if any applicable check fails (0 if all pass; 2 if a file cannot be read, the checks are
-unavailable or one of them raised -- never a silent pass).
+Owns the subcommand: read the input (``harness.io.read``) and validate it exactly
+(``harness.validate``: a bad input is reported by its named error, and nothing is checked
+against it), read the mesh (``harness.io.read_mesh`` when the io module provides it,
+otherwise ``meshio``), judge it with :func:`harness.report.checking.judge` -- the same code
+path and verdict as ``harness run`` -- print a table, optionally write the results as JSON.
+
+Exit status: 0 every applicable check passed; 1 a check failed; 2 a file could not be read,
+the checks are unavailable, a check raised, or no check applies (never a silent pass); 3 the
+input is invalid (the validator's named error is printed).
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -19,6 +24,8 @@ import numpy as np
 from harness.compare.base import Bounds
 from harness.mesh import Mesh
 from harness.plc import PLC
+
+EXIT_PASS, EXIT_FAIL, EXIT_UNCHECKED, EXIT_INVALID_INPUT = 0, 1, 2, 3
 
 
 class MeshReadError(ValueError):
@@ -34,6 +41,11 @@ def add_parser(subparsers: Any) -> None:
         "--mesh", required=True, help="the mesh file (.vtu, .mesh, .msh, .ele/.node, ...)"
     )
     p.add_argument("--json", default=None, help="write the check results to this JSON file")
+    p.add_argument(
+        "--no-validate",
+        action="store_true",
+        help="check the mesh even if the input is invalid (default: stop with exit status 3)",
+    )
     p.add_argument(
         "--radius-edge", type=float, default=None, help="radius-edge bound to check against"
     )
@@ -88,23 +100,51 @@ def read_mesh(path: str, dim: int | None = None) -> Mesh:
             if np.any(pts[:, 2] != 0):
                 raise MeshReadError(f"{path}: 2D input but mesh points have non-zero z")
             pts = pts[:, :2]
-        return Mesh(pts, np.concatenate(tris), dim=2, engine=f"file:{path}")
+        return Mesh(pts, np.concatenate(tris), dim=2, engine=f"file:{path}",
+                    exact_vertices=_exact_points(path, pts, m.point_data))  # fmt: skip
     if not tets:
         raise MeshReadError(f"{path}: no tetrahedron cells for a 3D input")
     faces = np.concatenate(tris).astype(np.int64) if tris else None
     return Mesh(pts, np.concatenate(tets), dim=3, faces=faces, engine=f"file:{path}")
 
 
+def _exact_points(path: str, pts: np.ndarray, data: dict[str, Any]) -> list | None:
+    """Exact positions from point data ``exact_a``, ``exact_b``, ``exact_s`` (as the
+    ``incremesh`` command writes them): vertex i is exactly ``P[a] + s (P[b] - P[a])`` when
+    ``a >= 0``, else exactly its coordinates. None when the file has no such data."""
+    if not all(k in data for k in ("exact_a", "exact_b", "exact_s")):
+        return None
+    a = np.asarray(data["exact_a"]).astype(np.int64).ravel()
+    b = np.asarray(data["exact_b"]).astype(np.int64).ravel()
+    s = np.asarray(data["exact_s"], dtype=np.float64).ravel()
+    n = len(pts)
+    if not (len(a) == len(b) == len(s) == n):
+        raise MeshReadError(f"{path}: exact_a/exact_b/exact_s do not have one value per point")
+    P = [tuple(Fraction(float(x)) for x in p) for p in pts]
+    out = []
+    for i in range(n):
+        if a[i] < 0:
+            out.append(P[i])
+            continue
+        if not (0 <= a[i] < n and 0 <= b[i] < n) or a[i] == i or b[i] == i:
+            raise MeshReadError(f"{path}: point {i}: exact definition refers to points "
+                                f"{a[i]}, {b[i]}")  # fmt: skip
+        if not np.isfinite(s[i]):
+            raise MeshReadError(f"{path}: point {i}: exact_s is not finite")
+        A, B, si = P[int(a[i])], P[int(b[i])], Fraction(float(s[i]))
+        out.append(tuple(A[k] + si * (B[k] - A[k]) for k in range(len(A))))
+    return out
+
+
 def _table(results: list[dict[str, Any]]) -> str:
     rows = [("check", "result", "message")]
+    label = {"pass": "PASS", "fail": "FAIL", "error": "ERROR", "n/a": "n/a",
+             "not-promised": "not promised"}  # fmt: skip
     for r in results:
-        res = "n/a" if not r["applicable"] else ("PASS" if r["passed"] else "FAIL")
-        if r.get("error"):
-            res = "ERROR"
         msg = r["message"]
-        if r["applicable"] and not r["passed"] and r.get("witness") not in (None, [], {}):
+        if r["outcome"] == "fail" and r.get("witness") not in (None, [], {}):
             msg += f"  witness={json.dumps(r['witness'], default=str)[:120]}"
-        rows.append((r["name"], res, msg))
+        rows.append((r["name"], label.get(r["outcome"], r["outcome"]), msg))
     w0 = max(len(r[0]) for r in rows)
     w1 = max(len(r[1]) for r in rows)
     lines = [f"{a:<{w0}}  {b:<{w1}}  {c}" for a, b, c in rows]
@@ -112,8 +152,20 @@ def _table(results: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def _validate(plc: PLC) -> str:
+    """"" if ``plc`` is a valid input, else ``"ErrorName: message"`` of the exact validator."""
+    from harness.errors import InputError
+    from harness.validate import validate
+
+    try:
+        validate(plc, angles=False)
+    except InputError as exc:
+        return f"{type(exc).__name__}: {exc}"
+    return ""
+
+
 def run(ns: argparse.Namespace) -> int:
-    from harness.report.checking import ChecksUnavailable, run_checks_inprocess
+    from harness.report.checking import judge
 
     try:
         plc = read_plc(ns.input)
@@ -122,7 +174,12 @@ def run(ns: argparse.Namespace) -> int:
             f"harness check: cannot read input {ns.input}: {type(exc).__name__}: {exc}",
             file=sys.stderr,
         )
-        return 2
+        return EXIT_UNCHECKED
+    invalid = _validate(plc)
+    if invalid:
+        print(f"harness check: invalid input {ns.input}: {invalid}", file=sys.stderr)
+        if not ns.no_validate:
+            return EXIT_INVALID_INPUT
     try:
         mesh = read_mesh(ns.mesh, plc.dim)
     except Exception as exc:  # noqa: BLE001
@@ -130,34 +187,37 @@ def run(ns: argparse.Namespace) -> int:
             f"harness check: cannot read mesh {ns.mesh}: {type(exc).__name__}: {exc}",
             file=sys.stderr,
         )
-        return 2
+        return EXIT_UNCHECKED
     bounds = None
     if ns.radius_edge is not None or ns.max_size is not None:
         bounds = Bounds(radius_edge=ns.radius_edge, max_size=ns.max_size)
-    try:
-        results = run_checks_inprocess(mesh, plc, bounds)
-    except ChecksUnavailable as exc:
-        print(f"harness check: {exc}", file=sys.stderr)
-        return 2
+    j = judge(mesh, plc, bounds)
+    if j.status != "ok":
+        print(f"harness check: {j.message}", file=sys.stderr)
+        return EXIT_UNCHECKED
     print(f"input {ns.input}: {plc.dim}D, {plc.n_vertices} vertices; mesh {ns.mesh}: "
           f"{len(mesh.vertices)} vertices, {len(mesh.cells)} cells")  # fmt: skip
-    print(_table(results))
-    errored = [r["name"] for r in results if r.get("error")]
-    failed = [
-        r["name"] for r in results if r["applicable"] and not r["passed"] and not r.get("error")
-    ]
-    applicable = sum(1 for r in results if r["applicable"])
+    print(_table(j.results))
+    sm = j.summary
+    failed = [r["name"] for r in j.results if r["outcome"] == "fail"]
+    errored = [r["name"] for r in j.results if r["outcome"] == "error"]
+    applicable = sm["pass"] + sm["fail"] + sm["error"] + sm["not_promised"]
     print(
-        f"{applicable - len(failed)} of {applicable} applicable checks passed"
+        f"verdict: {j.verdict}; of {applicable} applicable checks {sm['pass']} passed, "
+        f"{sm['fail']} failed, {sm['error']} raised"
         + (f"; FAILED: {', '.join(failed)}" if failed else "")
+        + (f"; RAISED: {', '.join(errored)}" if errored else "")
     )
     if ns.json:
         doc = {
             "schema": "incremesh-check/1",
             "input": ns.input,
             "mesh": ns.mesh,
-            "passed": not failed and not errored,
-            "results": results,
+            "input_validation": invalid or "ok",
+            "verdict": j.verdict,
+            "passed": j.verdict == "pass",
+            "summary": sm,
+            "results": j.results,
         }
         with open(ns.json, "w") as fh:
             json.dump(doc, fh, indent=1, default=str)
@@ -165,7 +225,7 @@ def run(ns: argparse.Namespace) -> int:
         print(f"harness check: check(s) raised: {', '.join(errored)}", file=sys.stderr)
     if applicable == 0:
         print("harness check: no check applies to this input/mesh pair", file=sys.stderr)
-        return 2
+        return EXIT_UNCHECKED
     if failed:
-        return 1
-    return 2 if errored else 0
+        return EXIT_FAIL
+    return EXIT_PASS if j.verdict == "pass" else EXIT_UNCHECKED

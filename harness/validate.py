@@ -570,7 +570,7 @@ def validate(plc: PLC, *, volume: bool = False, split_nonplanar: bool = False,
     # ---- stage 1: coordinates and indices
     bad = ~np.isfinite(v) | (np.abs(np.nan_to_num(v, nan=0.0, posinf=np.inf)) > MAX_ABS)
     for i, k in zip(*np.nonzero(bad)):
-        col.add(CoordinateError(f"vertex {int(i)} coordinate {int(k)} = {v[i, k]!r} is not "
+        col.add(CoordinateError(f"vertex {int(i)} coordinate {int(k)} = {float(v[i, k])!r} is not "
                                 f"finite or exceeds 2**100 in magnitude"))
     segs = np.asarray(plc.segments, dtype=np.int64).reshape(-1, 2)
     for s, (a, b) in enumerate(segs):

@@ -147,3 +147,100 @@ def test_raising_check_exits_2(tmp_path, monkeypatch, capsys):
     captured = capsys.readouterr()
     assert rc == 2
     assert "ERROR" in captured.out and "delaunay" in captured.err
+
+
+# --- bad input, raised checks, one verdict with harness run -------------------------------
+
+NAN_POLY = "4 2 0 0\n1 0 0\n2 1 0\n3 1 nan\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n"
+# a bow tie: segments 1-2 and 3-4 cross
+CROSS_POLY = "4 2 0 0\n1 0 0\n2 1 1\n3 1 0\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n"
+
+
+def test_invalid_input_is_named_with_its_own_exit_code(tmp_path, capsys):
+    mesh = _write(tmp_path, SQ_GOOD)
+    for text, name in ((NAN_POLY, "CoordinateError"), (CROSS_POLY, "IntersectionError")):
+        p = tmp_path / "in.poly"
+        p.write_text(text)
+        out = tmp_path / "r.json"
+        assert main(["check", "--input", str(p), "--mesh", mesh, "--json", str(out)]) == 3
+        err = capsys.readouterr().err
+        assert f"invalid input {p}: {name}" in err and any(c.isdigit() for c in err)
+        assert not out.exists()  # nothing was checked against an invalid input
+
+
+def test_raised_checks_are_counted_as_raised_never_passed(tmp_path, capsys):
+    _checks_or_skip()
+    p = tmp_path / "nan.poly"
+    p.write_text(NAN_POLY)
+    out = tmp_path / "r.json"
+    rc = main(["check", "--input", str(p), "--mesh", _write(tmp_path, SQ_GOOD),
+               "--no-validate", "--json", str(out)])  # fmt: skip
+    text = capsys.readouterr().out
+    assert rc == 2
+    doc = json.loads(out.read_text())
+    n = doc["summary"]["error"]
+    assert n >= 1 and doc["verdict"] == "unchecked" and doc["passed"] is False
+    assert f"0 passed, 0 failed, {n} raised" in text
+    assert doc["input_validation"].startswith("CoordinateError")
+
+
+def _wedge_case(radius_edge=None):
+    from harness.compare import Bounds
+    from harness.report.cases import Case, wedge_2d
+
+    return Case("wedge_15deg", 2, Bounds(radius_edge=radius_edge, max_size=0.005), "test",
+                plc=wedge_2d(15.0))  # fmt: skip
+
+
+def test_run_and_check_give_one_verdict_for_one_mesh(tmp_path, capsys):
+    """The 15-degree wedge with max area 0.005 (the case harness run passed while harness check
+    failed it): the run's record and harness check on the same mesh written by the incremesh
+    command's writer, with the same input and bounds, go through one code path and agree
+    check by check."""
+    _checks_or_skip()
+    incremesh = pytest.importorskip("incremesh")
+    from incremesh.cli import write_vtu
+
+    from harness.io import write_plc
+    from harness.report.record import make_record
+
+    case = _wedge_case()
+    rec = make_record(case, "incremesh", 30.0, 60.0)
+    r = incremesh.mesh2d(case.plc.vertices, case.plc.segments, max_area=0.005)  # as the engine
+    assert (len(r.vertices), len(r.triangles)) == (
+        rec["counts"]["vertices"], rec["counts"]["cells"]
+    )  # fmt: skip
+    inp, path, out = tmp_path / "wedge.poly", tmp_path / "wedge.vtu", tmp_path / "r.json"
+    write_plc(case.plc, str(inp))
+    assert write_vtu(path, r)
+    rc = main(["check", "--input", str(inp), "--mesh", str(path), "--max-size", "0.005",
+               "--json", str(out)])  # fmt: skip
+    text = capsys.readouterr().out
+    doc = json.loads(out.read_text())
+    assert rc == 0 and doc["verdict"] == rec["verdict"] == "pass", text
+    # every check of the mesh agrees; termination judges the run (the engine's report of
+    # completion), which a mesh file does not carry
+    assert [(c["name"], c["outcome"]) for c in doc["results"] if c["name"] != "termination"] == [
+        (c["name"], c["outcome"]) for c in rec["checks"]["results"] if c["name"] != "termination"
+    ]
+    # without the exact definitions in the file, the rounded segment vertices are not exactly
+    # on their segments: a different mesh, and conformity says so
+    bare = _write(tmp_path, r.triangles, "bare.vtu",
+                  np.column_stack([r.vertices, np.zeros(len(r.vertices))]))  # fmt: skip
+    assert main(["check", "--input", str(inp), "--mesh", bare, "--max-size", "0.005"]) == 1
+    assert "conformity" in capsys.readouterr().out
+
+
+def test_an_oversized_cell_fails_whatever_the_engine_excuses(tmp_path):
+    """A small input angle excuses a cell's shape, never its size: harness run used to pass the
+    wedge meshed as one triangle of area 0.129 (listed as small-angle) against max area 0.005."""
+    _checks_or_skip()
+    from harness.mesh import Mesh
+    from harness.report.checking import judge
+
+    case = _wedge_case()
+    one = Mesh(case.plc.vertices.copy(), np.array([[0, 1, 2]]), dim=2,
+               info={"small_angle_cells": [0]})  # fmt: skip
+    j = judge(one, case.plc, case.bounds)
+    q = next(r for r in j.results if r["name"] == "quality")
+    assert j.verdict == "fail" and q["outcome"] == "fail" and "size" in q["message"]

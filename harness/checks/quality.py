@@ -13,7 +13,8 @@ Measures are floats (numpy), computed from the exact edge vectors rounded once. 
   floating point (cos of a degree value is irrational; this is a measure, not a predicate).
 Cells the mesher reports as justified by small input angles (``mesh.info`` key
 ``"unimproved_cells"``, ``"exempt_cells"`` or ``"small_angle_cells"``: cell indices) are
-counted separately and do not fail the bounds.
+counted separately and do not fail the shape bounds (radius-edge, angle); no cell is ever
+excused from ``max_size``.
 """
 
 from __future__ import annotations
@@ -196,7 +197,7 @@ def check_quality(
         S = Fraction(float(b.max_size))
         lim = S.numerator * math.factorial(d) * ctx.D**d
         big = np.asarray(ctx.dets * S.denominator > lim, dtype=bool)
-        viol = np.nonzero(big & ~exempt)[0]
+        viol = np.nonzero(big)[0]  # a small input angle excuses a cell's shape, never its size
         metrics["size_violations"] = len(viol)
         if len(viol):
             worst = viol[np.argsort(-size[viol])][:max_witnesses]
@@ -214,7 +215,8 @@ def check_quality(
     metrics["bounds"] = asdict(b)
     if problems:
         return CheckResult(NAME, False, message="; ".join(problems), witness=witness, metrics=metrics)
-    msg = (f"radius-edge max {float(ratio.max()):.4g}, {aname} angles in "
+    kind = "angles" if d == 2 else "dihedral angles"
+    msg = (f"radius-edge max {float(ratio.max()):.4g}, {kind} in "
            f"[{float(amin.min()):.3g}, {float(amax.max()):.3g}] degrees")
     if any(v is not None for v in asdict(b).values()):
         msg += "; within the requested bounds"

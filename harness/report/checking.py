@@ -2,8 +2,9 @@
 
 Owns: the call into ``harness.checks.run_all`` (in this process, or isolated in a child
 process with a time budget so that an exact check on a large mesh cannot stall a run), the
-classification of each check against what the engine promises, and the extraction of the
-local-feature-size ratio from the checks' metrics. Nothing here decides geometry: the checks
+classification of each check against what the engine promises, :func:`judge` -- the one code
+path from (mesh, input, bounds) to a verdict, shared by ``harness run`` and ``harness check``
+-- and the extraction of the local-feature-size ratio from the checks' metrics. Nothing here decides geometry: the checks
 do. When ``harness.checks.run_all`` is not importable the result is *unavailable* with the
 import error as the reason, never a made-up pass.
 """
@@ -201,6 +202,85 @@ def classify(
             outcome = "fail"
         out.append({**r, "property": prop, "outcome": outcome})
     return out
+
+
+ALL_PROPERTIES = frozenset(
+    {"validity", "conformity", "delaunay", "constrained_delaunay", "quality"}
+)  # what a mesh of unknown provenance is judged against: every check counts
+
+OUTCOMES = ("pass", "fail", "not-promised", "n/a", "error")
+
+
+def summarize(results: list[dict[str, Any]]) -> dict[str, int]:
+    """Counts of classified results: ``pass``, ``fail``, ``not_promised``, ``na``, ``error``
+    (a check that raised is counted as raised: neither passed nor failed)."""
+    c = {o: sum(1 for r in results if r["outcome"] == o) for o in OUTCOMES}
+    return {"pass": c["pass"], "fail": c["fail"], "not_promised": c["not-promised"],
+            "na": c["n/a"], "error": c["error"]}  # fmt: skip
+
+
+def checks_verdict(status: str, summary: dict[str, int]) -> str:
+    """``fail`` if a promised check failed; ``unchecked`` if the checks did not run (``status``
+    not ``ok``), one of them raised, or none applied; else ``pass``."""
+    if status != "ok":
+        return "unchecked"
+    if summary.get("fail"):
+        return "fail"
+    if summary.get("error") or not (summary.get("pass") or summary.get("not_promised")):
+        return "unchecked"
+    return "pass"
+
+
+@dataclass
+class Judgement:
+    """The checks of one mesh against its input and bounds, classified, with the verdict."""
+
+    status: str  # ok | unavailable | error | crash | timeout (whether the checks ran)
+    message: str
+    results: list[dict[str, Any]]  # each with ``property`` and ``outcome`` (see classify)
+    summary: dict[str, int]
+    verdict: str  # pass | fail | unchecked
+    wall_s: float = 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``checks`` field of a summary.json record (harness/report/SCHEMA.md)."""
+        return {"status": self.status, "message": self.message, "wall_s": self.wall_s,
+                "results": self.results, "summary": dict(self.summary)}  # fmt: skip
+
+
+def judge(
+    mesh: Mesh,
+    plc: PLC | None,
+    bounds: Bounds | None,
+    *,
+    promised: frozenset[str] | set[str] = ALL_PROPERTIES,
+    approximates_boundary: bool = False,
+    budget: float | None = None,
+) -> Judgement:
+    """Check ``mesh`` against ``plc`` and ``bounds`` and give the verdict.
+
+    The one code path from a mesh to a verdict: ``harness run`` calls it for every record
+    (``promised`` being what the engine promises, ``budget`` the check budget: the checks
+    then run in a child process), ``harness check`` for a mesh file (every property counts,
+    in this process). The same mesh, input and bounds get the same verdict either way.
+    """
+    if budget is None:
+        try:
+            raw = run_checks_inprocess(
+                mesh, plc, bounds, recheck_without_plc=approximates_boundary
+            )
+        except ChecksUnavailable as exc:
+            raw, status, message, wall = [], "unavailable", str(exc), 0.0
+        else:
+            status, message, wall = "ok", "", 0.0
+    else:
+        cr = run_checks_isolated(
+            mesh, plc, bounds, budget, recheck_without_plc=approximates_boundary
+        )
+        raw, status, message, wall = cr.results, cr.status, cr.message, cr.wall_s
+    results = classify(raw, promised, approximates_boundary=approximates_boundary)
+    summary = summarize(results)
+    return Judgement(status, message, results, summary, checks_verdict(status, summary), wall)
 
 
 def lfs_ratio(results: list[dict[str, Any]]) -> dict[str, Any] | None:

@@ -16,7 +16,7 @@ from typing import Any
 from harness.compare import get_engine, run_isolated
 from harness.compare.base import run_child
 from harness.report.cases import Case
-from harness.report.checking import classify, lfs_ratio, run_checks_isolated
+from harness.report.checking import checks_verdict, judge, lfs_ratio
 from harness.report.metrics import LFS_RATIO_BINS, histogram, mesh_metrics, rebin
 
 
@@ -25,15 +25,12 @@ def _slug(s: str) -> str:
 
 
 def _verdict(status: str, checks: dict[str, Any]) -> str:
+    """The record's verdict: the engine's status, then the checks' (:func:`checks_verdict`)."""
     if status == "skipped":
         return "skipped"
     if status != "ok":
         return "error"
-    if checks["status"] != "ok":
-        return "unchecked"
-    if checks["summary"]["fail"]:
-        return "fail"
-    return "unchecked" if checks["summary"].get("error") else "pass"
+    return checks_verdict(checks["status"], checks["summary"])
 
 
 def _as_expected(case: Case, engine: str, status: str, verdict: str, message: str) -> bool | None:
@@ -110,28 +107,16 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
             except Exception as exc:  # noqa: BLE001 - a malformed mesh is the checks' verdict
                 rec["metrics_error"] = f"{type(exc).__name__}: {exc}"
                 rec["counts"] = {"vertices": len(mesh.vertices), "cells": len(mesh.cells)}
-            cr = run_checks_isolated(
+            j = judge(
                 mesh,
                 case.plc,
                 case.bounds,
-                check_budget,
-                recheck_without_plc=engine.approximates_boundary,
+                promised=engine.promised,
+                approximates_boundary=engine.approximates_boundary,
+                budget=check_budget,
             )
-            results = classify(
-                cr.results, engine.promised, approximates_boundary=engine.approximates_boundary
-            )
-            summ = {
-                o: sum(1 for r in results if r["outcome"] == o)
-                for o in ("pass", "fail", "not-promised", "n/a", "error")
-            }
-            summ["not_promised"] = summ.pop("not-promised")
-            rec["checks"] = {
-                "status": cr.status,
-                "message": cr.message,
-                "wall_s": cr.wall_s,
-                "results": results,
-                "summary": {**summ, "na": summ.pop("n/a")},
-            }
+            results = j.results
+            rec["checks"] = j.to_json()
             lr = lfs_ratio(results)
             if lr is not None:
                 hist = None

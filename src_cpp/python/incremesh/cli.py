@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FRONT_ENDS", "Switches", "main", "output_base", "parse_switches"]
+__all__ = ["FRONT_ENDS", "Switches", "main", "output_base", "parse_switches", "write_vtu"]
 
 EXIT_OK, EXIT_ERROR, EXIT_INCOMPLETE = 0, 1, 2
 
@@ -50,7 +50,8 @@ Any other switch is an error naming it.
 Output: BASE.node (vertices; marker 1 on segments, 0 elsewhere), BASE.ele (triangles; the
 region attribute as a column when the input has regions), BASE.poly (with p: the mesh's
 segments with the input's markers, the input's holes and regions, so that it can be meshed
-again) and BASE.vtu (when meshio is installed; cell data 'region' and 'attribute'). BASE is
+again) and BASE.vtu (when meshio is installed; cell data 'region' and 'attribute', point data
+'exact_a', 'exact_b', 'exact_s': a segment vertex is exactly P[a] + s (P[b] - P[a])). BASE is
 INPUT without its extension plus '.1' ('box.poly' -> 'box.1'), or with its iteration number
 increased ('box.1.poly' -> 'box.2'), beside the input; -o BASE names it as given. The
 input's own files are never overwritten.
@@ -275,15 +276,27 @@ def _poly_text(r: Any, plc: Any, holes: np.ndarray | None, base: int) -> str:
     return "\n".join(rows) + "\n"
 
 
-def _write_vtu(path: Path, r: Any) -> bool:
+def write_vtu(path: str | Path, r: Any) -> bool:
+    """Write a :class:`incremesh.Mesh2DResult` as ``.vtu`` (False if meshio is missing).
+
+    Besides the rounded coordinates, point data ``exact_a``, ``exact_b`` (vertex ids, -1 for
+    a vertex that is exactly its coordinates) and ``exact_s`` (a double) give each segment
+    vertex's exact position ``P[a] + s (P[b] - P[a])``, where ``P[a]`` and ``P[b]`` are input
+    vertices of the same file: ``harness check`` decides conformity on those exact points.
+    """
     try:
         import meshio
     except ImportError:
         return False
+    path = Path(path)
     pts = np.column_stack([r.vertices, np.zeros(len(r.vertices))])
+    on_seg = np.asarray(r.vertex_kind) == 1
+    ab = np.where(on_seg[:, None], np.asarray(r.vertex_segment_ab), -1).astype(np.int64)
     mesh = meshio.Mesh(
         pts,
         [("triangle", np.asarray(r.triangles))],
+        point_data={"exact_a": ab[:, 0], "exact_b": ab[:, 1],
+                    "exact_s": np.where(on_seg, np.asarray(r.vertex_segment_s), 0.0)},
         cell_data={"region": [np.asarray(r.triangle_region)],
                    "attribute": [np.asarray(r.triangle_attribute)]},
     )  # fmt: skip
@@ -304,7 +317,7 @@ def _write_2d(base: Path, r: Any, plc: Any, holes: np.ndarray | None, sw: Switch
         paths.append(_path(base, ".poly"))
         _atomic(paths[-1], _poly_text(r, plc, holes, b))
     vtu = _path(base, ".vtu")
-    if _write_vtu(vtu, r):
+    if write_vtu(vtu, r):
         paths.append(vtu)
     elif not sw.quiet:
         print("incremesh: meshio not installed: no .vtu written", file=sys.stderr)
