@@ -83,7 +83,11 @@ def read_mesh(path: str, dim: int | None = None) -> Mesh:
     try:
         import meshio
     except ImportError as exc:
-        raise RuntimeError(f"neither harness.io.read_mesh nor meshio is available ({exc})") from exc
+        from harness.cli import install_hint
+
+        raise RuntimeError(
+            f"neither harness.io.read_mesh nor meshio is available ({exc}){install_hint(exc)}"
+        ) from exc
     try:
         m = meshio.read(path)
     except (Exception, SystemExit) as exc:  # meshio calls sys.exit on an unreadable file

@@ -324,9 +324,14 @@ def run(ns: argparse.Namespace) -> int:
         print("summary.json does not validate:\n  " + "\n  ".join(problems[:20]), file=sys.stderr)
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=1, default=_jsonify)
-    from harness.report.html import write_html
+    try:
+        from harness.report.html import write_html
 
-    index = write_html(summary, out)
+        index = write_html(summary, out)
+    except ModuleNotFoundError as exc:  # matplotlib: the report needs it, the verdicts do not
+        from harness.cli import install_hint
+
+        index = f"no index.html (the module {exc.name!r} is not installed{install_hint(exc)})"
     tot = summary["totals"]
     print(f"wrote {os.path.join(out, 'summary.json')} and {index}")
     print("verdicts: " + ", ".join(f"{k} {v}" for k, v in tot["by_verdict"].items()))
