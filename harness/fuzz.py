@@ -696,9 +696,11 @@ class CampaignResult:
     target: str
     status: str  # "ran" or "skipped"
     message: str = ""
-    calls: int = 0
+    calls: int = 0  # isolated library calls (a repeated input is judged once: see distinct)
     seconds: float = 0.0
     findings: list[FindingRecord] = field(default_factory=list)
+    examples: int = 0  # examples Hypothesis generated (before each round's first finding)
+    distinct: int = 0  # distinct inputs among all examples tried (shrinking included)
 
 
 def plc_key(plc: PLC) -> str:
@@ -831,7 +833,9 @@ def run_campaign(target: Target, *, examples: int = 100, seed: int = 0,
                     res.findings.append(write_finding(target, kind, plc, outcome, problems,
                                                       out, seed + rnd, examples))
     res.seconds = time.perf_counter() - t_start
-    log(f"[{target.name}] {res.calls} calls in {res.seconds:.1f} s, "
+    res.examples, res.distinct = generated, len(cache)
+    log(f"[{target.name}] {res.examples} examples ({res.distinct} distinct inputs, "
+        f"{res.calls} calls) in {res.seconds:.1f} s, "
         f"{len(res.findings)} finding(s)" + "".join(
             f"\n  {f.kind}: {f.error or (f.problems[0] if f.problems else '')} -> {f.input_file}"
             for f in res.findings))
@@ -923,6 +927,7 @@ def run(ns: argparse.Namespace) -> int:
     ran = [r for r in results if r.status == "ran"]
     n_find = sum(len(r.findings) for r in results)
     print(f"harness fuzz: {len(ran)} target(s) ran, {len(results) - len(ran)} skipped, "
-          f"{sum(r.calls for r in ran)} calls, {n_find} finding(s)"
+          f"{sum(r.examples for r in ran)} examples ({sum(r.distinct for r in ran)} distinct "
+          f"inputs, {sum(r.calls for r in ran)} calls), {n_find} finding(s)"
           + (f" written to {ns.out}" if n_find else ""))
     return 1 if n_find else 0

@@ -304,3 +304,15 @@ def test_default_targets_are_the_library_ones(tmp_path: Path,
     assert set(defaults) == {"delaunay3d", "delaunay2d", "in-plane", "mesh2d", "mesh2d-q30",
                              "mesh3d"}
     assert all(fuzz.TARGETS[n].func.startswith("harness.fuzz:call_") for n in defaults)
+
+
+def test_report_counts_examples_distinct_inputs_and_calls(tmp_path: Path) -> None:
+    """Asked for 20 examples, the report said "19 calls": Hypothesis may repeat an input, which
+    is judged once. The report now says how many examples ran, how many were distinct, and
+    how many calls that took."""
+    lines: list[str] = []
+    res = fuzz.run_campaign(fuzz.TARGETS["delaunay2d"], examples=20, seed=0, out=tmp_path,
+                            timeout=20, log=lines.append)
+    assert not res.findings
+    assert res.examples == 20 and 0 < res.distinct <= 20 and res.calls == res.distinct
+    assert f"20 examples ({res.distinct} distinct inputs, {res.calls} calls)" in lines[-1]

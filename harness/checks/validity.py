@@ -19,7 +19,9 @@ Owns: :func:`check_validity`. Exact tests (integer numerators, see :mod:`harness
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -51,6 +53,21 @@ def _interior_winding(ctx: CheckContext, boundary_edges: np.ndarray) -> np.ndarr
     skip[np.asarray(boundary_edges, dtype=np.int64).ravel()] = True
     wind[skip] = 1  # boundary and unused vertices are not tested
     return wind
+
+
+def _measure_mismatch(what: str, total: Fraction, dom: Fraction) -> str:
+    """The message for a mesh measure that is not exactly the domain's. When the two agree to
+    double precision (the difference comes from output vertices rounded off the input's
+    segments or facets), say so and by how much, instead of printing two equal-looking
+    numbers."""
+    diff = total - dom
+    rel = float(abs(diff / dom)) if dom else math.inf
+    if float(total) == float(dom) or rel < 2.0**-40:
+        return (f"mesh {what} differs from the domain {what} {float(dom):.17g} by "
+                f"{float(diff):.3g} (relative {rel:.2g}): a rounding-size difference, as from "
+                f"output vertices rounded off the input's features")  # fmt: skip
+    return (f"mesh {what} {float(total):.17g} != domain {what} {float(dom):.17g} (difference "
+            f"{float(diff):.3g}, relative {rel:.2g})")  # fmt: skip
 
 
 def check_validity(
@@ -196,8 +213,7 @@ def check_validity(
         if dom is None:
             metrics[f"domain_{what}_undefined"] = why
         elif dom != total:
-            problems.append(f"mesh {what} {float(total):.17g} != domain {what} {float(dom):.17g} "
-                            f"(exact difference {float(total - dom):.3g})")
+            problems.append(_measure_mismatch(what, total, dom))
             witness["measure"] = {"mesh": total, "domain": dom, "difference": total - dom}
     if problems:
         return CheckResult(NAME, False, message="; ".join(problems), witness=witness, metrics=metrics)

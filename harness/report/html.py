@@ -10,7 +10,6 @@ drawn from ``summary.json``'s content alone, so a report can be re-rendered from
 from __future__ import annotations
 
 import html
-import json
 import os
 from typing import Any
 
@@ -50,6 +49,7 @@ th{background:#f1f3f5} td.num{text-align:right;font-variant-numeric:tabular-nums
 .plots img{width:48%;border:1px solid #eee;margin:4px;vertical-align:top}
 code{background:#f1f3f5;padding:1px 4px;border-radius:3px;font-size:12px}
 details{margin:4px 0} summary{cursor:pointer}
+table.wit{font-size:11px;margin:0} table.wit th,table.wit td{padding:1px 4px}
 """
 
 
@@ -177,10 +177,8 @@ def _plot_quality(records: list[dict[str, Any]], dim: int, path: str, bound: flo
 
 
 def _plot_lfs(records: list[dict[str, Any]], path: str) -> bool:
+    """The distribution of lfs/lfs_0 over output vertices, per engine, all cases pooled."""
     rs = [r for r in records if r.get("lfs_ratio")]
-    if not rs:
-        return False
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), dpi=100)
     hists: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for r in rs:
         h = r["lfs_ratio"].get("histogram")
@@ -188,28 +186,52 @@ def _plot_lfs(records: list[dict[str, Any]], path: str) -> bool:
             continue
         b, c = np.asarray(h["bins"]), np.asarray(h["counts"], dtype=float)
         hists[r["engine"]] = (b, hists[r["engine"]][1] + c) if r["engine"] in hists else (b, c)
-    if hists:
-        _plot_hist(axes[0], hists, "lfs(p) / lfs_0(p) per output vertex (log scale)")
-        axes[0].set_xscale("log")
-        axes[0].set_ylabel("fraction of vertices")
-    else:
-        axes[0].text(0.5, 0.5, "no per-vertex ratios reported", ha="center", va="center")
-    cases = sorted({r["case"] for r in rs})
-    for eng in sorted({r["engine"] for r in rs}):
-        xs, ys = [], []
-        for r in rs:
-            if r["engine"] == eng and r["lfs_ratio"].get("max") is not None:
-                xs.append(cases.index(r["case"]))
-                ys.append(r["lfs_ratio"]["max"])
-        axes[1].scatter(xs, ys, label=eng, color=_color(eng), s=30)
-    axes[1].set_xticks(range(len(cases)))
-    axes[1].set_xticklabels(cases, rotation=45, ha="right", fontsize=7)
-    axes[1].set_ylabel("max lfs / lfs_0  (empirical 1 + C1)")
-    axes[1].set_yscale("log")
-    axes[1].grid(True, alpha=0.3)
-    if axes[1].get_legend_handles_labels()[0]:
-        axes[1].legend(fontsize=7)
-    fig.suptitle("Local feature size ratio (Corollary 5.3)")
+    if not hists:
+        return False
+    fig, ax = plt.subplots(figsize=(6.4, 3.8), dpi=100)
+    _plot_hist(ax, hists, "lfs(p) / lfs_0(p) per output vertex (log scale)")
+    ax.set_xscale("log")
+    ax.set_ylabel("fraction of vertices")
+    ax.set_title("Local feature size ratio (Corollary 5.3), all cases", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return True
+
+
+def _plot_lfs_cases(records: list[dict[str, Any]], path: str) -> bool:
+    """max lfs/lfs_0 per case and engine: one row per case (readable at any number of cases),
+    sorted by the largest ratio, the figure as tall as the rows need."""
+    pts = [
+        (r["case"], r["engine"], float(r["lfs_ratio"]["max"]))
+        for r in records
+        if r.get("lfs_ratio") and r["lfs_ratio"].get("max") is not None
+        and np.isfinite(r["lfs_ratio"]["max"]) and r["lfs_ratio"]["max"] > 0
+    ]  # fmt: skip
+    if not pts:
+        return False
+    worst: dict[str, float] = {}
+    for c, _, y in pts:
+        worst[c] = max(worst.get(c, 0.0), y)
+    cases = sorted(worst, key=lambda c: (worst[c], c))
+    row = {c: i for i, c in enumerate(cases)}
+    height = 1.4 + 0.2 * len(cases)
+    fig, ax = plt.subplots(figsize=(7.5, height), dpi=100)
+    engines = sorted({e for _, e, _ in pts})
+    for k, eng in enumerate(engines):
+        off = (k - (len(engines) - 1) / 2) * 0.12  # engines side by side within a row
+        xs = [y for _, e, y in pts if e == eng]
+        ys = [row[c] + off for c, e, _ in pts if e == eng]
+        ax.scatter(xs, ys, label=eng, color=_color(eng), s=18, zorder=3)
+    ax.set_yticks(range(len(cases)))
+    ax.set_yticklabels(cases, fontsize=7)
+    ax.set_ylim(-0.7, len(cases) - 0.3)
+    ax.set_xscale("log")
+    ax.set_xlabel("max over output vertices of lfs / lfs_0  (the empirical 1 + C1)")
+    ax.grid(True, axis="x", alpha=0.3)
+    ax.grid(True, axis="y", alpha=0.12)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title("Largest lfs ratio per case (Corollary 5.3)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -260,6 +282,64 @@ def _cell(rec: dict[str, Any] | None) -> str:
     return f'<td style="background:{VERDICT_BG.get(v, "#fff")}" title="{title}">{_e(txt)}</td>'
 
 
+WITNESS_ROWS = 5  # rows of a witness table shown (the rest counted)
+
+
+def _wval(x: Any) -> str:
+    """A witness value, compactly: numbers to 6 digits, points as (x, y), short lists joined."""
+    if isinstance(x, bool) or x is None:
+        return _e(x)
+    if isinstance(x, float):
+        return _e(f"{x:.6g}")
+    if isinstance(x, int):
+        return _e(x)
+    if isinstance(x, (list, tuple)):
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in x):
+            inner = ", ".join(_wval(v) for v in x[:8]) + (", ..." if len(x) > 8 else "")
+            return f"({inner})" if len(x) in (2, 3) and any(isinstance(v, float) for v in x) \
+                else f"[{inner}]"  # fmt: skip
+        if all(isinstance(v, (list, tuple)) for v in x):
+            return " ".join(_wval(v) for v in x[:4]) + (" ..." if len(x) > 4 else "")
+    if isinstance(x, dict):
+        return ", ".join(f"{_e(k)}={_wval(v)}" for k, v in list(x.items())[:6])
+    return _e(str(x)[:80])
+
+
+def witness_html(w: Any) -> str:
+    """A check's witness as small tables: a list of records becomes a table with one row per
+    record (the first WITNESS_ROWS shown), a dict of scalars a two-column table, a dict of
+    such parts one captioned table per key."""
+    if isinstance(w, list) and w and all(isinstance(r, dict) for r in w):
+        keys: list[str] = []
+        for r in w:
+            keys += [k for k in r if k not in keys]
+        head = "".join(f"<th>{_e(k)}</th>" for k in keys)
+        body = "".join(
+            "<tr>" + "".join(f"<td>{_wval(r.get(k))}</td>" for k in keys) + "</tr>"
+            for r in w[:WITNESS_ROWS]
+        )
+        more = f"<tr><td colspan={len(keys)} class=muted>{len(w) - WITNESS_ROWS} more</td></tr>" \
+            if len(w) > WITNESS_ROWS else ""  # fmt: skip
+        return f"<table class=wit><tr>{head}</tr>{body}{more}</table>"
+    if isinstance(w, dict):
+        if all(not isinstance(v, (dict, list)) or _flat(v) for v in w.values()):
+            return "<table class=wit>" + "".join(
+                f"<tr><th>{_e(k)}</th><td>{_wval(v)}</td></tr>" for k, v in w.items()
+            ) + "</table>"  # fmt: skip
+        return "".join(
+            f"<div class=muted>{_e(k)}</div>{witness_html(v)}" for k, v in w.items()
+        )
+    return _wval(w)
+
+
+def _flat(v: Any) -> bool:
+    """A list of numbers or of number lists (a point, a few points): shown in one cell."""
+    return isinstance(v, list) and all(
+        isinstance(x, (int, float)) or (isinstance(x, list) and all(
+            isinstance(y, (int, float)) for y in x)) for x in v
+    )  # fmt: skip
+
+
 def _check_details(rec: dict[str, Any]) -> str:
     chk = rec["checks"]
     if chk["status"] != "ok":
@@ -273,10 +353,10 @@ def _check_details(rec: dict[str, Any]) -> str:
             "error": "#ffd6a5",
         }.get(c["outcome"], "#fff")
         wit = c.get("witness")
-        wit_s = json.dumps(wit, default=str)[:300] if wit not in (None, [], {}) else ""
+        wit_s = witness_html(wit) if wit not in (None, [], {}) else ""
         rows.append(
             f'<tr><td>{_e(c["name"])}</td><td style="background:{bg}">{_e(c["outcome"])}</td>'
-            f"<td>{_e(c.get('message', ''))[:400]}</td><td><code>{_e(wit_s)}</code></td></tr>"
+            f"<td>{_e(c.get('message', ''))[:400]}</td><td>{wit_s}</td></tr>"
         )
     return (
         f"<details><summary>{rec['engine']}: {len(chk['results'])} checks</summary>"
@@ -438,7 +518,12 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
     for f, alt in made:
         parts.append(f"<img src='plots/{f}' alt='{alt}'>")
     parts.append("</div>")
-    if not any(f == "lfs_ratio.png" for f, _ in made):
+    if _plot_lfs_cases(recs, os.path.join(plots, "lfs_ratio_cases.png")):
+        parts.append(
+            "<p><img src='plots/lfs_ratio_cases.png' alt='lfs ratio per case' "
+            "style='max-width:760px;width:100%'></p>"
+        )
+    elif not any(f == "lfs_ratio.png" for f, _ in made):
         parts.append("<p class=muted>No lfs ratio reported by the checks in this run.</p>")
     # per case
     for c in cases:

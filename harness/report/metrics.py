@@ -132,7 +132,17 @@ def _summ(x: np.ndarray) -> dict[str, float | None]:
 
 
 def mesh_metrics(mesh: Mesh) -> dict[str, Any]:
-    """Counts, quality summaries and histograms of ``mesh`` (JSON-ready; see SCHEMA.md)."""
+    """Counts, quality summaries and histograms of ``mesh`` (JSON-ready; see SCHEMA.md).
+
+    Degenerate cells (a zero edge, a flat cell) and huge coordinates give inf or nan measures,
+    which are reported as such (radius-edge inf; nan angles left out of the histograms): the
+    floating-point warnings they raise on the way are expected here and silenced.
+    """
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+        return _mesh_metrics(mesh)
+
+
+def _mesh_metrics(mesh: Mesh) -> dict[str, Any]:
     from harness.compare.surface import boundary_triangles
 
     counts: dict[str, int] = {"vertices": len(mesh.vertices), "cells": len(mesh.cells)}
