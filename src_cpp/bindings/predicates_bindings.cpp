@@ -167,17 +167,92 @@ py::tuple py_midpoint_param(double t0, double t1) {
   return py::make_tuple(t, err);
 }
 
+// Docstrings: the sign convention of each predicate (the table of predicates.hpp, for Python
+// users), with examples that tests/test_predicate_docs.py runs as doctests.
+#define IM_POINTS_NOTE                                                                        \
+  "Points are sequences of floats or exact implicit points (SegmentPoint, FacePoint); the\n" \
+  "sign is exact for their exact positions. Coordinates must be finite with |x| <= MAX_ABS\n" \
+  "= 2**100, else ValueError names the argument and the coordinate."
+
+const char* const DOC_ORIENT2D =
+    "Orientation of three 2D points: the sign of det[b - a; c - a].\n\n"
+    "+1 if a, b, c are counterclockwise (c left of the directed line ab), -1 if clockwise,\n"
+    "0 if they are collinear (exactly).\n\n" IM_POINTS_NOTE
+    "\n\n>>> orient2d((0, 0), (1, 0), (0, 1))\n1\n>>> orient2d((0, 0), (0, 1), (1, 0))\n-1\n"
+    ">>> orient2d((0, 0), (1, 1), (3, 3))\n0\n";
+
+const char* const DOC_ORIENT3D =
+    "Orientation of four 3D points: the sign of det[b - a; c - a; d - a] (rows).\n\n"
+    "+1 if d lies on the side of the plane abc from which a, b, c appear counterclockwise\n"
+    "(the tetrahedron abcd is positively oriented), -1 on the other side, 0 if the four\n"
+    "points are coplanar (exactly). Note: the opposite of Shewchuk's orient3d sign.\n\n" IM_POINTS_NOTE
+    "\n\n>>> orient3d((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1))\n1\n"
+    ">>> orient3d((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, -1))\n-1\n"
+    ">>> orient3d((0, 0, 0), (1, 0, 0), (0, 1, 0), (5, 7, 0))\n0\n";
+
+const char* const DOC_INCIRCLE =
+    "Is d inside the circle through a, b, c (2D)?\n\n"
+    "+1 if d is strictly inside the circle, -1 if strictly outside, 0 if on it (the disc is\n"
+    "open), for either orientation of a, b, c. 0 also when a, b, c are collinear (no circle).\n\n"
+    IM_POINTS_NOTE
+    "\n\n>>> incircle((0, 0), (2, 0), (0, 2), (1, 1))\n1\n"
+    ">>> incircle((0, 0), (0, 2), (2, 0), (1, 1))\n1\n"
+    ">>> incircle((0, 0), (2, 0), (0, 2), (2, 2))\n0\n"
+    ">>> incircle((0, 0), (2, 0), (0, 2), (3, 3))\n-1\n";
+
+const char* const DOC_INSPHERE =
+    "Is e inside the sphere through a, b, c, d (3D)?\n\n"
+    "+1 if e is strictly inside the sphere, -1 if strictly outside, 0 if on it (the ball is\n"
+    "open), for either orientation of a, b, c, d. 0 also when a, b, c, d are coplanar.\n\n"
+    IM_POINTS_NOTE
+    "\n\n>>> insphere((0, 0, 0), (2, 0, 0), (0, 2, 0), (0, 0, 2), (0.5, 0.5, 0.5))\n1\n"
+    ">>> insphere((9, 0, 0), (0, 9, 0), (0, 0, 9), (1, 4, 8), (-4, 8, -1))\n0\n"
+    ">>> insphere((0, 0, 0), (2, 0, 0), (0, 2, 0), (0, 0, 2), (3, 3, 3))\n-1\n";
+
+const char* const DOC_ENCROACHES_SEGMENT =
+    "Does p encroach the segment ab, i.e. lie in its diametral ball (2D or 3D)?\n\n"
+    "The sign of -(p - a).(p - b): +1 if p is strictly inside the ball whose diameter is ab,\n"
+    "0 on its sphere (a right angle at p: not an encroachment), -1 outside.\n\n" IM_POINTS_NOTE
+    "\n\n>>> encroaches_segment((0, 0), (2, 0), (1, 0.5))\n1\n"
+    ">>> encroaches_segment((0, 0), (2, 0), (1, 1))\n0\n"
+    ">>> encroaches_segment((0, 0, 0), (2, 0, 0), (1, 2, 0))\n-1\n";
+
+const char* const DOC_ENCROACHES_TRIANGLE =
+    "Does p encroach the triangle abc (3D), i.e. lie in its diametral ball?\n\n"
+    "+1 if p is strictly inside the smallest ball whose sphere passes through a, b, c (centred\n"
+    "at their circumcentre, in their plane), 0 on that sphere or when a, b, c are collinear,\n"
+    "-1 outside. For p in the plane of abc this is the in-circle test inside the plane.\n\n"
+    IM_POINTS_NOTE
+    "\n\n>>> encroaches_triangle((0, 0, 0), (2, 0, 0), (0, 2, 0), (1, 1, 0.5))\n1\n"
+    ">>> encroaches_triangle((0, 0, 0), (2, 0, 0), (0, 2, 0), (2, 2, 0))\n0\n"
+    ">>> encroaches_triangle((0, 0, 0), (2, 0, 0), (0, 2, 0), (1, 1, 2))\n-1\n";
+
+const char* const DOC_ORIENT2D_PROJECTED =
+    "orient2d of three 3D points with coordinate `axis` dropped (the other two kept in order).\n\n"
+    "axis 0 keeps (y, z), 1 keeps (x, z), 2 keeps (x, y). +1 counterclockwise, -1 clockwise,\n"
+    "0 collinear in that projection; exact, so exactly coplanar points (e.g. FacePoints of one\n"
+    "frame) are oriented consistently inside their face. ValueError if axis is not 0, 1 or 2.\n\n"
+    IM_POINTS_NOTE
+    "\n\n>>> orient2d_projected((0, 0, 5), (1, 0, 6), (0, 1, 7), 2)\n1\n"
+    ">>> orient2d_projected((0, 0, 5), (1, 0, 6), (0, 1, 7), 0)\n-1\n";
+
+#undef IM_POINTS_NOTE
+
 void register_predicates(py::module_& m) {
   py::module_ p = m.def_submodule("predicates", "Exact geometric predicates (see incremesh.predicates)");
-  p.def("orient2d", &py_orient2d, py::arg("a"), py::arg("b"), py::arg("c"));
-  p.def("orient3d", &py_orient3d, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"));
-  p.def("incircle", &py_incircle, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"));
-  p.def("insphere", &py_insphere, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"), py::arg("e"));
-  p.def("encroaches_segment", &py_encroaches_segment, py::arg("a"), py::arg("b"), py::arg("p"));
-  p.def("encroaches_triangle", &py_encroaches_triangle, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("p"));
-  p.def("orient2d_projected", &py_orient2d_projected, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("axis"));
-  p.def("stats", &py_stats);
-  p.def("reset_stats", &reset_pred_stats);
+  p.def("orient2d", &py_orient2d, py::arg("a"), py::arg("b"), py::arg("c"), DOC_ORIENT2D);
+  p.def("orient3d", &py_orient3d, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"), DOC_ORIENT3D);
+  p.def("incircle", &py_incircle, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"), DOC_INCIRCLE);
+  p.def("insphere", &py_insphere, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"), py::arg("e"),
+        DOC_INSPHERE);
+  p.def("encroaches_segment", &py_encroaches_segment, py::arg("a"), py::arg("b"), py::arg("p"),
+        DOC_ENCROACHES_SEGMENT);
+  p.def("encroaches_triangle", &py_encroaches_triangle, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("p"),
+        DOC_ENCROACHES_TRIANGLE);
+  p.def("orient2d_projected", &py_orient2d_projected, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("axis"),
+        DOC_ORIENT2D_PROJECTED);
+  p.def("stats", &py_stats, "Per predicate: {'calls': n, 'exact': m} since the last reset_stats().");
+  p.def("reset_stats", &reset_pred_stats, "Set every predicate's call and exact-stage counters to 0.");
   p.attr("MAX_ABS") = kMaxAbs;
 
   m.def("circumcenter", &py_circumcenter, py::kw_only(), py::arg("return_error") = false);
