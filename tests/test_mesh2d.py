@@ -375,7 +375,9 @@ def test_degenerate_families(angle: float | None, b2: Fraction) -> None:
         assert check_all(r, va, r.segments, b2) == []
 
 
-@pytest.mark.parametrize("path", [p for p in POLYS if p.endswith(("A.poly", "face.poly", "ring.poly"))])
+@pytest.mark.parametrize(
+    "path", [p for p in POLYS if p.endswith(("A.poly", "face.poly", "ring.poly", "ours__map.poly", "ours__letter_R.poly"))]
+)
 def test_offcenters_pass_the_same_exact_checks(path: str) -> None:
     v, s, h = read_poly(path)
     r = incremesh.mesh2d(v, s, holes=h if len(h) else None, min_angle=30, offcenters=True, max_steiner=100000)
