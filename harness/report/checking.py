@@ -4,9 +4,9 @@ Owns: the call into ``harness.checks.run_all`` (in this process, or isolated in 
 process with a time budget so that an exact check on a large mesh cannot stall a run), the
 classification of each check against what the engine promises, :func:`judge` -- the one code
 path from (mesh, input, bounds) to a verdict, shared by ``harness run`` and ``harness check``
--- and the extraction of the local-feature-size ratio from the checks' metrics. Nothing here decides geometry: the checks
-do. When ``harness.checks.run_all`` is not importable the result is *unavailable* with the
-import error as the reason, never a made-up pass.
+-- and the extraction of the local-feature-size ratio from the checks' metrics. Nothing here
+decides geometry: the checks do. When ``harness.checks.run_all`` is not importable the result
+is *unavailable* with the import error as the reason, never a made-up pass.
 """
 
 from __future__ import annotations
