@@ -22,7 +22,13 @@ from harness.checks.validity import _measure_mismatch, check_validity
 from harness.mesh import Mesh
 from harness.plc import PLC
 from harness.report.html import _plot_lfs_cases, witness_html
-from harness.report.metrics import mesh_metrics
+from harness.report.metrics import (
+    dihedral_angles,
+    measure,
+    mesh_metrics,
+    radius_edge,
+    triangle_angles,
+)
 
 
 def test_witness_is_a_table_with_one_row_per_offending_cell() -> None:
@@ -96,7 +102,13 @@ def test_quality_message_names_angles_once() -> None:
     ids=["zero-edge", "huge-2d", "huge-3d", "flat-tet"],
 )
 def test_metrics_raise_no_floating_point_warnings(V: np.ndarray, C: np.ndarray) -> None:
+    mesh = Mesh(V, C)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        m = mesh_metrics(Mesh(V, C))
-    assert m["quality"]["radius_edge"]["max"] == float("inf")
+        m = mesh_metrics(mesh)
+        # the pictures colour cells by radius-edge: the measures alone are quiet too
+        re = radius_edge(mesh)
+        angles = triangle_angles(mesh) if mesh.dim == 2 else dihedral_angles(mesh)
+        measure(mesh)
+    assert m["quality"]["radius_edge"]["max"] == float("inf") and np.isinf(re).any()
+    assert angles.shape[0] == len(C)

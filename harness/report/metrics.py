@@ -10,11 +10,15 @@ decisions, e.g. "is every cell within its bound", are made by :mod:`harness.chec
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 
 from harness.mesh import Mesh
+
+T = TypeVar("T")
 
 # Fixed histogram bins (identical across engines and runs, so plots are comparable).
 RADIUS_EDGE_BINS = np.round(np.arange(0.5, 4.0001, 0.05), 6).tolist()  # beyond 4: last bin
@@ -24,6 +28,20 @@ ANGLE_BINS = list(range(0, 181, 2))  # degrees
 LFS_RATIO_BINS = [2.0 ** (k / 4.0) for k in range(-8, 33)]
 
 
+def _quiet(f: Callable[..., T]) -> Callable[..., T]:
+    """Run ``f`` with numpy's floating-point warnings off. Degenerate cells (a zero edge, a
+    flat cell) and huge coordinates give inf or nan measures, which are reported as such
+    (radius-edge inf, nan angles left out of the histograms): the divide, overflow and invalid
+    warnings on the way are expected, not news for the person watching a run."""
+
+    @functools.wraps(f)
+    def quiet(*args: Any, **kw: Any) -> T:
+        with np.errstate(all="ignore"):
+            return f(*args, **kw)
+
+    return quiet
+
+
 def _circumradius_2d(p: np.ndarray) -> np.ndarray:
     a = np.linalg.norm(p[:, 1] - p[:, 2], axis=1)
     b = np.linalg.norm(p[:, 0] - p[:, 2], axis=1)
@@ -31,7 +49,7 @@ def _circumradius_2d(p: np.ndarray) -> np.ndarray:
     cross = (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (
         p[:, 2, 0] - p[:, 0, 0]
     )
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return a * b * c / (2.0 * np.abs(cross))
 
 
@@ -45,7 +63,7 @@ def _circumradius_3d(p: np.ndarray) -> np.ndarray:
         + np.einsum("ij,ij->i", c, c)[:, None] * np.cross(a, b)
     )
     det = np.einsum("ij,ij->i", a, np.cross(b, c))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.linalg.norm(num, axis=1) / (2.0 * np.abs(det))
 
 
@@ -54,6 +72,7 @@ def _edges_of(cells: np.ndarray) -> list[tuple[int, int]]:
     return [(i, j) for i in range(k) for j in range(i + 1, k)]
 
 
+@_quiet
 def radius_edge(mesh: Mesh) -> np.ndarray:
     """Circumradius over shortest edge, per cell (inf for degenerate cells)."""
     if len(mesh.cells) == 0:
@@ -64,23 +83,27 @@ def radius_edge(mesh: Mesh) -> np.ndarray:
         axis=0,
     )
     r = _circumradius_2d(p) if mesh.dim == 2 else _circumradius_3d(p)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         q = r / short
     return np.where(np.isfinite(q), q, np.inf)
 
 
+@_quiet
 def triangle_angles(mesh: Mesh) -> np.ndarray:
-    """(m, 3) interior angles of each triangle, degrees."""
+    """(m, 3) interior angles of each triangle, degrees (nan at a zero-length edge)."""
     p = mesh.vertices[mesh.cells]
     out = []
     for i in range(3):
         u = p[:, (i + 1) % 3] - p[:, i]
         v = p[:, (i + 2) % 3] - p[:, i]
-        cosv = np.einsum("ij,ij->i", u, v) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            nu, nv = np.linalg.norm(u, axis=1), np.linalg.norm(v, axis=1)
+            cosv = np.einsum("ij,ij->i", u, v) / (nu * nv)
         out.append(np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0))))
     return np.stack(out, axis=1)
 
 
+@_quiet
 def dihedral_angles(mesh: Mesh) -> np.ndarray:
     """(m, 6) dihedral angles of each tetrahedron at its six edges, degrees."""
     p = mesh.vertices[mesh.cells]
@@ -88,15 +111,17 @@ def dihedral_angles(mesh: Mesh) -> np.ndarray:
     for i, j in _edges_of(mesh.cells):
         k, l = (x for x in range(4) if x not in (i, j))
         e = p[:, j] - p[:, i]
-        n1 = np.cross(e, p[:, k] - p[:, i])
-        n2 = np.cross(e, p[:, l] - p[:, i])
-        cosv = np.einsum("ij,ij->i", n1, n2) / (
-            np.linalg.norm(n1, axis=1) * np.linalg.norm(n2, axis=1)
-        )
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            n1 = np.cross(e, p[:, k] - p[:, i])
+            n2 = np.cross(e, p[:, l] - p[:, i])
+            cosv = np.einsum("ij,ij->i", n1, n2) / (
+                np.linalg.norm(n1, axis=1) * np.linalg.norm(n2, axis=1)
+            )
         out.append(np.degrees(np.arccos(np.clip(cosv, -1.0, 1.0))))
     return np.stack(out, axis=1)
 
 
+@_quiet
 def measure(mesh: Mesh) -> float:
     """Total area (2D) or volume (3D) of the cells, unsigned sum."""
     if len(mesh.cells) == 0:
@@ -131,18 +156,9 @@ def _summ(x: np.ndarray) -> dict[str, float | None]:
     }
 
 
+@_quiet
 def mesh_metrics(mesh: Mesh) -> dict[str, Any]:
-    """Counts, quality summaries and histograms of ``mesh`` (JSON-ready; see SCHEMA.md).
-
-    Degenerate cells (a zero edge, a flat cell) and huge coordinates give inf or nan measures,
-    which are reported as such (radius-edge inf; nan angles left out of the histograms): the
-    floating-point warnings they raise on the way are expected here and silenced.
-    """
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
-        return _mesh_metrics(mesh)
-
-
-def _mesh_metrics(mesh: Mesh) -> dict[str, Any]:
+    """Counts, quality summaries and histograms of ``mesh`` (JSON-ready; see SCHEMA.md)."""
     from harness.compare.surface import boundary_triangles
 
     counts: dict[str, int] = {"vertices": len(mesh.vertices), "cells": len(mesh.cells)}
