@@ -378,3 +378,14 @@ def test_manifest_keeps_rows_edited_by_hand(tmp_path: Path) -> None:
     fuzz.write_regression_manifest(tmp_path)
     rows = (tmp_path / "MANIFEST.tsv").read_text().splitlines()
     assert rows[2] == edited and rows[3].startswith("fuzz_t_wrong_2.poly\t3\t-pq2.0\tmesh")
+
+def test_report_counts_examples_distinct_inputs_and_calls(tmp_path: Path) -> None:
+    """Asked for 20 examples, the report said "19 calls": Hypothesis may repeat an input, which
+    is judged once. The report now says how many examples ran, how many were distinct, and
+    how many calls that took."""
+    lines: list[str] = []
+    res = fuzz.run_campaign(fuzz.TARGETS["delaunay2d"], examples=20, seed=0, out=tmp_path,
+                            timeout=20, log=lines.append)
+    assert not res.findings
+    assert res.examples == 20 and 0 < res.distinct <= 20 and res.calls == res.distinct
+    assert f"20 examples ({res.distinct} distinct inputs, {res.calls} calls)" in lines[-1]

@@ -202,9 +202,10 @@ def check_all(r: incremesh.Mesh2DResult, v: np.ndarray, s: np.ndarray, b2: Fract
     return delaunay_violations(pos, vf, r.triangles) + conformity_violations(r, pos, s) + quality_violations(r, b2)
 
 
-# Real 2D inputs (Triangle's, fem2d's, Burkardt's: in the shared corpus, when present) at two
+# Real 2D inputs (ours in corpus/real; Triangle's, fem2d's, Burkardt's in the shared corpus, when
+# present) at two
 # angles, and the repository's 2D families at the switch of their manifest row (-pq20.7).
-REAL_POLYS = corpus_files(["triangle__*.poly", "fem2d__*.poly", "jburkardt__*.poly"])
+REAL_POLYS = corpus_files(["ours__*.poly", "triangle__*.poly", "fem2d__*.poly", "jburkardt__*.poly"])
 FAMILY_POLYS = corpus_files(["fam2d_*.poly"], shared=False)
 CASES = require(
     [(p, a) for p in REAL_POLYS for a in ("20.7deg", "30deg")] + [(p, "20.7deg") for p in FAMILY_POLYS],
@@ -412,7 +413,7 @@ def test_degenerate_families(angle: float | None, b2: Fraction) -> None:
 
 
 OFFCENTER_POLYS = require(
-    [p for p in REAL_POLYS if p.name.endswith(("A.poly", "face.poly", "ring.poly"))]
+    [p for p in REAL_POLYS if p.name.endswith(("A.poly", "face.poly", "ring.poly", "ours__map.poly", "ours__letter_R.poly"))]
     + corpus_files(["fam2d_square_annulus.poly", "fam2d_ngon_annulus_16.poly"], shared=False),
     "the off-centre meshes",
 )
