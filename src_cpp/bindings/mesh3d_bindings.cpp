@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bindings/points.hpp"
+#include "bindings/plc_dicts.hpp"
 #include "bindings/registry.hpp"
 #include "core/point_store.hpp"
 #include "mesh3d/mesh3d.hpp"
@@ -118,14 +119,6 @@ py::array_t<S> arr2(const std::vector<T>& v, int cols) {
   return a;
 }
 
-py::dict status_dict(const PlcResult& r) {
-  py::dict d;
-  d["status"] = plc_status_name(r.status);
-  d["message"] = r.message;
-  d["element"] = r.element;
-  d["other"] = r.other;
-  return d;
-}
 
 py::dict stats_dict(const Mesh3DStats& t) {
   py::dict s;
@@ -214,8 +207,8 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
     py::gil_scoped_release nogil;
     mesh3d(in, opt, &out);
   }
-  if (out.error.status != PlcStatus::Ok) return status_dict(out.error);
-  py::dict d = status_dict(out.error);
+  if (out.error.status != PlcStatus::Ok) return plc_dicts::status(out.error);
+  py::dict d = plc_dicts::status(out.error);
   d["vertices"] = arr2<double>(out.xyz, 3);
   d["tetrahedra"] = arr2<int32_t, int64_t>(out.tets, 4);
   d["tet_region"] = arr1<int32_t, int64_t>(out.tet_region);
@@ -241,6 +234,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   d["complete"] = out.complete;
   d["stop_reason"] = out.stop_reason;
   d["stats"] = stats_dict(out.stats);
+  d["angles"] = plc_dicts::angles(out.angles);
   return d;
 }
 

@@ -14,6 +14,7 @@
 #include <ctime>
 #include <limits>
 
+#include "bindings/plc_dicts.hpp"
 #include "bindings/registry.hpp"
 #include "plc/angles.hpp"
 #include "plc/plc.hpp"
@@ -43,21 +44,6 @@ int32_t to_id(int64_t x) {
   return static_cast<int32_t>(x);
 }
 
-py::dict angle_dict(const PlcAngle& a) {
-  py::dict d;
-  d["degrees"] = a.degrees;
-  d["at"] = a.at;
-  d["a"] = a.a;
-  d["b"] = a.b;
-  return d;
-}
-
-py::dict feature_dict(const PlcFeature& f) {
-  py::dict d;
-  d["kind"] = plc_feature_kind_name(f.kind);
-  d["id"] = f.id;
-  return d;
-}
 
 py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_ptr, IntArray poly_ptr,
                         IntArray poly_verts, IntArray hole_ptr, RealArray holes, bool intersections, bool angles,
@@ -112,14 +98,8 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
       t_angles = thread_cpu_seconds() - t2;
     }
   }
-  py::dict d;
-  d["status"] = plc_status_name(r.status);
-  d["message"] = r.message;
-  d["element"] = r.element;
-  d["other"] = r.other;
+  py::dict d = plc_dicts::status(r);
   d["extra"] = r.extra;
-  d["feature_a"] = feature_dict(r.a);
-  d["feature_b"] = feature_dict(r.b);
   d["edge_a"] = r.edge_a;
   d["edge_b"] = r.edge_b;
   d["complete"] = r.complete;
@@ -152,19 +132,7 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
   d["vertex_edges"] = py::cast(rel.vertex_edges);
   d["vertex_facets"] = py::cast(rel.vertex_facets);
   d["containing_dim"] = py::cast(rel.containing_dim);
-  if (angles) {
-    py::dict a;
-    a["segment_segment"] = angle_dict(ang.segment_segment);
-    a["segment_facet"] = angle_dict(ang.segment_facet);
-    a["facet_facet"] = angle_dict(ang.facet_facet);
-    a["dihedral"] = angle_dict(ang.dihedral);
-    a["segment_segment_ok"] = ang.segment_segment_ok;
-    a["segment_facet_ok"] = ang.segment_facet_ok;
-    a["facet_facet_ok"] = ang.facet_facet_ok;
-    a["dihedral_ok"] = ang.dihedral_ok;
-    a["meets_hypotheses"] = ang.meets_hypotheses;
-    d["angles"] = a;
-  }
+  if (angles) d["angles"] = plc_dicts::angles(ang);
   return d;
 }
 

@@ -127,6 +127,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   PlcRelations rel;
   out->error = analyze_plc(plc, &rel);
   if (out->error.status != PlcStatus::Ok) return out->error.status;
+  out->angles = classify_angles(plc, rel);
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
   EngineInput ein;
   ein.dim = 3;

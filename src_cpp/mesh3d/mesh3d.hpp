@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "plc/angles.hpp"
 #include "plc/plc.hpp"
 
 namespace incremesh {
@@ -102,6 +103,7 @@ struct Mesh3DOutput {
   bool complete = false;
   std::string stop_reason;              // "complete", "max_steiner" or "time_limit"
   Mesh3DStats stats;
+  PlcAngles angles;                     // the input's Theorem 5.2 classification
 };
 
 // Validates the input exactly (analyze_plc), then meshes it. Returns the input's status (also

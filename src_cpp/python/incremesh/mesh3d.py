@@ -49,7 +49,8 @@ import numpy.typing as npt
 
 from incremesh import _core
 from incremesh.mesh2d import UNREFINED_REASONS
-from incremesh.plc import _ERRORS, BadIndexError
+from incremesh.errors import ERROR_BY_STATUS, BadIndex
+from incremesh.plc import PLCAngles, _angles
 
 __all__ = ["DEFAULTS", "UNREFINED_REASONS", "VERTEX_KINDS", "Mesh3DResult", "mesh3d"]
 
@@ -90,9 +91,10 @@ class Mesh3DResult:
     unrefined: npt.NDArray[np.int64]  # tetrahedra left over a bound ...
     unrefined_reason: npt.NDArray[np.int8]  # ... and why (UNREFINED_REASONS)
     stats: dict[str, Any] = field(default_factory=dict)
-    # Theorem 5.2's hypotheses on the input (smallest input angles and the features making
-    # them); None while the library does not classify inputs.
-    hypotheses: dict[str, Any] | None = None
+    # Theorem 5.2's classification of the input (incremesh.plc.PLCAngles): the smallest
+    # segment-segment, segment-facet, facet-facet and dihedral angles with the features making
+    # them, and whether the input meets the theorem's hypotheses.
+    hypotheses: PLCAngles | None = None
 
     def write(
         self,
@@ -192,7 +194,8 @@ def _regions(regions: Any) -> npt.NDArray[np.float64]:
 
 def _raise(status: str, r: dict[str, Any]) -> None:
     """The named exception of a bad input: the table of incremesh.plc, as analyze_plc raises."""
-    raise _ERRORS[status](f"mesh3d: {r['message']}", r["element"], r["other"])
+    feats = tuple((f["kind"], int(f["id"])) for f in (r["feature_a"], r["feature_b"]) if f["kind"])
+    raise ERROR_BY_STATUS[status](f"mesh3d: {r['message']}", r["element"], r["other"], feats)
 
 
 def _flatten(
@@ -251,7 +254,7 @@ def _flatten(
             else:
                 poly = int(np.searchsorted(poly_ptr, k, side="right")) - 1
                 elem = int(np.searchsorted(facet_ptr, poly, side="right")) - 1
-            raise BadIndexError(
+            raise BadIndex(
                 f"mesh3d: {what} {elem} refers to vertex {int(arr[k])}, which does not exist "
                 f"({n} vertices)",
                 int(arr[k]),
@@ -411,6 +414,7 @@ def mesh3d(
     status = d.pop("status")
     if status != "ok":
         _raise(status, d)
-    for k in ("message", "element", "other"):
+    for k in ("message", "element", "other", "feature_a", "feature_b"):
         d.pop(k)
-    return Mesh3DResult(**d, hypotheses=None)
+    hypotheses = _angles(d.pop("angles"))
+    return Mesh3DResult(**d, hypotheses=hypotheses)
