@@ -71,6 +71,7 @@ void Engine::run() {
     vol_->set_seeds(holes, regions);
   }
   face_stuck_.resize(faces_.size());
+  face_stuck_reason_.resize(faces_.size());
   for (size_t f = 0; f < faces_.size(); ++f) dirty_faces_.push_back(static_cast<int32_t>(f));
   quality_top_ = opt_.top_radius_edge > 0;
   B2_top_ = quality_top_ ? opt_.top_radius_edge * opt_.top_radius_edge : 1.0;
@@ -83,6 +84,16 @@ void Engine::run() {
   if (dim_ == 2 && (opt_.convex_hull || feat_.edges().empty()) && !stopped_) add_hull_segments();
   refining_ = true;
   drain();
+  if (!stopped_) {
+    // Honesty: a run that says complete conforms. Missing pieces would mean a conformity job
+    // that could not be done (its point not representable in doubles): say so.
+    const int64_t missing = count_missing();
+    if (missing > 0) {
+      stopped_ = true;
+      stop_reason_ = "not_conforming";
+      st_.missing_pieces = missing;
+    }
+  }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   st_.seconds_refining = total - st_.seconds_conforming;
   for (const auto& fm : faces_) st_.remarks += fm->remarks();
@@ -175,6 +186,10 @@ int Engine::queue_hits(const Hits& hits) {
   for (const Hit& h : hits) {
     if (h.dim == 1) {
       if (!em_.alive(h.slot) || em_.unsplittable(h.slot)) continue;
+      if (h.by >= 0 && feat_.excused_segment_encroachment(vt_, em_.sub(h.slot).edge, h.by)) {
+        ++st_.excused_encroachments;
+        continue;
+      }
       queue_.push_subsegment(h.slot);
       ++n;
     } else {
@@ -198,8 +213,19 @@ int Engine::queue_hits(const Hits& hits) {
 
 // A Provisional point was rejected (the paper's exception, Figures 4 and 7): queue the one
 // simplex it returns, the lowest-dimensional one it met first (a subsegment before a facet).
-// Only if that one cannot be queued (unsplittable, excused) the next is tried.
-int Engine::queue_rejection() {
+// Only if that one cannot be queued (unsplittable, excused) the next is tried. Returns the
+// number queued (0 or 1), or -1 when a subsegment it encroaches is protected by a small
+// input angle against a cell whose shortest edge is `shortest` (features.hpp: the cell is
+// then left as it is).
+int Engine::queue_rejection(double shortest) {
+  for (const Hit& h : hits_) {
+    if (h.dim != 1 || !em_.alive(h.slot) || !feat_.edge_in_small_pair(em_.sub(h.slot).edge)) continue;
+    const double* A = ps_.coords(em_.sub(h.slot).a);
+    const double* B = ps_.coords(em_.sub(h.slot).b);
+    double l2 = 0;
+    for (int k = 0; k < dim_; ++k) l2 += (A[k] - B[k]) * (A[k] - B[k]);
+    if (0.75 * std::sqrt(l2) < shortest) return -1;
+  }
   for (const int dim : {1, 2})
     for (const Hit& h : hits_) {
       if (h.dim != dim) continue;
@@ -306,14 +332,19 @@ Attempt Engine::rm_tri(const CellJob& job) {
   const Triangulation2D& T = fm.tri();
   const int t = job.slot;
   auto& stuck = face_stuck_[static_cast<size_t>(job.mesh)];
+  auto& stuck_why = face_stuck_reason_[static_cast<size_t>(job.mesh)];
   if (!T.is_alive(t) || T.generation(t) != job.gen || T.is_ghost(t) || fm.label(t) < 0 ||
       (static_cast<size_t>(t) < stuck.size() && stuck[static_cast<size_t>(t)] == job.gen + 1)) {
     ++st_.queue_stale;
     return Attempt::Stale;
   }
-  auto mark_stuck = [&]() {
-    if (stuck.size() <= static_cast<size_t>(t)) stuck.resize(static_cast<size_t>(T.num_slots()), 0);
+  auto mark_stuck = [&](int8_t why) {
+    if (stuck.size() <= static_cast<size_t>(t)) {
+      stuck.resize(static_cast<size_t>(T.num_slots()), 0);
+      stuck_why.resize(static_cast<size_t>(T.num_slots()), 0);
+    }
     stuck[static_cast<size_t>(t)] = job.gen + 1;
+    stuck_why[static_cast<size_t>(t)] = why;
   };
   const bool conformity = job.key >= BucketQueue::TOP;
   if (!conformity) {
@@ -332,7 +363,7 @@ Attempt Engine::rm_tri(const CellJob& job) {
   const int hint = fm.store_of(T.vertex(t, 0));
   const int p = face_circumcentre(job.mesh, t);
   if (p < 0) {
-    mark_stuck();
+    mark_stuck(2);
     return Attempt::Unrepresentable;
   }
   ++st_.provisional_attempts[2];
@@ -346,17 +377,23 @@ Attempt Engine::rm_tri(const CellJob& job) {
   }
   if (r == Added::Rejected) {
     ++st_.provisional_rejections[2];
-    const int queued = queue_rejection();
+    // (conformity is never traded: a facet missing from the 3D mesh is refined regardless)
+    const int queued = queue_rejection(conformity ? 0.0 : shortest_edge_tri(fm, t));
     truncate_store(p);
+    if (queued < 0) {
+      mark_stuck(1);
+      ++st_.excused_cells;
+      return Attempt::Excused;
+    }
     if (queued == 0) {
-      mark_stuck();
+      mark_stuck(2);
       return Attempt::Unrepresentable;
     }
     queue_.push_cell(2, job);  // postponed until the subsegments are annihilated
     return Attempt::Deferred;
   }
   truncate_store(p);  // rounds onto an existing vertex
-  mark_stuck();
+  mark_stuck(2);
   return Attempt::Unrepresentable;
 }
 
@@ -475,8 +512,13 @@ Attempt Engine::rm_tet(const CellJob& job) {
   }
   if (r == Added::Rejected) {
     ++st_.provisional_rejections[3];
-    const int queued = queue_rejection();
+    const int queued = queue_rejection(shortest_edge_tet(t));
     truncate_store(p);
+    if (queued < 0) {
+      mark_stuck(1);
+      ++st_.excused_cells;
+      return Attempt::Excused;
+    }
     if (queued == 0) {
       mark_stuck(2);
       return Attempt::Unrepresentable;
@@ -550,6 +592,30 @@ int Engine::bad_tet(int32_t t, double* key) const {
   return quality_top_ && m.r2 > B2_top_ ? 1 : 0;
 }
 
+double Engine::shortest_edge_tri(const FaceMesh& fm, int t) const {
+  double best = HUGE_VAL;
+  for (int i = 0; i < 3; ++i) {
+    const double* X = ps_.coords(fm.store_of(fm.tri().vertex(t, i)));
+    const double* Y = ps_.coords(fm.store_of(fm.tri().vertex(t, (i + 1) % 3)));
+    double l2 = 0;
+    for (int k = 0; k < dim_; ++k) l2 += (X[k] - Y[k]) * (X[k] - Y[k]);
+    best = std::min(best, l2);
+  }
+  return std::sqrt(best);
+}
+
+double Engine::shortest_edge_tet(int32_t t) const {
+  const Triangulation3D& T = vol_->tri();
+  double best = HUGE_VAL;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const double* X = ps_.coords(T.vertex(t, i));
+      const double* Y = ps_.coords(T.vertex(t, j));
+      best = std::min(best, (X[0] - Y[0]) * (X[0] - Y[0]) + (X[1] - Y[1]) * (X[1] - Y[1]) + (X[2] - Y[2]) * (X[2] - Y[2]));
+    }
+  return std::sqrt(best);
+}
+
 bool Engine::shortest_edge_excused_tri(const FaceMesh& fm, int t) const {
   if (!feat_.any_small()) return false;
   const int v[3] = {fm.store_of(fm.tri().vertex(t, 0)), fm.store_of(fm.tri().vertex(t, 1)),
@@ -592,15 +658,25 @@ void Engine::push_tet(int32_t t) {
 
 int Engine::unrefined_reason_top(int t) const {
   double key;
+  int bad;
+  const std::vector<uint32_t>* stuck;
+  const std::vector<int8_t>* why;
+  uint32_t gen;
   if (dim_ == 2) {
-    const int bad = bad_triangle(*top_face_, t, &key);
-    if (bad == 0) return 0;
+    bad = bad_triangle(*top_face_, t, &key);
     if (bad == 1 && shortest_edge_excused_tri(*top_face_, t)) return 1;
-    return stopped_ ? 3 : 2;
+    stuck = &face_stuck_[0];
+    why = &face_stuck_reason_[0];
+    gen = top_face_->tri().generation(t);
+  } else {
+    bad = bad_tet(t, &key);
+    if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
+    stuck = &tet_stuck_;
+    why = &tet_stuck_reason_;
+    gen = vol_->tri().generation(t);
   }
-  const int bad = bad_tet(t, &key);
   if (bad == 0) return 0;
-  if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
+  if (static_cast<size_t>(t) < stuck->size() && (*stuck)[static_cast<size_t>(t)] == gen + 1) return (*why)[static_cast<size_t>(t)];
   return stopped_ ? 3 : 2;
 }
 
@@ -661,6 +737,32 @@ void Engine::progress() {
                static_cast<long long>(st_.vertices[0] + st_.vertices[1] + st_.vertices[2] + st_.vertices[3]),
                static_cast<long long>(st_.vertices[1]), static_cast<long long>(st_.vertices[2]),
                static_cast<long long>(st_.vertices[3]), queue_.size(1), queue_.size(2), queue_.size(3));
+}
+
+// Subsegments that are not edges of the top mesh, and (3D) "in" facets that are not faces of
+// the 3D mesh.
+int64_t Engine::count_missing() const {
+  int64_t n = 0;
+  for (int id = 0; id < em_.size(); ++id) {
+    if (!em_.alive(id)) continue;
+    const SubSeg& s = em_.sub(id);
+    if (!vt_.in_top(s.a) || !vt_.in_top(s.b)) {
+      ++n;
+      continue;
+    }
+    if (dim_ == 2) n += top_face_->tri().find_edge(s.a, s.b) < 0 && top_face_->tri().find_edge(s.b, s.a) < 0;
+    else n += vol_->tri().find_edge(s.a, s.b) == Triangulation3D::NO_TET;
+  }
+  if (dim_ == 2) return n;
+  for (const auto& fm : faces_) {
+    const Triangulation2D& T = fm->tri();
+    for (int t = 0; t < T.num_slots(); ++t) {
+      if (!T.is_alive(t) || T.is_ghost(t) || fm->label(t) < 0) continue;
+      n += vol_->tri().find_face(fm->store_of(T.vertex(t, 0)), fm->store_of(T.vertex(t, 1)),
+                                 fm->store_of(T.vertex(t, 2))) < 0;
+    }
+  }
+  return n;
 }
 
 void Engine::run_self_check() {

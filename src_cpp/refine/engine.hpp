@@ -78,6 +78,7 @@ struct EngineStats {
   int64_t provisional_rejections[4] = {0, 0, 0, 0};
   int64_t excused_cells = 0, excused_encroachments = 0;
   int64_t queue_stale = 0, remarks = 0, duplicates = 0;
+  int64_t missing_pieces = 0;  // subsegments and facets not in the top mesh at the end
   double seconds_conforming = 0, seconds_refining = 0;
 };
 
@@ -120,7 +121,7 @@ class Engine {
   void after_commit(M& mesh);
   void insert_everywhere(int p, int hint_vertex);
   int queue_hits(const Hits& hits);
-  int queue_rejection();
+  int queue_rejection(double shortest);
 
   // The levels of Definition 4.1.
   void drain();
@@ -136,6 +137,8 @@ class Engine {
   void push_tet(int32_t t);
   double region_max_size(int label) const;
   bool shortest_edge_excused_tri(const FaceMesh& fm, int t) const;
+  double shortest_edge_tri(const FaceMesh& fm, int t) const;
+  double shortest_edge_tet(int32_t t) const;
   bool shortest_edge_excused_tet(int32_t t) const;
 
   int face_circumcentre(int face, int t);  // a new store point (-1: not representable)
@@ -145,6 +148,7 @@ class Engine {
   bool over_budget();
   void progress();
   void run_self_check();
+  int64_t count_missing() const;
   void truncate_store(int n);
 
   const int dim_;
@@ -168,6 +172,7 @@ class Engine {
   Hits hits_, one_hit_;
   std::vector<int32_t> dirty_faces_, scratch_;
   std::vector<std::vector<uint32_t>> face_stuck_;  // per face mesh: slot -> generation + 1
+  std::vector<std::vector<int8_t>> face_stuck_reason_;  // ... and why (Unrefined codes)
   std::vector<uint32_t> tet_stuck_;
   std::vector<int8_t> tet_stuck_reason_;
 

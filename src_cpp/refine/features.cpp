@@ -272,8 +272,16 @@ bool Features::excused_edge(const VertexTable& vt, int u, int w) const {
 }
 
 bool Features::excused_encroachment(const VertexTable& vt, int face, int v) const {
+  return excused_by_feature(vt, facet_feature(face), v);
+}
+
+bool Features::excused_segment_encroachment(const VertexTable& vt, int edge, int v) const {
+  return excused_by_feature(vt, edge, v);
+}
+
+// v lies on a feature B, not on feature F, and B meets F at a small angle.
+bool Features::excused_by_feature(const VertexTable& vt, int32_t F, int v) const {
   if (small_pairs_.empty()) return false;
-  const int32_t F = facet_feature(face);
   if (!has_small_[static_cast<size_t>(F)]) return false;
   int32_t fv[64];
   const int n = features_of(vt, v, fv, 64);

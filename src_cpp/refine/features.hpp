@@ -20,9 +20,18 @@
 //     meet at a small angle (its shape is forced by that angle; Ruppert's concentric shells
 //     make such cells isosceles and refining them would not end); size bounds are never
 //     excused;
-//   - (3D) a facet that is present in the 3D mesh but encroached by a vertex lying on a feature
-//     that meets the facet's input face at a small angle is left encroached (a facet missing
-//     from the 3D mesh is always refined: conformity is never traded);
+//   - a subsegment or (3D) a facet that is present in the mesh but encroached by a vertex lying
+//     on a feature that meets its input edge or face at a small angle is left encroached: two
+//     features at a small angle keep encroaching each other's pieces however fine they are cut
+//     (two edges 1e-7 radians apart would need pieces as short as their distance, all along
+//     them). A piece missing from the mesh is always refined: conformity is never traded;
+//   - a cell (triangle, facet, tetrahedron) whose circumcentre, inserted Provisionally,
+//     encroaches a subsegment of an edge that meets another feature at a small angle is not
+//     refined when splitting that subsegment could only make pieces shorter than the cell's
+//     shortest edge: 3/4 of its length, the longest piece a split in its middle half leaves,
+//     is below that edge (Shewchuk's "terminator" for small angles, 2000). Around a small
+//     angle the cluster's pieces set the local size; cutting them because of a cell they
+//     already bound only feeds the cascade the angle forces;
 //   - input vertices where two edges, or an edge and a facet, meet at a small angle are
 //     "acute": subsegments ending there are split on concentric shells (powers of two of the
 //     distance from the vertex), so that pieces of different edges around it have equal
@@ -83,9 +92,12 @@ class Features {
 
   // The policy above.
   bool any_small() const { return !small_pairs_.empty(); }
+  // Does input edge e meet another feature at a small angle?
+  bool edge_in_small_pair(int e) const { return has_small_[static_cast<size_t>(e)] != 0; }
   bool small_pair(int32_t a, int32_t b) const;
   bool excused_edge(const VertexTable& vt, int u, int w) const;       // u, w: the shortest edge
   bool excused_encroachment(const VertexTable& vt, int face, int v) const;
+  bool excused_segment_encroachment(const VertexTable& vt, int edge, int v) const;
 
   // Angle statistics for reports (degrees; 180 when there is no such pair).
   double min_edge_edge = 180, min_edge_facet = 180, min_dihedral = 180;
@@ -95,6 +107,7 @@ class Features {
     if (a > b) std::swap(a, b);
     return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
   }
+  bool excused_by_feature(const VertexTable& vt, int32_t F, int v) const;
   void add_pair(int32_t a, int32_t b) {
     small_pairs_.insert(key(a, b));
     has_small_[static_cast<size_t>(a)] = has_small_[static_cast<size_t>(b)] = 1;
