@@ -201,7 +201,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   opt.verbose = verbose;
 
   const PlcResult seeds = check_seeds(in);
-  if (seeds.status != PlcStatus::Ok) return status_dict(seeds);
+  if (seeds.status != PlcStatus::Ok) return plc_dicts::status(seeds);
   Mesh3DOutput out;
   {
     py::gil_scoped_release nogil;
