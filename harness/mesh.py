@@ -25,7 +25,9 @@ class Mesh:
     dim: int = 0  # 2 or 3; inferred from vertices when 0
     # Boundary/constraint elements, when the engine reports them:
     edges: np.ndarray | None = None  # (k, 2) subsegments (mesh edges on input segments)
-    edge_markers: np.ndarray | None = None  # (k,) id of the input segment each lies on
+    # (k,) the input feature each edge lies on: 2D, a plc.segments index; 3D, a plc.all_edges()
+    # index (segments and facet edges).
+    edge_markers: np.ndarray | None = None
     faces: np.ndarray | None = None  # (k, 3) 3D only: mesh triangles on input facets
     face_markers: np.ndarray | None = None  # (k,) id of the input facet each lies on
     cell_attributes: np.ndarray | None = None  # (m,) region attribute per cell

@@ -158,7 +158,10 @@ def test_binding_returns_every_field_but_the_python_ones() -> None:
         verbose=0,
     )
     assert d["status"] == "ok"
-    assert set(d) == set(FIELDS) - {"hypotheses"} | {"status", "message", "element", "other"}
+    # "angles", "feature_a", "feature_b": the raw Theorem 5.2 classification the wrapper turns
+    # into ``hypotheses``
+    assert set(d) == set(FIELDS) - {"hypotheses"} | {"status", "message", "element", "other",
+                                                      "angles", "feature_a", "feature_b"}
 
 
 def test_binding_rejects_malformed_arrays() -> None:
@@ -638,7 +641,8 @@ def _fake_tetrahedron_result() -> dict:
         "triangle_marker": np.array([9, 9, 9, 9]),
         "facet_triangles": np.array([[1, 5, 4], [5, 2, 4], [1, 4, 3], [4, 2, 3]]),
         "facet_triangle_facet": np.array([3, 3, 3, 3]),
-        "edges": np.zeros((0, 2), np.int64),
+        # the library's own order of input edges: its edge 4 is (2, 1), plc.all_edges()'s 3
+        "edges": np.array([[0, 1], [1, 3], [0, 2], [2, 3], [2, 1], [0, 3]], np.int64),
         "edge_segment": np.zeros(0, np.int64),
         "subsegments": np.array([[1, 5], [5, 2]]),
         "subsegment_edge": np.array([4, 4]),
@@ -684,7 +688,7 @@ def test_adapter_rebuilds_exact_positions_and_reports_everything(
     assert m.exact_vertices[5] == (1 - u, u, Fraction(0))  # vertex 1 + s (vertex 2 - vertex 1)
     assert m.exact_vertices[0] == (0, 0, 0)
     assert m.faces.tolist() == [[1, 5, 4], [5, 2, 4], [1, 4, 3], [4, 2, 3]]
-    assert m.face_markers.tolist() == [3, 3, 3, 3] and m.edge_markers.tolist() == [4, 4]
+    assert m.face_markers.tolist() == [3, 3, 3, 3] and m.edge_markers.tolist() == [3, 3]
     assert sorted(m.facet_triangulations) == [0, 1, 2, 3]
     assert len(m.facet_triangulations[3]) == 4 and len(m.facet_triangulations[0]) == 0
     assert (
@@ -704,8 +708,10 @@ def test_adapter_rebuilds_exact_positions_and_reports_everything(
     assert not check_conformity(rounded, plc).passed
     # facet 3's own triangles equal the 3D mesh's, but facets 0-2 report none: disagreement
     assert not check_agreement(m, plc).passed
-    m.facet_triangulations = {3: m.facet_triangulations[3]}
-    assert check_agreement(m, plc).passed
+    # ... and only those three: facet 3's own mesh is the 3D mesh's
+    bad = check_agreement(m, plc)
+    assert bad.metrics["facets_disagreeing"] == 3
+    assert sorted(w["facet"] for w in bad.witness["facets"]) == [0, 1, 2]
 
 
 def test_adapter_on_the_installed_engine() -> None:
@@ -727,5 +733,5 @@ def test_adapter_reports_a_named_input_error_in_isolation() -> None:
     plc.holes = np.array([[0.5, np.inf, 0.5]])
     run = run_isolated(Ours3DEngine(), plc, Bounds(), 30)
     assert (
-        run.status == "error" and "NonFiniteError" in run.message and "volume hole 0" in run.message
+        run.status == "error" and "NonFiniteCoordinate" in run.message and "volume hole 0" in run.message
     )

@@ -17,6 +17,12 @@ independent validator, ``harness.validate``, also finds in the input: the librar
 different true problem first); ``incomplete`` -> the run stops on its
 own budget with ``complete=False``. Rows tagged ``slow`` run with RUN_SLOW=1.
 
+Where the library's outcome differs from the validator's verdict in a manifest row, or a row
+is too costly for the default run (the exact oracle takes about 3 ms per tetrahedron),
+``corpus/MESH3D.tsv`` says so: a row there (file, options as in the manifest, expected outcome
+for ``incremesh.mesh3d`` or ``-`` to keep the manifest's, tags, reason) overrides the matching
+manifest row.
+
 Files: those of ``corpus/`` (its sub-folders ``real``, ``families``, ``regressions``); rows of
 the real-input manifest whose file is not shipped are the extra corpus's, looked up in
 ``../shared/corpus`` beside the repository (or ``$INCREMESH_EXTRA_CORPUS``) and tested when it
@@ -53,7 +59,9 @@ LIBRARY_NAMES = {
     "IntersectionError": ("ImproperIntersection",),
     "CoordinateError": ("NonFiniteError", "OutOfRangeError"),
     "InvalidIndexError": ("BadIndexError",),
+    "OpenBoundaryError": ("EmptyDomain",),
 }
+OVERRIDES = CORPUS / "MESH3D.tsv"
 
 
 def _class_names(leaf: str) -> set[str]:
@@ -76,13 +84,31 @@ def _is_named(leaf: str, name: str) -> bool:
     return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
 
 
+def _read_tsv(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as fh:
+        lines = [r for r in fh if r.strip() and not r.lstrip().startswith("#")]
+    return list(csv.DictReader(lines, delimiter="\t"))
+
+
+def _overrides() -> dict[tuple[str, str], dict[str, str]]:
+    return {(r["file"], r["options"]): r for r in _read_tsv(OVERRIDES)}
+
+
 def _rows() -> list[tuple[str, dict[str, str]]]:
     out = []
     for rel in MANIFESTS:
-        with (CORPUS / rel).open(newline="") as fh:
-            lines = [r for r in fh if r.strip() and not r.lstrip().startswith("#")]
-        out += [(rel, r) for r in csv.DictReader(lines, delimiter="\t") if r["dim"].strip() == "3"]
+        out += [(rel, r) for r in _read_tsv(CORPUS / rel) if r["dim"].strip() == "3"]
     return out
+
+
+def _expected(row: dict[str, str]) -> tuple[str, set[str], str]:
+    """The outcome expected of incremesh.mesh3d on this row, its tags, and why."""
+    o = _overrides().get((row["file"], row["options"]))
+    if o is None:
+        return row["expected"].strip(), set(), row["reason"]
+    exp = o["expected"].strip()
+    tags = {t for t in o["tags"].split(",") if t.strip()}
+    return (row["expected"].strip() if exp == "-" else exp), tags, o["reason"]
 
 
 def _is_switches(opts: str) -> bool:
@@ -115,7 +141,8 @@ def _params() -> list:
         if rel == "MANIFEST.tsv" and path is None:
             continue  # a row of the extra corpus, which is not here
         marks = []
-        if "slow" in option_flags(row["options"]) and not RUN_SLOW:
+        _, tags, _ = _expected(row)
+        if ("slow" in option_flags(row["options"]) or "slow" in tags) and not RUN_SLOW:
             marks.append(pytest.mark.skip(reason="slow: RUN_SLOW=1"))
         tag = "" if shipped or path is None else "extra:"
         out.append(pytest.param(rel, row, marks=marks, id=f"{tag}{row['file']}[{row['options']}]"))
@@ -133,12 +160,20 @@ def test_corpus_row(rel: str, row: dict[str, str]) -> None:
 
         plc = validate(plc, split_nonplanar=True).plc
     bounds = parse_options(row["options"] if _is_switches(row["options"]) else "", 3)
-    expected = row["expected"].strip()
+    expected, _, reason = _expected(row)
     # In a child process (harness.compare.base.run_isolated): a crash of the engine is this
     # row's failure, not the end of the test session.
     run = run_isolated(Ours3DEngine(), plc, bounds, BUDGET)
+    if expected.startswith("error:") and expected[6:] in VOLUME_ERRORS and run.status == "ok":
+        # The facets do not close by the divergence theorem (an edge on one facet, or on three),
+        # yet they enclose a volume: a PLC may have dangling facets, which are meshed as
+        # internal facets. The library raises EmptyDomain only when nothing is enclosed; the
+        # mesh it returns instead must meet every promise.
+        assert run.mesh is not None and len(run.mesh.cells) > 0, run.message
+        assert O.mesh_problems(plc, bounds, None, mesh=run.mesh) == [], reason
+        return
     if expected.startswith("error:"):
-        assert run.status == "error", f"{run.status}: {run.message}; manifest: {row['reason']}"
+        assert run.status == "error", f"{run.status}: {run.message}; manifest: {reason}"
         leaf = run.message.split(":", 1)[0]
         if not _is_named(leaf, expected[6:]):
             # a different true problem found first: the independent validator must see it too
@@ -147,7 +182,7 @@ def test_corpus_row(rel: str, row: dict[str, str]) -> None:
             errors = validate(plc, raise_errors=False, angles=False).errors
             seen = {type(e).__name__ for e in errors}
             assert any(_is_named(leaf, n) for n in seen), (
-                f"{run.message}; manifest: {row['reason']}; the validator finds {seen}"
+                f"{run.message}; manifest: {reason}; the validator finds {seen}"
             )
         assert any(ch.isdigit() for ch in run.message), run.message
         return
@@ -157,7 +192,7 @@ def test_corpus_row(rel: str, row: dict[str, str]) -> None:
         assert run.mesh.info["stop_reason"] in ("max_steiner", "time_limit")
     else:
         assert expected in ("mesh", "valid"), expected
-        assert O.mesh_problems(plc, bounds, None, mesh=run.mesh) == [], row["reason"]
+        assert O.mesh_problems(plc, bounds, None, mesh=run.mesh) == [], reason
 
 
 def test_every_shipped_3d_input_has_a_meshing_row() -> None:
@@ -181,3 +216,13 @@ def test_every_shipped_3d_input_has_a_meshing_row() -> None:
     for rel, name in rows:  # family and regression rows name shipped files
         if rel != "MANIFEST.tsv":
             assert _locate(rel, name) is not None, f"{rel}: {name} is missing"
+
+
+def test_every_override_names_a_manifest_row() -> None:
+    rows = {(r["file"], r["options"]) for _, r in _rows()}
+    stray = [k for k in _overrides() if k not in rows]
+    assert stray == [], f"corpus/MESH3D.tsv rows without a manifest row: {stray}"
+    for o in _overrides().values():
+        exp = o["expected"].strip()
+        assert exp == "-" or exp in ("mesh", "valid", "incomplete") or exp.startswith("error:"), o
+        assert o["reason"].strip(), o

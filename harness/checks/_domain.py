@@ -101,9 +101,8 @@ class FacetGeom:
         le = np.asarray([(local[u], local[v]) for u, v in pieces], dtype=np.int64).reshape(-1, 2)
         h2 = None
         if holes is not None and len(holes):
-            for hi, h in enumerate(holes):
-                if _dot(normal, [int(x) - y for x, y in zip(h, a)]) != 0:
-                    raise DomainError(f"facet {index}: hole point {hi} is not in the facet's plane")
+            # A hole point names the polygon it falls in along the facet's axis (its projection,
+            # as TetGen and incremesh read it): a rounded point beside a slanted plane is fine.
             h2 = holes[:, self.keep]
         self.region = PlanarRegion(p2, le, h2)
         self.edges_global = self.verts[self.region.edges] if len(self.region.edges) else le

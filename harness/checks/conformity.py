@@ -91,7 +91,10 @@ def _wrong_labels(ctx: CheckContext, metrics: dict[str, Any],
     """Verify the engine's labels against the exact geometry (see the module docstring)."""
     mesh, plc = ctx.mesh, ctx.plc
     P, G = ctx.M.ints, ctx.geom.pts.ints
-    segs = np.asarray(plc.segments, dtype=np.int64).reshape(-1, 2)
+    # 2D: labels name input segments; 3D: input edges, in the order of plc.all_edges()
+    # (segments and facet polygon edges, sorted and de-duplicated), see harness/mesh.py.
+    segs = np.asarray(plc.all_edges() if ctx.dim == 3 else plc.segments,
+                      dtype=np.int64).reshape(-1, 2)
     nseg, nfac = len(segs), len(plc.facets) if ctx.dim == 3 else 0
     wrong: dict[str, list[dict[str, Any]]] = {}
     checked = 0

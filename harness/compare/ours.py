@@ -206,6 +206,17 @@ class Ours2DEngine(Engine):
         )
 
 
+def _input_edge_labels(plc: PLC, res: Any) -> np.ndarray:
+    """Each subsegment's input edge as an index of ``plc.all_edges()`` (the harness's order,
+    harness/mesh.py); the library numbers its input edges its own way (``res.edges``, pairs of
+    input vertex ids). An edge the harness does not know gets -1 (the check reports it)."""
+    known = {(int(a), int(b)): k for k, (a, b) in enumerate(plc.all_edges().tolist())}
+    ends = np.sort(np.asarray(_first_attr(res, "edges"), dtype=np.int64).reshape(-1, 2), axis=1)
+    ids = np.asarray([known.get((int(a), int(b)), -1) for a, b in ends.tolist()], dtype=np.int64)
+    lab = np.asarray(_first_attr(res, "subsegment_edge"), dtype=np.int64).ravel()
+    return ids[lab] if len(lab) else lab
+
+
 class Ours3DEngine(Engine):
     name = "incremesh3d"
     dims = (3,)
@@ -262,7 +273,7 @@ class Ours3DEngine(Engine):
             cells=np.asarray(_first_attr(res, "tetrahedra"), dtype=np.int64).reshape(-1, 4),
             dim=3,
             edges=np.asarray(_first_attr(res, "subsegments"), dtype=np.int64).reshape(-1, 2),
-            edge_markers=np.asarray(_first_attr(res, "subsegment_edge"), dtype=np.int64).ravel(),
+            edge_markers=_input_edge_labels(plc, res),
             faces=np.asarray(_first_attr(res, "triangles"), dtype=np.int64).reshape(-1, 3),
             face_markers=np.asarray(_first_attr(res, "triangle_facet"), dtype=np.int64).ravel(),
             cell_attributes=np.asarray(_first_attr(res, "tet_attribute"), dtype=np.float64).ravel()

@@ -94,6 +94,14 @@ void Engine::run() {
       st_.missing_pieces = missing;
     }
   }
+  if (stopped_ && dim_ == 3 && vol_->initialized() && !vol_->marked()) {
+    // A budget ran out before the volume was first marked (Section 6): mark it now if the mesh
+    // conforms, so the partial mesh still has its domain's tetrahedra (and no others).
+    for (const auto& fm : faces_)
+      if (fm->initialized()) fm->remark();
+    dirty_faces_.clear();
+    if (count_missing() == 0) vol_->mark();
+  }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   st_.seconds_refining = total - st_.seconds_conforming;
   for (const auto& fm : faces_) st_.remarks += fm->remarks();
@@ -347,9 +355,10 @@ Attempt Engine::rm_tri(const CellJob& job) {
     stuck_why[static_cast<size_t>(t)] = why;
   };
   const bool conformity = job.key >= BucketQueue::TOP;
+  int bad = 0;
   if (!conformity) {
     double key;
-    const int bad = bad_triangle(fm, t, &key);
+    bad = bad_triangle(fm, t, &key);
     if (bad == 0) {
       ++st_.queue_stale;
       return Attempt::Stale;
@@ -377,8 +386,10 @@ Attempt Engine::rm_tri(const CellJob& job) {
   }
   if (r == Added::Rejected) {
     ++st_.provisional_rejections[2];
-    // (conformity is never traded: a facet missing from the 3D mesh is refined regardless)
-    const int queued = queue_rejection(conformity ? 0.0 : shortest_edge_tri(fm, t));
+    // Conformity and size are never traded: a facet missing from the 3D mesh, or a triangle
+    // over its region's area bound, is refined regardless of small input angles (only the
+    // radius-edge bound is excused there).
+    const int queued = queue_rejection(conformity || (bad & 2) ? 0.0 : shortest_edge_tri(fm, t));
     truncate_store(p);
     if (queued < 0) {
       mark_stuck(1);
@@ -512,7 +523,7 @@ Attempt Engine::rm_tet(const CellJob& job) {
   }
   if (r == Added::Rejected) {
     ++st_.provisional_rejections[3];
-    const int queued = queue_rejection(shortest_edge_tet(t));
+    const int queued = queue_rejection(bad == 2 ? 0.0 : shortest_edge_tet(t));  // size: never excused
     truncate_store(p);
     if (queued < 0) {
       mark_stuck(1);

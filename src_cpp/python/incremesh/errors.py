@@ -22,6 +22,8 @@ features and their ids. Hierarchy::
         SegmentsIntersect      two input segments cross or overlap
         SegmentFacetIntersect  a segment crosses a facet, runs through it, or crosses its edge
         FacetsIntersect        two facets cross or overlap (or a facet crosses itself)
+      EmptyDomain              the facets enclose no volume (mesh3d): an open surface, or
+                               hole seeds in every part; a point set with no volume
 
 Each exception carries ``status`` (the library's status name), ``element`` and ``other`` (the
 ids the message names first) and ``features``: for the intersection errors the two features as
@@ -164,12 +166,22 @@ class FacetsIntersect(ImproperIntersection):
     status = "facets_intersect"
 
 
+class EmptyDomain(PLCError):
+    """The input encloses no volume, so :func:`incremesh.mesh3d` has no tetrahedron to return:
+    the facets do not close (the message names an edge that lies on only one facet), every
+    closed part holds a hole seed, or a point set without facets is flat. A PLC may have open
+    or dangling facets inside a volume (they are meshed as internal facets); only an input
+    with nothing inside raises this."""
+
+    status = "empty_domain"
+
+
 ERROR_BY_STATUS: dict[str, type[PLCError]] = {
     cls.status: cls
     for cls in (NonFiniteCoordinate, CoordinateOutOfRange, BadIndex, DuplicateVertex,
                 ZeroLengthEdge, DuplicateSegment, DuplicateFacet, DegenerateFacet, NonPlanarFacet,
                 VertexInEdge, VertexInFacet, SegmentsIntersect, SegmentFacetIntersect,
-                FacetsIntersect)
+                FacetsIntersect, EmptyDomain)
 }
 
 # The names used before this module (kept working).
@@ -193,6 +205,7 @@ __all__ = [
     "DuplicateSegment",
     "DuplicateVertex",
     "DuplicateVertexError",
+    "EmptyDomain",
     "FacetsIntersect",
     "ImproperIntersection",
     "NonFiniteCoordinate",

@@ -49,7 +49,7 @@ import numpy.typing as npt
 
 from incremesh import _core
 from incremesh.mesh2d import UNREFINED_REASONS
-from incremesh.errors import ERROR_BY_STATUS, BadIndex
+from incremesh.errors import ERROR_BY_STATUS, BadIndex, EmptyDomain
 from incremesh.plc import PLCAngles, _angles
 
 __all__ = ["DEFAULTS", "UNREFINED_REASONS", "VERTEX_KINDS", "Mesh3DResult", "mesh3d"]
@@ -384,6 +384,9 @@ def mesh3d(
         holes, regions = getattr(plc, "holes", None), getattr(plc, "regions", None)
     else:
         vertices = plc
+    hull = facets is None or len(facets) == 0
+    if hull:  # a point set (and free segments): meshed in its convex hull, as TetGen does
+        facets, facet_markers, facet_holes = _hull_facets(vertices), None, None
     arrays = _flatten(vertices, facets, segments, facet_markers, facet_holes)
     h = _float_rows(holes, 3, "holes")
     r = _regions(regions)
@@ -417,4 +420,54 @@ def mesh3d(
     for k in ("message", "element", "other", "feature_a", "feature_b"):
         d.pop(k)
     hypotheses = _angles(d.pop("angles"))
+    if d["stop_reason"] == "complete" and len(d["tetrahedra"]) == 0:
+        raise _empty_domain(arrays, hull, len(h))
+    if hull:
+        # the hull's triangles were the engine's facets, not the input's: not reported as such
+        for k in ("triangles", "facet_triangles"):
+            d[k] = np.zeros((0, 3), dtype=np.int64)
+        for k in ("triangle_facet", "triangle_marker", "facet_triangle_facet"):
+            d[k] = np.zeros(0, dtype=np.int64)
     return Mesh3DResult(**d, hypotheses=hypotheses)
+
+
+def _hull_facets(vertices: Any) -> list[list[int]]:
+    """The triangles of the convex hull of ``vertices`` (from their exact Delaunay
+    tetrahedralization: the faces on one tetrahedron only), or [] when there is no
+    tetrahedralization (fewer than four affinely independent points, or an input the engine
+    will refuse with its own named error)."""
+    from incremesh.delaunay3d import delaunay3d
+
+    try:
+        tets = delaunay3d(np.asarray(vertices, dtype=np.float64).reshape(-1, 3))
+    except (ValueError, TypeError):
+        return []
+    faces = np.concatenate([tets[:, [1, 2, 3]], tets[:, [0, 3, 2]], tets[:, [0, 1, 3]],
+                            tets[:, [0, 2, 1]]])
+    key = np.sort(faces, axis=1)
+    _, first, count = np.unique(key, axis=0, return_index=True, return_counts=True)
+    return [list(map(int, faces[i])) for i in np.sort(first[count == 1])]
+
+
+def _empty_domain(arrays: dict[str, np.ndarray], hull: bool, holes: int) -> EmptyDomain:
+    """The named error for an input that encloses no volume, naming why."""
+    if hull:
+        return EmptyDomain("mesh3d: the input has no facets and its points are flat (no four "
+                           "affinely independent vertices): there is no volume to mesh")
+    pv, pp, fp = (arrays[k] for k in ("poly_vertices", "poly_ptr", "facet_ptr"))
+    uses: dict[tuple[int, int], list[int]] = {}
+    for f in range(len(fp) - 1):
+        for q in range(int(fp[f]), int(fp[f + 1])):
+            loop = pv[int(pp[q]):int(pp[q + 1])].tolist()
+            if len(loop) < 3:
+                continue
+            for a, b in zip(loop, loop[1:] + loop[:1]):
+                uses.setdefault((min(a, b), max(a, b)), []).append(f)
+    lone = sorted((e, fs[0]) for e, fs in uses.items() if len(fs) == 1)
+    if lone:
+        (a, b), f = lone[0]
+        return EmptyDomain(
+            f"mesh3d: the facets enclose no volume: edge ({a}, {b}) of facet {f} lies on no "
+            f"other facet ({len(lone)} such edges): the surface is open", element=f)
+    why = f" (the {holes} volume hole seeds remove every part)" if holes else ""
+    return EmptyDomain(f"mesh3d: the facets enclose no volume{why}")

@@ -103,6 +103,16 @@ class PLCAngle:
     a: int = -1
     b: int = -1
 
+    def __eq__(self, other: object) -> bool:
+        # "no such pair" (nan) equals "no such pair": results of equal inputs compare equal
+        if not isinstance(other, PLCAngle):
+            return NotImplemented
+        same = self.degrees == other.degrees or (
+            math.isnan(self.degrees) and math.isnan(other.degrees))
+        return same and (self.at, self.a, self.b) == (other.at, other.a, other.b)
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, as a plain dataclass
+
 
 @dataclass
 class PLCAngles:
