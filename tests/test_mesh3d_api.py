@@ -265,7 +265,9 @@ def _rich_plc() -> PLC:
         vertices=v,
         segments=[[n + 3, n + 4]],
         facets=facets,
-        holes=[[0.9, 0.9, 0.05]],
+        # (the slab is one closed part: a hole seed inside it would empty the domain, which
+        # raises EmptyDomain; this one lies outside and must travel without effect)
+        holes=[[0.5, 0.5, 0.5]],
         regions=[
             Region(np.array([0.5, 0.5, 0.1]), 3.0, 0.01),
             Region(np.array([0.1, 0.5, 0.1]), 4.0),
@@ -298,6 +300,7 @@ def test_plc_object_and_arrays_are_the_same_input() -> None:
         max_volume=0.05,
     )
     _same(a, b)
+    assert len(a.tetrahedra) > 0
     # the free segment and the edge inside facet 0 are input edges, the segment marked as such
     e = {tuple(x): s for x, s in zip(a.edges.tolist(), a.edge_segment.tolist())}
     n = annulus_slab().n_vertices
@@ -735,3 +738,29 @@ def test_adapter_reports_a_named_input_error_in_isolation() -> None:
     assert (
         run.status == "error" and "NonFiniteCoordinate" in run.message and "volume hole 0" in run.message
     )
+
+
+def test_an_input_enclosing_nothing_raises_empty_domain() -> None:
+    p = _rich_plc()
+    p.holes = np.array([[0.9, 0.9, 0.05]])  # inside the slab's only part
+    with pytest.raises(incremesh.EmptyDomain, match="volume hole seeds remove every part"):
+        incremesh.mesh3d(p)
+    V, F = cube_arrays()
+    with pytest.raises(incremesh.EmptyDomain, match=r"edge \(\d+, \d+\) of facet \d+ lies on no other"):
+        incremesh.mesh3d(V, [[f] for f in F[:-1]])  # the cube without its last facet: open
+    with pytest.raises(incremesh.EmptyDomain, match="points are flat"):
+        incremesh.mesh3d(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]]), [])
+
+
+def test_a_point_set_is_meshed_in_its_convex_hull() -> None:
+    pts = np.random.default_rng(7).random((40, 3))
+    r = incremesh.mesh3d(pts, [], max_volume=0.01)
+    assert r.complete and len(r.tetrahedra) > 0 and len(r.triangles) == 0
+    hull = incremesh.delaunay3d(pts)
+    a, b, c, d = (pts[hull[:, k]] for k in range(4))
+    hull_volume = np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a)).sum() / 6
+    V, T = r.vertices, r.tetrahedra
+    a, b, c, d = (V[T[:, k]] for k in range(4))
+    vol = np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a)) / 6
+    assert (vol > 0).all() and vol.max() <= 0.01 * (1 + 1e-9)
+    assert abs(vol.sum() - hull_volume) <= 1e-12 * hull_volume

@@ -80,7 +80,17 @@ def _class_names(leaf: str) -> set[str]:
 
 
 def _is_named(leaf: str, name: str) -> bool:
+    """The raised class ``leaf`` is the expected ``name``: the same class or a subclass, by its
+    own name, by an alias incremesh.errors keeps (``DuplicateVertexError``), or by the library's
+    counterpart of a validator name (LIBRARY_NAMES)."""
+    import incremesh.errors as errors
+
     names = _class_names(leaf)
+    alias = getattr(errors, name, None)
+    if isinstance(alias, type):
+        names_alias = {alias.__name__}
+        if names_alias & names:
+            return True
     return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
 
 

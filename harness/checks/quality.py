@@ -284,7 +284,7 @@ def check_quality(
     metrics["bounds"] = asdict(b)
     if problems:
         return CheckResult(NAME, False, message="; ".join(problems), witness=witness, metrics=metrics)
-    msg = (f"radius-edge max {float(ratio.max()):.4g}, {aname} angles in "
+    msg = (f"radius-edge max {float(ratio.max()):.4g}, {'angles' if d == 2 else 'dihedral angles'} in "
            f"[{float(amin.min()):.3g}, {float(amax.max()):.3g}] degrees")
     if any(v is not None for v in asdict(b).values()):
         msg += "; within the requested bounds"

@@ -574,6 +574,15 @@ int Engine::bad_triangle(const FaceMesh& fm, int t, double* key) const {
   return bad;
 }
 
+// The bounds are promised on the exact positions; the engine measures on rounded ones (facet
+// and segment points are rounded, and the measures themselves round). A tetrahedron within a
+// relative 2^-20 of a bound (in the squared measure) is refined as if it were over it, so that
+// the rounding cannot hide a violation: the positions' relative error (2^-53 of a coordinate)
+// stays far below that unless an edge is shorter than 2^-30 of the coordinates' magnitude.
+// Refining a cell that meets its bound never breaks a promise; the paper's termination
+// argument holds for any bound above 2 sqrt(2), so also for the slightly smaller one.
+constexpr double SURE_WITHIN = 1.0 - 1.0 / (1 << 20);
+
 int Engine::bad_tet(int32_t t, double* key) const {
   const Triangulation3D& T = vol_->tri();
   const double* A = ps_.coords(T.vertex(t, 0));
@@ -593,14 +602,14 @@ int Engine::bad_tet(int32_t t, double* key) const {
     const double det = b[0] * (c[1] * d[2] - c[2] * d[1]) - b[1] * (c[0] * d[2] - c[2] * d[0]) +
                        b[2] * (c[0] * d[1] - c[1] * d[0]);
     const double ratio2 = det * det / (36.0 * maxv * maxv);
-    if (ratio2 > 1.0) {  // (whether it is also skinny does not matter: it is refined anyway)
+    if (ratio2 > SURE_WITHIN) {  // (whether it is also skinny does not matter: it is refined anyway)
       *key = B2_top_ * ratio2;
       return 2;
     }
   }
   const CellMeasure m = tet_measure(A, B, C, D);
   *key = m.r2;
-  return quality_top_ && m.r2 > B2_top_ ? 1 : 0;
+  return quality_top_ && m.r2 > B2_top_ * SURE_WITHIN ? 1 : 0;
 }
 
 double Engine::shortest_edge_tri(const FaceMesh& fm, int t) const {

@@ -31,7 +31,7 @@ ids the message names first) and ``features``: for the intersection errors the t
 
 The names used before this module existed (``NonFiniteError``, ``OutOfRangeError``,
 ``BadIndexError``, ``DuplicateVertexError``, ``ZeroLengthEdgeError``, ``DegenerateFacetError``,
-``NonPlanarFacetError``) are aliases of the classes above.
+``NonPlanarFacetError``, ``DuplicateFacetError``, ``DuplicateSegmentError``) are aliases of the classes above.
 """
 
 from __future__ import annotations
@@ -192,6 +192,8 @@ DuplicateVertexError = DuplicateVertex
 ZeroLengthEdgeError = ZeroLengthEdge
 DegenerateFacetError = DegenerateFacet
 NonPlanarFacetError = NonPlanarFacet
+DuplicateFacetError = DuplicateFacet
+DuplicateSegmentError = DuplicateSegment
 
 __all__ = [
     "ERROR_BY_STATUS",
@@ -201,8 +203,10 @@ __all__ = [
     "DegenerateFacet",
     "DegenerateFacetError",
     "DuplicateFacet",
+    "DuplicateFacetError",
     "DuplicateFeature",
     "DuplicateSegment",
+    "DuplicateSegmentError",
     "DuplicateVertex",
     "DuplicateVertexError",
     "EmptyDomain",

@@ -29,6 +29,11 @@ Exact positions. ``vertices`` are roundings; the exact point of vertex ``i`` is,
 ``(O, P, Q) = vertex_face_frame[i]`` (three input vertices of facet ``vertex_face[i]``) and
 ``(u, v) = vertex_face_uv[i]``, 3 a volume point (exactly its doubles).
 
+A PLC without facets (a point set, with free segments or not) is meshed in its convex hull, as
+TetGen does: the hull's triangles are facets for the engine but are not reported as input
+facets (``triangles`` and ``facet_triangles`` are empty, and ``vertex_segment`` is -1 on the
+hull's edges; the exact provenance columns still give every position).
+
 Non-planar facets raise :class:`~incremesh.plc.NonPlanarFacetError` naming the facet and a
 vertex off its plane. Facets that are planar only up to rounding (exported CAD surfaces) can be
 split into exactly planar triangles first with ``harness.validate.validate(plc,
@@ -428,6 +433,15 @@ def mesh3d(
             d[k] = np.zeros((0, 3), dtype=np.int64)
         for k in ("triangle_facet", "triangle_marker", "facet_triangle_facet"):
             d[k] = np.zeros(0, dtype=np.int64)
+        # ... and their edges are not input edges: keep the input segments only
+        keep = d["edge_segment"] >= 0
+        new_id = np.cumsum(keep) - 1
+        on_segment = keep[d["subsegment_edge"]] if len(d["subsegment_edge"]) else keep[:0]
+        d["subsegments"] = d["subsegments"][on_segment]
+        d["subsegment_edge"] = new_id[d["subsegment_edge"][on_segment]]
+        vs = d["vertex_segment"]
+        d["vertex_segment"] = np.where(vs >= 0, np.where(keep[vs], new_id[vs], -1), -1)
+        d["edges"], d["edge_segment"] = d["edges"][keep], d["edge_segment"][keep]
     return Mesh3DResult(**d, hypotheses=hypotheses)
 
 
