@@ -6,9 +6,10 @@ against it), read the mesh (``harness.io.read_mesh`` when the io module provides
 otherwise ``meshio``), judge it with :func:`harness.report.checking.judge` -- the same code
 path and verdict as ``harness run`` -- print a table, optionally write the results as JSON.
 
-Exit status: 0 every applicable check passed; 1 a check failed; 2 a file could not be read,
-the checks are unavailable, a check raised, or no check applies (never a silent pass); 3 the
-input is invalid (the validator's named error is printed).
+Exit status (the table of :data:`harness.cli.EXIT_CODES`): 0 every applicable check passed;
+1 a check failed, or could not pass because the engine stopped on its budget (incomplete); 2 a
+file could not be read, the checks are unavailable, a check raised, or no check applies (never a
+silent pass); 3 the input is invalid (the validator's named error is printed).
 """
 
 from __future__ import annotations
@@ -142,11 +143,11 @@ def _exact_points(path: str, pts: np.ndarray, data: dict[str, Any]) -> list | No
 
 def _table(results: list[dict[str, Any]]) -> str:
     rows = [("check", "result", "message")]
-    label = {"pass": "PASS", "fail": "FAIL", "error": "ERROR", "n/a": "n/a",
-             "not-promised": "not promised"}  # fmt: skip
+    label = {"pass": "PASS", "fail": "FAIL", "incomplete": "INCOMPLETE", "error": "ERROR",
+             "n/a": "n/a", "not-promised": "not promised"}  # fmt: skip
     for r in results:
         msg = r["message"]
-        if r["outcome"] == "fail" and r.get("witness") not in (None, [], {}):
+        if r["outcome"] in ("fail", "incomplete") and r.get("witness") not in (None, [], {}):
             msg += f"  witness={json.dumps(r['witness'], default=str)[:120]}"
         rows.append((r["name"], label.get(r["outcome"], r["outcome"]), msg))
     w0 = max(len(r[0]) for r in rows)
@@ -204,12 +205,14 @@ def run(ns: argparse.Namespace) -> int:
     print(_table(j.results))
     sm = j.summary
     failed = [r["name"] for r in j.results if r["outcome"] == "fail"]
+    incomplete = [r["name"] for r in j.results if r["outcome"] == "incomplete"]
     errored = [r["name"] for r in j.results if r["outcome"] == "error"]
-    applicable = sm["pass"] + sm["fail"] + sm["error"] + sm["not_promised"]
+    applicable = sm["pass"] + sm["fail"] + sm["incomplete"] + sm["error"] + sm["not_promised"]
     print(
         f"verdict: {j.verdict}; of {applicable} applicable checks {sm['pass']} passed, "
-        f"{sm['fail']} failed, {sm['error']} raised"
+        f"{sm['fail']} failed, {sm['incomplete']} incomplete, {sm['error']} raised"
         + (f"; FAILED: {', '.join(failed)}" if failed else "")
+        + (f"; INCOMPLETE: {', '.join(incomplete)}" if incomplete else "")
         + (f"; RAISED: {', '.join(errored)}" if errored else "")
     )
     if ns.json:
@@ -230,6 +233,6 @@ def run(ns: argparse.Namespace) -> int:
     if applicable == 0:
         print("harness check: no check applies to this input/mesh pair", file=sys.stderr)
         return EXIT_UNCHECKED
-    if failed:
+    if failed or j.verdict == "incomplete":  # an incomplete mesh is not a pass
         return EXIT_FAIL
     return EXIT_PASS if j.verdict == "pass" else EXIT_UNCHECKED

@@ -4,6 +4,10 @@ Each subcommand lives in its own module, which exposes ``add_parser(subparsers)`
 parser it adds sets ``func`` to a callable taking the parsed namespace and returning the
 process exit code. Modules are imported lazily by name so that a missing optional
 dependency of one subcommand never breaks the others.
+
+Owns the table of exit statuses of every subcommand (:data:`EXIT_CODES`): it is printed at the
+end of each subcommand's ``--help`` and, as :func:`exit_code_table`, is the table in the
+README (a test keeps the two identical).
 """
 
 from __future__ import annotations
@@ -11,18 +15,112 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import textwrap
 
 # subcommand name -> module implementing it
 SUBCOMMANDS: dict[str, str] = {
     "selfcert": "harness.selfcert",
     "check": "harness.check_cmd",
     "run": "harness.runner",
+    "diff": "harness.diff_cmd",
     "fuzz": "harness.fuzz",
 }
 
+_USAGE = "bad arguments, or a module it needs is not installed (one line names the install)"
+
+# subcommand -> ((exit status, meaning), ...): the one table of exit statuses.
+EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
+    "run": (
+        (
+            0,
+            (
+                "every record of our engines passed, or is as its case expects (third-party "
+                "engines' findings are reported, not fatal); with --baseline, no regression"
+            ),
+        ),
+        (
+            1,
+            (
+                "a record of ours failed a promised check, is incomplete (stopped on its budget) "
+                "where its case does not expect that, or is not as its case expects; the run was "
+                "interrupted; the summary did not validate; with --baseline, a regression"
+            ),
+        ),
+        (2, f"{_USAGE}; an unknown engine; --baseline or --rerender found no valid summary"),
+    ),
+    "diff": (
+        (0, "no regression (improvements may be listed)"),
+        (1, "at least one regression"),
+        (2, f"{_USAGE}; a summary could not be read or is not valid"),
+    ),
+    "check": (
+        (0, "every applicable check passed"),
+        (1, "a check failed, or could not pass because the engine stopped on its budget"),
+        (
+            2,
+            (
+                f"{_USAGE}; a file could not be read, the checks are unavailable, a check raised, "
+                "or no check applies"
+            ),
+        ),
+        (3, "the input is invalid (the validator's named error is printed)"),
+    ),
+    "selfcert": (
+        (0, "the library agrees with the exact oracle on every case"),
+        (1, "a disagreement with the oracle, or a predicate raised"),
+        (2, f"{_USAGE}; incremesh.predicates cannot be imported"),
+    ),
+    "fuzz": (
+        (0, "no finding (or --list)"),
+        (1, "at least one finding, written to --out with its shrunk input"),
+        (2, f"{_USAGE}; an unknown target"),
+    ),
+}
+
+
+def exit_code_epilog(command: str) -> str:
+    """The ``exit status`` block at the end of ``harness COMMAND --help``."""
+    lines = ["exit status:"]
+    for code, meaning in EXIT_CODES[command]:
+        lines += textwrap.wrap(
+            meaning, width=76, initial_indent=f"  {code}  ", subsequent_indent="     ",
+            break_on_hyphens=False,
+        )  # fmt: skip
+    return "\n".join(lines)
+
+
+def exit_code_table() -> str:
+    """The README's table of exit statuses (Markdown), one row per command and status."""
+    rows = ["| command | exit | meaning |", "|---|---|---|"]
+    for command in SUBCOMMANDS:
+        for i, (code, meaning) in enumerate(EXIT_CODES.get(command, ())):
+            rows.append(f"| {f'`harness {command}`' if i == 0 else ''} | {code} | {meaning} |")
+    return "\n".join(rows)
+
+
+class _HelpFormatter(argparse.HelpFormatter):
+    """Fills paragraphs as usual, but keeps text that has its own line breaks (the epilog)."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if "\n" in text:
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
+
+
+def _document_exit_codes(parser: argparse.ArgumentParser, command: str) -> None:
+    if command in EXIT_CODES:
+        parser.epilog = exit_code_epilog(command)
+        parser.formatter_class = _HelpFormatter
+
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="harness", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="harness",
+        description=__doc__.splitlines()[0],
+        epilog="exit status: see harness COMMAND --help (0 success, 1 a finding, 2 could not "
+        "judge: bad arguments, unreadable files, missing modules; harness check: 3 invalid "
+        "input)",
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     for name, modname in SUBCOMMANDS.items():
         try:
@@ -36,6 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
             p.set_defaults(func=lambda ns, _e=exc: _unavailable(ns, _e))
             continue
         mod.add_parser(sub)
+        _document_exit_codes(sub.choices[name], name)
     return parser
 
 

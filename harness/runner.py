@@ -6,9 +6,20 @@ existing Dask cluster given ``--scheduler``, or serially in this process with
 ``--workers 0`` -- printing progress per record, and writing ``OUT/summary.json``
 (schema ``incremesh-report/1``, see ``harness/report/SCHEMA.md``) and ``OUT/index.html``.
 
-Exit code: 1 when a record of our own engine fails a promised check or is not as expected
-(third-party engines' findings are reported, not fatal), or the summary does not validate;
-2 on bad arguments; 0 otherwise.
+With ``--junit FILE`` it also writes the records as JUnit XML (:mod:`harness.report.junit`);
+with ``--baseline OLD`` it compares the new summary with ``OLD/summary.json`` (read before the
+run starts, so ``OLD`` may be ``OUT`` itself) and lists regressions and improvements
+(:mod:`harness.report.diff`), written to ``OUT/diff.json``.
+
+Budgets. Every engine run gets ``--budget`` seconds (default :data:`DEFAULT_BUDGET`), unless
+``--engine-budget ENGINE=SECONDS`` or :data:`ENGINE_BUDGETS` gives that engine its own; the
+checks of one mesh get ``--check-budget`` seconds (default :data:`CHECK_BUDGET_FACTOR` times
+the engine's budget), and the 3D Hausdorff measure as much again. A record therefore ends
+within its engine budget plus twice its check budget, plus process start-up. Manifest rows
+tagged ``slow`` (the heavy rows) run only with ``--slow``.
+
+Exit status: :data:`harness.cli.EXIT_CODES` (``harness run --help``); which records count is
+:func:`harness.report.verdicts.is_fatal`.
 """
 
 from __future__ import annotations
@@ -31,10 +42,24 @@ import numpy as np
 from harness.compare import ENGINES, get_engine
 from harness.report.cases import Case, corpus_cases, default_cases, extra_cases
 from harness.report.checking import checks_available
+from harness.report.diff import (
+    SummaryError,
+    add_threshold_arguments,
+    diff_summaries,
+    load_summary,
+    thresholds_from,
+)
 from harness.report.record import make_record, save_picture
 from harness.report.schema import SCHEMA_ID, validate_summary
+from harness.report.verdicts import VERDICTS, is_fatal
 
 DEFAULT_OUT = os.path.join("reports", "latest")
+DEFAULT_BUDGET = 60.0  # seconds per engine run
+QUICK_BUDGET = 20.0  # the most an engine run gets with --quick
+CHECK_BUDGET_FACTOR = 4.0  # default check budget: this many times the engine's budget
+# Engines whose runs get their own default budget (seconds), overridden by --engine-budget.
+ENGINE_BUDGETS: dict[str, float] = {}
+SCHEDULER_TIMEOUT = "30s"  # to connect to --scheduler before the run gives up
 
 
 def add_parser(subparsers: Any) -> None:
@@ -47,12 +72,36 @@ def add_parser(subparsers: Any) -> None:
         help="corpus folder with MANIFEST.tsv (default: ./corpus if present)",
     )
     p.add_argument("--out", default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})")
-    p.add_argument("--budget", type=float, default=60.0, help="seconds per engine run (default 60)")
+    p.add_argument(
+        "--budget",
+        type=float,
+        default=None,
+        help="seconds per engine run, for every engine without --engine-budget (default: the "
+        f"engine's own default listed under --engine-budget, else {DEFAULT_BUDGET:g}; with "
+        f"--quick at most {QUICK_BUDGET:g})",
+    )
+    p.add_argument(
+        "--engine-budget",
+        action="append",
+        default=[],
+        metavar="ENGINE=SECONDS",
+        help="one engine's own budget per run (repeatable); defaults: "
+        + (", ".join(f"{k}={v:g}" for k, v in ENGINE_BUDGETS.items()) or "none"),
+    )
     p.add_argument(
         "--check-budget",
         type=float,
         default=None,
-        help="seconds for the checks of one mesh (default 4x budget)",
+        help=f"seconds for the checks of one mesh (default {CHECK_BUDGET_FACTOR:g}x the "
+        "engine's budget)",
+    )
+    p.add_argument("--junit", default=None, metavar="FILE", help="also write JUnit XML to FILE")
+    p.add_argument(
+        "--baseline",
+        default=None,
+        metavar="OLD",
+        help="compare with OLD/summary.json (or that file): list regressions and improvements, "
+        "exit 1 on a regression (thresholds below; as harness diff)",
     )
     g = p.add_mutually_exclusive_group()
     g.add_argument(
@@ -81,7 +130,38 @@ def add_parser(subparsers: Any) -> None:
         help="only re-render OUT/index.html from an existing OUT/summary.json",
     )
     p.add_argument("--cases", nargs="+", default=None, help="only cases with these names")
+    add_threshold_arguments(p)
     p.set_defaults(func=run)
+
+
+def engine_budgets(ns: argparse.Namespace, engines: list[str]) -> dict[str, float]:
+    """Seconds per run of each engine: ``--engine-budget``, else ``--budget`` when given, else
+    :data:`ENGINE_BUDGETS`, else :data:`DEFAULT_BUDGET`; at most :data:`QUICK_BUDGET` with
+    ``--quick``. ValueError names a malformed or unknown ``--engine-budget``."""
+    own: dict[str, float] = {}
+    for item in ns.engine_budget:
+        name, sep, value = item.partition("=")
+        if not sep or name not in ENGINES:
+            raise ValueError(f"--engine-budget {item!r}: expected ENGINE=SECONDS with ENGINE "
+                             f"among {', '.join(ENGINES)}")  # fmt: skip
+        try:
+            own[name] = float(value)
+        except ValueError:
+            raise ValueError(f"--engine-budget {item!r}: {value!r} is not a number") from None
+    out = {}
+    for e in engines:
+        if e in own:
+            b = own[e]
+        elif ns.budget is not None:
+            b = ns.budget
+        else:
+            b = ENGINE_BUDGETS.get(e, DEFAULT_BUDGET)
+        if ns.quick:
+            b = min(b, QUICK_BUDGET)
+        if not b > 0:
+            raise ValueError(f"the budget of {e} must be positive, got {b!r}")
+        out[e] = b
+    return out
 
 
 def _jsonify(o: Any) -> Any:
@@ -127,12 +207,15 @@ def collect_cases(ns: argparse.Namespace) -> tuple[list[Case], list[str], list[s
 def _iter_records(
     tasks: list[tuple[Case, str]],
     ns: argparse.Namespace,
-    budget: float,
-    check_budget: float,
+    budgets: dict[str, float],
+    check_budgets: dict[str, float],
 ) -> Iterator[dict[str, Any]]:
+    def args(case: Case, eng: str) -> tuple[Case, str, float, float]:
+        return case, eng, budgets[eng], check_budgets[eng]
+
     if ns.scheduler is None and ns.workers == 0:
         for case, eng in tasks:
-            yield make_record(case, eng, budget, check_budget)
+            yield make_record(*args(case, eng))
         return
     try:
         from dask.distributed import Client, LocalCluster, as_completed
@@ -141,12 +224,12 @@ def _iter_records(
             raise SystemExit(f"harness run: --scheduler needs dask.distributed ({exc})") from exc
         print(f"dask.distributed unavailable ({exc}); running serially in this process")
         for case, eng in tasks:
-            yield make_record(case, eng, budget, check_budget)
+            yield make_record(*args(case, eng))
         return
 
     cluster = None
     if ns.scheduler is not None:
-        client = Client(ns.scheduler)
+        client = Client(ns.scheduler, timeout=SCHEDULER_TIMEOUT)
     else:
         n = ns.workers if ns.workers is not None else max(1, min(2, os.cpu_count() or 1))
         cluster = LocalCluster(
@@ -158,9 +241,7 @@ def _iter_records(
         )
         client = Client(cluster)
     try:
-        futs = [
-            client.submit(make_record, c, e, budget, check_budget, pure=False) for c, e in tasks
-        ]
+        futs = [client.submit(make_record, *args(c, e), pure=False) for c, e in tasks]
         for fut in as_completed(futs):
             try:
                 yield fut.result()
@@ -181,7 +262,7 @@ def _lost_record(case: Case, eng: str, msg: str) -> dict[str, Any]:
         "promise": get_engine(eng).promises, "counts": None, "quality": None, "histograms": None,
         "measure": None, "checks": {"status": "not-run", "message": "", "results": [], "summary": {}},
         "lfs_ratio": None, "hausdorff": {"status": "not-run"}, "picture": None, "info": {},
-        "verdict": "error", "as_expected": False,
+        "verdict": "error", "as_expected": False, "expected": case.expected,
     }  # fmt: skip
 
 
@@ -203,10 +284,7 @@ def totals(records: list[dict[str, Any]]) -> dict[str, Any]:
         d[r["verdict"]] = d.get(r["verdict"], 0) + 1
     return {
         "records": len(records),
-        "by_verdict": {
-            v: sum(1 for r in records if r["verdict"] == v)
-            for v in ("pass", "fail", "error", "unchecked", "skipped")
-        },
+        "by_verdict": {v: sum(1 for r in records if r["verdict"] == v) for v in VERDICTS},
         "by_engine": by,
         "unexpected": [
             f"{r['case']}/{r['engine']}" for r in records if r.get("as_expected") is False
@@ -246,8 +324,17 @@ def run(ns: argparse.Namespace) -> int:
                 f"harness run: unknown engine {e!r}; known: {', '.join(ENGINES)}", file=sys.stderr
             )
             return 2
-    budget = min(ns.budget, 20.0) if ns.quick else ns.budget
-    check_budget = ns.check_budget if ns.check_budget is not None else 4.0 * budget
+    try:
+        budgets = engine_budgets(ns, engines)
+        thresholds = thresholds_from(ns)
+        baseline = load_summary(ns.baseline) if ns.baseline else None
+    except (ValueError, SummaryError) as exc:
+        print(f"harness run: {exc}", file=sys.stderr)
+        return 2
+    check_budgets = {
+        e: ns.check_budget if ns.check_budget is not None else CHECK_BUDGET_FACTOR * b
+        for e, b in budgets.items()
+    }
     out = ns.out
     os.makedirs(out, exist_ok=True)
     cases, manifests, notes = collect_cases(ns)
@@ -259,25 +346,26 @@ def run(ns: argparse.Namespace) -> int:
     described = [get_engine(e).describe() for e in engines]
     for d in described:
         print(
-            f"engine {d['name']:12s} {'available' if d['available'] else 'SKIPPED':9s} {d['detail']}"
+            f"engine {d['name']:12s} {'available' if d['available'] else 'SKIPPED':9s} "
+            f"budget {budgets[d['name']]:g} s, checks {check_budgets[d['name']]:g} s; {d['detail']}"
         )
     chk_ok, chk_why = checks_available()
     print(f"checks: {chk_why}")
     tasks = [(c, e) for c in cases for e in engines if c.dim in get_engine(e).dims]
-    print(f"{len(cases)} cases x engines = {len(tasks)} records; budget {budget:g} s, out {out}")
+    print(f"{len(cases)} cases x engines = {len(tasks)} records; out {out}")
     t0 = time.perf_counter()
     records: list[dict[str, Any]] = []
     interrupted = False
     previous = _stop_on_sigterm()
     try:
-        for rec in _iter_records(tasks, ns, budget, check_budget):
+        for rec in _iter_records(tasks, ns, budgets, check_budgets):
             save_picture(rec, out)
             records.append(rec)
             cnt = rec["counts"] or {}
             t = f"{rec['time_s']:.3f}s" if rec["time_s"] is not None else "-"
             print(
                 f"[{len(records)}/{len(tasks)}] {rec['case']:18s} {rec['engine']:12s} "
-                f"{rec['status']:8s} {rec['verdict']:9s} cells={cnt.get('cells', '-'):<8} t={t} "
+                f"{rec['status']:8s} {rec['verdict']:10s} cells={cnt.get('cells', '-'):<8} t={t} "
                 f"{rec['message'][:70]}",
                 flush=True,
             )
@@ -297,9 +385,12 @@ def run(ns: argparse.Namespace) -> int:
         "schema": SCHEMA_ID,
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "run": {
-            "budget_s": budget,
-            "check_budget_s": check_budget,
+            "budget_s": ns.budget if ns.budget is not None else DEFAULT_BUDGET,
+            "check_budget_s": ns.check_budget,
+            "engine_budgets_s": budgets,
+            "check_budgets_s": check_budgets,
             "quick": bool(ns.quick),
+            "slow": bool(ns.slow),
             "workers": ns.workers,
             "scheduler": ns.scheduler,
             "manifests": manifests,
@@ -311,39 +402,56 @@ def run(ns: argparse.Namespace) -> int:
                 "python": platform.python_version(),
                 "machine": platform.machine(),
                 "cpus": os.cpu_count(),
+                "load_average": _load_average(),
             },
             "wall_s": time.perf_counter() - t0,
             "interrupted": interrupted,
+            "baseline": ns.baseline,
         },
         "cases": [c.to_json() for c in cases],
         "records": records,
         "totals": totals(records),
     }
-    problems = validate_summary(json.loads(json.dumps(summary, default=_jsonify)))
+    doc = json.loads(json.dumps(summary, default=_jsonify))
+    problems = validate_summary(doc)
     if problems:  # our own bug: say so loudly, but still write what we have
         print("summary.json does not validate:\n  " + "\n  ".join(problems[:20]), file=sys.stderr)
     with open(os.path.join(out, "summary.json"), "w") as fh:
-        json.dump(summary, fh, indent=1, default=_jsonify)
+        json.dump(doc, fh, indent=1)
     try:
         from harness.report.html import write_html
 
-        index = write_html(summary, out)
+        index = write_html(doc, out)
     except ModuleNotFoundError as exc:  # matplotlib: the report needs it, the verdicts do not
         from harness.cli import install_hint
 
         index = f"no index.html (the module {exc.name!r} is not installed{install_hint(exc)})"
-    tot = summary["totals"]
+    tot = doc["totals"]
     print(f"wrote {os.path.join(out, 'summary.json')} and {index}")
+    diff = None
+    if baseline is not None:
+        diff = diff_summaries(baseline, doc, thresholds, labels=(ns.baseline, out))
+        with open(os.path.join(out, "diff.json"), "w") as fh:
+            json.dump(diff.to_json(), fh, indent=1, default=str)
+        print(diff.text())
+        print(f"wrote {os.path.join(out, 'diff.json')}")
+    if ns.junit:
+        from harness.report.junit import write_junit
+
+        print(f"wrote {write_junit(doc, ns.junit, diff)}")
     print("verdicts: " + ", ".join(f"{k} {v}" for k, v in tot["by_verdict"].items()))
     if tot["unexpected"]:
         print("not as expected: " + ", ".join(tot["unexpected"]))
-    # Third-party engines' findings are reported, not fatal; ours must pass and be as expected.
-    ours = [r for r in records if r["engine"].startswith("incremesh")]
-    # A case expected to end incomplete (a budget stops refinement) fails its quality checks
-    # by design; what must hold there is that our engine returned on its own budget.
-    bad = any(
-        r.get("as_expected") is False
-        or (r["verdict"] == "fail" and str(r.get("expected", "")).strip().lower() != "incomplete")
-        for r in ours
-    )
-    return 1 if bad or problems or interrupted else 0
+    fatal = [f"{r['case']}/{r['engine']} ({r['verdict']})" for r in doc["records"] if is_fatal(r)]
+    if fatal:
+        print(f"{len(fatal)} records of ours fail the run: " + ", ".join(fatal[:20]))
+    regressed = diff is not None and bool(diff.regressions)
+    return 1 if fatal or problems or interrupted or regressed else 0
+
+
+def _load_average() -> list[float] | None:
+    """The 1-, 5- and 15-minute load averages when the run ended (None where unsupported)."""
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except (AttributeError, OSError):
+        return None

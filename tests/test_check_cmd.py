@@ -180,7 +180,7 @@ def test_raised_checks_are_counted_as_raised_never_passed(tmp_path, capsys):
     doc = json.loads(out.read_text())
     n = doc["summary"]["error"]
     assert n >= 1 and doc["verdict"] == "unchecked" and doc["passed"] is False
-    assert f"0 passed, 0 failed, {n} raised" in text
+    assert f"0 passed, 0 failed, 0 incomplete, {n} raised" in text
     assert doc["input_validation"].startswith("CoordinateError")
 
 

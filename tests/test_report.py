@@ -309,8 +309,10 @@ def test_expected_outcomes():
     assert _as_expected(c, "triangle", "crash", "error", "signal 11") is False
     c.expected = "TBD"
     assert _as_expected(c, "incremesh", "ok", "pass", "") is None
-    # incomplete: our engine must return on its own budget (not be killed); a claim about us only
+    # incomplete: our engine must return on its own budget (not be killed) with a mesh that is
+    # incomplete, never wrong; a claim about us only
     c.expected = "incomplete"
-    assert _as_expected(c, "incremesh", "ok", "fail", "") is True
+    assert _as_expected(c, "incremesh", "ok", "incomplete", "") is True
+    assert _as_expected(c, "incremesh", "ok", "fail", "") is False
     assert _as_expected(c, "incremesh", "timeout", "error", "exceeded the 60 s budget") is False
     assert _as_expected(c, "triangle", "ok", "fail", "") is None

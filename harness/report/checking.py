@@ -18,6 +18,7 @@ from typing import Any
 from harness.compare.base import Bounds, run_child
 from harness.mesh import Mesh
 from harness.plc import PLC
+from harness.report.schema import CHECK_OUTCOMES
 
 
 class ChecksUnavailable(RuntimeError):
@@ -40,12 +41,29 @@ def checks_available() -> tuple[bool, str]:
     return True, "harness.checks.run_all"
 
 
+CHECK_STATUSES = ("pass", "fail", "incomplete", "n/a")
+
+
+def _status(d: dict[str, Any]) -> str:
+    """The check's own status (pass | fail | incomplete | n/a), or derived from its flags when
+    it reports none: not applicable is n/a, passed is pass, anything else fail."""
+    s = d.get("status")
+    if s in CHECK_STATUSES:
+        return str(s)
+    if not d.get("applicable", True):
+        return "n/a"
+    if d.get("passed"):
+        return "pass"
+    return "incomplete" if d.get("incomplete") else "fail"
+
+
 def _to_json(r: Any) -> dict[str, Any]:
     d = r.to_json() if hasattr(r, "to_json") else dict(r)
     return {
         "name": str(d.get("name")),
         "passed": bool(d.get("passed")),
         "applicable": bool(d.get("applicable", True)),
+        "status": _status(d),
         "message": str(d.get("message", "")),
         "witness": d.get("witness"),
         "metrics": d.get("metrics") or {},
@@ -108,6 +126,7 @@ def _run_all_guarded(
                     "name": name,
                     "passed": False,
                     "applicable": True,
+                    "status": "error",
                     "message": f"the check raised {type(exc).__name__}: {exc}",
                     "witness": None,
                     "metrics": {},
@@ -171,19 +190,46 @@ def check_property(name: str) -> str | None:
     return None
 
 
+def stopped_on_budget(r: dict[str, Any]) -> bool:
+    """Whether a failed result says only that the engine stopped on its budget (incomplete).
+
+    A check reports that itself with status ``incomplete`` (e.g. quality: cells left above a
+    bound by a run that says ``complete=False``). The termination check reports the same fact
+    as a failure ("the run did not complete"); from its own metrics, a failure with
+    ``complete`` false and no reported usage above a reported budget is that fact alone, and
+    counts as incomplete. A usage beyond the budget stays a failure.
+    """
+    if r.get("status") == "incomplete":
+        return True
+    if r["name"] != "termination" or r.get("passed") or not r.get("applicable", True):
+        return False
+    m = r.get("metrics") or {}
+    if m.get("complete") is not False:
+        return False
+    budget = m.get("budget") if isinstance(m.get("budget"), dict) else {}
+    for key, used in m.items():
+        if key.endswith("_used") and isinstance(used, (int, float)):
+            lim = budget.get(key[: -len("_used")])
+            if isinstance(lim, (int, float)) and used > lim:
+                return False
+    return True
+
+
 def classify(
     results: list[dict[str, Any]],
     promised: frozenset[str] | set[str],
     *,
     approximates_boundary: bool = False,
 ) -> list[dict[str, Any]]:
-    """Add ``outcome`` to each check: pass | fail | not-promised | n/a | error.
+    """Add ``outcome`` to each check: pass | fail | incomplete | not-promised | n/a | error.
 
     A failed check of a property the engine does not promise (e.g. conformity for CGAL Mesh_3,
     which approximates the boundary; conforming Delaunay for TetGen, which is constrained
     Delaunay) is *not-promised*: reported, but not counted as a defect of the engine. So is,
     for an engine that approximates the boundary, a failure that disappears when the check
-    is run without the input (``passes_without_plc``).
+    is run without the input (``passes_without_plc``). A check that could not pass because the
+    engine stopped on its budget (:func:`stopped_on_budget`) is *incomplete*: not a pass, and
+    not a wrong mesh either.
     """
     out = []
     for r in results:
@@ -194,6 +240,8 @@ def classify(
             outcome = "n/a"
         elif r["passed"]:
             outcome = "pass"
+        elif stopped_on_budget(r):
+            outcome = "incomplete"
         elif prop is not None and prop not in promised:
             outcome = "not-promised"
         elif approximates_boundary and r.get("passes_without_plc"):
@@ -208,24 +256,28 @@ ALL_PROPERTIES = frozenset(
     {"validity", "conformity", "delaunay", "constrained_delaunay", "quality"}
 )  # what a mesh of unknown provenance is judged against: every check counts
 
-OUTCOMES = ("pass", "fail", "not-promised", "n/a", "error")
+OUTCOMES = CHECK_OUTCOMES  # pass | fail | incomplete | not-promised | n/a | error
 
 
 def summarize(results: list[dict[str, Any]]) -> dict[str, int]:
-    """Counts of classified results: ``pass``, ``fail``, ``not_promised``, ``na``, ``error``
-    (a check that raised is counted as raised: neither passed nor failed)."""
+    """Counts of classified results: ``pass``, ``fail``, ``incomplete``, ``not_promised``,
+    ``na``, ``error`` (a check that raised is counted as raised: neither passed nor failed)."""
     c = {o: sum(1 for r in results if r["outcome"] == o) for o in OUTCOMES}
-    return {"pass": c["pass"], "fail": c["fail"], "not_promised": c["not-promised"],
-            "na": c["n/a"], "error": c["error"]}  # fmt: skip
+    return {"pass": c["pass"], "fail": c["fail"], "incomplete": c["incomplete"],
+            "not_promised": c["not-promised"], "na": c["n/a"], "error": c["error"]}  # fmt: skip
 
 
 def checks_verdict(status: str, summary: dict[str, int]) -> str:
-    """``fail`` if a promised check failed; ``unchecked`` if the checks did not run (``status``
-    not ``ok``), one of them raised, or none applied; else ``pass``."""
+    """The verdict of one mesh's checks, in this order: ``unchecked`` if the checks did not run
+    (``status`` not ``ok``); ``fail`` if a promised check failed; ``incomplete`` if a check
+    could not pass because the engine stopped on its budget (an incomplete run is not a
+    pass); ``unchecked`` if a check raised or none applied; else ``pass``."""
     if status != "ok":
         return "unchecked"
     if summary.get("fail"):
         return "fail"
+    if summary.get("incomplete"):
+        return "incomplete"
     if summary.get("error") or not (summary.get("pass") or summary.get("not_promised")):
         return "unchecked"
     return "pass"
@@ -239,7 +291,7 @@ class Judgement:
     message: str
     results: list[dict[str, Any]]  # each with ``property`` and ``outcome`` (see classify)
     summary: dict[str, int]
-    verdict: str  # pass | fail | unchecked
+    verdict: str  # pass | fail | incomplete | unchecked
     wall_s: float = 0.0
 
     def to_json(self) -> dict[str, Any]:
@@ -290,7 +342,9 @@ def lfs_ratio(results: list[dict[str, Any]]) -> dict[str, Any] | None:
     (a number under a key containing ``max`` and ``ratio``), the percentiles (a dict under a
     key containing ``percentile``), and for the distribution plot either the per-vertex ratios
     (a list of numbers under a key containing ``ratio``) or the check's own histogram (a dict
-    with ``counts`` and ``edges`` under a key containing ``histogram``).
+    with ``counts`` and ``edges`` under a key containing ``histogram``), and the size constant
+    (``vertices_per_integral`` of a dict under a key containing ``integral``: output vertices
+    over the integral of lfs^-d on the domain, the constant of the paper's size bound).
     """
     for r in results:
         if "lfs" not in r["name"].lower() and "feature" not in r["name"].lower():
@@ -309,6 +363,10 @@ def lfs_ratio(results: list[dict[str, Any]]) -> dict[str, Any] | None:
                 }
             elif "histogram" in kl and isinstance(v, dict) and "counts" in v and "edges" in v:
                 out["source_histogram"] = {"counts": list(v["counts"]), "edges": list(v["edges"])}
+            elif "integral" in kl and isinstance(v, dict):
+                c = v.get("vertices_per_integral")
+                if isinstance(c, (int, float)) and not isinstance(c, bool):
+                    out["size_constant"] = float(c)
         if "max" in out or "values" in out:
             if "max" not in out and out.get("values"):
                 out["max"] = max(out["values"])

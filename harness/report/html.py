@@ -32,6 +32,7 @@ COLORS = {
 VERDICT_BG = {
     "pass": "#d8f3dc",
     "fail": "#ffccd5",
+    "incomplete": "#fff3bf",
     "error": "#ffd6a5",
     "unchecked": "#e9ecef",
     "skipped": "#f8f9fa",
@@ -261,10 +262,12 @@ def _cell(rec: dict[str, Any] | None) -> str:
         return '<td class="muted">&ndash;</td>'
     v = rec["verdict"]
     s = rec["checks"].get("summary") or {}
-    if v in ("pass", "fail"):
+    if v in ("pass", "fail", "incomplete"):
         txt = f"{v} ({s.get('pass', 0)} pass"
         if s.get("fail"):
             txt += f", {s['fail']} fail"
+        if s.get("incomplete"):
+            txt += f", {s['incomplete']} incomplete"
         if s.get("not_promised"):
             txt += f", {s['not_promised']} not promised"
         if s.get("error"):
@@ -349,7 +352,8 @@ def _check_details(rec: dict[str, Any]) -> str:
         bg = {
             "pass": "#d8f3dc",
             "fail": "#ffccd5",
-            "not-promised": "#fff3bf",
+            "incomplete": "#fff3bf",
+            "not-promised": "#e9ecef",
             "error": "#ffd6a5",
         }.get(c["outcome"], "#fff")
         wit = c.get("witness")
@@ -436,6 +440,15 @@ def _engine_tally(recs: list[dict[str, Any]], engines: list[str]) -> str:
     return "".join(rows)
 
 
+def _budgets(run: dict[str, Any]) -> str:
+    """The engine budgets of a run, in words (one value when every engine had the same)."""
+    per = run.get("engine_budgets_s") or {}
+    if not per or len(set(per.values())) == 1:
+        b = next(iter(per.values())) if per else run["budget_s"]
+        return f"budget {b:g} s per engine run"
+    return "budgets per engine run: " + ", ".join(f"{_e(k)} {v:g} s" for k, v in per.items())
+
+
 def write_html(summary: dict[str, Any], out_dir: str) -> str:
     """Write ``out_dir/index.html`` (and its plot PNGs under ``out_dir/plots``); return its path."""
     plots = os.path.join(out_dir, "plots")
@@ -452,7 +465,7 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
     parts.append("<h1>incremesh conformance report</h1>")
     parts.append(
         f"<p class=muted>schema <code>{_e(summary['schema'])}</code> &middot; created {_e(summary['created'])} "
-        f"&middot; {len(cases)} cases, {tot['records']} records &middot; budget {run['budget_s']:g} s per engine run "
+        f"&middot; {len(cases)} cases, {tot['records']} records &middot; {_budgets(run)} "
         f"&middot; run wall time {run['wall_s']:.1f} s &middot; Python {_e(run['host']['python'])}, {run['host']['cpus']} CPUs</p>"
     )
     verdicts = " &middot; ".join(

@@ -40,14 +40,16 @@ def _as_expected(case: Case, engine: str, status: str, verdict: str, message: st
     every promised check. ``error:Name``: the input must be refused with that named error --
     a claim about our library only (third-party engines may accept what we reject), so other
     engines get None. ``incomplete``: our library must stop on its own budget and return its
-    (valid, honestly flagged incomplete) mesh instead of being killed; a claim about our
-    library only. ``TBD`` or anything else: None.
+    (valid, honestly flagged incomplete) mesh instead of being killed: verdict ``incomplete``
+    (or ``pass``), never ``fail``; a claim about our library only. ``TBD`` or anything else: None.
     """
     exp = case.expected.strip().lower()
     if status == "skipped":
         return None
     if exp == "incomplete":
-        return status == "ok" if engine.startswith("incremesh") else None
+        if not engine.startswith("incremesh"):
+            return None
+        return status == "ok" and verdict in ("incomplete", "pass")
     if exp in ("meshes", "mesh", "valid", "ok"):
         return status == "ok"
     if exp == "passes":
@@ -86,6 +88,8 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
         "hausdorff": {"status": "not-run"},
         "picture": None,
         "info": {},
+        "budget_s": budget,
+        "check_budget_s": check_budget,
     }
     if case.plc is None:
         rec["status"] = "skipped" if case.load_status != "error" else "error"
@@ -130,6 +134,7 @@ def make_record(case: Case, engine_name: str, budget: float, check_budget: float
                     "check": lr["check"],
                     "percentiles": lr.get("percentiles"),
                     "histogram": hist,
+                    "size_constant": lr.get("size_constant"),
                 }
             if case.dim == 3:
                 rec["hausdorff"] = _hausdorff(mesh, case, check_budget)

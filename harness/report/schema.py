@@ -13,7 +13,7 @@ SCHEMA_ID = "incremesh-report/1"
 
 RECORD_STATUSES = ("ok", "error", "crash", "timeout", "skipped")
 CHECK_STATUSES = ("ok", "unavailable", "error", "crash", "timeout", "not-run")
-CHECK_OUTCOMES = ("pass", "fail", "not-promised", "n/a", "error")
+CHECK_OUTCOMES = ("pass", "fail", "incomplete", "not-promised", "n/a", "error")
 
 _RECORD_FIELDS: dict[str, type | tuple[type, ...]] = {
     "case": str,
@@ -32,7 +32,7 @@ _RECORD_FIELDS: dict[str, type | tuple[type, ...]] = {
     "verdict": str,
 }
 
-VERDICTS = ("pass", "fail", "error", "skipped", "unchecked")
+VERDICTS = ("pass", "fail", "incomplete", "error", "unchecked", "skipped")
 
 
 def validate_summary(doc: Any) -> list[str]:

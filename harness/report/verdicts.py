@@ -1,0 +1,78 @@
+"""What a record's verdict means for CI: the run's exit status, JUnit results and diffs.
+
+Owns the rules shared by ``harness run`` (its exit status), :mod:`harness.report.junit` (one
+test result per record) and :mod:`harness.report.diff` (regressions between two runs), so the
+three can never disagree about a record:
+
+* :func:`is_fatal` -- does this record make ``harness run`` exit 1? Only records of our own
+  engines count (third-party engines' findings are reported, not fatal): one that failed a
+  promised check, one that is incomplete (stopped on its budget) on a case not expected to be,
+  and one whose outcome is not the case's expected outcome.
+* :func:`grade` -- a record's place on the scale ``pass < unchecked < incomplete < error <
+  fail`` after the case's expectation is taken into account (an engine refusing an input the
+  case expects to be refused, or ours stopping on its budget where the case expects that, is
+  graded as a pass); ``None`` for a skipped record (not compared).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from harness.report.schema import VERDICTS
+
+__all__ = ["GRADES", "RANK", "VERDICTS", "grade", "is_fatal", "is_ours", "refused_as_expected"]
+
+# Worse is higher. A wrong mesh (fail) ranks above an honest error (a named exception, a crash
+# or a timeout), so that error -> fail is a regression too (fail -> error is one as well:
+# "newly errors").
+GRADES = ("pass", "unchecked", "incomplete", "error", "fail")
+RANK = {g: i for i, g in enumerate(GRADES)}
+
+
+def is_ours(engine: str) -> bool:
+    """Whether ``engine`` names one of this project's own meshers."""
+    return engine.startswith("incremesh")
+
+
+def expects_incomplete(rec: dict[str, Any]) -> bool:
+    return str(rec.get("expected", "")).strip().lower() == "incomplete"
+
+
+def expects_refusal(rec: dict[str, Any]) -> bool:
+    return str(rec.get("expected", "")).strip().lower().startswith("error")
+
+
+def refused_as_expected(rec: dict[str, Any]) -> bool:
+    """The engine raised on an input the case expects to be refused (and, for ours, with the
+    named error: ``as_expected`` is then true; other engines make no such claim)."""
+    if rec.get("as_expected") is True and rec.get("verdict") == "error":
+        return True
+    return (
+        not is_ours(rec["engine"])
+        and expects_refusal(rec)
+        and rec.get("status") == "error"
+        and rec.get("as_expected") is not False
+    )
+
+
+def is_fatal(rec: dict[str, Any]) -> bool:
+    """Whether the record makes ``harness run`` exit 1 (see the module docstring)."""
+    if not is_ours(rec["engine"]):
+        return False
+    if rec.get("as_expected") is False:
+        return True
+    if rec["verdict"] == "fail":
+        return True
+    return rec["verdict"] == "incomplete" and not expects_incomplete(rec)
+
+
+def grade(rec: dict[str, Any]) -> str | None:
+    """The record's grade (one of :data:`GRADES`), or None when it was skipped."""
+    v = rec["verdict"]
+    if v == "skipped":
+        return None
+    if refused_as_expected(rec):
+        return "pass"
+    if v == "incomplete" and expects_incomplete(rec) and rec.get("as_expected") is not False:
+        return "pass"
+    return v if v in RANK else "error"
