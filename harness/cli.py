@@ -46,7 +46,13 @@ EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
                 "interrupted; the summary did not validate; with --baseline, a regression"
             ),
         ),
-        (2, f"{_USAGE}; an unknown engine; --baseline or --rerender found no valid summary"),
+        (
+            2,
+            (
+                f"{_USAGE}; an unknown engine; --baseline or --rerender found no valid summary; "
+                "--scheduler unreachable or without a worker"
+            ),
+        ),
     ),
     "diff": (
         (0, "no regression (improvements may be listed)"),

@@ -59,7 +59,7 @@ QUICK_BUDGET = 20.0  # the most an engine run gets with --quick
 CHECK_BUDGET_FACTOR = 4.0  # default check budget: this many times the engine's budget
 # Engines whose runs get their own default budget (seconds), overridden by --engine-budget.
 ENGINE_BUDGETS: dict[str, float] = {}
-SCHEDULER_TIMEOUT = "30s"  # to connect to --scheduler before the run gives up
+CONNECT_TIMEOUT = 30.0  # seconds to reach --scheduler and see a worker there
 
 
 def add_parser(subparsers: Any) -> None:
@@ -111,6 +111,13 @@ def add_parser(subparsers: Any) -> None:
         help="Dask LocalCluster workers (0 = serial in-process)",
     )
     g.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
+    p.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=CONNECT_TIMEOUT,
+        metavar="S",
+        help=f"seconds to reach --scheduler and see a worker there (default {CONNECT_TIMEOUT:g})",
+    )
     p.add_argument("--engines", nargs="+", default=None, help=f"subset of: {' '.join(ENGINES)}")
     p.add_argument(
         "--quick", action="store_true", help="a small CI set (embedded quick cases, short budgets)"
@@ -229,7 +236,7 @@ def _iter_records(
 
     cluster = None
     if ns.scheduler is not None:
-        client = Client(ns.scheduler, timeout=SCHEDULER_TIMEOUT)
+        client = _connect(Client, ns.scheduler, ns.connect_timeout)
     else:
         n = ns.workers if ns.workers is not None else max(1, min(2, os.cpu_count() or 1))
         cluster = LocalCluster(
@@ -241,7 +248,7 @@ def _iter_records(
         )
         client = Client(cluster)
     try:
-        futs = [client.submit(make_record, *args(c, e), pure=False) for c, e in tasks]
+        futs = [client.submit(record_on_worker, *args(c, e), pure=False) for c, e in tasks]
         for fut in as_completed(futs):
             try:
                 yield fut.result()
@@ -253,6 +260,41 @@ def _iter_records(
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+class SchedulerUnavailable(RuntimeError):
+    """``--scheduler`` could not be reached, or no worker joined it in time; the message says
+    which address and how long the run waited."""
+
+
+def _connect(client_cls: Any, address: str, timeout: float) -> Any:
+    """A Dask client of the scheduler at ``address`` that has at least one worker."""
+    try:
+        client = client_cls(address, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerUnavailable(
+            f"cannot reach the Dask scheduler at {address} within {timeout:g} s ({exc})"
+        ) from exc
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        client.close()
+        raise SchedulerUnavailable(
+            f"no worker joined the Dask scheduler at {address} within {timeout:g} s"
+        ) from exc
+    return client
+
+
+def record_on_worker(case: Case, eng: str, budget: float, check_budget: float) -> dict[str, Any]:
+    """:func:`make_record` as a Dask task: the record also names the worker that made it."""
+    from distributed import get_worker
+
+    rec = make_record(case, eng, budget, check_budget)
+    try:
+        rec["worker"] = get_worker().address
+    except ValueError:  # not on a worker (a client running tasks in process)
+        rec["worker"] = None
+    return rec
 
 
 def _lost_record(case: Case, eng: str, msg: str) -> dict[str, Any]:
@@ -372,6 +414,9 @@ def run(ns: argparse.Namespace) -> int:
     except KeyboardInterrupt:  # Ctrl-C or SIGTERM: write the report of what has finished
         interrupted = True
         print(f"interrupted after {len(records)} of {len(tasks)} records; writing a partial report")
+    except SchedulerUnavailable as exc:  # before any record: nothing to report
+        print(f"harness run: {exc}", file=sys.stderr)
+        return 2
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

@@ -12,7 +12,8 @@ the case's input), and in each test case at most one of:
   pass) on a case that does not expect that;
 * ``<failure type="not-as-expected">``: the outcome is not the case's expected outcome (e.g. an
   input that must be refused was meshed);
-* ``<error type="error|crash|timeout">``: the engine raised, died or was killed at its budget;
+* ``<error type="error|crash|timeout">``: the engine raised, died or was killed at its budget
+  (the message says so when the case expected something else);
   ``<error type="unchecked">``: the checks themselves raised, crashed or ran out of time;
 * ``<skipped>``: the engine is unavailable, no check applied, or the record is incomplete as
   the case expects (not a pass, not a failure).
@@ -84,6 +85,11 @@ def result_of(rec: dict[str, Any]) -> tuple[str, str, str, str]:
         return "skipped", "skipped", rec.get("message") or "engine unavailable", ""
     if refused_as_expected(rec):
         return "pass", "", "", ""
+    if v == "error":
+        msg = rec.get("message") or rec["status"]
+        if rec.get("as_expected") is False:
+            msg += f" (the case expects {rec.get('expected')!r})"
+        return "error", rec["status"], msg, ""
     if rec.get("as_expected") is False:
         got = f"status {rec['status']}, verdict {v}"
         why = rec.get("message") or chk.get("message") or ""
@@ -103,8 +109,6 @@ def result_of(rec: dict[str, Any]) -> tuple[str, str, str, str]:
         if expects_incomplete(rec):
             return "skipped", "incomplete", msg + ", as the case expects", _check_lines(inc)
         return "failure", "incomplete", msg, _check_lines(inc)
-    if v == "error":
-        return "error", rec["status"], rec.get("message") or rec["status"], ""
     if v == "unchecked":
         errored = _failed_checks(rec, "error")
         if chk.get("status") in ("error", "crash", "timeout") or errored:
