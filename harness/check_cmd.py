@@ -7,9 +7,10 @@ otherwise ``meshio``), judge it with :func:`harness.report.checking.judge` -- th
 path and verdict as ``harness run`` -- print a table, optionally write the results as JSON.
 
 Exit status (the table of :data:`harness.cli.EXIT_CODES`): 0 every applicable check passed;
-1 a check failed, or could not pass because the engine stopped on its budget (incomplete); 2 a
-file could not be read, the checks are unavailable, a check raised, or no check applies (never a
-silent pass); 3 the input is invalid (the validator's named error is printed).
+1 a check failed; 2 a file could not be read, the checks are unavailable, a check raised, or no
+check applies (never a silent pass); 3 the input is invalid (the validator's named error is
+printed). A mesh file says nothing about whether its engine completed, so the verdict
+``incomplete`` of ``harness run`` does not arise here (were it to, it would exit 1: not a pass).
 """
 
 from __future__ import annotations

@@ -61,7 +61,7 @@ EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
     ),
     "check": (
         (0, "every applicable check passed"),
-        (1, "a check failed, or could not pass because the engine stopped on its budget"),
+        (1, "a check failed"),
         (
             2,
             (

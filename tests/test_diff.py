@@ -64,6 +64,25 @@ def test_between_a_wrong_mesh_and_a_timeout_both_ways_are_regressions():
     assert _pair(killed, wrong) == ([("c", "incremesh3d", "verdict")], [])  # now a wrong mesh
 
 
+def test_a_new_timeout_is_one_regression_with_its_expectation_in_the_detail():
+    """As a real run records it: a case that must mesh, then a timeout, so the outcome is also
+    not as expected; the status change explains both, in one line (and back, one improvement)."""
+    meshed = record("c", "triangle", expected="meshes", as_expected=True)
+    killed = record("c", "triangle", status="timeout", message="exceeded the 0.01 s budget",
+                    expected="meshes", as_expected=False)  # fmt: skip
+    d = diff_summaries(summary([meshed]), summary([killed]))
+    assert _kinds(d.regressions) == [("c", "triangle", "timeout")] and d.improvements == []
+    assert d.regressions[0].detail == "exceeded the 0.01 s budget; expected 'meshes'"
+    assert _pair(killed, meshed) == ([], [("c", "triangle", "verdict")])
+    # an expectation lost for another reason is still its own regression
+    refused = record("c", "incremesh", status="error", message="DuplicateVertexError",
+                     expected="error:DuplicateVertexError", as_expected=True)  # fmt: skip
+    other = record("c", "incremesh", status="error", message="IntersectionError",
+                   expected="error:DuplicateVertexError", as_expected=False)  # fmt: skip
+    assert _pair(refused, other) == ([("c", "incremesh", "expectation"),
+                                      ("c", "incremesh", "verdict")], [])  # fmt: skip
+
+
 def test_size_constant_is_compared():
     a, b = record("c", "incremesh3d"), record("c", "incremesh3d")
     a["lfs_ratio"] = {"max": 2.0, "check": "lfs", "size_constant": 10.0}

@@ -9,7 +9,7 @@ import shutil
 from pathlib import Path
 
 import pytest
-from _summaries import check, record, summary
+from _summaries import record, summary
 from test_check_cmd import CROSS_POLY, SQ_GOOD, SQUARE_POLY, _write
 
 from harness import selfcert

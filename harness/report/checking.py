@@ -190,17 +190,13 @@ def check_property(name: str) -> str | None:
     return None
 
 
-def stopped_on_budget(r: dict[str, Any]) -> bool:
-    """Whether a failed result says only that the engine stopped on its budget (incomplete).
+def run_stopped_on_budget(r: dict[str, Any]) -> bool:
+    """Whether ``r`` is the termination check saying only that the run stopped on its budget.
 
-    A check reports that itself with status ``incomplete`` (e.g. quality: cells left above a
-    bound by a run that says ``complete=False``). The termination check reports the same fact
-    as a failure ("the run did not complete"); from its own metrics, a failure with
-    ``complete`` false and no reported usage above a reported budget is that fact alone, and
-    counts as incomplete. A usage beyond the budget stays a failure.
+    The termination check fails on a run that reports ``complete=False``; from its own metrics,
+    such a failure with no reported usage above a reported budget is that fact alone (the
+    engine stopped itself, honestly). A usage beyond the budget stays a failure.
     """
-    if r.get("status") == "incomplete":
-        return True
     if r["name"] != "termination" or r.get("passed") or not r.get("applicable", True):
         return False
     m = r.get("metrics") or {}
@@ -213,6 +209,22 @@ def stopped_on_budget(r: dict[str, Any]) -> bool:
             if isinstance(lim, (int, float)) and used > lim:
                 return False
     return True
+
+
+def stopped_on_budget(r: dict[str, Any], run_stopped: bool = False) -> bool:
+    """Whether a failed result says only that the engine stopped on its budget (incomplete).
+
+    That is: the check reports status ``incomplete`` itself; or it is the termination check
+    saying the run stopped on its budget (:func:`run_stopped_on_budget`); or it is a check of
+    the *quality* property (radius-edge, angle and size bounds: what more refinement would
+    have fixed) and ``run_stopped`` -- the same mesh's termination check says the run stopped
+    on its budget. Validity, conformity and Delaunay failures are never excused: a mesh
+    stopped early must still be a correct mesh. Believing an engine that says it did *not*
+    finish cannot make a record pass: an incomplete record is not a pass.
+    """
+    if r.get("status") == "incomplete" or run_stopped_on_budget(r):
+        return True
+    return run_stopped and check_property(r["name"]) == "quality"
 
 
 def classify(
@@ -231,6 +243,7 @@ def classify(
     engine stopped on its budget (:func:`stopped_on_budget`) is *incomplete*: not a pass, and
     not a wrong mesh either.
     """
+    run_stopped = any(run_stopped_on_budget(r) for r in results)
     out = []
     for r in results:
         prop = check_property(r["name"])
@@ -240,7 +253,7 @@ def classify(
             outcome = "n/a"
         elif r["passed"]:
             outcome = "pass"
-        elif stopped_on_budget(r):
+        elif stopped_on_budget(r, run_stopped):
             outcome = "incomplete"
         elif prop is not None and prop not in promised:
             outcome = "not-promised"

@@ -9,8 +9,10 @@ summaries (schema ``incremesh-report/1``) are paired by (case, engine). For each
   expects grades as a pass);
 * ``error`` / ``timeout`` / ``crash``: the engine newly raises, is newly killed at its budget,
   or its process newly dies (on the scale ``ok < error < timeout < crash``; reported instead of
-  the verdict change it causes, and also when the record failed before);
-* ``expectation``: the outcome is newly not the case's expected outcome;
+  the verdict change and the change of expectation it causes, and also when the record
+  failed before);
+* ``expectation``: the outcome is newly not the case's expected outcome (for another reason
+  than a new error, timeout or crash);
 * ``vertices``: the output's vertex count grew by more than ``vertices_ratio`` (default 1.10:
   more than 10 %);
 * ``time``: the engine's meshing time grew by more than ``time_ratio`` (default 2: more than
@@ -21,7 +23,8 @@ summaries (schema ``incremesh-report/1``) are paired by (case, engine). For each
   5.3), or output vertices over the integral of lfs^-d (the constant of the size bound).
 
 An *improvement* is the mirror image of each (a better grade, a new pass of the expectation, a
-count, time or constant that shrank past the same factor). Sizes, times and constants are
+count, time or constant that shrank past the same factor; a status that got better is listed as
+the verdict it improves). Sizes, times and constants are
 compared only when both records meshed under the same bounds; pairs whose case bounds changed
 are listed separately, as are records present in one run only and records skipped in either
 (an engine not installed). Nothing is inferred: every number shown is read from the two files.
@@ -220,18 +223,25 @@ def _compare(
     ga, gb = grade(a), grade(b)
     assert ga is not None and gb is not None
     sa, sb = SEVERITY.get(a["status"], 0), SEVERITY.get(b["status"], 0)
-    if sb > sa and gb != "pass":  # newly errors, times out or crashes (not a refusal expected)
-        reg.append(Change(*key, b["status"], a["status"], b["status"],
-                          str(b.get("message", ""))[:160]))  # fmt: skip
+    ea, eb = a.get("as_expected"), b.get("as_expected")
+    expect = f"expected {b.get('expected', '')!r}"
+    # Newly errors, times out or crashes (unless it is a refusal the case expects), or no longer
+    # does: the status change explains the change of expectation it causes, in one line.
+    status_reg = sb > sa and gb != "pass"
+    status_imp = sa > sb and RANK[gb] < RANK[ga]
+    if status_reg:
+        why = str(b.get("message", ""))[:160]
+        if eb is False and ea is not False:
+            why = f"{why}; {expect}" if why else expect
+        reg.append(Change(*key, b["status"], a["status"], b["status"], why))
     elif RANK[gb] > RANK[ga]:
         reg.append(Change(*key, "verdict", a["verdict"], b["verdict"], _reason(b)))
     elif RANK[gb] < RANK[ga]:
         imp.append(Change(*key, "verdict", a["verdict"], b["verdict"], _reason(a)))
-    ea, eb = a.get("as_expected"), b.get("as_expected")
-    if eb is False and ea is not False:
-        reg.append(Change(*key, "expectation", ea, eb, f"expected {b.get('expected', '')!r}"))
-    elif ea is False and eb is not False:
-        imp.append(Change(*key, "expectation", ea, eb, f"expected {b.get('expected', '')!r}"))
+    if eb is False and ea is not False and not status_reg:
+        reg.append(Change(*key, "expectation", ea, eb, expect))
+    elif ea is False and eb is not False and not status_imp:
+        imp.append(Change(*key, "expectation", ea, eb, expect))
     if same_bounds and a["status"] == "ok" and b["status"] == "ok":
         ma, mb = _measures(a), _measures(b)
         for kind in ("vertices", "time", "lfs_ratio", "size_constant"):
