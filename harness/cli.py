@@ -35,7 +35,7 @@ EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
             0,
             (
                 "every record of our engines passed, or is as its case expects (third-party "
-                "engines' findings are reported, not fatal); with --baseline, no regression"
+                "engines' findings are reported, not fatal); with --baseline, no regression of ours"
             ),
         ),
         (
@@ -43,7 +43,8 @@ EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
             (
                 "a record of ours failed a promised check, is incomplete (stopped on its budget) "
                 "where its case does not expect that, or is not as its case expects; the run was "
-                "interrupted; the summary did not validate; with --baseline, a regression"
+                "interrupted; the summary did not validate; with --baseline, a regression of ours "
+                "(those of third-party engines are listed, not fatal)"
             ),
         ),
         (
@@ -56,7 +57,7 @@ EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
     ),
     "diff": (
         (0, "no regression (improvements may be listed)"),
-        (1, "at least one regression"),
+        (1, "at least one regression (of any engine compared: --engines restricts them)"),
         (2, f"{_USAGE}; a summary could not be read or is not valid"),
     ),
     "check": (

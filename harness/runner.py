@@ -9,7 +9,8 @@ existing Dask cluster given ``--scheduler``, or serially in this process with
 With ``--junit FILE`` it also writes the records as JUnit XML (:mod:`harness.report.junit`);
 with ``--baseline OLD`` it compares the new summary with ``OLD/summary.json`` (read before the
 run starts, so ``OLD`` may be ``OUT`` itself) and lists regressions and improvements
-(:mod:`harness.report.diff`), written to ``OUT/diff.json``.
+(:mod:`harness.report.diff`), written to ``OUT/diff.json``; a regression of our engines makes
+the run exit 1 (those of third-party engines are listed, as their check failures are).
 
 Budgets. Every engine run gets ``--budget`` seconds (default :data:`DEFAULT_BUDGET`), unless
 ``--engine-budget ENGINE=SECONDS`` or :data:`ENGINE_BUDGETS` gives that engine its own; the
@@ -51,7 +52,7 @@ from harness.report.diff import (
 )
 from harness.report.record import make_record, save_picture
 from harness.report.schema import SCHEMA_ID, validate_summary
-from harness.report.verdicts import VERDICTS, is_fatal
+from harness.report.verdicts import VERDICTS, is_fatal, is_ours
 
 DEFAULT_OUT = os.path.join("reports", "latest")
 DEFAULT_BUDGET = 60.0  # seconds per engine run
@@ -101,7 +102,7 @@ def add_parser(subparsers: Any) -> None:
         default=None,
         metavar="OLD",
         help="compare with OLD/summary.json (or that file): list regressions and improvements, "
-        "exit 1 on a regression (thresholds below; as harness diff)",
+        "exit 1 on a regression of our engines (thresholds below; as harness diff)",
     )
     g = p.add_mutually_exclusive_group()
     g.add_argument(
@@ -490,7 +491,13 @@ def run(ns: argparse.Namespace) -> int:
     fatal = [f"{r['case']}/{r['engine']} ({r['verdict']})" for r in doc["records"] if is_fatal(r)]
     if fatal:
         print(f"{len(fatal)} records of ours fail the run: " + ", ".join(fatal[:20]))
-    regressed = diff is not None and bool(diff.regressions)
+    # As for the records themselves, only regressions of our engines fail the run; those of
+    # third-party engines are listed (and in the JUnit file), not fatal: CGAL Mesh_3, for one,
+    # does not give the same mesh twice.
+    regressed = [] if diff is None else [c for c in diff.regressions if is_ours(c.engine)]
+    if regressed:
+        print(f"{len(regressed)} regressions of ours fail the run: "
+              + ", ".join(f"{c.case}/{c.engine} ({c.kind})" for c in regressed[:20]))  # fmt: skip
     return 1 if fatal or problems or interrupted or regressed else 0
 
 

@@ -275,26 +275,43 @@ def test_junit_of_a_real_run_has_one_test_case_per_record(tmp_path):
 
 
 def test_baseline_finds_a_real_regression(tmp_path, capsys):
-    """Triangle given too small a budget times out on a case it meshed before: a regression,
-    exit 1, listed in diff.json and in the JUnit file; the same run again is no regression."""
-    args = ["--workers", "0", "--cases", "square", "--engines", "triangle"]
+    """The same run again is no regression. Triangle given too small a budget times out on a
+    case it meshed before: a regression, listed in diff.json and in the JUnit file, but not
+    fatal (a third-party engine). Against a baseline in which ours needed half the vertices,
+    ours regresses: exit 1."""
+    args = ["--workers", "0", "--cases", "square", "--engines", "incremesh", "triangle"]
     _rc, base, _s = _run(tmp_path, *args)
     other = tmp_path / "again"
-    rc = main(["run", "--corpus", str(tmp_path / "nocorpus"), "--out", str(other), *args,
-               "--baseline", str(base)])  # fmt: skip
-    assert rc == 0, capsys.readouterr().out
-    assert "0 regressions" in capsys.readouterr().out
+
+    def again(*extra: str) -> tuple[int, str, dict]:
+        rc = main(["run", "--corpus", str(tmp_path / "nocorpus"), "--out", str(other), *args,
+                   *extra])  # fmt: skip
+        return rc, capsys.readouterr().out, json.loads((other / "diff.json").read_text())
+
+    capsys.readouterr()
+    rc, text, diff = again("--baseline", str(base))
+    assert rc == 0 and diff["regressions"] == [], text
+    assert "0 regressions" in text
     junit = tmp_path / "junit.xml"
-    rc = main(["run", "--corpus", str(tmp_path / "nocorpus"), "--out", str(other), *args,
-               "--engine-budget", "triangle=0.01", "--baseline", str(base / "summary.json"),
-               "--junit", str(junit)])  # fmt: skip
-    text = capsys.readouterr().out
-    assert rc == 1, text
+    rc, text, diff = again("--engine-budget", "triangle=0.01",
+                           "--baseline", str(base / "summary.json"), "--junit", str(junit))  # fmt: skip
+    assert rc == 0, text
     assert "square / triangle: newly times out: status ok -> timeout" in text
-    diff = json.loads((other / "diff.json").read_text())
-    assert [(c["case"], c["kind"]) for c in diff["regressions"]] == [("square", "timeout")]
+    assert [(c["case"], c["engine"], c["kind"]) for c in diff["regressions"]] == [
+        ("square", "triangle", "timeout")]  # fmt: skip
     base_suite = [s for s in ET.parse(junit).getroot() if s.get("name") == "harness.baseline"]
     assert base_suite and base_suite[0].get("failures") == "1"
+    # a baseline in which ours used half the vertices: our vertex count grew past 1.1x
+    doc = json.loads((base / "summary.json").read_text())
+    (ours,) = [r for r in doc["records"] if r["engine"] == "incremesh"]
+    assert ours["status"] == "ok" and ours["counts"]["vertices"] > 10
+    ours["counts"]["vertices"] //= 2
+    (tmp_path / "halved.json").write_text(json.dumps(doc))
+    rc, text, diff = again("--baseline", str(tmp_path / "halved.json"))
+    assert rc == 1, text
+    assert [(c["case"], c["engine"], c["kind"]) for c in diff["regressions"]] == [
+        ("square", "incremesh", "vertices")]  # fmt: skip
+    assert "1 regressions of ours fail the run: square/incremesh (vertices)" in text
     # a baseline that cannot be read stops the run before it starts
     rc = main(["run", "--out", str(other), *args, "--baseline", str(tmp_path / "nothing")])
     assert rc == 2 and "cannot read" in capsys.readouterr().err
