@@ -269,8 +269,14 @@ def test_junit_of_a_real_run_has_one_test_case_per_record(tmp_path):
         (case,) = [c for c in root.iter("testcase")
                    if c.get("name") == r["case"] and c.get("classname").endswith(r["engine"])]  # fmt: skip
         failed = case.find("failure") is not None
-        assert failed == (r["verdict"] == "fail" or r["as_expected"] is False
-                          or (r["verdict"] == "incomplete" and r["expected"] != "incomplete"))  # fmt: skip
+        assert failed == (r["verdict"] != "error" and (
+            r["verdict"] == "fail" or r["as_expected"] is False
+            or (r["verdict"] == "incomplete" and r["expected"] != "incomplete")))  # fmt: skip
+        checks_broke = r["checks"]["status"] in ("error", "crash", "timeout") or any(
+            c["outcome"] == "error" for c in r["checks"]["results"])  # fmt: skip
+        assert (case.find("error") is not None) == (
+            (r["verdict"] == "error" and r["as_expected"] is not True)
+            or (r["verdict"] == "unchecked" and checks_broke))  # fmt: skip
     assert rc == _expected_rc(summary)
 
 
