@@ -177,10 +177,12 @@ def main() -> None:
             )
         g = by.get((case, "cgal"))
         if o and g:
-            print(
-                f"{case:>12}  throughput ours {o['tets'] / o['time_s']:,.0f} tets/s, CGAL Mesh_3 "
-                f"{g['tets'] / g['time_s']:,.0f} tets/s: {(o['tets'] / o['time_s']) / (g['tets'] / g['time_s']):.2f}x"
-            )
+            for clock in ("time_s", "cpu_s"):  # wall, and CPU (less sensitive to other load)
+                ours, theirs = o["tets"] / o[clock], g["tets"] / g[clock]
+                print(
+                    f"{case:>12}  throughput ({'wall' if clock == 'time_s' else 'cpu'}) ours "
+                    f"{ours:,.0f} tets/s, CGAL Mesh_3 {theirs:,.0f} tets/s: {ours / theirs:.2f}x"
+                )
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=1))
 
