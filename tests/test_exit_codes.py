@@ -82,6 +82,9 @@ def _broken_selfcert(monkeypatch):
                         lambda cases, seed: selfcert.SelfcertResult(seed, cases, [bad], 0.0))  # fmt: skip
 
 
+_CERT = ("--engines", "incremesh3d", "--inputs", "cube", "--ks", "1", "--rho3", "3", "--rho2", "2",
+         "--workers", "1")
+
 CALLS = {
     ("run", 0): lambda t, m: _run(t, "--corpus", _corpus(t, "mesh"), "--engines", "incremesh"),
     # the manifest says the square must be refused; ours meshes it: not as expected
@@ -104,6 +107,11 @@ CALLS = {
     ("fuzz", 1): lambda t, m: ["fuzz", "--target", "probe-raise", "--examples", "5",
                                "--no-shrink", "--out", str(t / "findings")],
     ("fuzz", 2): lambda t, m: ["fuzz", "--target", "no-such-target"],
+    # the cube meets Theorem 5.2's hypotheses (rho3 = 3 > 2 sqrt 2, rho2 = 2 > sqrt 2): a bound
+    # of 0.1 on lfs/lfs_0, which is at least about 1 there, is broken -> a finding
+    ("certify", 0): lambda t, m: ["certify", *_CERT, "--out", str(t / "cert")],
+    ("certify", 1): lambda t, m: ["certify", *_CERT, "--bound", "0.1", "--out", str(t / "cert")],
+    ("certify", 2): lambda t, m: ["certify", "--engines", "no-such-engine"],
 }  # fmt: skip
 
 
