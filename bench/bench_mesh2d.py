@@ -10,13 +10,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
 import incremesh
 import numpy as np
 
-CORPUS = Path("/work/shared/corpus")
+ROOT = Path(__file__).resolve().parents[1]
+# Triangle's "A" lives in the extra corpus beside the repository (../shared/corpus), or
+# $INCREMESH_EXTRA_CORPUS
+CORPUS = Path(os.environ.get("INCREMESH_EXTRA_CORPUS", ROOT.parent / "shared" / "corpus"))
 
 
 def _read_poly(path: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -112,8 +112,8 @@ def child(engine: str, case: str) -> dict[str, Any]:
         C = np.asarray(out.elements, dtype=np.int64).reshape(-1, 4)
         extra = {"switches": sw}
     elif engine == "cgal":
-        from harness.compare.engines3d import CgalMesh3Engine
         from harness.compare.base import Bounds
+        from harness.compare.engines3d import CgalMesh3Engine
 
         t0, c0 = time.perf_counter(), time.process_time()
         m = CgalMesh3Engine().mesh(plc, Bounds(radius_edge=2.0, max_size=vol), 3600.0)
@@ -125,8 +125,8 @@ def child(engine: str, case: str) -> dict[str, Any]:
     peak = _rss_mb()
     worst, mindih = _quality(V, C)
     return {
-        "engine": engine, "case": case, "time_s": dt, "cpu_s": dc, "vertices": int(len(V)),
-        "tets": int(len(C)), "worst_radius_edge": worst, "min_dihedral_deg": mindih,
+        "engine": engine, "case": case, "time_s": dt, "cpu_s": dc, "vertices": len(V),
+        "tets": len(C), "worst_radius_edge": worst, "min_dihedral_deg": mindih,
         "mem_mb": peak - base, **extra,
     }
 
@@ -147,7 +147,8 @@ def main() -> None:
             if eng == "cgal" and not case.startswith("cube"):
                 continue
             p = subprocess.run(
-                [sys.executable, __file__, "--child", eng, case], capture_output=True, text=True, cwd=ROOT
+                [sys.executable, __file__, "--child", eng, case], capture_output=True, text=True, cwd=ROOT,
+                check=False,  # a failed child is reported below, not raised
             )
             if p.returncode != 0:
                 rows.append({"engine": eng, "case": case, "error": (p.stderr.strip().splitlines() or ["?"])[-1]})

@@ -83,7 +83,7 @@ def _is_named(leaf: str, name: str) -> bool:
     """The raised class ``leaf`` is the expected ``name``: the same class or a subclass, by its
     own name, by an alias incremesh.errors keeps (``DuplicateVertexError``), or by the library's
     counterpart of a validator name (LIBRARY_NAMES)."""
-    import incremesh.errors as errors
+    from incremesh import errors
 
     names = _class_names(leaf)
     alias = getattr(errors, name, None)

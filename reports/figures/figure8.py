@@ -16,12 +16,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+import incremesh
+import matplotlib.pyplot as plt
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-import incremesh  # noqa: E402
-from harness.generators.families3d import cube_minus_pyramid  # noqa: E402
+from harness.generators.families3d import cube_minus_pyramid
 
 
 def _panel(ax, r: incremesh.Mesh3DResult, title: str) -> None:

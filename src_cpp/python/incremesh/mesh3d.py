@@ -53,8 +53,8 @@ import numpy as np
 import numpy.typing as npt
 
 from incremesh import _core
-from incremesh.mesh2d import UNREFINED_REASONS
 from incremesh.errors import ERROR_BY_STATUS, BadIndex, EmptyDomain
+from incremesh.mesh2d import UNREFINED_REASONS
 from incremesh.plc import PLCAngles, _angles
 
 __all__ = ["DEFAULTS", "UNREFINED_REASONS", "VERTEX_KINDS", "Mesh3DResult", "mesh3d"]
