@@ -111,34 +111,53 @@ def read_mesh(path: str, dim: int | None = None) -> Mesh:
     if not tets:
         raise MeshReadError(f"{path}: no tetrahedron cells for a 3D input")
     faces = np.concatenate(tris).astype(np.int64) if tris else None
-    return Mesh(pts, np.concatenate(tets), dim=3, faces=faces, engine=f"file:{path}")
+    return Mesh(pts, np.concatenate(tets), dim=3, faces=faces, engine=f"file:{path}",
+                exact_vertices=_exact_points(path, pts, m.point_data))  # fmt: skip
 
 
 def _exact_points(path: str, pts: np.ndarray, data: dict[str, Any]) -> list | None:
-    """Exact positions from point data ``exact_a``, ``exact_b``, ``exact_s`` (as the
-    ``incremesh`` command writes them): vertex i is exactly ``P[a] + s (P[b] - P[a])`` when
-    ``a >= 0``, else exactly its coordinates. None when the file has no such data."""
+    """Exact positions from the point data the ``incremesh`` command writes: vertex i is
+    exactly ``P[a] + s (P[b] - P[a])`` when ``exact_a[i] >= 0`` (a segment point), exactly
+    ``P[o] + u (P[p] - P[o]) + v (P[q] - P[o])`` when ``exact_o[i] >= 0`` (a facet point, 3D),
+    else exactly its coordinates. None when the file has no such data."""
     if not all(k in data for k in ("exact_a", "exact_b", "exact_s")):
         return None
-    a = np.asarray(data["exact_a"]).astype(np.int64).ravel()
-    b = np.asarray(data["exact_b"]).astype(np.int64).ravel()
-    s = np.asarray(data["exact_s"], dtype=np.float64).ravel()
     n = len(pts)
-    if not (len(a) == len(b) == len(s) == n):
-        raise MeshReadError(f"{path}: exact_a/exact_b/exact_s do not have one value per point")
+
+    def column(name: str, dtype: Any) -> np.ndarray:
+        c = np.asarray(data[name]).astype(dtype).ravel()
+        if len(c) != n:
+            raise MeshReadError(f"{path}: {name} does not have one value per point")
+        return c
+
+    a, b, s = column("exact_a", np.int64), column("exact_b", np.int64), column("exact_s", float)
+    faces = all(k in data for k in ("exact_o", "exact_p", "exact_q", "exact_u", "exact_v"))
+    if faces:
+        opq = np.column_stack([column(k, np.int64) for k in ("exact_o", "exact_p", "exact_q")])
+        uv = np.column_stack([column(k, float) for k in ("exact_u", "exact_v")])
     P = [tuple(Fraction(float(x)) for x in p) for p in pts]
+
+    def frame(i: int, ids: list[int], params: list[float]) -> list[Fraction]:
+        if not all(0 <= j < n and j != i for j in ids):
+            raise MeshReadError(f"{path}: point {i}: exact definition refers to points "
+                                f"{', '.join(map(str, ids))}")  # fmt: skip
+        if not all(np.isfinite(params)):
+            raise MeshReadError(f"{path}: point {i}: an exact parameter is not finite")
+        return [Fraction(float(t)) for t in params]
+
     out = []
     for i in range(n):
-        if a[i] < 0:
+        if a[i] >= 0:
+            (si,) = frame(i, [int(a[i]), int(b[i])], [s[i]])
+            A, B = P[int(a[i])], P[int(b[i])]
+            out.append(tuple(A[k] + si * (B[k] - A[k]) for k in range(len(A))))
+        elif faces and opq[i, 0] >= 0:
+            u, v = frame(i, [int(j) for j in opq[i]], list(uv[i]))
+            O, Q1, Q2 = (P[int(j)] for j in opq[i])
+            out.append(tuple(O[k] + u * (Q1[k] - O[k]) + v * (Q2[k] - O[k])
+                             for k in range(len(O))))  # fmt: skip
+        else:
             out.append(P[i])
-            continue
-        if not (0 <= a[i] < n and 0 <= b[i] < n) or a[i] == i or b[i] == i:
-            raise MeshReadError(f"{path}: point {i}: exact definition refers to points "
-                                f"{a[i]}, {b[i]}")  # fmt: skip
-        if not np.isfinite(s[i]):
-            raise MeshReadError(f"{path}: point {i}: exact_s is not finite")
-        A, B, si = P[int(a[i])], P[int(b[i])], Fraction(float(s[i]))
-        out.append(tuple(A[k] + si * (B[k] - A[k]) for k in range(len(A))))
     return out
 
 

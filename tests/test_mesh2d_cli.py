@@ -181,8 +181,13 @@ def test_cli_bad_file_exits_1_with_message(
     assert exc.value.code == 1
 
 
-def test_3d_input_is_refused_by_name(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    src = _copy(FAMILIES / "fam3d_cube.poly", tmp_path)
-    assert main([str(src), "-pq2.0", "-Q"]) == 1
-    assert "3D input" in capsys.readouterr().err
-    assert not list(tmp_path.glob("fam3d_cube.1.*"))
+def test_options_of_3d_inputs_are_refused_by_name(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A 3D long option on a 2D input is an error naming it; nothing is written."""
+    src = _copy(FAMILIES / "fam2d_square.poly", tmp_path)
+    assert main([str(src), "-pq", "-Q", "--max-volume", "0.1"]) == 1
+    assert "--max-volume applies to 3D inputs" in capsys.readouterr().err
+    assert main([str(src), "-pqS10"]) == 1  # TetGen's S is not one of Triangle's switches
+    assert "unsupported switch 'S'" in capsys.readouterr().err
+    assert not list(tmp_path.glob("fam2d_square.1.*"))
