@@ -247,23 +247,33 @@ def _read_elements(path: Path, nodes: _Nodes, per: int, what: str,
     return rows, extra
 
 
+def _mesh_base(base: str | Path) -> Path:
+    """``box.1`` from ``box.1``, ``box.1.node``, ``box.1.ele`` or ``box.1.face``: a base name
+    may hold dots (TetGen's iteration numbers), so only those extensions are removed."""
+    base = Path(base)
+    return base.with_suffix("") if base.suffix in (".node", ".ele", ".face") else base
+
+
+def _sibling(base: Path, suffix: str) -> Path:
+    return base.with_name(base.name + suffix)
+
+
 def read_tetgen_mesh(base: str | Path) -> Mesh:
     """A tetrahedral mesh from TetGen's ``base.node`` and ``base.ele`` (and ``base.face`` if it
     exists: boundary triangles, their markers as ``face_markers``); the ``.ele`` attribute
     column, if any, becomes ``cell_attributes``. Vertex order and cell orientation are kept as
     written. Raises :class:`ParseError` naming the file and line."""
-    base = Path(base)
-    base = base.with_suffix("") if base.suffix in (".node", ".ele", ".face") else base
-    node_path = base.with_suffix(".node")
+    base = _mesh_base(base)
+    node_path = _sibling(base, ".node")
     nl = Lines(read_text(node_path), str(node_path))
     nodes = _read_nodes(nl, (3,))
     if nodes is None:
         raise ParseError("a mesh .node file must list its nodes (count is 0)", str(node_path),
                          nl.line)
-    cells, attrs = _read_elements(base.with_suffix(".ele"), nodes, 4, "tetrahedron", 2)
+    cells, attrs = _read_elements(_sibling(base, ".ele"), nodes, 4, "tetrahedron", 2)
     faces = markers = None
-    if base.with_suffix(".face").is_file():
-        faces, fm = _read_elements(base.with_suffix(".face"), nodes, 3, "face", 1)
+    if _sibling(base, ".face").is_file():
+        faces, fm = _read_elements(_sibling(base, ".face"), nodes, 3, "face", 1)
         markers = None if fm is None else fm.astype(np.int64)
     return Mesh(vertices=nodes.vertices, cells=cells, dim=3, faces=faces, face_markers=markers,
                 cell_attributes=attrs, engine=f"file:{base}")
@@ -376,16 +386,15 @@ def write_tetgen_mesh(mesh: Mesh, base: str | Path) -> list[Path]:
     The boundary marker of each face is ``Mesh.face_markers`` (the input facet id); cell
     attributes go into ``.ele`` as one attribute column.
     """
-    base = Path(base)
-    base = base.with_suffix("") if base.suffix in (".node", ".ele", ".face") else base
+    base = _mesh_base(base)
     written = []
-    node_path = base.with_suffix(".node")
+    node_path = _sibling(base, ".node")
     with atomic_writer(node_path) as fh:
         fh.write("\n".join(_node_lines(mesh.vertices, None, None)) + "\n")
     written.append(node_path)
     k = mesh.dim + 1
     ca = mesh.cell_attributes
-    ele_path = base.with_suffix(".ele")
+    ele_path = _sibling(base, ".ele")
     rows = [f"{len(mesh.cells)} {k} {1 if ca is not None else 0}"]
     for i, c in enumerate(mesh.cells):
         rows.append(" ".join([str(i)] + [str(int(v)) for v in c]
@@ -399,7 +408,7 @@ def write_tetgen_mesh(mesh: Mesh, base: str | Path) -> list[Path]:
         for i, t in enumerate(np.asarray(mesh.faces, dtype=np.int64)):
             rows.append(" ".join([str(i)] + [str(int(v)) for v in t]
                                  + [str(int(fm[i]) if fm is not None else 0)]))
-        face_path = base.with_suffix(".face")
+        face_path = _sibling(base, ".face")
         with atomic_writer(face_path) as fh:
             fh.write("\n".join(rows) + "\n")
         written.append(face_path)
@@ -410,7 +419,7 @@ def write_tetgen_mesh(mesh: Mesh, base: str | Path) -> list[Path]:
         for i, e in enumerate(np.asarray(edges, dtype=np.int64)):
             rows.append(f"{i} {int(e[0])} {int(e[1])} {int(em[i]) if em is not None else 0}")
         rows.append("0")
-        poly_path = base.with_suffix(".poly")
+        poly_path = _sibling(base, ".poly")
         with atomic_writer(poly_path) as fh:
             fh.write("\n".join(rows) + "\n")
         written.append(poly_path)

@@ -550,7 +550,8 @@ def _min_angles(v: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 def _in_thread(work: Callable[[], Any], quiet: bool) -> Any:
-    """Run ``work`` in a thread (the meshers release the GIL), printing progress every 2 s."""
+    """Run ``work`` in a thread (the meshers release the GIL), printing a progress line after
+    2 s, then at intervals doubling up to a minute."""
     result: dict[str, Any] = {}
 
     def run() -> None:
@@ -562,8 +563,10 @@ def _in_thread(work: Callable[[], Any], quiet: bool) -> Any:
     t0 = time.perf_counter()
     th = threading.Thread(target=run, daemon=True)
     th.start()
+    wait = 2.0
     while th.is_alive():
-        th.join(2.0)
+        th.join(wait)
+        wait = min(2 * wait, 60.0)
         if th.is_alive() and not quiet:
             print(f"  ... meshing, {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     if "e" in result:

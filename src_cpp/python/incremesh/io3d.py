@@ -61,6 +61,10 @@ def _atomic(path: str | Path) -> Iterator[IO[str]]:
     if not dest.parent.is_dir():
         raise FileNotFoundError(f"{dest}: directory {dest.parent} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=str(dest.parent))
+    if hasattr(os, "fchmod"):  # mkstemp's 0600 -> the mode a plain open() would give
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             yield fh
