@@ -248,10 +248,11 @@ def _read_elements(path: Path, nodes: _Nodes, per: int, what: str,
 
 
 def _mesh_base(base: str | Path) -> Path:
-    """``box.1`` from ``box.1``, ``box.1.node``, ``box.1.ele`` or ``box.1.face``: a base name
-    may hold dots (TetGen's iteration numbers), so only those extensions are removed."""
+    """``box.1`` from ``box.1``, ``box.1.node``, ``.ele``, ``.face`` or ``.poly``: a base name
+    may hold dots (the iteration numbers of Triangle and TetGen), so only those extensions are
+    removed."""
     base = Path(base)
-    return base.with_suffix("") if base.suffix in (".node", ".ele", ".face") else base
+    return base.with_suffix("") if base.suffix in (".node", ".ele", ".face", ".poly") else base
 
 
 def _sibling(base: Path, suffix: str) -> Path:
