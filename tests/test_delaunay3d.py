@@ -25,6 +25,7 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from incremesh import _core
+from incremesh import predicates as P
 from scipy.spatial import ConvexHull, Delaunay
 
 from harness.checks import exact
@@ -262,6 +263,33 @@ def test_grid10_is_delaunay_with_open_balls() -> None:
     ipts = grid(10)
     tets = incremesh.delaunay3d(ipts.astype(np.float64))
     check_delaunay_exact(ipts, tets, Fraction(6 * 9**3))
+
+
+def test_lattice_points_are_decided_by_plain_doubles() -> None:
+    """Integer and dyadic grids fit the lattice rule of the static filters (predicates.hpp):
+    every orient3d and insphere sign is the plain double evaluation, proven exact, so no exact
+    stage runs; scaling by a power of two and shifting along the lattice change nothing."""
+    ipts = grid(8)
+    reference = incremesh.delaunay3d(ipts.astype(np.float64))
+    check_delaunay_exact(ipts, reference, Fraction(6 * 7**3))
+    for scale, shift in ((1.0, 0.0), (2.0**-20, 3.0), (2.0**30, -(2.0**35))):
+        P.reset_stats()
+        tets = incremesh.delaunay3d(ipts * scale + shift)
+        stats = P.stats()
+        assert stats["insphere"]["exact"] == 0 and stats["orient3d"]["exact"] == 0
+        assert stats["insphere"]["calls"] > 0
+        assert np.array_equal(tets, reference)
+
+
+@pytest.mark.parametrize("far", [1000, 2**20])
+def test_coarse_lattices_fall_back_to_the_exact_stage(far: int) -> None:
+    """A grid with one far point spans more lattice steps than the rule allows: the degenerate
+    signs then come from the exact stage, and the result is still exactly Delaunay."""
+    ipts = np.vstack([grid(6), [(far, 2, 3)]])
+    P.reset_stats()
+    tets = incremesh.delaunay3d(ipts.astype(np.float64))
+    assert P.stats()["insphere"]["exact"] > 0
+    check_delaunay_exact(ipts, tets)
 
 
 def test_shuffled_grid_in_given_order() -> None:

@@ -16,11 +16,13 @@ bool same_coords(const double* p, const double* q) {
   return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
 }
 
-bool collinear(const PointStore& s, int a, int b, int c) {
+bool collinear(const StaticBounds& sb, const double* a, const double* b, const double* c) {
   // Three points of space are collinear iff their projections on the three coordinate
-  // planes all are.
+  // planes all are (orient2d_projected, here through the static filter of the same points).
   for (int axis = 0; axis < 3; ++axis) {
-    if (orient2d_projected(s, a, b, c, axis) != 0) return false;
+    const int i = axis == 0 ? 1 : 0, j = axis == 2 ? 1 : 2;
+    const double pa[2] = {a[i], a[j]}, pb[2] = {b[i], b[j]}, pc[2] = {c[i], c[j]};
+    if (orient2d_static(sb, pa, pb, pc) != 0) return false;
   }
   return true;
 }
@@ -54,26 +56,9 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
   }
   std::vector<int32_t>().swap(order);
 
-  // The first tetrahedron: the first four affinely independent points of the order.
-  int a = 0, b = -1, c = -1, d = -1;
-  for (int k = 1; k < ni && b < 0; ++k) {
-    if (!same_coords(store.coords(a), store.coords(k))) b = k;
-  }
-  for (int k = b + 1; b >= 0 && k < ni && c < 0; ++k) {
-    if (!collinear(store, a, b, k)) c = k;
-  }
-  for (int k = c + 1; c >= 0 && k < ni && d < 0; ++k) {
-    if (orient3d(store, a, b, c, k) != 0) d = k;
-  }
-  if (d < 0) {
-    run->status = Delaunay3DStatus::Degenerate;
-    return run;
-  }
-  run->tri_ = std::make_unique<Triangulation3D>(store);
-  Triangulation3D& tri = *run->tri_;
-  tri.reserve_vertices(n);
   // Every coordinate difference is at most the bounding box's largest side; the computed
-  // side may have been rounded down, so take the next double up.
+  // side may have been rounded down, so take the next double up. Points on a lattice (integer
+  // or dyadic grids) are decided by plain double evaluations (the lattice rule, predicates.hpp).
   double side = 0;
   for (int k = 0; k < 3; ++k) {
     double lo = xyz[k], hi = xyz[k];
@@ -83,7 +68,29 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
     }
     side = std::max(side, hi - lo);
   }
-  tri.set_static_filter_extent(std::nextafter(side, HUGE_VAL));
+  const double extent = std::nextafter(side, HUGE_VAL);
+  const double quantum = common_power_of_two(xyz, 3 * n);
+  const StaticBounds sb = static_bounds_for_extent(extent, quantum);
+
+  // The first tetrahedron: the first four affinely independent points of the order.
+  int a = 0, b = -1, c = -1, d = -1;
+  for (int k = 1; k < ni && b < 0; ++k) {
+    if (!same_coords(store.coords(a), store.coords(k))) b = k;
+  }
+  for (int k = b + 1; b >= 0 && k < ni && c < 0; ++k) {
+    if (!collinear(sb, store.coords(a), store.coords(b), store.coords(k))) c = k;
+  }
+  for (int k = c + 1; c >= 0 && k < ni && d < 0; ++k) {
+    if (orient3d_static(sb, store.coords(a), store.coords(b), store.coords(c), store.coords(k)) != 0) d = k;
+  }
+  if (d < 0) {
+    run->status = Delaunay3DStatus::Degenerate;
+    return run;
+  }
+  run->tri_ = std::make_unique<Triangulation3D>(store);
+  Triangulation3D& tri = *run->tri_;
+  tri.reserve_vertices(n);
+  tri.set_static_filter_extent(extent, quantum);
   tri.init(a, b, c, d);
 
   std::vector<int32_t> same_as;  // merge: store id of the inserted vertex at the same point

@@ -60,8 +60,8 @@ inline uint64_t edge_key(int32_t x, int32_t y) {
 
 Triangulation3D::Triangulation3D(const PointStore& points) : ps_(points) {}
 
-void Triangulation3D::set_static_filter_extent(double max_coordinate_difference) {
-  static_bounds_ = static_bounds_for_extent(max_coordinate_difference);
+void Triangulation3D::set_static_filter_extent(double max_coordinate_difference, double lattice_quantum) {
+  static_bounds_ = static_bounds_for_extent(max_coordinate_difference, lattice_quantum);
 }
 
 void Triangulation3D::reserve_vertices(int64_t n) {

@@ -103,7 +103,10 @@ class Triangulation3D {
   // of that side). Input-point predicates then use the lead-in static filters of the
   // predicate layer (same signs, fewer operations). A promise that does not hold would make
   // signs wrong: callers pass a bound computed from all their points, rounded up.
-  void set_static_filter_extent(double max_coordinate_difference);
+  // lattice_quantum (0: none): a power of two that divides every coordinate of every such
+  // point; on a fine enough lattice the predicates are then decided by the plain double
+  // evaluation alone (the lattice rule of predicates.hpp, again the same signs).
+  void set_static_filter_extent(double max_coordinate_difference, double lattice_quantum = 0.0);
 
   // Starts with the single tetrahedron a, b, c, d (any orientation). Returns false if the
   // four points are coplanar (nothing is changed then).

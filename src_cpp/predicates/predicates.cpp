@@ -10,7 +10,10 @@
 #include "predicates/bigfloat.hpp"
 #include "predicates/point_eval.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstring>
 
 namespace incremesh {
 
@@ -270,7 +273,7 @@ int insphere_raw_exact(const double* a, const double* b, const double* c, const 
 //   insphere  4 terms lift (<= 3 M^2) x 3x3 minor (<= 6 M^3)     <= 72 M^5
 // and |fl(E) - E| <= gamma_k P <= (k + 1) u P (filters.hpp); the product is inflated by
 // (1 + 2^-40) for the rounding of its own computation, plus the underflow term.
-StaticBounds static_bounds_for_extent(double M) {
+StaticBounds static_bounds_for_extent(double M, double quantum) {
   StaticBounds sb;
   if (!(M >= 0) || !(M <= kMaxAbs * 2)) return sb;  // also rejects NaN
   const double infl = 1.0 + 0x1p-40;
@@ -281,8 +284,37 @@ StaticBounds static_bounds_for_extent(double M) {
   sb.incircle = bound(12 * M4 * infl, kIC);
   sb.insphere = bound(72 * M5 * infl, kIS);
   sb.valid = std::isfinite(sb.insphere);
-  if (!sb.valid) sb = StaticBounds{};  // zero bounds: every call falls back to the staged filter
+  if (!sb.valid) return StaticBounds{};  // zero bounds: every call falls back to the staged filter
+  // The lattice rule (predicates.hpp): quantum a power of two >= 2^-214 and M <= m quantum with
+  // 72 m^5 <= 2^53. Every coordinate difference is a multiple of the quantum, so it is at most
+  // floor(M / quantum) quanta; M / quantum is exact (a division by a power of two in range).
+  int e = 0;
+  const bool power_of_two = quantum > 0 && std::frexp(quantum, &e) == 0.5;
+  if (power_of_two && quantum >= 0x1p-214 && std::floor(M / quantum) <= static_cast<double>(kLatticeMaxSteps)) {
+    sb.exact_lattice = true;
+  }
   return sb;
+}
+
+double common_power_of_two(const double* x, int64_t n) {
+  // The lowest set bit of a double: bit ctz of its 53-bit significand, scaled by its exponent.
+  int lowest = INT_MAX;
+  for (int64_t i = 0; i < n; ++i) {
+    if (x[i] == 0) continue;
+    uint64_t bits;
+    std::memcpy(&bits, &x[i], sizeof bits);
+    const int biased = static_cast<int>((bits >> 52) & 0x7FF);
+    uint64_t significand = bits & ((uint64_t{1} << 52) - 1);
+    int scale = -1074;  // subnormal: significand * 2^-1074
+    if (biased != 0) {
+      significand |= uint64_t{1} << 52;
+      scale = biased - 1075;
+    }
+    int tz = 0;
+    while (((significand >> tz) & 1u) == 0) ++tz;
+    lowest = std::min(lowest, scale + tz);
+  }
+  return lowest == INT_MAX ? 0.0 : std::ldexp(1.0, lowest);
 }
 
 // ---- raw-coordinate predicates ----------------------------------------------------------

@@ -207,36 +207,63 @@ int incircle_projected(const double* a, const double* b, const double* c, const 
 // most gamma_k times it. The *_static variants evaluate the plain determinant, accept its sign
 // when it clears that constant and otherwise fall back to the full staged predicate, so their
 // results are identical to the plain staged functions; they are only faster.
+//
+// Lattices (exact_lattice): when moreover every coordinate is an integer multiple of a power of
+// two q (the quantum) and M <= kLatticeMaxSteps q, the plain double evaluation of each of the
+// four formulas rounds nothing, so its sign is the exact sign, zero included, and the *_static
+// variants return it without any further stage. Proof: a node of degree k of a formula's tree
+// (coordinate differences have degree 1) is an integer multiple of q^k, and its magnitude is at
+// most its exact permanent, at most C M^k with C the constant of the formula's root above
+// (every inner constant is smaller: the root's constant and degree are the largest of the tree,
+// and M / q >= 1). With m = M / q, 72 m^5 <= 2^53 gives C M^k <= 2^53 q^k at every node of
+// insphere, and a fortiori (2 m^2, 6 m^3, 12 m^4 <= 72 m^5) of the other three. An integer of
+// magnitude <= 2^53 times q^k is a double when q^k >= 2^-1074 (q >= 2^-214 since k <= 5) and
+// it cannot overflow (|M| <= 2^101), so each operation's exact result is representable and
+// IEEE rounding returns it unchanged. Integer and dyadic grids (the degenerate benchmark
+// families) are decided entirely by this rule.
 struct StaticBounds {
   double orient2d = 0, orient3d = 0, incircle = 0, insphere = 0;
-  bool valid = false;  // false when M is too large for the bound (then *_static == staged)
+  bool valid = false;          // false when M is too large for the bound (then *_static == staged)
+  bool exact_lattice = false;  // the plain evaluation is exact (see above)
 };
-StaticBounds static_bounds_for_extent(double max_coordinate_difference);
+// The largest m with 72 m^5 <= 2^53.
+constexpr int64_t kLatticeMaxSteps = [] {
+  int64_t m = 1;
+  while (72 * (m + 1) * (m + 1) * (m + 1) * (m + 1) * (m + 1) <= (int64_t{1} << 53)) ++m;
+  return m;
+}();
+// quantum: 0 when unknown; otherwise a power of two that divides every coordinate the caller
+// will ever pass (the points lie on the lattice quantum * Z^d).
+StaticBounds static_bounds_for_extent(double max_coordinate_difference, double quantum = 0.0);
+
+// The largest power of two dividing every one of the n doubles in x (each finite), or 0 when
+// all are zero. For static_bounds_for_extent's quantum.
+double common_power_of_two(const double* x, int64_t n);
 
 inline int orient3d_static(const StaticBounds& sb, const double* a, const double* b, const double* c, const double* d) {
   ++pred_stats(Pred::Orient3d).calls;
   const double det = formulas::orient3d_expr(a, b, c, d);
-  if (std::fabs(det) > sb.orient3d) return (det > 0) - (det < 0);
+  if (std::fabs(det) > sb.orient3d || sb.exact_lattice) return (det > 0) - (det < 0);
   return detail::orient3d_input(a, b, c, d);
 }
 inline int insphere_pos_static(const StaticBounds& sb, const double* a, const double* b, const double* c,
                                const double* d, const double* e) {
   ++pred_stats(Pred::Insphere).calls;
   const double det = formulas::insphere_expr(a, b, c, d, e);
-  if (std::fabs(det) > sb.insphere) return (det < 0) - (det > 0);
+  if (std::fabs(det) > sb.insphere || sb.exact_lattice) return (det < 0) - (det > 0);
   return -detail::insphere_raw(a, b, c, d, e);
 }
 inline int orient2d_static(const StaticBounds& sb, const double* a, const double* b, const double* c) {
   ++pred_stats(Pred::Orient2d).calls;
   const double det = formulas::orient2d_expr(a, b, c);
-  if (std::fabs(det) > sb.orient2d) return (det > 0) - (det < 0);
+  if (std::fabs(det) > sb.orient2d || sb.exact_lattice) return (det > 0) - (det < 0);
   return detail::orient2d_input(a, b, c);
 }
 inline int incircle_ccw_static(const StaticBounds& sb, const double* a, const double* b, const double* c,
                                const double* d) {
   ++pred_stats(Pred::Incircle).calls;
   const double det = formulas::incircle_expr(a, b, c, d);
-  if (std::fabs(det) > sb.incircle) return (det > 0) - (det < 0);
+  if (std::fabs(det) > sb.incircle || sb.exact_lattice) return (det > 0) - (det < 0);
   return detail::incircle_raw(a, b, c, d);
 }
 

@@ -116,6 +116,75 @@ static void test_static_filters(std::mt19937_64& g) {
   }
 }
 
+// The lattice rule: on a lattice q Z^3 with extent <= kLatticeMaxSteps q the static variants
+// return the plain double sign, which must be the exact sign (zero included).
+static void test_lattice_rule(std::mt19937_64& g) {
+  CHECK(common_power_of_two(nullptr, 0) == 0.0);
+  const double xs[4] = {3.0, -0.75, 0.0, 1024.0};
+  CHECK(common_power_of_two(xs, 4) == 0.25);
+  const double tiny[2] = {0x1p-1074, 1.0};
+  CHECK(common_power_of_two(tiny, 2) == 0x1p-1074);
+  const double odd[1] = {0.1};
+  CHECK(common_power_of_two(odd, 1) == 0x1p-55);  // 0x1.999999999999ap-4
+  const double m = static_cast<double>(kLatticeMaxSteps);
+  CHECK(72.0 * m * m * m * m * m <= 0x1p53 && 72.0 * (m + 1) * (m + 1) * (m + 1) * (m + 1) * (m + 1) > 0x1p53);
+  CHECK(static_bounds_for_extent(m, 1.0).exact_lattice);
+  CHECK(static_bounds_for_extent(std::nextafter(m, 1e9), 1.0).exact_lattice);  // rounded-up extent
+  CHECK(!static_bounds_for_extent(m + 1, 1.0).exact_lattice);
+  CHECK(!static_bounds_for_extent(m, 0.0).exact_lattice);
+  CHECK(!static_bounds_for_extent(m, 3.0).exact_lattice);       // not a power of two
+  CHECK(!static_bounds_for_extent(m * 0x1p-215, 0x1p-215).exact_lattice);  // q^5 would underflow
+  CHECK(static_bounds_for_extent(m * 0x1p-214, 0x1p-214).exact_lattice);
+  for (const double q : {1.0, 0x1p-3, 0x1p-214, 0x1p40}) {
+    const StaticBounds sb = static_bounds_for_extent(m * q, q);
+    CHECK(sb.exact_lattice);
+    // Small boxes give many cospherical and coplanar tuples, full boxes large values.
+    for (const int64_t side : {int64_t{3}, int64_t{12}, kLatticeMaxSteps}) {
+      std::uniform_int_distribution<int64_t> I(0, side);
+      const double base = 5 * q;  // an offset on the lattice
+      for (int i = 0; i < 20000; ++i) {
+        double p[5][3];
+        for (auto& r : p)
+          for (double& x : r) x = base + static_cast<double>(I(g)) * q;
+        const int o = orient3d(p[0], p[1], p[2], p[3]);
+        CHECK(orient3d_static(sb, p[0], p[1], p[2], p[3]) == o);
+        if (o > 0) CHECK(insphere_pos_static(sb, p[0], p[1], p[2], p[3], p[4]) == insphere(p[0], p[1], p[2], p[3], p[4]));
+        CHECK(orient2d_static(sb, p[0], p[1], p[2]) == orient2d(p[0], p[1], p[2]));
+        if (orient2d(p[0], p[1], p[2]) > 0)
+          CHECK(incircle_ccw_static(sb, p[0], p[1], p[2], p[3]) == incircle(p[0], p[1], p[2], p[3]));
+      }
+    }
+    // Exactly cospherical tuples spanning the whole lattice (sign flips and permutations of one
+    // integer vector around a centre), and the same with one point moved by one quantum: the
+    // values are large here, so a rule that let anything round would get these signs wrong.
+    const int64_t half = kLatticeMaxSteps / 2;
+    std::uniform_int_distribution<int64_t> H(0, half);
+    std::uniform_int_distribution<int> flip(0, 1), perm(0, 5), axis(0, 2);
+    static const int P[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    int cospherical_zero = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const int64_t w[3] = {H(g), H(g), H(g)};
+      double p[5][3];
+      for (auto& r : p) {
+        const int* pi = P[perm(g)];
+        for (int k = 0; k < 3; ++k) {
+          const double c = static_cast<double>(w[pi[k]]) * (flip(g) ? 1 : -1);
+          r[k] = (static_cast<double>(half) + c) * q;
+        }
+      }
+      if (i % 2) p[4][axis(g)] += q;
+      const int o = orient3d(p[0], p[1], p[2], p[3]);
+      CHECK(orient3d_static(sb, p[0], p[1], p[2], p[3]) == o);
+      if (o > 0) {
+        const int s = insphere(p[0], p[1], p[2], p[3], p[4]);
+        CHECK(insphere_pos_static(sb, p[0], p[1], p[2], p[3], p[4]) == s);
+        cospherical_zero += (i % 2 == 0 && s == 0);
+      }
+    }
+    CHECK(cospherical_zero > 1000);
+  }
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -123,6 +192,7 @@ int main() {
   test_swaps(g);
   test_implicit_points(g);
   test_static_filters(g);
+  test_lattice_rule(g);
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
