@@ -40,6 +40,27 @@ struct EdgeAfterTable {
 };
 const EdgeAfterTable EDGE_AFTER;
 
+// NEW_FACE[f][r]: for a new tetrahedron whose vertex f is the new point, its r-th new face i
+// (the r-th index other than f) and the positions j, k of the directed edge (v_j, v_k) that
+// face i is paired through (EDGE_AFTER[i][f]).
+struct NewFace {
+  int8_t i, j, k;
+};
+struct NewFaceTable {
+  NewFace t[4][3];
+  const NewFace* operator[](int f) const { return t[f]; }
+  NewFaceTable() {
+    for (int f = 0; f < 4; ++f) {
+      int r = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (i == f) continue;
+        t[f][r++] = NewFace{static_cast<int8_t>(i), EDGE_AFTER.j[i][f], EDGE_AFTER.k[i][f]};
+      }
+    }
+  }
+};
+const NewFaceTable NEW_FACE;
+
 // OTHER[f]: the three local indices other than f.
 constexpr int8_t OTHER[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 constexpr int8_t ALL_FACES[4] = {0, 1, 2, 3};
@@ -50,10 +71,6 @@ inline void prefetch(const void* p) {
 #else
   (void)p;
 #endif
-}
-
-inline uint64_t edge_key(int32_t x, int32_t y) {
-  return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
 }
 
 }  // namespace
@@ -68,8 +85,7 @@ void Triangulation3D::reserve_vertices(int64_t n) {
   // About 6.7 tetrahedra per vertex for random points; reserve does not touch the pages,
   // so an over-estimate costs address space, not memory.
   const size_t slots = static_cast<size_t>(n) * 7 + 64;
-  tet_v_.reserve(4 * slots);
-  tet_adj_.reserve(4 * slots);
+  tets_.reserve(slots);
   tet_gen_.reserve(slots);
   tet_mark_.reserve(slots);
 }
@@ -129,7 +145,7 @@ struct StoreGeom {
 
 template <class Geom>
 bool Triangulation3D::conflict_with(const Geom& g, int32_t t, int32_t v) const {
-  const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+  const int32_t* tv = tet(t).v;
   if (tv[3] != INFINITE_VERTEX) return g.in_sphere(tv[0], tv[1], tv[2], tv[3], v) > 0;
   const int o = g.orient(tv[0], tv[1], tv[2], v);
   if (o != 0) return o > 0;
@@ -154,12 +170,11 @@ int32_t Triangulation3D::new_slot() {
   ++num_alive_;
   if (free_head_ != NO_TET) {
     const int32_t t = free_head_;
-    free_head_ = tet_v_[4 * static_cast<size_t>(t) + 1];
+    free_head_ = tet(t).v[1];
     return t;
   }
-  const int32_t t = static_cast<int32_t>(tet_gen_.size());
-  tet_v_.insert(tet_v_.end(), 4, DEAD);
-  tet_adj_.insert(tet_adj_.end(), 4, -1);
+  const int32_t t = num_slots();
+  tets_.push_back(Tet{{DEAD, DEAD, DEAD, DEAD}, {-1, -1, -1, -1}});
   tet_gen_.push_back(0);
   tet_mark_.push_back(0);
   return t;
@@ -167,8 +182,8 @@ int32_t Triangulation3D::new_slot() {
 
 void Triangulation3D::kill_slot(int32_t t) {
   --num_alive_;
-  tet_v_[4 * static_cast<size_t>(t)] = DEAD;
-  tet_v_[4 * static_cast<size_t>(t) + 1] = free_head_;
+  tet(t).v[0] = DEAD;
+  tet(t).v[1] = free_head_;
   free_head_ = t;
   ++tet_gen_[static_cast<size_t>(t)];
   tet_mark_[static_cast<size_t>(t)] = MARK_NONE;
@@ -181,7 +196,7 @@ void Triangulation3D::kill_slot(int32_t t) {
 void Triangulation3D::clear_marks() {
   for (int32_t t : cavity_) tet_mark_[static_cast<size_t>(t)] = MARK_NONE;
   for (int32_t packed : boundary_) {
-    tet_mark_[static_cast<size_t>(tet_adj_[static_cast<size_t>(packed)] >> 2)] = MARK_NONE;
+    tet_mark_[static_cast<size_t>(adj_of(packed) >> 2)] = MARK_NONE;
   }
 }
 
@@ -194,41 +209,40 @@ bool Triangulation3D::init(int32_t a, int32_t b, int32_t c, int32_t d) {
   const int o = orient(a, b, c, d);
   if (o == 0) return false;
   if (o < 0) std::swap(b, c);
-  tet_v_.clear();
-  tet_adj_.clear();
+  tets_.clear();
   tet_gen_.clear();
   tet_mark_.clear();
   free_head_ = NO_TET;
   num_alive_ = num_ghosts_ = 0;
   const int32_t t = new_slot();
   const int32_t v[4] = {a, b, c, d};
-  for (int i = 0; i < 4; ++i) tet_v_[4 * static_cast<size_t>(t) + i] = v[i];
+  for (int i = 0; i < 4; ++i) tet(t).v[i] = v[i];
   // One ghost per face f of t: the face with its orientation reversed, so that the
   // infinite vertex is on the side away from v[f].
   int32_t ghost[4];
   for (int f = 0; f < 4; ++f) {
     const int32_t g = ghost[f] = new_slot();
-    int32_t* gv = &tet_v_[4 * static_cast<size_t>(g)];
+    int32_t* gv = tet(g).v;
     gv[0] = v[FACE_VERTEX[f][0]];
     gv[1] = v[FACE_VERTEX[f][2]];
     gv[2] = v[FACE_VERTEX[f][1]];
     gv[3] = INFINITE_VERTEX;
-    tet_adj_[4 * static_cast<size_t>(t) + f] = 4 * g + 3;
-    tet_adj_[4 * static_cast<size_t>(g) + 3] = 4 * t + f;
+    tet(t).adj[f] = 4 * g + 3;
+    tet(g).adj[3] = 4 * t + f;
   }
   num_ghosts_ = 4;
   // Ghost to ghost: faces 0..2 of a ghost hold the infinite vertex and a hull edge; two
   // ghosts are neighbours across the face made of the same three vertices.
   for (int g1 = 0; g1 < 4; ++g1) {
     for (int f1 = 0; f1 < 3; ++f1) {
-      const int32_t* v1 = &tet_v_[4 * static_cast<size_t>(ghost[g1])];
+      const int32_t* v1 = tet(ghost[g1]).v;
       const int32_t x = v1[EDGE_AFTER.j[f1][3]], y = v1[EDGE_AFTER.k[f1][3]];
       for (int g2 = 0; g2 < 4; ++g2) {
         if (g2 == g1) continue;
         for (int f2 = 0; f2 < 3; ++f2) {
-          const int32_t* v2 = &tet_v_[4 * static_cast<size_t>(ghost[g2])];
+          const int32_t* v2 = tet(ghost[g2]).v;
           if (v2[EDGE_AFTER.j[f2][3]] == y && v2[EDGE_AFTER.k[f2][3]] == x) {
-            tet_adj_[4 * static_cast<size_t>(ghost[g1]) + f1] = 4 * ghost[g2] + f2;
+            tet(ghost[g1]).adj[f1] = 4 * ghost[g2] + f2;
           }
         }
       }
@@ -259,12 +273,10 @@ int32_t Triangulation3D::locate_with(const Geom& g, int32_t v, int32_t hint) {
     }
   }
   int entry = -1;  // face of t the walk came through (the point is on its inner side)
-  if (tet_v_[4 * static_cast<size_t>(t) + 3] == INFINITE_VERTEX) {
-    t = tet_adj_[4 * static_cast<size_t>(t) + 3] >> 2;
-  }
+  if (tet(t).v[3] == INFINITE_VERTEX) t = tet(t).adj[3] >> 2;
   const int64_t limit = num_alive_ + 64;
   for (int64_t step = 0; step < limit; ++step) {
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     if (tv[3] == INFINITE_VERTEX) return t;
     ++stats_.walk_steps;
     int cross = -1;
@@ -286,7 +298,7 @@ int32_t Triangulation3D::locate_with(const Geom& g, int32_t v, int32_t hint) {
       }
     }
     if (cross < 0) return t;
-    const int32_t nb = tet_adj_[4 * static_cast<size_t>(t) + cross];
+    const int32_t nb = tet(t).adj[cross];
     t = nb >> 2;
     entry = nb & 3;
   }
@@ -305,7 +317,7 @@ int32_t Triangulation3D::locate(int32_t v, int32_t hint) {
 int32_t Triangulation3D::locate_by_scan(int32_t v) {
   for (int32_t t = 0; t < num_slots(); ++t) {
     if (!is_finite(t)) continue;
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     bool inside = true;
     for (int f = 0; f < 4 && inside; ++f) {
       int32_t w[4] = {tv[0], tv[1], tv[2], tv[3]};
@@ -316,7 +328,7 @@ int32_t Triangulation3D::locate_by_scan(int32_t v) {
   }
   for (int32_t t = 0; t < num_slots(); ++t) {
     if (!is_alive(t) || is_finite(t)) continue;
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     if (orient(tv[0], tv[1], tv[2], v) > 0) return t;
   }
   return last_;  // unreachable for a valid triangulation
@@ -331,7 +343,7 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
   if (!conflict_with(g, t0, v)) {
     // The closed tetrahedron t0 holds the point but its open ball does not: the point is a
     // vertex of t0, the one whose replacement by the point leaves a non-flat tetrahedron.
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t0)];
+    const int32_t* tv = tet(t0).v;
     int32_t dup = -1;
     for (int f = 0; f < 4; ++f) {
       int32_t w[4] = {tv[0], tv[1], tv[2], tv[3]};
@@ -341,42 +353,56 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
     if (duplicate_of != nullptr) *duplicate_of = dup;
     return CavityStatus::Duplicate;
   }
-  // Depth-first search of the open-ball conflicts from t0 (the conflict region is
-  // connected). Marks: in the cavity, or tested outside it, so that each neighbour is
-  // tested once.
+  // Breadth-first search of the open-ball conflicts from t0 (the conflict region is
+  // connected). Marks: in the cavity, or tested outside it, so that each neighbour is tested
+  // once. The queue (stack_) holds 4t + e for every cavity tetrahedron but t0, e the face
+  // through which t was reached (its neighbour there is in the cavity: no need to look).
+  // The search is bound by memory latency (the neighbours' records and points are rarely in
+  // cache), so a tetrahedron's neighbours are prefetched when it joins the cavity, a whole
+  // queue's length before they are read.
   constexpr uint8_t in_cavity = MARK_IN_CAVITY;
   constexpr uint8_t tested_out = MARK_TESTED_OUT;
-  // The stack holds 4t + e, e the face through which t was reached (its neighbour there is
-  // in the cavity: no need to look), or ~t0 for the first tetrahedron (all four faces).
-  stack_.clear();
-  stack_.push_back(~t0);
-  tet_mark_[static_cast<size_t>(t0)] = in_cavity;
-  while (!stack_.empty()) {
-    const int32_t top = stack_.back();
-    stack_.pop_back();
-    const int32_t t = top < 0 ? ~top : top >> 2;
-    const int entry = top < 0 ? -1 : top & 3;
-    cavity_.push_back(t);
-    const int32_t* adj = &tet_adj_[4 * static_cast<size_t>(t)];
-    // The neighbours' rows are usually not in cache: ask for all four at once.
+  auto prefetch_neighbours = [&](int32_t t) {
+    const int32_t* adj = tet(t).adj;
     for (int f = 0; f < 4; ++f) {
       prefetch(&tet_mark_[static_cast<size_t>(adj[f] >> 2)]);
-      prefetch(&tet_v_[4 * static_cast<size_t>(adj[f] >> 2)]);
+      prefetch(&tet(adj[f] >> 2));
     }
-    const int8_t* faces = entry < 0 ? ALL_FACES : OTHER[entry];
-    const int nfaces = entry < 0 ? 4 : 3;
+  };
+  stack_.clear();
+  tet_mark_[static_cast<size_t>(t0)] = in_cavity;
+  cavity_.push_back(t0);
+  prefetch_neighbours(t0);
+  for (size_t q = 0;; ++q) {
+    int32_t t;
+    const int8_t* faces;
+    int nfaces;
+    if (q == 0) {
+      t = t0;
+      faces = ALL_FACES;
+      nfaces = 4;
+    } else {
+      if (q > stack_.size()) break;
+      const int32_t packed = stack_[q - 1];
+      t = packed >> 2;
+      faces = OTHER[packed & 3];
+      nfaces = 3;
+    }
+    const int32_t* adj = tet(t).adj;
     for (int r = 0; r < nfaces; ++r) {
       const int f = faces[r];
       const int32_t n = adj[f] >> 2;
       uint8_t& mark = tet_mark_[static_cast<size_t>(n)];
       if (mark == in_cavity) continue;
       if (mark != tested_out) {
-        const int32_t* nv = &tet_v_[4 * static_cast<size_t>(n)];
+        const int32_t* nv = tet(n).v;
         const bool in = nv[3] != INFINITE_VERTEX ? g.in_sphere(nv[0], nv[1], nv[2], nv[3], v) > 0
                                                   : conflict_with(g, n, v);
         if (in) {
           mark = in_cavity;
+          cavity_.push_back(n);
           stack_.push_back(adj[f]);  // 4n + (the face of n that faces t)
+          prefetch_neighbours(n);
           continue;
         }
         mark = tested_out;
@@ -420,28 +446,29 @@ void Triangulation3D::commit(InsertResult* out) {
   int32_t last_finite = NO_TET;
   for (size_t b = 0; b < nb; ++b) {
     const int32_t packed = boundary_[b];
-    const size_t t = static_cast<size_t>(packed >> 2);
+    const int32_t t = packed >> 2;
     const int f = packed & 3;
-    const int32_t outside = tet_adj_[static_cast<size_t>(packed)];
+    const int32_t n = new_slot();  // before taking references: it may grow the array
+    Tet& nt = tet(n);
+    const Tet& ct = tet(t);
+    const int32_t outside = ct.adj[f];
     tet_mark_[static_cast<size_t>(outside >> 2)] = MARK_NONE;
-    const int32_t n = new_slot();
     created_[b] = n;
     created_f_[b] = static_cast<int8_t>(f);
-    int32_t* nv = &tet_v_[4 * static_cast<size_t>(n)];
-    for (int i = 0; i < 4; ++i) nv[i] = tet_v_[4 * t + static_cast<size_t>(i)];
-    nv[f] = v;
-    if (nv[3] == INFINITE_VERTEX) {
+    for (int i = 0; i < 4; ++i) nt.v[i] = ct.v[i];
+    nt.v[f] = v;
+    if (nt.v[3] == INFINITE_VERTEX) {
       ++ghosts_created;
     } else {
       last_finite = n;
     }
-    tet_adj_[4 * static_cast<size_t>(n) + static_cast<size_t>(f)] = outside;
-    tet_adj_[static_cast<size_t>(outside)] = 4 * n + f;
+    nt.adj[f] = outside;
+    adj_of(outside) = 4 * n + f;
   }
   pair_new_faces();
   int64_t ghosts_removed = 0;
   for (int32_t t : cavity_) {
-    if (tet_v_[4 * static_cast<size_t>(t) + 3] == INFINITE_VERTEX) ++ghosts_removed;
+    if (tet(t).v[3] == INFINITE_VERTEX) ++ghosts_removed;
     kill_slot(t);
   }
   num_ghosts_ += ghosts_created - ghosts_removed;
@@ -456,12 +483,12 @@ void Triangulation3D::commit(InsertResult* out) {
     // an empty ball), so it is a vertex of some new tetrahedron: its entry is renewed here.
     for (size_t b = 0; b < nb; ++b) {
       const int32_t n = created_[b];
-      if (tet_v_[4 * static_cast<size_t>(n) + 3] != INFINITE_VERTEX) note_vertices(n);
+      if (tet(n).v[3] != INFINITE_VERTEX) note_vertices(n);
     }
     for (size_t b = 0; b < nb; ++b) {  // vertices on the hull only: any new tetrahedron
       const int32_t n = created_[b];
       for (int i = 0; i < 3; ++i) {
-        const int32_t w = tet_v_[4 * static_cast<size_t>(n) + static_cast<size_t>(i)];
+        const int32_t w = tet(n).v[i];
         if (w >= 0 && !is_alive(vert_tet_[static_cast<size_t>(w)])) vert_tet_[static_cast<size_t>(w)] = n;
       }
     }
@@ -475,94 +502,58 @@ void Triangulation3D::commit(InsertResult* out) {
   cavity_vertex_ = -1;
 }
 
-// Pairs the faces through the new point. The cavity boundary is a triangulated sphere, so
-// each of its edges (x, y) lies in exactly two boundary triangles, once as x -> y and once
-// as y -> x (EDGE_AFTER): the new face of one tent tetrahedron over directed edge (x, y)
-// is the new face of the other over (y, x). The boundary vertices get small local ids
-// (0 for the infinite vertex) and a dense table indexed by (local x, local y) holds each
-// directed edge's face; every entry read was written in the same round, so the table is
-// never cleared. Cavities with more than MAX_LOCAL boundary vertices (rare: degenerate or
-// early insertions) sort the directed edges instead.
+// Pairs the faces through the new point p. The cavity boundary is a triangulated sphere
+// (open balls, see the header), so each of its edges lies in exactly two boundary triangles,
+// once as x -> y and once as y -> x (EDGE_AFTER): the new face of one tent tetrahedron over the
+// directed edge (x, y) is the new face of the other over (y, x). A small open-addressing table
+// keyed by the directed edge (vertex ids) holds each new face; a second pass looks each reverse
+// edge up. The table stays in the first-level cache and is never cleared (entries carry the
+// round that wrote them); it is sized for a load of at most 3/16, so probe sequences are short
+// and their branches predictable, and nothing per vertex is touched (no global array).
 void Triangulation3D::pair_new_faces() {
-  constexpr int MAX_LOCAL = 64;
   const size_t nb = created_.size();
-  // The boundary is a triangulated sphere: nb triangles have nb / 2 + 2 vertices, which take
-  // local ids 1 .. nb / 2 + 2 when the infinite vertex (id 0) is not among them: every id must
-  // stay below MAX_LOCAL.
-  if (nb / 2 + 3 > static_cast<size_t>(MAX_LOCAL)) {
-    pair_new_faces_by_sorting();
-    return;
+  size_t size = 512;
+  while (size < 16 * nb) size *= 2;
+  if (edge_slots_.size() < size) {
+    edge_slots_.assign(size, EdgeSlot{});
+    edge_round_ = 0;
   }
-  if (vert_local_.size() < static_cast<size_t>(ps_.size())) {
-    vert_local_.resize(static_cast<size_t>(ps_.size()), 0);
+  if (++edge_round_ == 0) {  // wrap-around: forget every old entry
+    std::fill(edge_slots_.begin(), edge_slots_.end(), EdgeSlot{});
+    edge_round_ = 1;
   }
-  if (++vert_round_ >= (1u << 24)) {  // wrap-around: forget every old local id
-    std::fill(vert_local_.begin(), vert_local_.end(), 0u);
-    vert_round_ = 1;
-  }
-  const uint32_t round = vert_round_ << 8;
-  local_.resize(4 * nb);
-  uint32_t count = 1;  // local id 0 is the infinite vertex; count stays <= MAX_LOCAL
-  // Loops run over the three positions other than the new point's (OTHER[f]): no
-  // data-dependent branch in the inner loops.
+  const uint32_t round = edge_round_;
+  const uint64_t mask = size - 1;
+  int shift = 64;
+  for (size_t z = size; z > 1; z >>= 1) --shift;
+  EdgeSlot* table = edge_slots_.data();
+  auto key_of = [](int32_t x, int32_t y) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
+  };
+  auto home = [&](uint64_t key) { return (key * 0x9E3779B97F4A7C15ULL) >> shift; };
   for (size_t b = 0; b < nb; ++b) {
-    const int32_t* nv = &tet_v_[4 * static_cast<size_t>(created_[b])];
+    const int32_t n = created_[b];
     const int f = created_f_[b];
-    local_[4 * b + static_cast<size_t>(f)] = -1;  // the new point: not on the boundary
+    const int32_t* v = tet(n).v;
     for (int r = 0; r < 3; ++r) {
-      const int i = OTHER[f][r];
-      const int32_t w = nv[i];
-      int32_t id = 0;
-      if (w != INFINITE_VERTEX) {
-        uint32_t& slot = vert_local_[static_cast<size_t>(w)];
-        if ((slot & ~0xFFu) != round) slot = round | count++;
-        id = static_cast<int32_t>(slot & 0xFFu);
-      }
-      local_[4 * b + static_cast<size_t>(i)] = id;
+      const NewFace& nf = NEW_FACE[f][r];
+      const uint64_t key = key_of(v[nf.j], v[nf.k]);
+      uint64_t h = home(key);
+      while (table[h].round == round) h = (h + 1) & mask;
+      table[h] = EdgeSlot{key, 4 * n + nf.i, round};
     }
   }
-  edge_table_.resize(MAX_LOCAL * MAX_LOCAL);
   for (size_t b = 0; b < nb; ++b) {
+    const int32_t n = created_[b];
     const int f = created_f_[b];
-    const int32_t* loc = &local_[4 * b];
+    Tet& nt = tet(n);
     for (int r = 0; r < 3; ++r) {
-      const int i = OTHER[f][r];
-      const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
-      edge_table_[static_cast<size_t>(x * MAX_LOCAL + y)] = 4 * created_[b] + i;
+      const NewFace& nf = NEW_FACE[f][r];
+      const uint64_t key = key_of(nt.v[nf.k], nt.v[nf.j]);  // the reverse edge
+      uint64_t h = home(key);
+      while (table[h].key != key || table[h].round != round) h = (h + 1) & mask;
+      nt.adj[nf.i] = table[h].face;
     }
-  }
-  for (size_t b = 0; b < nb; ++b) {
-    const int f = created_f_[b];
-    const int32_t* loc = &local_[4 * b];
-    int32_t* nadj = &tet_adj_[4 * static_cast<size_t>(created_[b])];
-    for (int r = 0; r < 3; ++r) {
-      const int i = OTHER[f][r];
-      const int32_t x = loc[EDGE_AFTER.j[i][f]], y = loc[EDGE_AFTER.k[i][f]];
-      nadj[i] = edge_table_[static_cast<size_t>(y * MAX_LOCAL + x)];
-    }
-  }
-}
-
-// Large cavity: sort the directed edges (by vertex ids) and look each reverse edge up.
-void Triangulation3D::pair_new_faces_by_sorting() {
-  const size_t nb = created_.size();
-  edge_list_.clear();
-  for (size_t b = 0; b < nb; ++b) {
-    const int f = created_f_[b];
-    const int32_t* nv = &tet_v_[4 * static_cast<size_t>(created_[b])];
-    for (int i = 0; i < 4; ++i) {
-      if (i == f) continue;
-      const int32_t x = nv[EDGE_AFTER.j[i][f]], y = nv[EDGE_AFTER.k[i][f]];
-      edge_list_.emplace_back(edge_key(x, y), 4 * created_[b] + i);
-    }
-  }
-  std::sort(edge_list_.begin(), edge_list_.end());
-  for (const auto& e : edge_list_) {
-    const int32_t x = static_cast<int32_t>(e.first >> 32);
-    const int32_t y = static_cast<int32_t>(e.first & 0xFFFFFFFFu);
-    const auto it = std::lower_bound(edge_list_.begin(), edge_list_.end(),
-                                     std::make_pair(edge_key(y, x), INT32_MIN));
-    tet_adj_[static_cast<size_t>(e.second)] = it->second;
   }
 }
 
@@ -584,7 +575,7 @@ InsertStatus Triangulation3D::insert(int32_t v, InsertResult* out, int32_t hint)
 
 // Finite t only; vert_tet_ is sized to the store.
 void Triangulation3D::note_vertices(int32_t t) {
-  const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+  const int32_t* tv = tet(t).v;
   if (vert_tet_.size() < static_cast<size_t>(ps_.size())) vert_tet_.resize(static_cast<size_t>(ps_.size()), NO_TET);
   for (int i = 0; i < 4; ++i) vert_tet_[static_cast<size_t>(tv[i])] = t;
 }
@@ -607,10 +598,10 @@ bool Triangulation3D::for_each_in_star(int32_t a, F&& f) const {
     const int32_t t = star_stack_.back();
     star_stack_.pop_back();
     if (!f(t)) return true;
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     for (int i = 0; i < 4; ++i) {
       if (tv[i] == a) continue;  // the face opposite a does not hold it
-      const int32_t n = tet_adj_[4 * static_cast<size_t>(t) + static_cast<size_t>(i)] >> 2;
+      const int32_t n = tet(t).adj[i] >> 2;
       if (star_mark_[static_cast<size_t>(n)] == star_round_) continue;
       star_mark_[static_cast<size_t>(n)] = star_round_;
       star_stack_.push_back(n);
@@ -622,7 +613,7 @@ bool Triangulation3D::for_each_in_star(int32_t a, F&& f) const {
 int32_t Triangulation3D::find_face(int32_t a, int32_t b, int32_t c) const {
   int32_t found = -1;
   for_each_in_star(a, [&](int32_t t) {
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     int hits = 0, other = -1;
     for (int i = 0; i < 4; ++i) {
       if (tv[i] == a || tv[i] == b || tv[i] == c) ++hits;
@@ -640,7 +631,7 @@ int32_t Triangulation3D::find_face(int32_t a, int32_t b, int32_t c) const {
 int32_t Triangulation3D::find_edge(int32_t a, int32_t b) const {
   int32_t found = NO_TET;
   for_each_in_star(a, [&](int32_t t) {
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     if (tv[0] == b || tv[1] == b || tv[2] == b || tv[3] == b) {
       found = t;
       return false;
@@ -653,10 +644,10 @@ int32_t Triangulation3D::find_edge(int32_t a, int32_t b) const {
 // --- output ------------------------------------------------------------------------------
 
 void Triangulation3D::finite_tets(int64_t* out) const {
-  const size_t slots = tet_v_.size() / 4;
+  const size_t slots = tets_.size();
   size_t row = 0;
   for (size_t t = 0; t < slots; ++t) {
-    const int32_t* tv = &tet_v_[4 * t];
+    const int32_t* tv = tets_[t].v;
     if (tv[0] == DEAD || tv[3] == INFINITE_VERTEX) continue;
     for (int i = 0; i < 4; ++i) out[4 * row + i] = tv[i];
     ++row;
@@ -664,13 +655,12 @@ void Triangulation3D::finite_tets(int64_t* out) const {
 }
 
 void Triangulation3D::release_topology() {
-  std::vector<int32_t>().swap(tet_adj_);
-  std::vector<uint32_t>().swap(tet_gen_);
-  std::vector<uint8_t>().swap(tet_mark_);
-  std::vector<int32_t>().swap(local_);
-  std::vector<int32_t>().swap(edge_table_);
-  std::vector<std::pair<uint64_t, int32_t>>().swap(edge_list_);
-  std::vector<uint32_t>().swap(vert_local_);
+  decltype(tet_gen_)().swap(tet_gen_);
+  decltype(tet_mark_)().swap(tet_mark_);
+  std::vector<int32_t>().swap(vert_tet_);
+  std::vector<uint32_t>().swap(star_mark_);
+  std::vector<int32_t>().swap(star_stack_);
+  std::vector<int32_t>().swap(stack_);
   initialized_ = false;
 }
 
@@ -687,7 +677,7 @@ bool Triangulation3D::is_valid(int level, std::string* why) const {
   for (int32_t t = 0; t < slots; ++t) {
     if (!is_alive(t)) continue;
     ++alive;
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     int infinite = 0;
     for (int i = 0; i < 4; ++i) {
       if (tv[i] == INFINITE_VERTEX) ++infinite;
@@ -711,16 +701,15 @@ bool Triangulation3D::is_valid(int level, std::string* why) const {
     }
     if (infinite == 1) ++ghosts;
     for (int f = 0; f < 4; ++f) {
-      const int32_t packed = tet_adj_[4 * static_cast<size_t>(t) + f];
+      const int32_t packed = tet(t).adj[f];
       const int32_t n = packed >> 2, g = packed & 3;
-      if (packed < 0 || n >= slots || !is_alive(n) ||
-          tet_adj_[static_cast<size_t>(packed)] != 4 * t + f) {
+      if (packed < 0 || n >= slots || !is_alive(n) || tet(n).adj[g] != 4 * t + f) {
         std::ostringstream s;
         s << "tet " << t << " face " << f << ": adjacency is not symmetric or hits a dead slot";
         return fail(s.str());
       }
       // Same three vertices, and the two apexes differ.
-      const int32_t* nv = &tet_v_[4 * static_cast<size_t>(n)];
+      const int32_t* nv = tet(n).v;
       for (int i = 0; i < 4; ++i) {
         if (i == f) continue;
         bool found = false;
@@ -748,9 +737,9 @@ bool Triangulation3D::is_valid(int level, std::string* why) const {
     } else {
       // The hull triangle faces outwards: the apex of the finite tet behind it is on its
       // negative side.
-      const int32_t packed = tet_adj_[4 * static_cast<size_t>(t) + 3];
+      const int32_t packed = tet(t).adj[3];
       const int32_t n = packed >> 2;
-      const int32_t apex = tet_v_[4 * static_cast<size_t>(n) + (packed & 3)];
+      const int32_t apex = tet(n).v[packed & 3];
       if (apex == INFINITE_VERTEX || orient(tv[0], tv[1], tv[2], apex) != -1) {
         std::ostringstream s;
         s << "ghost " << t << ": hull triangle (" << tv[0] << ", " << tv[1] << ", " << tv[2]
@@ -763,12 +752,12 @@ bool Triangulation3D::is_valid(int level, std::string* why) const {
   if (level < 1) return true;
   for (int32_t t = 0; t < slots; ++t) {
     if (!is_alive(t)) continue;
-    const int32_t* tv = &tet_v_[4 * static_cast<size_t>(t)];
+    const int32_t* tv = tet(t).v;
     for (int f = 0; f < 4; ++f) {
-      const int32_t packed = tet_adj_[4 * static_cast<size_t>(t) + f];
+      const int32_t packed = tet(t).adj[f];
       const int32_t n = packed >> 2;
       if (n < t && is_finite(n) == is_finite(t)) continue;  // each pair once
-      const int32_t apex = tet_v_[4 * static_cast<size_t>(n) + (packed & 3)];
+      const int32_t apex = tet(n).v[packed & 3];
       if (apex == INFINITE_VERTEX) continue;  // t finite, n its ghost: nothing to check
       if (conflict(t, apex)) {
         std::ostringstream s;

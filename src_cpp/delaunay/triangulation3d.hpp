@@ -11,13 +11,16 @@
 // Combinatorics and geometry stay apart: this class moves vertex ids; every sign comes
 // from the predicate layer (predicates/predicates.hpp) over the PointStore.
 //
-// Storage (DESIGN.md section 3): flat structure of arrays over tetrahedron slots t,
-//   tet_v_[4t+i]   vertex i of t (INFINITE_VERTEX for the vertex at infinity),
-//   tet_adj_[4t+f] = 4t'+f' : t' is the neighbour across face f of t (face f is opposite
-//                  vertex f) and f' is the same face seen from t',
-//   tet_gen_[t]    generation of the slot, bumped whenever the slot dies, so that
-//                  (slot, generation) handles queued elsewhere can be dropped lazily,
-// and a free list threaded through dead slots (tet_v_[4t] = DEAD, tet_v_[4t+1] = next).
+// Storage (DESIGN.md section 3): flat arrays over tetrahedron slots t,
+//   tets_[t].v[i]   vertex i of t (INFINITE_VERTEX for the vertex at infinity),
+//   tets_[t].adj[f] = 4t'+f' : t' is the neighbour across face f of t (face f is opposite
+//                   vertex f) and f' is the same face seen from t',
+//   tet_gen_[t]     generation of the slot, bumped whenever the slot dies, so that
+//                   (slot, generation) handles queued elsewhere can be dropped lazily,
+// and a free list threaded through dead slots (v[0] = DEAD, v[1] = next). A slot's vertices
+// and neighbours are one 32-byte record aligned to 32 bytes, so that they share one cache line:
+// every step of an insertion that reads a tetrahedron reads both, and the meshes are far larger
+// than the caches.
 //
 // The convex hull is closed by "ghost" tetrahedra (a, b, c, INFINITE_VERTEX), one per hull
 // triangle, with the infinite vertex always at local index 3. The ghosts are invisible
@@ -62,6 +65,7 @@
 
 #include "core/point_store.hpp"
 #include "delaunay/cavity.hpp"
+#include "delaunay/huge_page_allocator.hpp"
 
 namespace incremesh {
 
@@ -166,18 +170,14 @@ class Triangulation3D {
   bool is_valid(int level, std::string* why = nullptr) const;
 
   // Slots and their contents.
-  int32_t num_slots() const { return static_cast<int32_t>(tet_v_.size() / 4); }
-  bool is_alive(int32_t t) const { return tet_v_[4 * static_cast<size_t>(t)] != DEAD; }
-  bool is_finite(int32_t t) const {
-    return is_alive(t) && tet_v_[4 * static_cast<size_t>(t) + 3] != INFINITE_VERTEX;
-  }
-  bool is_ghost(int32_t t) const {
-    return is_alive(t) && tet_v_[4 * static_cast<size_t>(t) + 3] == INFINITE_VERTEX;
-  }
-  int32_t vertex(int32_t t, int i) const { return tet_v_[4 * static_cast<size_t>(t) + i]; }
-  int32_t neighbor(int32_t t, int f) const { return tet_adj_[4 * static_cast<size_t>(t) + f] >> 2; }
-  int neighbor_face(int32_t t, int f) const { return tet_adj_[4 * static_cast<size_t>(t) + f] & 3; }
-  int32_t neighbor_slot(int32_t t, int f) const { return tet_adj_[4 * static_cast<size_t>(t) + f]; }
+  int32_t num_slots() const { return static_cast<int32_t>(tets_.size()); }
+  bool is_alive(int32_t t) const { return tet(t).v[0] != DEAD; }
+  bool is_finite(int32_t t) const { return is_alive(t) && tet(t).v[3] != INFINITE_VERTEX; }
+  bool is_ghost(int32_t t) const { return is_alive(t) && tet(t).v[3] == INFINITE_VERTEX; }
+  int32_t vertex(int32_t t, int i) const { return tet(t).v[i]; }
+  int32_t neighbor(int32_t t, int f) const { return tet(t).adj[f] >> 2; }
+  int neighbor_face(int32_t t, int f) const { return tet(t).adj[f] & 3; }
+  int32_t neighbor_slot(int32_t t, int f) const { return tet(t).adj[f]; }
   uint32_t generation(int32_t t) const { return tet_gen_[static_cast<size_t>(t)]; }
   int64_t num_finite_tets() const { return num_alive_ - num_ghosts_; }
   int64_t num_ghost_tets() const { return num_ghosts_; }
@@ -187,10 +187,10 @@ class Triangulation3D {
   // Writes the finite tetrahedra, 4 vertex ids each, in slot order (num_finite_tets()
   // rows). Deterministic.
   void finite_tets(int64_t* out) const;
-  // Frees everything but the vertices (adjacency, generations, marks, scratch) to lower the
-  // peak memory before the caller copies out the tetrahedra; the triangulation is then
-  // read-only (only vertex(), is_alive(), is_finite(), num_slots(), finite_tets() and the
-  // counters remain valid).
+  // Frees what output does not need (generations, marks, the vertex map, scratch) to lower
+  // the peak memory before the caller copies out the tetrahedra; the triangulation is then
+  // read-only (only vertex(), neighbor*(), is_alive(), is_finite(), is_ghost(), num_slots(),
+  // finite_tets() and the counters remain valid).
   void release_topology();
 
  private:
@@ -208,7 +208,6 @@ class Triangulation3D {
   int32_t new_slot();
   void kill_slot(int32_t t);
   void pair_new_faces();
-  void pair_new_faces_by_sorting();
   int32_t locate_by_scan(int32_t v);
   void clear_marks();
 
@@ -222,10 +221,20 @@ class Triangulation3D {
   mutable std::vector<int32_t> star_stack_;
   bool initialized_ = false;
 
-  std::vector<int32_t> tet_v_;
-  std::vector<int32_t> tet_adj_;
-  std::vector<uint32_t> tet_gen_;
-  std::vector<uint8_t> tet_mark_;  // cavity-search marks (MARK_*), zero between insertions
+  // One slot: its vertices and its packed neighbours (see the storage note at the top).
+  struct alignas(32) Tet {
+    int32_t v[4];
+    int32_t adj[4];
+  };
+  const Tet& tet(int32_t t) const { return tets_[static_cast<size_t>(t)]; }
+  Tet& tet(int32_t t) { return tets_[static_cast<size_t>(t)]; }
+  // The adjacency entry of packed face 4t+f.
+  int32_t& adj_of(int32_t packed) { return tets_[static_cast<size_t>(packed >> 2)].adj[packed & 3]; }
+
+  std::vector<Tet, HugePageAllocator<Tet>> tets_;
+  std::vector<uint32_t, HugePageAllocator<uint32_t>> tet_gen_;
+  // cavity-search marks (MARK_*), zero between insertions
+  std::vector<uint8_t, HugePageAllocator<uint8_t>> tet_mark_;
   int32_t free_head_ = NO_TET;
   int64_t num_alive_ = 0;
   int64_t num_ghosts_ = 0;
@@ -238,18 +247,17 @@ class Triangulation3D {
   std::vector<int32_t> cavity_;
   std::vector<int32_t> boundary_;
   std::vector<int32_t> stack_;
-  // commit() scratch: the position of the new vertex in each new tetrahedron, and the
-  // pairing of the new faces through the directed edges they share (see pair_new_faces).
+  // The last commit: the new tetrahedra and the position of the new vertex in each.
   std::vector<int32_t> created_;
   std::vector<int8_t> created_f_;
-  // Per vertex: (round << 8) | local id, valid when the round is vert_round_ (24 bits; one
-  // small array, so one memory access per boundary vertex). Local ids count up to at most
-  // nb / 2 + 2; beyond MAX_LOCAL = 64 the ids are not used (pair_new_faces sorts instead).
-  std::vector<uint32_t> vert_local_;
-  uint32_t vert_round_ = 0;
-  std::vector<int32_t> local_;        // 4 per new tetrahedron: local ids of its vertices
-  std::vector<int32_t> edge_table_;   // dense MAX_LOCAL x MAX_LOCAL directed-edge table
-  std::vector<std::pair<uint64_t, int32_t>> edge_list_;  // fallback for large cavities
+  // pair_new_faces: directed edge (x, y) -> packed new face, valid when round == edge_round_.
+  struct EdgeSlot {
+    uint64_t key = 0;
+    int32_t face = -1;
+    uint32_t round = 0;
+  };
+  std::vector<EdgeSlot> edge_slots_;
+  uint32_t edge_round_ = 0;
 
   Triangulation3DStats stats_;
 };
@@ -271,7 +279,7 @@ void Triangulation3D::around_edge(int32_t t0, int32_t a, int32_t b, F&& f) const
   int32_t lv = vertex(t, l);
   for (int guard = 0; guard < (1 << 24); ++guard) {
     if (!f(t)) return;
-    const int32_t packed = tet_adj_[4 * static_cast<size_t>(t) + static_cast<size_t>(k)];
+    const int32_t packed = tet(t).adj[k];
     const int32_t n = packed >> 2;
     const int apex = packed & 3;  // the new vertex of n, opposite the face we came through
     if (n == t0) return;
