@@ -12,8 +12,14 @@ in the engine's input form); ``delta`` = peak - base, the memory the engine itse
 For incremesh the delta includes the returned (m, 4) int64 array; CGAL keeps its cells
 inside its own structure, TetGen (meshpy) returns its own element array.
 
+With ``--repeat R`` (default 3) every (engine, case) runs R times, each in a fresh child, the
+engines interleaved; the table shows the minimum wall time and the minimum CPU time over the
+repeats (the least disturbed run on a shared machine) and the memory of the first repeat
+(memory does not depend on the load). ``--json FILE`` also writes every repeat.
+
 Usage: python bench/bench_delaunay3d.py [--cases uniform:100000,uniform:1000000,grid:100]
-                                        [--engines incremesh,cgal,tetgen]
+                                        [--engines incremesh,cgal,tetgen] [--repeat 3]
+                                        [--json FILE]
 Engines that are not installed are reported as unavailable. Run on a quiet machine.
 """
 
@@ -25,7 +31,7 @@ import resource
 import subprocess
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -135,19 +141,39 @@ def child(engine: str, case: str) -> Row:
     )
 
 
+def best_of(repeats: list[Row]) -> Row:
+    """The minimum wall and CPU time over the successful repeats; memory of the first one."""
+    ok = [r for r in repeats if r.ok]
+    if not ok:
+        return repeats[0]
+    return replace(ok[0], time=min(r.time for r in ok), cpu=min(r.cpu for r in ok))
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     ap.add_argument("--cases", default=DEFAULT_CASES)
     ap.add_argument("--engines", default=",".join(ENGINES))
+    ap.add_argument("--repeat", type=int, default=3, help="runs per engine and case (min taken)")
+    ap.add_argument("--json", default="", help="also write every repeat to this file")
     ap.add_argument("--child", nargs=2, metavar=("ENGINE", "CASE"), help=argparse.SUPPRESS)
     ns = ap.parse_args(argv)
     if ns.child:
         engine, case = ns.child
         print(json.dumps(run_engine(engine, make_points(case))))
         return 0
-    rows = [child(e, c) for c in ns.cases.split(",") for e in ns.engines.split(",")]
+    cases, engines = ns.cases.split(","), ns.engines.split(",")
+    runs: dict[tuple[str, str], list[Row]] = {(c, e): [] for c in cases for e in engines}
+    for _ in range(max(1, ns.repeat)):
+        for c in cases:
+            for e in engines:
+                runs[(c, e)].append(child(e, c))
+    if ns.json:
+        with open(ns.json, "w") as f:
+            json.dump([asdict(r) for rs in runs.values() for r in rs], f, indent=1)
+    rows = [best_of(runs[(c, e)]) for c in cases for e in engines]
+    print(f"minimum over {max(1, ns.repeat)} repeats per engine and case")
     print(
         f"{'case':>16} {'engine':>10} {'time s':>8} {'x CGAL':>7} {'cpu s':>8} {'x CGAL':>7} "
         f"{'tets':>10} {'peak MB':>8} {'delta MB':>9} {'x CGAL':>7}"
