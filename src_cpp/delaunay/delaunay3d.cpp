@@ -137,20 +137,17 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
 void Delaunay3DRun::release() {
   if (!tri_ || released_) return;
   tri_->release_topology();
+  tri_->compact_finite_tets();
   released_ = true;
 }
 
 void Delaunay3DRun::write_tets(int64_t* out) {
   if (!tri_) return;
   release();
-  const int32_t slots = tri_->num_slots();
-  size_t row = 0;
-  for (int32_t t = 0; t < slots; ++t) {
-    if (!tri_->is_finite(t)) continue;
-    for (int i = 0; i < 4; ++i) {
-      out[4 * row + static_cast<size_t>(i)] = original_[static_cast<size_t>(tri_->vertex(t, i))];
-    }
-    ++row;
+  const int64_t rows = tri_->num_finite_tets();
+  for (int64_t r = 0; r < rows; ++r) {
+    const int32_t* v = tri_->compacted_row(r);
+    for (int i = 0; i < 4; ++i) out[4 * r + i] = original_[static_cast<size_t>(v[i])];
   }
 }
 

@@ -664,6 +664,35 @@ void Triangulation3D::release_topology() {
   initialized_ = false;
 }
 
+void Triangulation3D::compact_finite_tets() {
+  // Row r goes to record r / 2, and r <= the slot being read, so every record written has been
+  // read already (slot 0 writes row 0 onto its own vertices, after reading them).
+  const size_t slots = tets_.size();
+  size_t row = 0;
+  for (size_t t = 0; t < slots; ++t) {
+    const Tet& rec = tets_[t];
+    if (rec.v[0] == DEAD || rec.v[3] == INFINITE_VERTEX) continue;
+    const int32_t v[4] = {rec.v[0], rec.v[1], rec.v[2], rec.v[3]};
+    Tet& dst = tets_[row >> 1];
+    int32_t* out = (row & 1) != 0 ? dst.adj : dst.v;
+    for (int i = 0; i < 4; ++i) out[i] = v[i];
+    ++row;
+  }
+#if defined(__linux__)
+  // Only for a block of the huge-page allocator (2 MiB aligned, a whole number of 2 MiB
+  // pages): the pages after the last used record are dropped; reading them would give zeros.
+  const size_t bytes = tets_.capacity() * sizeof(Tet);
+  if (bytes >= kHugePageBytes) {
+    char* base = reinterpret_cast<char*>(tets_.data());
+    const size_t used = (row + 1) / 2 * sizeof(Tet);
+    const size_t page = 4096;
+    const size_t from = (used + page - 1) / page * page;
+    const size_t end = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    if (from < end) madvise(base + from, end - from, MADV_DONTNEED);
+  }
+#endif
+}
+
 // --- self-check ----------------------------------------------------------------------------
 
 bool Triangulation3D::is_valid(int level, std::string* why) const {

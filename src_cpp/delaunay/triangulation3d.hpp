@@ -192,6 +192,18 @@ class Triangulation3D {
   // read-only (only vertex(), neighbor*(), is_alive(), is_finite(), is_ghost(), num_slots(),
   // finite_tets() and the counters remain valid).
   void release_topology();
+  // After release_topology: moves the finite tetrahedra, in slot order, to the front of the
+  // slot array, 4 vertex ids per row (row r is compacted_row(r), r < num_finite_tets()), and
+  // returns the pages behind the last row to the system. A slot's vertices and neighbours
+  // share one record (so the neighbours cannot be freed alone); compacting halves the memory
+  // held while a caller copies the rows out. Afterwards only compacted_row(),
+  // num_finite_tets() and the counters remain valid.
+  void compact_finite_tets();
+  // Row r lives in record r / 2 (its vertices for even r, its neighbours for odd r).
+  const int32_t* compacted_row(int64_t r) const {
+    const Tet& rec = tets_[static_cast<size_t>(r >> 1)];
+    return (r & 1) != 0 ? rec.adj : rec.v;
+  }
 
  private:
   template <class Geom>

@@ -205,9 +205,37 @@ void run_sphere_and_centre() {
   CHECK(T.is_valid(1, &why));
 }
 
+// compact_finite_tets: the rows are finite_tets()'s, in the same order, also when the slot array
+// is a huge-page block whose tail is returned to the system (here about 200,000 slots).
+void run_compaction() {
+  PointStore ps(3);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 30000; ++i) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    ps.add_input(p);
+  }
+  Triangulation3D T(ps);
+  T.reserve_vertices(ps.size());
+  CHECK(T.init(0, 1, 2, 3));
+  for (int v = 4; v < ps.size(); ++v) CHECK(T.insert(v) == InsertStatus::Inserted);
+  CHECK(T.num_slots() * 32 > (4 << 20));
+  const int64_t m = T.num_finite_tets();
+  std::vector<int64_t> expected(static_cast<size_t>(4 * m));
+  T.finite_tets(expected.data());
+  T.release_topology();
+  T.compact_finite_tets();
+  CHECK(T.num_finite_tets() == m);
+  int64_t mismatches = 0;
+  for (int64_t r = 0; r < m; ++r)
+    for (int i = 0; i < 4; ++i) mismatches += T.compacted_row(r)[i] != expected[static_cast<size_t>(4 * r + i)];
+  CHECK(mismatches == 0);
+}
+
 }  // namespace
 
 int main() {
+  run_compaction();
   for (uint64_t seed = 1; seed <= 4; ++seed) {
     run(seed, false);
     run(seed + 100, true);
