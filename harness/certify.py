@@ -461,10 +461,78 @@ def _jsonable(o: Any) -> Any:
     return o
 
 
+def _same_input(old: dict[str, Any], new: dict[str, Any]) -> bool:
+    """An earlier document's input record describes the same input as ``new``: same name,
+    family, k, volume, counts and Theorem 5.2 classification."""
+    return all(old.get(k) == new.get(k) for k in ("name", "family", "k", "volume", "counts")) \
+        and _jsonable(old.get("classification")) == _jsonable(new.get("classification"))
+
+
+def _reusable_integrals(previous: dict[str, Any] | None, in_recs: dict[str, dict[str, Any]]
+                        ) -> dict[str, dict[str, Any]]:
+    """The integrals of ``previous`` (deterministic: TetGen's domain and a fixed subdivision)
+    for the inputs it describes exactly as now, when they were computed (status ok)."""
+    if previous is None:
+        return {}
+    out = {}
+    for old in previous.get("inputs") or []:
+        new = in_recs.get(old.get("name"))
+        integral = old.get("integral") or {}
+        if new is not None and integral.get("status") == "ok" and _same_input(old, new):
+            out[new["name"]] = integral
+    return out
+
+
+def merge_previous(previous: dict[str, Any], inputs: list[dict[str, Any]],
+                   runs: list[dict[str, Any]], configs: list[Config],
+                   engine_info: list[dict[str, Any]], bound: float | None
+                   ) -> tuple[list[dict[str, Any]], list[dict[str, Any]], list[Config],
+                              list[dict[str, Any]]]:
+    """Merge this run into an earlier certification document: the runs of this run replace
+    those of the same (input, configuration); the earlier runs of other configurations are
+    kept (their findings re-judged under ``bound``) for the inputs whose description is
+    unchanged (an input that changed keeps only the new runs, and is reported in the log of
+    the caller through its missing rows); inputs only in the earlier document are kept with
+    their runs. Returns (inputs, runs, configurations, engine descriptions), in the earlier
+    document's order with new entries after."""
+    new_inputs = {i["name"]: i for i in inputs}
+    new_keys = {(r["input"], r["config"]) for r in runs}
+    new_labels = {c.label for c in configs}
+    kept_inputs = [i for i in previous.get("inputs") or []
+                   if i["name"] not in new_inputs or _same_input(i, new_inputs[i["name"]])]
+    kept_names = {i["name"] for i in kept_inputs}
+    merged_inputs = [new_inputs.get(i["name"], i) for i in kept_inputs]
+    merged_inputs += [i for i in inputs if i["name"] not in kept_names]
+    old_runs = [dict(r) for r in previous.get("runs") or []
+                if r["input"] in kept_names and (r["input"], r["config"]) not in new_keys]
+    for r in old_runs:
+        r["findings"] = _findings(r, bound)
+    order = {i["name"]: n for n, i in enumerate(merged_inputs)}
+    old_cfgs = [Config(t["engine"], float(t["rho3"]),
+                       None if t.get("rho2") is None else float(t["rho2"]))
+                for t in previous.get("table") or []]
+    merged_cfgs = [next((c for c in configs if c.label == o.label), o) for o in old_cfgs]
+    merged_cfgs += [c for c in configs if c.label not in {o.label for o in old_cfgs}]
+    cfg_order = {c.label: n for n, c in enumerate(merged_cfgs)}
+    merged_runs = sorted(old_runs + runs, key=lambda r: (order.get(r["input"], len(order)),
+                                                         cfg_order.get(r["config"], 0)))
+    # a configuration none of whose runs survived (all its inputs changed) is dropped
+    present = {r["config"] for r in merged_runs}
+    merged_cfgs = [c for c in merged_cfgs if c.label in present or c.label in new_labels]
+    engines = {e["name"]: e for e in (previous.get("run") or {}).get("engines") or []}
+    engines.update({e["name"]: e for e in engine_info})
+    return merged_inputs, merged_runs, merged_cfgs, [engines[k] for k in sorted(engines)]
+
+
 def certify(inputs: list[CertInput], configs: list[Config], *, budget: float = 30.0,
             measure_budget: float = 300.0, workers: int = 2, bound: float | None = None,
-            log: Callable[[str], None] = print, command: str = "") -> dict[str, Any]:
-    """Run every configuration on every input; the certification document (JSON-ready)."""
+            log: Callable[[str], None] = print, command: str = "",
+            previous: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Run every configuration on every input; the certification document (JSON-ready).
+
+    With ``previous`` (an earlier certification document), the result is merged into it
+    (:func:`merge_previous`): the integrals of inputs it holds are reused, not recomputed,
+    and its runs of configurations not run now are kept."""
     t0 = time.perf_counter()
     engines = sorted({c.engine for c in configs})
     engine_info = [get_engine(e).describe() for e in engines]
@@ -482,11 +550,15 @@ def certify(inputs: list[CertInput], configs: list[Config], *, budget: float = 3
             "classification": classify_input(plc),
             "claimed_theorem_5_2": inp.claimed_theorem_5_2,
         }
+    results: dict[tuple[str, str], Any] = {}
+    reused = _reusable_integrals(previous, in_recs)
     tasks: list[tuple[str, CertInput, Config | None]] = []
     for inp in inputs:
-        tasks.append(("integral", inp, None))
+        if inp.name in reused:
+            results[(inp.name, "")] = reused[inp.name]
+        else:
+            tasks.append(("integral", inp, None))
         tasks += [("run", inp, c) for c in configs]
-    results: dict[tuple[str, str], Any] = {}
     lock = threading.Lock()
     done = [0]
     interrupted = False
@@ -563,6 +635,11 @@ def certify(inputs: list[CertInput], configs: list[Config], *, budget: float = 3
             r["findings"] = _findings(r, bound)
             runs.append(r)
     inputs_json = [in_recs[i.name] for i in inputs]
+    engine_list = engine_info
+    new_configs = list(configs)
+    if previous is not None:
+        inputs_json, runs, configs, engine_list = merge_previous(
+            previous, inputs_json, runs, configs, engine_info, bound)
     fams = family_series(runs, inputs_json)
     findings = [{"where": f"{r['input']} / {r['config']}", "finding": f}
                 for r in runs for f in r["findings"]]
@@ -575,7 +652,7 @@ def certify(inputs: list[CertInput], configs: list[Config], *, budget: float = 3
         "created": _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat(),
         "command": command,
         "run": {
-            "engines": engine_info, "budget_s": budget, "measure_budget_s": measure_budget,
+            "engines": engine_list, "budget_s": budget, "measure_budget_s": measure_budget,
             "workers": workers, "bound": bound,
             "ks": sorted({i.k for i in inputs if i.k is not None}) or list(EPS_KS),
             "rho3": sorted({c.rho3 for c in configs}),
@@ -585,6 +662,13 @@ def certify(inputs: list[CertInput], configs: list[Config], *, budget: float = 3
             "host": {"python": platform.python_version(), "machine": platform.machine(),
                      "cpus": os.cpu_count()},
             "wall_s": round(time.perf_counter() - t0, 1), "interrupted": interrupted,
+            "merged_from": [] if previous is None else [
+                *((previous.get("run") or {}).get("merged_from") or []),
+                {"created": previous.get("created"), "command": previous.get("command"),
+                 "wall_s": (previous.get("run") or {}).get("wall_s"),
+                 "budget_s": (previous.get("run") or {}).get("budget_s"),
+                 "configs_kept": sorted({r["config"] for r in runs
+                                         if r["config"] not in {c.label for c in new_configs}})}],
         },
         "inputs": inputs_json,
         "runs": runs,
@@ -667,6 +751,10 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--workers", type=int, default=2, help="runs in parallel (2)")
     p.add_argument("--bound", type=float, default=None,
                    help="an explicit 1 + C_1: inside the hypotheses a larger ratio is a finding")
+    p.add_argument("--merge", action="store_true",
+                   help="merge into OUT/certification.json: reuse its integrals, replace its runs "
+                        "of the configurations run now, keep the others (e.g. --engines "
+                        "incremesh3d --merge re-runs ours only)")
     p.add_argument("--rerender", action="store_true",
                    help="only re-render the pages from OUT/certification.json")
     p.set_defaults(func=run)
@@ -701,10 +789,24 @@ def run(ns: argparse.Namespace) -> int:
     if not inputs:
         print("harness certify: no inputs selected", file=sys.stderr)
         return 2
+    previous = None
+    if ns.merge:
+        try:
+            with open(path) as fh:
+                previous = json.load(fh)
+        except (OSError, json.JSONDecodeError) as exc:
+            print(f"harness certify: --merge cannot read {path}: {exc}", file=sys.stderr)
+            return 2
+        bad = validate_certification(previous)
+        if bad:
+            print(f"harness certify: --merge: {path} is not a valid certification: {bad[0]}",
+                  file=sys.stderr)
+            return 2
     configs = configurations(engines, ns.rho3 or RHO3, ns.rho2 or RHO2)
     command = "harness certify " + " ".join(sys.argv[2:]) if len(sys.argv) > 1 else ""
     doc = certify(inputs, configs, budget=ns.budget, measure_budget=ns.measure_budget,
-                  workers=ns.workers, bound=ns.bound, command=command.strip())
+                  workers=ns.workers, bound=ns.bound, command=command.strip(),
+                  previous=previous)
     problems = validate_certification(doc)
     os.makedirs(ns.out, exist_ok=True)
     tmp = path + ".tmp"

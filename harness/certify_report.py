@@ -200,7 +200,17 @@ CELL_LEGEND = (
 
 
 def _regen(doc: dict[str, Any]) -> str:
-    return doc.get("command") or "harness certify"
+    """The commands that made ``doc``: earlier ones first when runs were merged into it."""
+    cmds = [m.get("command") or "harness certify"
+            for m in (doc["run"].get("merged_from") or [])]
+    return "`, then `".join([*cmds, doc.get("command") or "harness certify"])
+
+
+def _took(doc: dict[str, Any]) -> str:
+    run = doc["run"]
+    parts = [f"{m['wall_s']:.0f} s" for m in run.get("merged_from") or []
+             if m.get("wall_s") is not None]
+    return " + ".join([*parts, f"{run['wall_s']:.0f} s"])
 
 
 def render(doc: dict[str, Any], out: str) -> None:
@@ -230,7 +240,7 @@ def render(doc: dict[str, Any], out: str) -> None:
     md = [
         "# Certification of the constants (Theorem 5.2, Corollary 5.3)", "",
         intro, "",
-        (f"Regenerate: `{_regen(doc)}` (this snapshot: {run['wall_s']:.0f} s on "
+        (f"Regenerate: `{_regen(doc)}` (this snapshot: {_took(doc)} on "
          f"{run['host']['cpus']} cores, created {doc['created']}). "
          "Redraw the pages only: `harness certify --rerender`."), "",
         f"Engines: {engines}.", "",
@@ -262,7 +272,7 @@ td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left}}th{{background:#ee
 figure{{display:inline-block;margin:0.3em}}img{{max-width:100%}}</style></head><body>
 <h1>Certification of the constants (Theorem 5.2, Corollary 5.3)</h1>
 <p>{html.escape(intro)}</p>
-<p>Regenerate: <code>{html.escape(_regen(doc))}</code> ({run['wall_s']:.0f} s on
+<p>Regenerate: <code>{html.escape(_regen(doc))}</code> ({html.escape(_took(doc))} on
 {run['host']['cpus']} cores, {html.escape(doc['created'])}). Engines: {html.escape(engines)}.
 Budgets: {run['budget_s']:g} s per engine run, {run['measure_budget_s']:g} s per measurement.</p>
 <h2>Per configuration</h2>{_html_table(CONFIG_HEAD, _config_rows(doc))}

@@ -267,3 +267,44 @@ def test_cli_rerender_and_bad_arguments(tmp_path: Path, capsys: pytest.CaptureFi
     (tmp_path / "certification.json").write_text(json.dumps(doc))
     assert cli_main(["certify", "--out", str(tmp_path), "--rerender"]) == 0
     assert (tmp_path / "index.html").is_file() and (tmp_path / "README.md").is_file()
+
+
+def test_merge_reuses_integrals_and_keeps_other_configurations(tmp_path: Path) -> None:
+    inputs = C.certification_inputs(ks=[1], families=["vertex_near_facet"], catalogue=False)
+    first = C.certify(inputs, C.configurations(["tetgen"], rho3=[2.0]), budget=60,
+                      measure_budget=60, workers=1, log=lambda _m: None, command="first")
+    logs: list[str] = []
+    doc = C.certify(inputs, C.configurations(["tetgen"], rho3=[3.0]), budget=60,
+                    measure_budget=60, workers=1, log=logs.append, command="second",
+                    previous=first)
+    assert C.validate_certification(doc) == []
+    assert len(logs) == 1 and "integral" not in logs[0]  # the integral is reused
+    assert doc["inputs"][0]["integral"] == first["inputs"][0]["integral"]
+    assert [r["config"] for r in doc["runs"]] == ["tetgen rho3=2", "tetgen rho3=3"]
+    assert doc["runs"][0] == first["runs"][0]
+    assert [t["config"] for t in doc["table"]] == ["tetgen rho3=2", "tetgen rho3=3"]
+    assert doc["run"]["merged_from"][0]["command"] == "first"
+    assert doc["run"]["merged_from"][0]["configs_kept"] == ["tetgen rho3=2"]
+    # the same configuration again replaces its runs instead of doubling them
+    again = C.certify(inputs, C.configurations(["tetgen"], rho3=[3.0]), budget=60,
+                      measure_budget=60, workers=1, log=lambda _m: None, command="third",
+                      previous=doc)
+    assert [r["config"] for r in again["runs"]] == ["tetgen rho3=2", "tetgen rho3=3"]
+    assert [m["command"] for m in again["run"]["merged_from"]] == ["first", "second"]
+    # an input whose description changed keeps only the new runs and gets a new integral
+    changed = json.loads(json.dumps(doc))
+    changed["inputs"][0]["counts"]["vertices"] += 1
+    logs.clear()
+    fresh = C.certify(inputs, C.configurations(["tetgen"], rho3=[3.0]), budget=60,
+                      measure_budget=60, workers=1, log=logs.append, previous=changed)
+    assert [r["config"] for r in fresh["runs"]] == ["tetgen rho3=3"] and len(logs) == 2
+    from harness.certify_report import render
+
+    render(again, str(tmp_path))
+    assert "`first`, then `second`, then `third`" in (tmp_path / "README.md").read_text()
+
+
+def test_cli_merge_needs_a_valid_snapshot(tmp_path: Path) -> None:
+    assert cli_main(["certify", "--out", str(tmp_path), "--engines", "tetgen", "--merge"]) == 2
+    (tmp_path / "certification.json").write_text(json.dumps({"schema": "other"}))
+    assert cli_main(["certify", "--out", str(tmp_path), "--engines", "tetgen", "--merge"]) == 2
