@@ -11,11 +11,11 @@ named error, when that error is not about closing a volume.
 
 Expected outcomes: ``mesh``/``valid`` -> the run completes and meets every promise
 (tests/mesh3d_oracle.py, exact); ``error:Name`` -> ``incremesh.mesh3d`` raises an exception of
-that class (by name, or its library counterpart: ``LIBRARY_NAMES``) whose message names an
-element (or of another class that the
-independent validator, ``harness.validate``, also finds in the input: the library may meet a
-different true problem first); ``incomplete`` -> the run stops on its
-own budget with ``complete=False``. Rows tagged ``slow`` run with RUN_SLOW=1.
+that class (by name, or its library counterpart:
+``harness.report.verdicts.LIBRARY_NAMES``) whose message names an element (or of another
+class that the independent validator, ``harness.validate``, also finds in the input: the
+library may meet a different true problem first); ``incomplete`` -> the run stops on its own
+budget with ``complete=False``. Rows tagged ``slow`` run with RUN_SLOW=1.
 
 Where the library's outcome differs from the validator's verdict in a manifest row, or a row
 is too costly for the default run (the exact oracle takes about 3 ms per tetrahedron),
@@ -43,6 +43,7 @@ import harness.io as hio
 from harness.compare.base import run_isolated
 from harness.compare.ours import Ours3DEngine
 from harness.report.cases import option_flags, parse_options
+from harness.report.verdicts import is_named_error
 from tests import mesh3d_oracle as O
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -53,45 +54,12 @@ RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
 READ = ("merge_duplicates", "merge_coplanar")
 BUDGET = 120.0  # seconds per row; the mesher gets 80% of it as its own time limit
 VOLUME_ERRORS = ("OpenBoundaryError",)  # about closing a volume: not asked of surface rows
-# The manifests name the harness validator's errors (harness/errors.py); the library's classes
-# for the same diagnosis, where the name differs (matched against the raised class's bases).
-LIBRARY_NAMES = {
-    "IntersectionError": ("ImproperIntersection",),
-    "CoordinateError": ("NonFiniteError", "OutOfRangeError"),
-    "InvalidIndexError": ("BadIndexError",),
-    "OpenBoundaryError": ("EmptyDomain",),
-}
 OVERRIDES = CORPUS / "MESH3D.tsv"
 
 
-def _class_names(leaf: str) -> set[str]:
-    """The names of the library error class called ``leaf`` and of its bases ({leaf} if the
-    library has no class of that name)."""
-    import importlib
-
-    for mod in ("incremesh.errors", "incremesh.plc"):
-        try:
-            cls = getattr(importlib.import_module(mod), leaf, None)
-        except ImportError:
-            continue
-        if isinstance(cls, type):
-            return {c.__name__ for c in cls.__mro__}
-    return {leaf}
-
-
 def _is_named(leaf: str, name: str) -> bool:
-    """The raised class ``leaf`` is the expected ``name``: the same class or a subclass, by its
-    own name, by an alias incremesh.errors keeps (``DuplicateVertexError``), or by the library's
-    counterpart of a validator name (LIBRARY_NAMES)."""
-    import incremesh.errors as errors
-
-    names = _class_names(leaf)
-    alias = getattr(errors, name, None)
-    if isinstance(alias, type):
-        names_alias = {alias.__name__}
-        if names_alias & names:
-            return True
-    return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
+    """The raised class ``leaf`` is the expected ``name`` (the rule ``harness run`` uses)."""
+    return is_named_error(leaf, name)
 
 
 def _read_tsv(path: Path) -> list[dict[str, str]]:

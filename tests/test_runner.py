@@ -321,3 +321,33 @@ def test_baseline_finds_a_real_regression(tmp_path, capsys):
     # a baseline that cannot be read stops the run before it starts
     rc = main(["run", "--out", str(other), *args, "--baseline", str(tmp_path / "nothing")])
     assert rc == 2 and "cannot read" in capsys.readouterr().err
+
+
+def test_expected_error_names_match_the_library_classes() -> None:
+    """A manifest row names the validator's error; ours raising the library's class for the
+    same diagnosis (a subclass, an alias or the counterpart) is the expected outcome."""
+    from harness.compare.base import Bounds
+    from harness.report.cases import Case
+    from harness.report.record import _as_expected
+
+    def case(expected: str) -> Case:
+        return Case(name="c", dim=3, bounds=Bounds(), source="test", expected=expected)
+
+    ours = "incremesh3d"
+    msg = {
+        "inter": "FacetsIntersect: mesh3d: facets 1 and 6 overlap: they are coplanar",
+        "open": "EmptyDomain: mesh3d: the facets enclose no volume: edge (0, 5) of facet 2",
+        "planar": "NonPlanarFacet: mesh3d: facet 5 is not planar: vertex 5 is off the plane",
+    }
+    assert _as_expected(case("error:IntersectionError"), ours, "error", "error", msg["inter"])
+    assert _as_expected(case("error:OpenBoundaryError"), ours, "error", "error", msg["open"])
+    assert _as_expected(case("error:NonPlanarFacetError"), ours, "error", "error",
+                        msg["planar"])  # fmt: skip
+    assert _as_expected(case("error:FacetsIntersect"), ours, "error", "error", msg["inter"])
+    # another diagnosis, or no error at all, is not the expected outcome
+    assert not _as_expected(case("error:NonPlanarFacetError"), ours, "error", "error",
+                            msg["open"])  # fmt: skip
+    assert not _as_expected(case("error:IntersectionError"), ours, "error", "error",
+                            msg["planar"])  # fmt: skip
+    assert not _as_expected(case("error:IntersectionError"), ours, "ok", "pass", "")
+    assert _as_expected(case("error:IntersectionError"), "tetgen", "error", "error", "x") is None

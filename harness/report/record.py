@@ -18,6 +18,7 @@ from harness.compare.base import run_child
 from harness.report.cases import Case
 from harness.report.checking import checks_verdict, judge, lfs_ratio
 from harness.report.metrics import LFS_RATIO_BINS, histogram, mesh_metrics, rebin
+from harness.report.verdicts import is_named_error
 
 
 def _slug(s: str) -> str:
@@ -37,7 +38,9 @@ def _as_expected(case: Case, engine: str, status: str, verdict: str, message: st
     """Whether this record's outcome is the one the case's manifest expects (None: no claim).
 
     ``meshes``/``mesh``/``valid``/``ok``: the engine returned a mesh. ``passes``: and it passed
-    every promised check. ``error:Name``: the input must be refused with that named error --
+    every promised check. ``error:Name``: the input must be refused with that named error
+    (named in the message, or the raised class is that error by
+    :func:`~harness.report.verdicts.is_named_error`) --
     a claim about our library only (third-party engines may accept what we reject), so other
     engines get None. ``incomplete``: our library must stop on its own budget and return its
     (valid, honestly flagged incomplete) mesh instead of being killed: verdict ``incomplete``
@@ -57,8 +60,14 @@ def _as_expected(case: Case, engine: str, status: str, verdict: str, message: st
     if exp.startswith("error"):
         if not engine.startswith("incremesh"):
             return None
-        name = exp.split(":", 1)[-1].strip()
-        return status == "error" and name.lower() in message.lower()
+        if status != "error":
+            return False
+        name = case.expected.split(":", 1)[-1].strip()
+        if name.lower() in message.lower():
+            return True
+        # the message opens with the raised class's name (harness.compare's isolated run)
+        leaf = re.match(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*:", message)
+        return leaf is not None and is_named_error(leaf.group(1), name)
     return None
 
 

@@ -20,7 +20,17 @@ from typing import Any
 
 from harness.report.schema import VERDICTS
 
-__all__ = ["GRADES", "RANK", "VERDICTS", "grade", "is_fatal", "is_ours", "refused_as_expected"]
+__all__ = [
+    "GRADES",
+    "LIBRARY_NAMES",
+    "RANK",
+    "VERDICTS",
+    "grade",
+    "is_fatal",
+    "is_named_error",
+    "is_ours",
+    "refused_as_expected",
+]
 
 # Worse is higher. A wrong mesh (fail) ranks above an honest error (a named exception, a crash
 # or a timeout), so that error -> fail is a regression too (fail -> error is one as well:
@@ -32,6 +42,47 @@ RANK = {g: i for i, g in enumerate(GRADES)}
 def is_ours(engine: str) -> bool:
     """Whether ``engine`` names one of this project's own meshers."""
     return engine.startswith("incremesh")
+
+
+# The manifests name the harness validator's errors (harness/errors.py); the library's classes
+# for the same diagnosis, where the name differs (matched against the raised class's bases).
+LIBRARY_NAMES = {
+    "IntersectionError": ("ImproperIntersection",),
+    "CoordinateError": ("NonFiniteError", "OutOfRangeError"),
+    "InvalidIndexError": ("BadIndexError",),
+    "OpenBoundaryError": ("EmptyDomain",),
+}
+
+
+def _library_class_names(leaf: str) -> set[str]:
+    """The names of the library error class called ``leaf`` and of its bases ({leaf} if the
+    library is not importable or has no class of that name)."""
+    import importlib
+
+    for mod in ("incremesh.errors", "incremesh.plc"):
+        try:
+            cls = getattr(importlib.import_module(mod), leaf, None)
+        except ImportError:
+            continue
+        if isinstance(cls, type):
+            return {c.__name__ for c in cls.__mro__}
+    return {leaf}
+
+
+def is_named_error(leaf: str, name: str) -> bool:
+    """The raised class called ``leaf`` is the expected error ``name`` of a manifest row: the
+    same class or a subclass, by its own name, by an alias ``incremesh.errors`` keeps
+    (``NonPlanarFacetError`` for ``NonPlanarFacet``), or by the library's counterpart of a
+    validator name (:data:`LIBRARY_NAMES`: ``FacetsIntersect`` is an ``IntersectionError``)."""
+    names = _library_class_names(leaf)
+    try:
+        from incremesh import errors
+    except ImportError:
+        errors = None  # type: ignore[assignment]
+    alias = getattr(errors, name, None) if errors is not None else None
+    if isinstance(alias, type) and alias.__name__ in names:
+        return True
+    return name in names or bool(names & set(LIBRARY_NAMES.get(name, ())))
 
 
 def expects_incomplete(rec: dict[str, Any]) -> bool:
