@@ -316,3 +316,40 @@ def test_expected_outcomes():
     assert _as_expected(c, "incremesh", "ok", "fail", "") is False
     assert _as_expected(c, "incremesh", "timeout", "error", "exceeded the 60 s budget") is False
     assert _as_expected(c, "triangle", "ok", "fail", "") is None
+
+
+def test_html_3d_case_shows_the_engines_side_by_side(tmp_path):
+    """A 3D case's table: one row per engine (ours, TetGen, CGAL) with verdict, vertex and
+    tetrahedron counts, worst radius-edge, smallest dihedral angle and time; the bounds line
+    gives no 2D 'min angle' for a 3D radius-edge bound."""
+    from harness.report.html import write_html
+
+    d = _minimal_summary()
+    d["created"] = "now"
+    d["cases"][0].update(dim=3, bounds=Bounds(radius_edge=2.0).to_json())
+    engines = [("incremesh3d", 63, 192, 0.707, 54.74), ("tetgen", 60, 173, 0.883, 42.05),
+               ("cgal-mesh3", 901, 2475, 1.986, 1.39)]  # fmt: skip
+    base = d["records"][0]
+    d["records"] = []
+    for name, nv, nt, re_max, dih in engines:
+        rec = json.loads(json.dumps(base))
+        rec.update(engine=name, dim=3, counts={"vertices": nv, "cells": nt},
+                   quality={"radius_edge": {"max": re_max}, "min_dihedral_deg": {"min": dih}},
+                   time_s=0.02, switches="")  # fmt: skip
+        d["records"].append(rec)
+    d["run"] = {"engines": [{"name": n, "available": True, "detail": "x", "promises": "p",
+                             "promised": []} for n, *_ in engines],
+                "checks": {"available": True, "detail": ""}, "budget_s": 1.0, "wall_s": 1.0,
+                "host": {"python": "3", "cpus": 2}}  # fmt: skip
+    d["totals"] = {"records": 3, "by_verdict": {"pass": 3}, "unexpected": []}
+    text = Path(write_html(json.loads(json.dumps(d)), str(tmp_path))).read_text()
+    case = text[text.index("id='case-c'"):]
+    table = case[case.index("<table>"):case.index("</table>")]
+    assert "<th>tetrahedra</th>" in table and "<th>min dihedral (deg)</th>" in table
+    for name, nv, nt, re_max, dih in engines:
+        row = table[table.index(f">{name}</b>"):]
+        row = row[:row.index("</tr>")]
+        for v in (str(nv), str(nt), f"{re_max:g}", f"{dih:g}"):
+            assert f">{v}<" in row, (name, v, row)
+    bounds_line = case[:case.index("<table>")]
+    assert "radius-edge 2" in bounds_line and "min angle" not in bounds_line

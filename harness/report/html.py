@@ -370,9 +370,18 @@ def _check_details(rec: dict[str, Any]) -> str:
     )
 
 
+def _min_angle_text(b: dict[str, Any], dim: int) -> str:
+    """The minimum angle a 2D radius-edge bound implies (1 / (2 sin theta)); a 3D bound implies
+    no dihedral angle (slivers meet any radius-edge bound), so nothing is said in 3D."""
+    if dim != 2 or b.get("min_angle_deg") is None:
+        return ""
+    return f" (min angle {_fmt(b['min_angle_deg'], 1)}&deg;)"
+
+
 def _case_table(recs: list[dict[str, Any]], dim: int) -> str:
     ang = ("min angle", "min_angle_deg") if dim == 2 else ("min dihedral", "min_dihedral_deg")
-    head = ["engine", "status", "verdict", "vertices", "cells", "max radius-edge", f"{ang[0]} (deg)",
+    cells = "triangles" if dim == 2 else "tetrahedra"
+    head = ["engine", "status", "verdict", "vertices", cells, "max radius-edge", f"{ang[0]} (deg)",
             "max lfs/lfs_0", "Hausdorff (rel.)", "engine time", "process wall", "switches / message"]  # fmt: skip
     rows = ["<tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
     for r in recs:
@@ -550,7 +559,7 @@ def write_html(summary: dict[str, Any], out_dir: str) -> str:
         desc = ", ".join(f"{v} {k}" for k, v in inp.items() if v)
         parts.append(
             f"<p class=muted>input: {_e(desc) or _e(c.get('load_error') or '-')} &middot; bounds: radius-edge "
-            f"{_fmt(b['radius_edge'])} (min angle {_fmt(b['min_angle_deg'], 1)}&deg;), max {'area' if c['dim'] == 2 else 'volume'} "
+            f"{_fmt(b['radius_edge'])}{_min_angle_text(b, c['dim'])}, max {'area' if c['dim'] == 2 else 'volume'} "
             f"{_fmt(b['max_size'])} &middot; exact validation: {_e(c.get('validation') or '-')[:200]} &middot; expected: {_e(c['expected'])}{(' &mdash; ' + _e(c['reason'])) if c.get('reason') else ''}</p>"
         )
         thm = _theorem_5_2(crs)
