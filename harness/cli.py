@@ -86,8 +86,8 @@ EXIT_CODES: dict[str, tuple[tuple[int, str], ...]] = {
     "certify": (
         (0, "certification written, no finding, and it validates against its schema"),
         (1, "at least one finding (a bound broken inside the hypotheses), or a schema problem"),
-        (2, f"{_USAGE}; an unknown engine or family, no input selected, or --rerender or --merge "
-            "found no readable (--merge: valid) certification.json"),
+        (2, (f"{_USAGE}; an unknown engine or family, no input selected, or --rerender or "
+             "--merge found no readable (--merge: valid) certification.json")),
     ),
 }
 
