@@ -5,4 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 py=${PYTHON:-python3}
 $py -m pip install -q ".[test,harness,compare]"
-$py -m pytest -q -p no:cacheprovider tests
+# two workers: the suite is CPU-bound and CI has 2 cores
+$py -m pytest -q -p no:cacheprovider -n 2 tests

@@ -227,6 +227,21 @@ int Engine::queue_hits(const Hits& hits) {
 // then left as it is).
 int Engine::queue_rejection(double shortest) {
   for (const Hit& h : hits_) {
+    if (h.dim == 2) {
+      // The same rule for a facet triangle of a facet meeting another feature at a small angle
+      // (a small dihedral): its circumcentre would make edges of about its circumradius.
+      if (!feat_.facet_in_small_pair(h.mesh)) continue;
+      const FaceMesh& fm = *faces_[static_cast<size_t>(h.mesh)];
+      const Triangulation2D& T = fm.tri();
+      if (!T.is_alive(h.slot) || T.is_ghost(h.slot) || T.generation(h.slot) != h.gen) continue;
+      const double* P[3];
+      for (int i = 0; i < 3; ++i) P[i] = ps_.coords(fm.store_of(T.vertex(h.slot, i)));
+      const CellMeasure m = triangle_measure(P[0], P[1], P[2]);
+      double l2 = 0;  // the shortest edge's squared length: radius^2 = r2 * l2
+      for (int k = 0; k < 3; ++k) l2 += (P[m.short_a][k] - P[m.short_b][k]) * (P[m.short_a][k] - P[m.short_b][k]);
+      if (m.r2 * l2 < shortest * shortest) return -1;
+      continue;
+    }
     if (h.dim != 1 || !em_.alive(h.slot) || !feat_.edge_in_small_pair(em_.sub(h.slot).edge)) continue;
     const double* A = ps_.coords(em_.sub(h.slot).a);
     const double* B = ps_.coords(em_.sub(h.slot).b);

@@ -94,6 +94,11 @@ class Features {
   bool any_small() const { return !small_pairs_.empty(); }
   // Does input edge e meet another feature at a small angle?
   bool edge_in_small_pair(int e) const { return has_small_[static_cast<size_t>(e)] != 0; }
+  // Does input facet f meet another feature at a small angle (a small dihedral or edge-facet
+  // angle)?
+  bool facet_in_small_pair(int f) const {
+    return has_small_[static_cast<size_t>(facet_feature(f))] != 0;
+  }
   bool small_pair(int32_t a, int32_t b) const;
   bool excused_edge(const VertexTable& vt, int u, int w) const;       // u, w: the shortest edge
   bool excused_encroachment(const VertexTable& vt, int face, int v) const;
