@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "bindings/arrays.hpp"
 #include "bindings/points.hpp"
 #include "bindings/registry.hpp"
 #include "mesh2d/mesh2d.hpp"
@@ -57,19 +58,8 @@ const auto fmt = py_points::format_double;
   }
 }
 
-template <class T, class S = T>
-py::array_t<S> arr1(const std::vector<T>& v) {
-  py::array_t<S> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
-template <class T, class S = T>
-py::array_t<S> arr2(const std::vector<T>& v, int cols) {
-  py::array_t<S> a({static_cast<py::ssize_t>(v.size() / cols), static_cast<py::ssize_t>(cols)});
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
+using arrays::arr1;
+using arrays::arr2;
 
 py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_area, int64_t max_steiner,

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bindings/arrays.hpp"
 #include "bindings/points.hpp"
 #include "bindings/plc_dicts.hpp"
 #include "bindings/registry.hpp"
@@ -105,19 +106,8 @@ PlcResult check_seeds(const Mesh3DInput& in) {
   return r;
 }
 
-template <class T, class S = T>
-py::array_t<S> arr1(const std::vector<T>& v) {
-  py::array_t<S> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
-template <class T, class S = T>
-py::array_t<S> arr2(const std::vector<T>& v, int cols) {
-  py::array_t<S> a({static_cast<py::ssize_t>(v.size() / cols), static_cast<py::ssize_t>(cols)});
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
+using arrays::arr1;
+using arrays::arr2;
 
 
 py::dict stats_dict(const Mesh3DStats& t) {

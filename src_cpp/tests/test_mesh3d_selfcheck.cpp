@@ -12,16 +12,10 @@
 #include "mesh2d/mesh2d.hpp"
 #include "mesh3d/mesh3d.hpp"
 
+#include "check.hpp"
+
 using namespace incremesh;
 
-static int failures = 0;
-#define CHECK(cond)                                                                  \
-  do {                                                                               \
-    if (!(cond)) {                                                                   \
-      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                                    \
-    }                                                                                \
-  } while (0)
 
 namespace {
 

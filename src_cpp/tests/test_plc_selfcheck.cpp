@@ -16,16 +16,10 @@
 #include "plc/intersections.hpp"
 #include "plc/plc.hpp"
 
+#include "check.hpp"
+
 using namespace incremesh;
 
-static int failures = 0;
-#define CHECK(cond)                                                                    \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
-      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);    \
-      ++failures;                                                                      \
-    }                                                                                  \
-  } while (0)
 
 static double up(double x) { return std::nextafter(x, 1e300); }
 

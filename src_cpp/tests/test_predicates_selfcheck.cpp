@@ -14,16 +14,10 @@
 #include "predicates/constructions.hpp"
 #include "predicates/predicates.hpp"
 
+#include "check.hpp"
+
 using namespace incremesh;
 
-static int failures = 0;
-#define CHECK(cond)                                                   \
-  do {                                                                \
-    if (!(cond)) {                                                    \
-      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                     \
-    }                                                                 \
-  } while (0)
 
 static void test_bigfloat(std::mt19937_64& g) {
   std::uniform_int_distribution<int> ex(-1070, 1000);

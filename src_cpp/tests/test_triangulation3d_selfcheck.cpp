@@ -15,16 +15,10 @@
 #include "core/point_store.hpp"
 #include "delaunay/triangulation3d.hpp"
 
+#include "check.hpp"
+
 using namespace incremesh;
 
-static int failures = 0;
-#define CHECK(cond)                                                                  \
-  do {                                                                               \
-    if (!(cond)) {                                                                   \
-      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                                    \
-    }                                                                                \
-  } while (0)
 
 namespace {
 
