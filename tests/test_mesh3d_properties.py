@@ -16,7 +16,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from fractions import Fraction
+from pathlib import Path
 
+import incremesh
 import numpy as np
 import pytest
 
@@ -175,3 +177,23 @@ def test_named_inputs_are_valid_plcs() -> None:
             "free_segment_and_isolated_vertices",
         ) and not name.startswith("cube_grid")
         validate(plc, volume=closed)
+
+
+def test_the_domain_boundary_is_the_input_facets_on_a_real_part() -> None:
+    """The tetrahedra returned are those of the domain: on cgal__anchor.off (2-degree fans),
+    the labels kept cavity by cavity once left 15 tetrahedra on the wrong side (26 boundary
+    faces off the facets, found by harness run's exact volume check); the final marking must
+    leave every boundary face of the tetrahedra on an input facet, and every facet triangle on
+    the boundary. (The exact volume check of this mesh is in the slow corpus row.)"""
+    import harness.io as hio
+
+    path = Path(__file__).resolve().parent.parent / "corpus" / "real" / "cgal__anchor.off"
+    r = incremesh.mesh3d(hio.read(path), max_radius_edge=2.0)
+    assert r.complete
+    T = r.tetrahedra
+    faces = np.sort(np.concatenate([T[:, [1, 2, 3]], T[:, [0, 2, 3]], T[:, [0, 1, 3]],
+                                    T[:, [0, 1, 2]]]), axis=1)
+    u, c = np.unique(faces, axis=0, return_counts=True)
+    boundary = {tuple(x) for x in u[c == 1].tolist()}
+    on_facets = {tuple(x) for x in np.sort(r.triangles, axis=1).tolist()}
+    assert boundary == on_facets, (len(boundary - on_facets), len(on_facets - boundary))

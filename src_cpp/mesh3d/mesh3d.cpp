@@ -179,6 +179,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   st.queue_pushes = eng.queue_pushes();
   st.queue_stale = es.queue_stale;
   st.unsplittable_segments = eng.edge_meshes().unsplittable_count();
+  st.final_relabels = es.final_relabels;
   st.predicate_calls = predicate_total(false) - calls0;
   st.predicate_exact = predicate_total(true) - exact0;
   st.seconds_conforming = es.seconds_conforming;

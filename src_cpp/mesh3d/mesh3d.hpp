@@ -66,6 +66,7 @@ struct Mesh3DStats {
   int64_t provisional_rejections[4] = {0, 0, 0, 0};
   int64_t queue_pushes = 0, queue_stale = 0;
   int64_t unsplittable_segments = 0;
+  int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   uint64_t predicate_calls = 0, predicate_exact = 0;
   double seconds_conforming = 0;  // input vertices and the conforming mesh
   double seconds_refining = 0;    // quality and size refinement

@@ -94,6 +94,27 @@ void Engine::run() {
       st_.missing_pieces = missing;
     }
   }
+  for (int round = 0; round < 3 && dim_ == 3 && vol_->initialized() && vol_->marked(); ++round) {
+    // The labels were kept up to date cavity by cavity; the domain returned is decided once
+    // more from scratch on the final facets (Section 6's marking). Tetrahedra whose label
+    // that changes are counted (stats: final_relabels), and refined if they are now inside
+    // and over a bound (a few rounds at most; a budget stop ends it).
+    const Triangulation3D& T = vol_->tri();
+    std::vector<int32_t> before(static_cast<size_t>(T.num_slots()));
+    for (int32_t t = 0; t < T.num_slots(); ++t) before[static_cast<size_t>(t)] = T.is_finite(t) ? vol_->label(t) : -1;
+    for (const auto& fm : faces_)
+      if (fm->initialized()) fm->remark();
+    dirty_faces_.clear();
+    vol_->mark();
+    int64_t changed = 0;
+    for (int32_t t = 0; t < T.num_slots(); ++t)
+      if (T.is_finite(t) && (before[static_cast<size_t>(t)] >= 0) != (vol_->label(t) >= 0)) ++changed;
+    st_.final_relabels += changed;
+    if (changed == 0 || stopped_) break;
+    for (int32_t t = 0; t < T.num_slots(); ++t)
+      if (T.is_finite(t) && vol_->label(t) >= 0) push_tet(t);
+    drain();
+  }
   if (stopped_ && dim_ == 3 && vol_->initialized() && !vol_->marked()) {
     // A budget ran out before the volume was first marked (Section 6): mark it now if the mesh
     // conforms, so the partial mesh still has its domain's tetrahedra (and no others).

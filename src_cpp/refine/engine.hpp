@@ -79,6 +79,7 @@ struct EngineStats {
   int64_t excused_cells = 0, excused_encroachments = 0;
   int64_t queue_stale = 0, remarks = 0, duplicates = 0;
   int64_t missing_pieces = 0;  // subsegments and facets not in the top mesh at the end
+  int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   double seconds_conforming = 0, seconds_refining = 0;
 };
 
