@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from itertools import combinations
 from pathlib import Path
 
 import numpy as np
@@ -120,6 +121,68 @@ def test_exemption_at_a_right_angle_is_unjustified() -> None:
     (w,) = r.witness["unjustified_exemptions"]
     assert w["reason"] == "unspecified" and "below 60" in w["why"]
     assert sorted(w["vertex_features"]) == [0, 4, 5]
+
+
+def _needle_on_wedge() -> tuple[PLC, Mesh]:
+    """The 10-degree wedge with the needle (p, q, r): p, q on the side za, 0.01 apart, r inside
+    (a fan from r). Its shortest edge pq is a subsegment of za, which meets zb at 10 degrees."""
+    s = 2.0**-20
+    b = (round(math.cos(math.radians(10)) / s) * s, round(math.sin(math.radians(10)) / s) * s)
+    V = np.array([[0.0, 0], [1, 0], b, [0.5, 0], [0.51, 0], [0.55, 0.05]])
+    plc = PLC(dim=2, vertices=V[:3], segments=np.array([[0, 1], [1, 2], [2, 0]]))
+    cells = orient_cells(V, [[0, 3, 5], [3, 4, 5], [4, 1, 5], [5, 1, 2], [0, 5, 2]])
+    return plc, Mesh(V, cells)
+
+
+def test_terminator_excuse_needs_a_short_protected_piece_the_centre_reaches() -> None:
+    # (p, q, r) has no vertex on zb, so the two-feature rule fails; its circumcentre reaches
+    # the subsegment pq (pq's only cell is the needle itself) and 3|pq|/4 < |pq|: excused.
+    # (q, a, r) is over the bound too, but the only protected piece short against it (pq)
+    # is out of its circumcentre's reach: not excused.
+    plc, m = _needle_on_wedge()
+    over = {w["cell"] for w in check_quality(m, plc, bounds=RHO,
+                                             max_witnesses=10).witness["radius_edge"]}
+    assert {1, 2} <= over
+    m.info["small_angle_cells"] = [1, 2]
+    r = check_quality(m, plc, bounds=RHO)
+    assert not r.passed
+    (w,) = r.witness["unjustified_exemptions"]
+    assert w["cell"] == 2
+    assert r.metrics["exemptions"]["justified"] == 1
+    # without the small angle there is nothing protected: neither is excused
+    r = check_quality(m, plc, bounds=RHO, small_angle=5.0)
+    assert sorted(w["cell"] for w in r.witness["unjustified_exemptions"]) == [1, 2]
+    # r moved next to p: the needle's shortest edge is now pr, and 3 |pq| / 4 > |pr|: pq is
+    # not short against it, and nothing else protected is: not excused
+    V = m.vertices.copy()
+    V[5] = [0.5005, 0.0002]
+    m2 = Mesh(V, m.cells, info={"small_angle_cells": [1]})
+    r = check_quality(m2, plc, bounds=RHO)
+    assert [w["cell"] for w in r.witness["unjustified_exemptions"]] == [1]
+
+
+def test_ours_terminator_excuses_verified_on_the_mesh3d_regression() -> None:
+    # The fuzz finding that left 101 unjustified small-angle cells: every excuse now holds
+    # on the final mesh (the engine re-tries the terminator's cells at the end), some of them
+    # through the terminator rule.
+    incremesh = pytest.importorskip("incremesh")
+    from harness.compare.base import Bounds
+    from harness.compare.ours import Ours3DEngine
+
+    path = FAMILIES.parent / "regressions" / "fuzz_mesh3d_wrong_fbdb8a6e5e.poly"
+    plc = hio.read(path)
+    m = Ours3DEngine().mesh(plc, Bounds(radius_edge=2.0), 120)
+    assert m.info["complete"] and incremesh
+    r = check_quality(m, plc, bounds={"max_radius_edge": 2.0}, max_witnesses=10**6)
+    assert r.passed, r.message
+    ctx = CheckContext(m, plc)
+    feats = InputFeatures(ctx, 60.0)
+    claimed = [int(k) for k in m.info["unrefined"]]
+    members = feats.features_of(ctx.cells[claimed].ravel())
+    by_terminator = [k for k in claimed
+                     if feats.justify([int(v) for v in ctx.cells[k]], members) is None]
+    assert by_terminator
+    assert all(feats.terminator(k) is not None for k in by_terminator)
 
 
 def test_size_bounds_are_never_excused() -> None:
@@ -313,7 +376,13 @@ def test_3d_tetgen_mesh_exemptions_are_verified_against_an_independent_oracle() 
     members = feats.features_of(C[justified].ravel())
     for k in justified:
         ev = feats.justify([int(v) for v in C[k]], members)
-        assert ev is not None
+        if ev is None:  # excused by the terminator: a short piece on a long face or edge
+            t = feats.terminator(k)
+            assert t is not None
+            piece = P[t["piece"]]
+            short = min(np.linalg.norm(P[u] - P[w]) for u, w in combinations(C[k], 2))
+            assert max(np.linalg.norm(x - y) for x, y in combinations(piece, 2)) < 2 * short
+            continue
         assert _on_feature(plc, ev["feature_u"], P[ev["u"]])
         assert not _on_feature(plc, ev["feature_w"], P[ev["u"]])
         assert _on_feature(plc, ev["feature_w"], P[ev["w"]])

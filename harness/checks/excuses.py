@@ -8,7 +8,8 @@ alone, exactly; the engine's labels (which segment a vertex is on) are never rea
 
 It implements the rule stated in :mod:`harness.checks.quality` (the rule the quality check
 enforces); in short: a small-angle excuse needs two cell vertices on two distinct, touching
-input features meeting below the threshold; a precision excuse a cell spanning at most
+input features meeting below the threshold, or a protected piece its circumcentre would
+reach that is short against it (the terminator); a precision excuse a cell spanning at most
 ``PRECISION_ULPS`` ulps; a budget excuse ``complete=False``; size bounds have no excuse.
 
 Cells are claimed exempt through ``mesh.info``: ``unrefined`` with ``unrefined_reason``
@@ -27,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from . import exact
 from ._angles import AngleThreshold
 from ._context import CheckContext
 from ._filters import BoxIndex
@@ -129,6 +131,9 @@ class InputFeatures:
         self.facets = geom.facets if ctx.dim == 3 else []
         self.undecided = 0
         self.small: dict[frozenset[int], dict[str, Any]] = {}
+        self._pieces: tuple[list[tuple[int, ...]], list[list[int]]] | None = None
+        self._centres: dict[int, tuple[Fraction, ...] | None] = {}
+        self._centres_meta: dict[str, Any] = {}
         self._find_small_pairs()
 
     def name(self, fid: int) -> str:
@@ -264,6 +269,174 @@ class InputFeatures:
                     out[int(verts[j])].add(self.E + f.index)
         return {v: frozenset(s) for v, s in out.items()}
 
+    # ----------------------------------------------------------------- the terminator
+
+    def _protected(self) -> tuple[list[tuple[int, ...]], list[list[int]]]:
+        """The protected pieces of the mesh (module docstring of :mod:`.quality`): rows of
+        mesh vertex ids (subsegments, then 3D facet triangles) and, per piece, the mesh cells
+        having it as an edge or face. Cached."""
+        if self._pieces is not None:
+            return self._pieces
+        ctx = self.ctx
+        small = set().union(*self.small) if self.small else set()
+        small_edges = {self.pieces[k] for k in small if k < self.E}
+        rows: list[tuple[int, ...]] = []
+        if small_edges:
+            pm = ctx.plc_to_mesh
+            chains = self.geom.chains
+            for i, j, mc, why in ctx.segment_covers().values():
+                if why or len(mc) < 2:
+                    continue  # not covered: the conformity check reports it
+                key = (min(i, j), max(i, j))
+                ch = list(chains.get(key, list(key)))
+                if ch[0] != i:
+                    ch.reverse()
+                pos = 0
+                for u, v in zip(mc[:-1], mc[1:]):
+                    piece = (min(ch[pos], ch[pos + 1]), max(ch[pos], ch[pos + 1]))
+                    if piece in small_edges:
+                        rows.append((min(u, v), max(u, v)))
+                    if pos + 2 < len(ch) and v == int(pm[ch[pos + 1]]):
+                        pos += 1
+        rows = sorted(set(rows))
+        topo = ctx.topology
+        cells = ctx.cells
+        incident: list[list[int]] = []
+        if ctx.dim == 2:
+            ids = topo.facet_ids(np.asarray(rows, dtype=np.int64).reshape(-1, 2))
+            incident = [[int(c) for c in topo.facet_cells[f] if c >= 0] if f >= 0 else []
+                        for f in ids]
+        elif rows:
+            n = ctx.n
+            want = {u * n + v: r for r, (u, v) in enumerate(rows)}
+            keys = np.asarray(sorted(want), dtype=np.int64)
+            incident = [[] for _ in rows]
+            for a in range(4):
+                for b in range(a + 1, 4):
+                    lo = np.minimum(cells[:, a], cells[:, b])
+                    hi = np.maximum(cells[:, a], cells[:, b])
+                    key = lo * n + hi
+                    for c in np.nonzero(np.isin(key, keys))[0]:
+                        incident[want[int(key[c])]].append(int(c))
+        small_facets = sorted(k - self.E for k in small if k >= self.E)
+        if small_facets:
+            ft = ctx.facet_triangles()
+            for f in small_facets:
+                for t in ft[f]["triangles"]:
+                    rows.append(tuple(int(x) for x in topo.facets[t]))
+                    incident.append([int(c) for c in topo.facet_cells[t] if c >= 0])
+        self._pieces = (rows, incident)
+        return self._pieces
+
+    def _centre(self, cell: int) -> tuple[Fraction, ...] | None:
+        c = self._centres.get(cell)
+        if c is None and cell not in self._centres:
+            P = [[int(x) for x in self.ctx.M.ints[v]] for v in self.ctx.cells[cell]]
+            c = (exact.circumcenter2d(*P) if self.ctx.dim == 2 else exact.circumcenter3d(*P))
+            self._centres[cell] = c
+        return c
+
+    def _piece_arrays(self) -> dict[str, Any]:
+        """The protected pieces as arrays for the float filter (cached)."""
+        if "arrays" in self._centres_meta:
+            return self._centres_meta["arrays"]
+        ctx = self.ctx
+        rows, incident = self._protected()
+        n = len(rows)
+        R = np.full((n, 3), -1, dtype=np.int64)
+        for r, row in enumerate(rows):
+            R[r, :len(row)] = row
+        k = np.asarray([len(row) for row in rows], dtype=np.int64)
+        M = ctx.M.ints
+        D2 = Fraction(ctx.D) ** 2
+        # squared length (subsegment) or longest squared edge (triangle), exact then rounded
+        l2 = []
+        for row in rows:
+            P = [[int(x) for x in M[v]] for v in row]
+            l2.append(max(exact.dot(exact.sub(u, w), exact.sub(u, w))
+                          for u, w in combinations(P, 2)))
+        l2f = np.asarray([float(Fraction(x) / D2) for x in l2], dtype=np.float64)
+        inc_r = np.asarray([r for r, cs in enumerate(incident) for _ in cs], dtype=np.int64)
+        inc_c = np.asarray([c for cs in incident for c in cs], dtype=np.int64)
+        out = {"R": R, "k": k, "l2": l2, "l2f": l2f, "inc_r": inc_r, "inc_c": inc_c}
+        self._centres_meta["arrays"] = out
+        return out
+
+    def terminator(self, cell: int) -> dict[str, Any] | None:
+        """Evidence that the cell is excused by the terminator, or None (exact)."""
+        from .delaunay import circumballs
+
+        ctx = self.ctx
+        rows, incident = self._protected()
+        if not rows:
+            return None
+        c = self._centre(cell)
+        if c is None:
+            return None
+        M = ctx.M.ints
+        vs = [[int(x) for x in M[v]] for v in ctx.cells[cell]]
+        s2 = min(exact.dot(exact.sub(a, b), exact.sub(a, b)) for a, b in combinations(vs, 2))
+        # Float filter (proven margin, it only skips pieces; every decision below is exact):
+        # - short: 9 l^2 < 16 s^2 (subsegment) or R < s, which needs (longest edge)^2 < 4 s^2
+        #   (triangle), on the exact squares rounded once, with a relative margin of 2^-30;
+        # - reach: circumballs() bounds the error of every float centre and radius by rerr
+        #   (so the exact centre c is within 2 rerr of the float one); a point of a short
+        #   piece's diametral ball is within 2 R < 2 s of each of its vertices (for a
+        #   subsegment 3 l / 4 < s gives l / 2 < s); the float distances err by a few units
+        #   of 2^-53 of the magnitudes, covered by the 2^-40 slack.
+        A = self._piece_arrays()
+        centre, radius, rerr, _ = circumballs(ctx)
+        F = ctx.floats
+        ck = centre[cell]
+        s2f = float(Fraction(s2) / Fraction(ctx.D) ** 2)
+        s_f = s2f ** 0.5
+        slack = 2.0**-40 * (ctx.maxabs + float(np.abs(ck).max()) + s_f) + 2 * rerr[cell]
+        grow = 1 + 2.0**-30
+        k = A["k"]
+        short = np.where(k == 2, 9 * A["l2f"] < 16 * s2f * grow, A["l2f"] < 4 * s2f * grow)
+        Rv = A["R"]
+        dist = np.linalg.norm(F[np.maximum(Rv, 0)] - ck, axis=2)
+        dist[Rv < 0] = 0.0
+        reach = dist.max(axis=1) <= 2.0 * s_f * grow + slack
+        ic = A["inc_c"]
+        if len(ic):
+            near = np.linalg.norm(centre[ic] - ck, axis=1) <= radius[ic] + rerr[ic] + slack
+            hit = np.zeros(len(rows), dtype=bool)
+            hit[A["inc_r"][near]] = True
+            reach |= hit
+        for r in np.nonzero(short & reach)[0]:
+            row = rows[int(r)]
+            P = [[int(x) for x in M[v]] for v in row]
+            if len(row) == 2:
+                if not 9 * A["l2"][r] < 16 * s2:
+                    continue
+                inside = exact.dot(exact.sub(c, P[0]), exact.sub(c, P[1])) <= 0
+            else:
+                x = exact.triangle_circumcenter3d(*P)
+                if x is None:
+                    continue
+                R2 = exact.dot(exact.sub(P[0], x), exact.sub(P[0], x))
+                if not R2 < s2:
+                    continue
+                inside = exact.dot(exact.sub(c, x), exact.sub(c, x)) <= R2
+            how = "in its diametral ball"
+            if not inside and incident[r]:
+                inside = True
+                for t in incident[r]:
+                    o = self._centre(t)
+                    q = [int(x) for x in M[ctx.cells[t][0]]]
+                    if o is None or not (exact.dot(exact.sub(c, o), exact.sub(c, o))
+                                         < exact.dot(exact.sub(q, o), exact.sub(q, o))):
+                        inside = False
+                        break
+                how = "inside the circumball of every cell around it"
+            if inside:
+                kind = "subsegment" if len(row) == 2 else "facet triangle"
+                return {"terminator": f"the circumcentre reaches the protected {kind} "
+                        f"{list(row)} ({how}), short against the cell's shortest edge",
+                        "piece": list(row)}
+        return None
+
     def justify(self, cell_vertices: list[int],
                 feats: dict[int, frozenset[int]]) -> dict[str, Any] | None:
         """Evidence that the cell meets the small-angle rule, or None."""
@@ -336,6 +509,8 @@ def verify_exemptions(
                                      "no input given to verify a small input angle against"))
                 continue
             ev = feats.justify(vs, members)
+            if ev is None:
+                ev = feats.terminator(k)
             if ev is None:
                 fs = {v: sorted(feats.name(f) for f in members[v]) for v in vs}
                 out.append(Exemption(k, reason, False,

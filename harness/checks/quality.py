@@ -37,6 +37,18 @@ and the reason as witness:
   facet points on their facet): collinearity, coplanarity and region membership are decided
   exactly (:mod:`harness.checks._domain`); angles are compared with theta exactly
   (:mod:`harness.checks._angles`).
+
+  A cell failing that test is still excused by the **terminator** (Shewchuk's rule for small
+  angles, the one the engine's ``queue_rejection`` applies) when inserting its circumcentre c
+  would reach a *protected piece* X that is short against the cell. X is a subsegment (a
+  mesh edge between consecutive mesh vertices of an input edge piece that meets another
+  feature below theta) or, in 3D, a facet triangle (a mesh triangle on a facet that meets
+  another feature below theta). "Reach": c lies in X's closed diametral ball, or strictly
+  inside the circumball of every mesh cell having X as an edge or face (c's Delaunay cavity
+  would then hold every cell around X that the mesh has). "Short", with s the cell's shortest
+  edge: a subsegment of length l with 3 l / 4 < s (a split in its middle half could only
+  leave pieces shorter than s); a facet triangle of circumradius R with R < s. Everything
+  is decided exactly; a float filter with a proven margin only picks the pieces to decide.
 * **precision.** The engine could not represent the cell's refinement point in doubles.
   Verified as: in every coordinate the cell's vertices span at most ``PRECISION_ULPS`` (16) units
   in the last place of the largest coordinate magnitude among them (so the doubles around

@@ -123,6 +123,7 @@ py::dict stats_dict(const Mesh3DStats& t) {
   s["queue_stale"] = t.queue_stale;
   s["unsplittable_segments"] = t.unsplittable_segments;
   s["final_relabels"] = t.final_relabels;
+  s["terminator_rechecks"] = t.terminator_rechecks;
   s["predicate_calls"] = t.predicate_calls;
   s["predicate_exact"] = t.predicate_exact;
   s["seconds_conforming"] = t.seconds_conforming;

@@ -180,6 +180,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   st.queue_stale = es.queue_stale;
   st.unsplittable_segments = eng.edge_meshes().unsplittable_count();
   st.final_relabels = es.final_relabels;
+  st.terminator_rechecks = es.terminator_rechecks;
   st.predicate_calls = predicate_total(false) - calls0;
   st.predicate_exact = predicate_total(true) - exact0;
   st.seconds_conforming = es.seconds_conforming;

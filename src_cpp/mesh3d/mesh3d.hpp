@@ -67,6 +67,7 @@ struct Mesh3DStats {
   int64_t queue_pushes = 0, queue_stale = 0;
   int64_t unsplittable_segments = 0;
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
+  int64_t terminator_rechecks = 0;  // cells left by the terminator rule, examined again at the end
   uint64_t predicate_calls = 0, predicate_exact = 0;
   double seconds_conforming = 0;  // input vertices and the conforming mesh
   double seconds_refining = 0;    // quality and size refinement

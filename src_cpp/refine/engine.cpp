@@ -84,6 +84,16 @@ void Engine::run() {
   if (dim_ == 2 && (opt_.convex_hull || feat_.edges().empty()) && !stopped_) add_hull_segments();
   refining_ = true;
   drain();
+  // The terminator rule (features.hpp) leaves a cell because of the subsegment or facet
+  // triangle its circumcentre encroached when it was tried; later splits may have removed that
+  // piece. The cells it left are tried again on the mesh as it is now, until a round inserts
+  // nothing: every such excuse then holds on the final mesh (the one the harness re-checks).
+  for (int round = 0; round < 64 && !stopped_; ++round) {
+    const int64_t before = steiner_;
+    if (requeue_terminated() == 0) break;
+    drain();
+    if (steiner_ == before) break;
+  }
   if (!stopped_) {
     // Honesty: a run that says complete conforms. Missing pieces would mean a conformity job
     // that could not be done (its point not representable in doubles): say so.
@@ -277,6 +287,40 @@ int Engine::queue_rejection(double shortest) {
       if (queue_hits(one_hit_) > 0) return 1;
     }
   return 0;
+}
+
+// Forget the terminator's verdicts (stuck reason 1) on live cells and queue those cells again.
+// Returns the number queued.
+int64_t Engine::requeue_terminated() {
+  int64_t n = 0;
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    const FaceMesh& fm = *faces_[f];
+    if (!fm.initialized()) continue;
+    const Triangulation2D& T = fm.tri();
+    auto& stuck = face_stuck_[f];
+    const auto& why = face_stuck_reason_[f];
+    for (size_t t = 0; t < stuck.size(); ++t) {
+      const int s = static_cast<int>(t);
+      if (why[t] != 1 || stuck[t] == 0 || !T.is_alive(s) || T.is_ghost(s) || stuck[t] != T.generation(s) + 1) continue;
+      stuck[t] = 0;
+      if (fm.label(s) < 0) continue;
+      push_triangle(static_cast<int>(f), s);
+      ++n;
+    }
+  }
+  if (dim_ == 3 && vol_ && vol_->initialized()) {
+    const Triangulation3D& T = vol_->tri();
+    for (size_t t = 0; t < tet_stuck_.size(); ++t) {
+      const int32_t s = static_cast<int32_t>(t);
+      if (tet_stuck_reason_[t] != 1 || tet_stuck_[t] == 0 || !T.is_finite(s) || tet_stuck_[t] != T.generation(s) + 1) continue;
+      tet_stuck_[t] = 0;
+      if (vol_->label(s) < 0) continue;
+      push_tet(s);
+      ++n;
+    }
+  }
+  st_.terminator_rechecks += n;
+  return n;
 }
 
 void Engine::drain() {

@@ -80,6 +80,7 @@ struct EngineStats {
   int64_t queue_stale = 0, remarks = 0, duplicates = 0;
   int64_t missing_pieces = 0;  // subsegments and facets not in the top mesh at the end
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
+  int64_t terminator_rechecks = 0;  // cells left by the terminator, examined again at the end
   double seconds_conforming = 0, seconds_refining = 0;
 };
 
@@ -126,6 +127,7 @@ class Engine {
 
   // The levels of Definition 4.1.
   void drain();
+  int64_t requeue_terminated();
   void split_job(int sub);
   Attempt rm_tri(const CellJob& job);
   Attempt rm_tet(const CellJob& job);
