@@ -3,8 +3,9 @@ model, or rejected with one specific named error, as ``corpus/MANIFEST.tsv`` say
 
 Each manifest row is (file, dim, options, expected, reason). ``options`` is a comma list of
 reader options (``merge_duplicates``, ``merge_coplanar``), validation options (``volume``,
-``split_nonplanar``, ``multi_region``) and ``slow`` (run only with RUN_SLOW=1: multi-MB files
-and surfaces whose exact validation takes more than a few seconds). ``expected`` is ``valid`` or
+``split_nonplanar``, ``multi_region``), ``slow`` (run only with RUN_SLOW=1: multi-MB files
+and surfaces whose exact validation takes more than a few seconds) and ``heavy`` (validated
+here as any row; only ``harness run`` leaves it out unless --slow, for its meshing time). ``expected`` is ``valid`` or
 ``error:<ExceptionName>``; the raised exception must be exactly that class (a subclass would
 not do: the table pins the specific diagnosis). Rows of ``corpus/MANIFEST.tsv`` name files of
 the repository (``corpus/real``: permissively licensed copies and our own inputs) and must all
@@ -72,7 +73,7 @@ def test_manifest_is_well_formed() -> None:
         assert r["dim"] in ("2", "3") and r["reason"].strip()
         assert r["expected"] == "valid" or r["expected"].startswith("error:"), r
         opts = {o for o in r["options"].split(",") if o}
-        assert opts <= READ_OPTS | CHECK_OPTS | {"slow"}, r
+        assert opts <= READ_OPTS | CHECK_OPTS | {"slow", "heavy"}, r
         key = (r["file"], r["options"])
         assert key not in seen, key
         seen.add(key)

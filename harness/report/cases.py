@@ -211,7 +211,10 @@ def parse_options(text: str, dim: int) -> Bounds:
 # Manifest option words (the io/validation manifests use them instead of switches).
 READ_FLAGS = ("merge_duplicates", "merge_coplanar")  # passed to harness.io.read
 VALIDATE_FLAGS = ("volume", "split_nonplanar", "multi_region")  # passed to harness.validate
-TAG_FLAGS = ("slow",)  # excluded unless asked for
+# Excluded from harness run unless --slow: "slow" (reading or validating takes long, so the
+# test suite skips the row too) and "heavy" (quick to validate, but meshing and checking it
+# with every engine takes minutes: left out of the default run to keep it within 25 minutes).
+TAG_FLAGS = ("slow", "heavy")
 
 
 def _is_flag(tok: str) -> bool:
@@ -235,17 +238,19 @@ def _read_input(path: str, flags: list[str]) -> tuple[PLC | None, str, str]:
         return None, "error", f"{type(exc).__name__}: {exc}"
 
 
-def _validate(plc: PLC, flags: list[str]) -> str:
-    """ "ok", or the named error the exact validator raises on ``plc``, or why it did not run."""
+def _validate(plc: PLC, flags: list[str]) -> tuple[str, PLC]:
+    """ "ok", or the named error the exact validator raises on ``plc``, or why it did not run;
+    and the input the engines mesh: with ``split_nonplanar``, the validator's model (its
+    non-planar facets split into planar triangles, as the row describes), else ``plc``."""
     try:
         from harness.validate import validate
     except ImportError as exc:
-        return f"unavailable: harness.validate ({exc})"
+        return f"unavailable: harness.validate ({exc})", plc
     try:
-        validate(plc, **{f: True for f in flags if f in VALIDATE_FLAGS})
+        rep = validate(plc, **{f: True for f in flags if f in VALIDATE_FLAGS})
     except Exception as exc:  # noqa: BLE001 - the named error is the outcome
-        return f"{type(exc).__name__}: {exc}"
-    return "ok"
+        return f"{type(exc).__name__}: {exc}", plc
+    return "ok", (rep.plc if "split_nonplanar" in flags else plc)
 
 
 def _resolve(base: str, fname: str) -> str:
@@ -293,8 +298,9 @@ def read_manifest(
             dim = 0
         opts = (row.get("options") or "").strip()
         flags = option_flags(opts)
-        if "slow" in flags and not slow:
-            notes.append(f"{fname} [{opts}]: slow (use --slow)")
+        tag = next((t for t in TAG_FLAGS if t in flags), "")
+        if tag and not slow:
+            notes.append(f"{fname} [{opts}]: {tag} (use --slow)")
             continue
         is_switches = any(t and not _is_flag(t) for t in re.split(r"[\s,;]+", opts))
         if dim == 3 and not is_switches and "volume" not in flags:
@@ -330,7 +336,7 @@ def read_manifest(
             tags=flags,
         )
         if plc is not None:
-            case.validation = _validate(plc, flags)
+            case.validation, case.plc = _validate(plc, flags)
         cases.append(case)
     return cases, notes
 
