@@ -1,4 +1,4 @@
-"""Benchmark: incremesh.delaunay2d against Triangle (PyPI `triangle`) in the same run (issue 3).
+"""Benchmark: incremesh.delaunay2d against Triangle (PyPI `triangle`) in the same run.
 
 Owns the 2D Delaunay kernel's performance numbers: uniform random points in the unit square
 (default 10^5 and 10^6), best of --repeat runs, time ratio ours / Triangle, and a check that

@@ -1,6 +1,6 @@
 """Benchmark: incremesh.delaunay3d against CGAL Delaunay_triangulation_3 and TetGen.
 
-Owns the 3D Delaunay benchmark of issue 3. Each (engine, case) runs in its own child process
+Owns the 3D Delaunay benchmark. Each (engine, case) runs in its own child process
 so that its peak memory (``ru_maxrss``) is its own; the parent prints one table from the same
 run with times, ratios to CGAL, tet counts and memory.
 

@@ -1,4 +1,4 @@
-"""Benchmark: incremesh.mesh2d against Triangle (PyPI `triangle`) in the same run (issue 4).
+"""Benchmark: incremesh.mesh2d against Triangle (PyPI `triangle`) in the same run.
 
 Owns the 2D mesher's performance numbers: the unit square at minimum angle 30 degrees with
 maximum areas 1e-4, 1e-5, 1e-6, and Triangle's A.poly at 30 degrees. For each case: CPU time

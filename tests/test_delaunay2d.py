@@ -1,4 +1,4 @@
-"""Tests of the 2D Delaunay kernel (issue 3): incremesh.delaunay2d and triangulate_in_plane.
+"""Tests of the 2D Delaunay kernel: incremesh.delaunay2d and triangulate_in_plane.
 
 Each test names the property it checks. Oracles: scipy.spatial.Delaunay for points in general
 position (identical triangle sets), and exact Fraction arithmetic (harness.checks.exact, with a

@@ -1,4 +1,4 @@
-"""Tests of the 3D Delaunay kernel (issue 3): ``incremesh.delaunay3d`` and its parts.
+"""Tests of the 3D Delaunay kernel: ``incremesh.delaunay3d`` and its parts.
 
 Owns: agreement with scipy (Qhull) and CGAL on random points; exact checks on degenerate
 families (integer grids, cube plus centre, integer points on a sphere, two parallel planes,

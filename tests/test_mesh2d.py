@@ -1,4 +1,4 @@
-"""Tests of the 2D mesher (issue 4): exact checks of conforming Delaunay, conformity, quality.
+"""Tests of the 2D mesher: exact checks of conforming Delaunay, conformity, quality.
 
 The checker here is independent of the library: exact Fraction arithmetic (harness.checks.exact
 when present) on the exact output positions (segment vertices rebuilt from their exact

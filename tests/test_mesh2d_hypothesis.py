@@ -1,4 +1,4 @@
-"""Hypothesis-generated PSLGs for the 2D mesher (issue 4), checked exactly.
+"""Hypothesis-generated PSLGs for the 2D mesher, checked exactly.
 
 A PSLG is a square (side 2**k) with dyadic interior points, and a random subset of the edges
 of their Delaunay triangulation as segments (triangulation edges never cross and never pass

@@ -37,7 +37,7 @@ from harness.compare.ours import Ours3DEngine
 from harness.generators.families3d import annulus_slab, cube_minus_pyramid, unit_cube
 from harness.plc import PLC, Facet, Region
 
-# The output fields issue 10 lists under "Output: Mesh3DResult", plus edge_segment (which input
+# The output fields of Mesh3DResult, plus edge_segment (which input
 # segment each input edge is), in the dataclass's order.
 FIELDS = [
     "vertices",

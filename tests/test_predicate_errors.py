@@ -1,5 +1,5 @@
 """Bad input to incremesh.predicates: each case raises ValueError naming the argument and the
-coordinate (issue 2, "Bad input"), and the process carries on afterwards.
+coordinate (bad input), and the process carries on afterwards.
 
 Covers non-finite coordinates, magnitudes beyond MAX_ABS = 2**100 (and the boundary itself,
 which is accepted), wrong point lengths, mixed dimensions, bad implicit-point fields and a bad

@@ -1,4 +1,4 @@
-"""Property tests of incremesh.predicates against the exact Fraction oracle (issue 2).
+"""Property tests of incremesh.predicates against the exact Fraction oracle.
 
 Each test names one property: agreement with harness.checks.exact on every family of
 harness.generators.predicate_families (random, exactly degenerate dyadic sets, their

@@ -1,6 +1,6 @@
 """Exact rational oracle for every geometric sign the harness decides.
 
-Owns: the independent reference implementation of the predicate layer (issue 2) and the
+Owns: the independent reference implementation of the predicate layer and the
 exact helpers the other checks build on (vectors, determinants, circumcentres, distances).
 
 Every value here is a :class:`fractions.Fraction`; floats and ints are converted exactly

@@ -1,4 +1,4 @@
-"""Degenerate, near-degenerate and implicit-point inputs for the predicate layer (issue 2).
+"""Degenerate, near-degenerate and implicit-point inputs for the predicate layer.
 
 Owns: deterministic families and Hypothesis strategies of point tuples on which the exact
 predicates are certified (``harness selfcert``, ``tests/test_predicates.py``).

@@ -1,4 +1,4 @@
-"""Reading input files into the PLC model and writing meshes and PLCs (issue 5).
+"""Reading input files into the PLC model and writing meshes and PLCs.
 
 ``read(path, **opts)`` returns a :class:`harness.plc.PLC` (2D or 3D, by content) or raises a
 named :class:`harness.errors.InputError` subclass (``ParseError`` for malformed files, with

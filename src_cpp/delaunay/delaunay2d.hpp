@@ -2,8 +2,9 @@
 //
 // Owns: building the Delaunay triangulation of a list of vertex ids of a PointStore, planar
 // (`incremesh.delaunay2d`) or inside one face plane in 3D (`incremesh.triangulate_in_plane`),
-// with the insertion order (BRIO or given), duplicate detection and the degenerate-input
-// errors of issue 3. The statuses are mapped to Python exceptions by the bindings.
+// with the insertion order (BRIO or given), duplicate detection and the named errors for
+// degenerate input (too few points, duplicates, all points collinear, off the face plane).
+// The statuses are mapped to Python exceptions by the bindings.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // delaunay3d.hpp — the standalone Delaunay tetrahedralization of a point array.
 //
-// Owns: the driver behind incremesh.delaunay3d (issue 3): insertion order (BRIO + Hilbert,
+// Owns: the driver behind incremesh.delaunay3d: insertion order (BRIO + Hilbert,
 // or as given), the choice of the first tetrahedron, duplicate handling, and the output in
 // the caller's point indices. The triangulation itself is Triangulation3D.
 //

@@ -1,4 +1,4 @@
-// incremesh: validation of a planar straight-line graph before meshing (issue 4, bad input).
+// incremesh: validation of a planar straight-line graph before meshing (bad input).
 //
 // Owns: the exact checks that a 2D PSLG is one the mesher accepts: finite, in-range
 // coordinates; no duplicate vertices; segments with valid, distinct end points, no duplicate

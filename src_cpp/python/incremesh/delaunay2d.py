@@ -1,6 +1,6 @@
 """2D Delaunay triangulations: planar point sets and exactly coplanar points in 3D.
 
-Owns the Python face of the 2D Delaunay kernel (issue 3): :func:`delaunay2d` for (n, 2)
+Owns the Python face of the 2D Delaunay kernel: :func:`delaunay2d` for (n, 2)
 points and :func:`triangulate_in_plane` for exactly coplanar 3D points given as plain
 coordinates, :class:`incremesh.SegmentPoint` or :class:`incremesh.FacePoint` objects (the
 per-face triangulations of Section 4.2 of Miller-Pav-Walkington 2002). Circumcircles are open;

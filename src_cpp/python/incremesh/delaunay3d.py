@@ -1,4 +1,4 @@
-"""3D Delaunay tetrahedralization of a point set (issue 3).
+"""3D Delaunay tetrahedralization of a point set.
 
 Owns the Python face of the 3D Delaunay kernel: :func:`delaunay3d`. The kernel is
 Bowyer-Watson insertion (Miller-Pav-Walkington 2002, Section 2.2) with open circumballs

@@ -1,6 +1,6 @@
 """The 2D quality mesher: the incremental Ruppert algorithm of Section 3 of Miller-Pav-Walkington.
 
-Owns :func:`mesh2d` and its result :class:`Mesh2DResult` (issue 4). The output is a
+Owns :func:`mesh2d` and its result :class:`Mesh2DResult`. The output is a
 conforming Delaunay triangulation of the domain bounded by the input segments (holes and the
 exterior removed): no vertex strictly inside any triangle's open circumcircle, every input
 segment a union of output edges, every triangle within the quality bound unless it is listed in
