@@ -3,10 +3,11 @@
 Owns the self-certification job (``harness selfcert``). For every predicate of
 ``incremesh.predicates`` it draws a deterministic set of cases from
 :mod:`harness.generators.predicate_families` (random points, exactly degenerate dyadic
-families, their near-degenerate twins, segment and face points), evaluates each case with
-the library and with :mod:`harness.checks.exact` (``fractions.Fraction``, independent code), and prints one row per predicate: cases, how many were exactly degenerate
-(oracle 0), the share of calls the library sent to its exact stage (from ``stats()``), and the
-agreement with the oracle. Any disagreement (or exception) makes the exit code 1.
+families, their near-degenerate twins, segment and face points), evaluates each case with the
+library and with :mod:`harness.checks.exact` (``fractions.Fraction``, independent code), and
+prints one row per predicate: cases, how many were exactly degenerate (oracle 0), the share of
+calls the library sent to its exact stage (from ``stats()``), and the agreement with the
+oracle. Any disagreement (or exception) makes the exit code 1.
 
 This module certifies the library, so it is the one place in the harness besides tests that
 imports :mod:`incremesh`; the oracle it compares with never does.
