@@ -138,7 +138,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
                    const py::object& facet_hole_ptr, const py::object& facet_markers, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_facet_radius_edge,
                    double max_volume, int64_t max_steiner, double time_limit, double small_angle, bool self_check,
-                   int verbose, bool rounded_steiner) {
+                   int verbose) {
   Arr V = float_rows(vertices, 3, "vertices");
   IArr S = IArr::ensure(segments);
   if (!S || S.ndim() != 2 || S.shape(1) != 2) {
@@ -191,7 +191,6 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   opt.small_angle_deg = small_angle;
   opt.self_check = self_check;
   opt.verbose = verbose;
-  opt.rounded_steiner = rounded_steiner;
 
   const PlcResult seeds = check_seeds(in);
   if (seeds.status != PlcStatus::Ok) return plc_dicts::status(seeds);
@@ -252,7 +251,7 @@ void register_mesh3d(py::module_& m) {
         py::arg("facet_markers"), py::arg("holes"), py::arg("regions"), py::arg("max_radius_edge"),
         py::arg("max_facet_radius_edge"), py::arg("max_volume"), py::arg("max_steiner"), py::arg("time_limit"),
         py::arg("small_angle"), py::arg("self_check"), py::arg("verbose"),
-        py::arg("rounded_steiner") = false, "Internal: the 3D mesher; use incremesh.mesh3d.");
+        "Internal: the 3D mesher; use incremesh.mesh3d.");
   m.def("mesh3d_defaults", &py_mesh3d_defaults, "Internal: the C++ defaults of the 3D mesher's options.");
 }
 

@@ -58,7 +58,7 @@ int PointStore::add_segment_point(int a, int b, double t) {
   }
   xyz_.insert(xyz_.end(), x, x + 3);
   kind_.push_back(PointKind::Segment);
-  explicit_.push_back(exact || rounded_ ? 1 : 0);
+  explicit_.push_back(exact ? 1 : 0);
   ref_.push_back(static_cast<int32_t>(segs_.size() - 1));
   return id;
 }
@@ -82,7 +82,7 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
   }
   xyz_.insert(xyz_.end(), x, x + 3);
   kind_.push_back(PointKind::Face);
-  explicit_.push_back(exact || rounded_ ? 1 : 0);
+  explicit_.push_back(exact ? 1 : 0);
   ref_.push_back(static_cast<int32_t>(faces_.size() - 1));
   return id;
 }

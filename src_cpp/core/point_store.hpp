@@ -62,10 +62,6 @@ class PointStore {
   // The stored doubles are the exact position (Input, Volume, or exactly representable).
   bool is_explicit(int i) const { return explicit_[static_cast<size_t>(i)] != 0; }
 
-  // Benchmark only (Mesh3DOptions::rounded_steiner): segment and face points made from now on
-  // are taken as their rounded doubles, as if those were exact.
-  void set_rounded(bool on) { rounded_ = on; }
-
   // Remove the most recently added points down to size n (abandoned Provisional insertions).
   void truncate(int n);
 
@@ -79,7 +75,6 @@ class PointStore {
     double u, v;
   };
   int dim_;
-  bool rounded_ = false;
   std::vector<double> xyz_;  // 3 doubles per point (z = 0 in 2D)
   std::vector<PointKind> kind_;
   std::vector<uint8_t> explicit_;

@@ -232,8 +232,12 @@ int Triangulation2D::locate(int p, int hint) {
   }
   int from = -1;
   // Visibility walk. Each step crosses an edge whose line separates t from p; in a Delaunay
-  // triangulation this terminates. The starting edge rotates to avoid systematic bias.
-  for (;;) {
+  // triangulation this terminates. The starting edge rotates to avoid systematic bias. A walk
+  // longer than the number of slots has met a cycle (a triangulation that is not Delaunay in
+  // the plane of its orientations: it cannot happen with exact points, but points rounded off
+  // their plane can make one): it ends in a scan of every triangle, so no caller hangs here.
+  for (int64_t step = 0;; ++step) {
+    if (step > static_cast<int64_t>(num_slots()) + 16) return locate_by_scan(p);
     const int32_t* v = &tri_v_[3 * t];
     int start = walk_rot_;
     walk_rot_ = walk_rot_ == 2 ? 0 : walk_rot_ + 1;
@@ -255,6 +259,23 @@ int Triangulation2D::locate(int p, int hint) {
     from = t;
     t = next;
   }
+}
+
+int Triangulation2D::locate_by_scan(int p) const {
+  int outside = -1;
+  for (int t = 0; t < num_slots(); ++t) {
+    if (!is_alive(t) || is_ghost(t)) continue;
+    const int32_t* v = &tri_v_[3 * t];
+    bool inside = true;
+    for (int e = 0; e < 3; ++e) {
+      if (geom_.orient(v[nxt(e)], v[prv(e)], p) >= 0) continue;
+      inside = false;
+      const int n = tri_adj_[3 * t + e] / 3;
+      if (outside < 0 && is_ghost(n)) outside = n;  // p beyond this hull edge
+    }
+    if (inside) return t;
+  }
+  return outside >= 0 ? outside : last_;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -153,6 +153,7 @@ class Triangulation2D {
   // Locate: a triangle whose closure contains p (real) or a ghost whose open half-plane or
   // open hull edge contains p.
   int locate(int p, int hint = -1);
+  int locate_by_scan(int p) const;  // every triangle in turn: the walk's fallback
   // All live finite triangles as vertex triples (ccw).
   std::vector<int32_t> finite_simplices() const;
   const PlaneGeometry& geometry() const { return geom_; }

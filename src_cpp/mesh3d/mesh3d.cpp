@@ -160,7 +160,6 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.time_limit = opt.time_limit;
   eo.small_angle_deg = opt.small_angle_deg;
   eo.self_check = opt.self_check;
-  eo.rounded_steiner = opt.rounded_steiner;
   eo.verbose = opt.verbose;
   Engine eng(std::move(ein), eo);
   eng.run();

@@ -47,11 +47,6 @@ struct Mesh3DOptions {
   double small_angle_deg = 60.0;        // input angles below this are protected
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
-  // Benchmark only: segment and facet points are rounded to doubles and then taken as exact,
-  // as a mesher without exact Steiner points would (they lie only approximately on their
-  // features, so none of the promises above holds). bench/bench_exact_steiner.py measures
-  // what the exact points cost against this.
-  bool rounded_steiner = false;
 };
 
 struct Mesh3DInput {

@@ -23,7 +23,6 @@ bool in_range(const double* x, int dim) {
 Engine::Engine(EngineInput in, EngineOptions opt) : dim_(in.dim), opt_(opt), ps_(in.dim) {
   nin_ = static_cast<int>(in.xyz.size() / static_cast<size_t>(dim_));
   ps_.reserve(4 * nin_ + 64);
-  ps_.set_rounded(opt_.rounded_steiner);
   for (int i = 0; i < nin_; ++i) ps_.add_input(&in.xyz[static_cast<size_t>(i) * static_cast<size_t>(dim_)]);
   pending_edges_ = std::move(in.edges);
   pending_facets_ = std::move(in.facets);

@@ -61,7 +61,6 @@ struct EngineOptions {
   bool offcenters = false;   // 2D: Ungor's off-centres instead of circumcentres
   bool self_check = false;
   int verbose = 0;
-  bool rounded_steiner = false;  // benchmark only (mesh3d.hpp)
 };
 
 struct EngineInput {

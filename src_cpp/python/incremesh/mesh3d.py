@@ -321,7 +321,6 @@ def mesh3d(
     small_angle: float = DEFAULTS["small_angle"],
     self_check: bool = False,
     verbose: bool | int = False,
-    _rounded_steiner: bool = False,
 ) -> Mesh3DResult:
     """Quality conforming Delaunay tetrahedralization of a 3D piecewise linear complex.
 
@@ -364,10 +363,6 @@ def mesh3d(
     - ``self_check`` [``-C``]: run the engine's exact self-checks at the end (validity,
       conformity, local Delaunay, each facet mesh = the 3D mesh on it): ``stats["self_check"]``.
     - ``verbose`` [``-V``]: a progress line on stderr every few seconds.
-    - ``_rounded_steiner``: benchmark only. Segment and facet points are rounded to doubles and
-      then taken as exact, as a mesher without exact Steiner points would; they lie only
-      approximately on their features and no promise of the result holds
-      (``bench/bench_exact_steiner.py`` measures what exactness costs against it).
 
     Bad input raises a named :class:`incremesh.plc.PLCError` subclass (``ValueError``) whose
     message names the offending vertex, segment, facet or seed; a bad option raises
@@ -422,7 +417,6 @@ def mesh3d(
         small_angle=angle,
         self_check=bool(self_check),
         verbose=int(verbose),
-        rounded_steiner=bool(_rounded_steiner),
         **arrays,
     )
     status = d.pop("status")
