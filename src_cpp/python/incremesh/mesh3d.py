@@ -126,7 +126,7 @@ def _index_array(x: Any, what: str) -> npt.NDArray[np.int64]:
     a = np.asarray(x)
     if a.size == 0:
         return np.zeros(0, dtype=np.int64)
-    if not (np.issubdtype(a.dtype, np.integer) and a.ndim == 1):
+    if not (a.dtype.kind in "iu" and a.ndim == 1):
         raise ValueError(
             f"mesh3d: {what} must list integer vertex indices, got {a.dtype} {a.shape}"
         )
@@ -152,7 +152,8 @@ def _float_rows(x: Any, cols: int, what: str) -> npt.NDArray[np.float64]:
 def _facet_parts(f: Any, i: int) -> tuple[list[npt.NDArray[np.int64]], Any, int | None]:
     """(polygons, hole points or None, marker or None) of one facet given in any accepted form."""
     if hasattr(f, "polygons"):
-        polys = [_index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f.polygons)]
+        polys = [p if isinstance(p, np.ndarray) and p.dtype == np.int64 and p.ndim == 1
+                 else _index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f.polygons)]
         return polys, getattr(f, "holes", None), getattr(f, "marker", None)
     if (
         isinstance(f, np.ndarray)
@@ -240,9 +241,12 @@ def _flatten(
         facet_ptr.append(len(polys))
         if facet_holes is not None:
             fh = facet_holes[i]
-        h = _float_rows(fh, 3, f"facet {i} holes")
-        holes.append(h)
-        hole_ptr.append(hole_ptr[-1] + len(h))
+        if fh is None or (isinstance(fh, np.ndarray) and fh.size == 0):
+            hole_ptr.append(hole_ptr[-1])
+        else:
+            h = _float_rows(fh, 3, f"facet {i} holes")
+            holes.append(h)
+            hole_ptr.append(hole_ptr[-1] + len(h))
         m = facet_markers[i] if facet_markers is not None else fm
         if m is not None:
             if not isinstance(m, numbers.Integral) or isinstance(m, bool):
