@@ -167,6 +167,7 @@ def run_child(task: dict[str, Any], budget: float) -> tuple[str, Any, str, float
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             env=_child_env(),
+            cwd=tmp,  # files an engine leaves behind (TetGen's tetgen-tmpfile_*) go with it
             start_new_session=True,  # so a timeout kills the child's own children too
         )
         try:
