@@ -111,5 +111,47 @@ constexpr auto triangle_ball_expr(const T* a, const T* b, const T* c, const T* p
   return p2 * n2 - (px * wx + py * wy + pz * wz);
 }
 
+// Bounds on a tetrahedron's shape and size (the mesher's quality bounds, decided exactly).
+// With u, v, w = b - a, c - a, d - a, det = u . (v x w) and N = |u|^2 (v x w) + |v|^2 (w x u)
+// + |w|^2 (u x v), the circumcentre is a + N / (2 det), so R^2 = |N|^2 / (4 det^2), and for an
+// edge of squared length l^2:  R^2 > B^2 l^2  <=>  |N|^2 - 4 B^2 l^2 det^2 > 0. Writes the six
+// edges' terms (edges ab, ac, ad, bc, bd, cd) into S and returns det^2.
+template <class T>
+constexpr T radius_edge_terms(const T* a, const T* b, const T* c, const T* d, const T& bound, T* S) {
+  const T u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const T v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const T w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+  const T vw[3] = {v[1] * w[2] - v[2] * w[1], v[2] * w[0] - v[0] * w[2], v[0] * w[1] - v[1] * w[0]};
+  const T wu[3] = {w[1] * u[2] - w[2] * u[1], w[2] * u[0] - w[0] * u[2], w[0] * u[1] - w[1] * u[0]};
+  const T uv[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const T u2 = u[0] * u[0] + (u[1] * u[1] + u[2] * u[2]);
+  const T v2 = v[0] * v[0] + (v[1] * v[1] + v[2] * v[2]);
+  const T w2 = w[0] * w[0] + (w[1] * w[1] + w[2] * w[2]);
+  const T det = u[0] * vw[0] + (u[1] * vw[1] + u[2] * vw[2]);
+  T N[3];
+  for (int k = 0; k < 3; ++k) N[k] = u2 * vw[k] + (v2 * wu[k] + w2 * uv[k]);
+  const T NN = N[0] * N[0] + (N[1] * N[1] + N[2] * N[2]);
+  const T D2 = det * det;
+  const T four = bound + bound + bound + bound;  // 4 B, exact in every number type
+  const T k4 = four * bound * D2;                // 4 B^2 det^2
+  const T l2[6] = {u2, v2, w2,
+                   (w[0] - v[0]) * (w[0] - v[0]) + ((w[1] - v[1]) * (w[1] - v[1]) + (w[2] - v[2]) * (w[2] - v[2])),
+                   (w[0] - u[0]) * (w[0] - u[0]) + ((w[1] - u[1]) * (w[1] - u[1]) + (w[2] - u[2]) * (w[2] - u[2])),
+                   (v[0] - u[0]) * (v[0] - u[0]) + ((v[1] - u[1]) * (v[1] - u[1]) + (v[2] - u[2]) * (v[2] - u[2]))};
+  for (int e = 0; e < 6; ++e) S[e] = NN - k4 * l2[e];
+  return D2;
+}
+
+// Volume against a bound V: 36 V^2 - det^2 (< 0: the tetrahedron's volume |det| / 6 is over V).
+template <class T>
+constexpr T volume_bound_expr(const T* a, const T* b, const T* c, const T* d, const T& bound) {
+  const T u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const T v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const T w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+  const T det = u[0] * (v[1] * w[2] - v[2] * w[1]) + (u[1] * (v[2] * w[0] - v[0] * w[2]) + u[2] * (v[0] * w[1] - v[1] * w[0]));
+  const T six = bound + bound + bound + bound + bound + bound;  // 6 V
+  return six * six - det * det;
+}
+
 }  // namespace formulas
 }  // namespace incremesh

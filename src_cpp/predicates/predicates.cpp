@@ -416,6 +416,54 @@ int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const 
   return -r.sign;
 }
 
+namespace {
+int big_radius_edge_sign(const BigFloat (&P)[4][3], const BigFloat& bound) {
+  BigFloat S[6];
+  const BigFloat D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], bound, S);
+  if (D2.sign() == 0) return 1;  // flat: the circumradius is infinite
+  int worst = -1;
+  for (const BigFloat& s : S) worst = std::max(worst, s.sign());
+  return worst;
+}
+}  // namespace
+
+int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
+  const PointDef* pts[4] = {&a, &b, &c, &d};
+  {
+    // The filter: with det^2 certified nonzero, one certified positive term decides +1, and
+    // all six certified negative decide -1 (certified_sign of ErrF is 0 when undecided).
+    ErrF P[4][3];
+    for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+    ErrF S[6];
+    const ErrF D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], ef_input(bound), S);
+    if (certified_sign(D2) > 0) {
+      int negative = 0;
+      for (const ErrF& t : S) {
+        const int k = certified_sign(t);
+        if (k > 0) return 1;
+        negative += k < 0;
+      }
+      if (negative == 6) return -1;
+    }
+  }
+  BigFloat P[4][3];
+  for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+  return big_radius_edge_sign(P, BigFloat(bound));
+}
+
+int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
+  const PointDef* pts[4] = {&a, &b, &c, &d};
+  {
+    ErrF P[4][3];
+    for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+    const int s = certified_sign(formulas::volume_bound_expr(P[0], P[1], P[2], P[3], ef_input(bound)));
+    if (s != 0) return -s;  // 0: undecided by the filter
+  }
+  BigFloat P[4][3];
+  for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+  return -formulas::volume_bound_expr(P[0], P[1], P[2], P[3], BigFloat(bound)).sign();
+}
+
 int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {
   const Staged r = dim == 2 ? staged_def<3, kSB2>({&a, &b, &p}, 2, kSegmentBall2)
                             : staged_def<3, kSB3>({&a, &b, &p}, 3, kSegmentBall3);

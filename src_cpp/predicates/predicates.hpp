@@ -278,5 +278,11 @@ int orient2d_projected(const PointDef& a, const PointDef& b, const PointDef& c, 
 int incircle_projected(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, int axis);
 int incircle_ccw(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d);
 int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e);
+// The mesher's bounds on a tetrahedron, decided exactly on the points' exact positions (3D):
+// radius_edge_over: +1 when circumradius R > bound * (shortest edge), 0 when equal, -1 when
+// below; a flat tetrahedron (R infinite) is +1. volume_over: +1 when |volume| > bound, 0 when
+// equal, -1 when below. Bounds are finite doubles > 0.
+int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound);
+int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound);
 
 }  // namespace incremesh

@@ -654,42 +654,55 @@ int Engine::bad_triangle(const FaceMesh& fm, int t, double* key) const {
   return bad;
 }
 
-// The bounds are promised on the exact positions; the engine measures on rounded ones (facet
-// and segment points are rounded, and the measures themselves round). A tetrahedron within a
-// relative 2^-20 of a bound (in the squared measure) is refined as if it were over it, so that
-// the rounding cannot hide a violation: the positions' relative error (2^-53 of a coordinate)
-// stays far below that unless an edge is shorter than 2^-30 of the coordinates' magnitude.
-// Refining a cell that meets its bound never breaks a promise; the paper's termination
-// argument holds for any bound above 2 sqrt(2), so also for the slightly smaller one.
-constexpr double SURE_WITHIN = 1.0 - 1.0 / (1 << 20);
-
+// The bounds are promised on the exact positions: radius_edge_over and volume_over decide them
+// there (a certified filter, then the exact stage). The measures in doubles only order the queue.
 int Engine::bad_tet(int32_t t, double* key) const {
   const Triangulation3D& T = vol_->tri();
-  const double* A = ps_.coords(T.vertex(t, 0));
-  const double* B = ps_.coords(T.vertex(t, 1));
-  const double* C = ps_.coords(T.vertex(t, 2));
-  const double* D = ps_.coords(T.vertex(t, 3));
+  const int32_t v[4] = {T.vertex(t, 0), T.vertex(t, 1), T.vertex(t, 2), T.vertex(t, 3)};
+  const double* A = ps_.coords(v[0]);
+  const double* B = ps_.coords(v[1]);
+  const double* C = ps_.coords(v[2]);
+  const double* D = ps_.coords(v[3]);
   const double maxv = region_max_size(vol_->label(t));
+  // The doubles only order the queue and pick the cells that are clearly over a bound (by a
+  // relative 2^-20: refining a cell that meets its bound breaks no promise). Every cell the
+  // doubles would leave is decided exactly (radius_edge_over, volume_over): a bound is never
+  // missed because of a rounding.
+  PointDef P[4];
+  bool loaded = false;
+  auto load = [&]() {
+    if (!loaded)
+      for (int i = 0; i < 4; ++i) P[i] = ps_.def(v[i]);
+    loaded = true;
+  };
   if (maxv > 0) {
-    // Too large: the larger first. The key grows with the square of the volume ratio, so the
-    // queue's power-of-two buckets are factors of sqrt(2) in volume. Refining the largest
-    // tetrahedra first fills the interior before the boundary: fewer circumcentres land near
-    // the facets, and fewer facets are split for them (measured on the cube: 13% fewer
-    // vertices at max volume 1e-5 than in creation order).
     const double b[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
     const double c[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
     const double d[3] = {D[0] - A[0], D[1] - A[1], D[2] - A[2]};
     const double det = b[0] * (c[1] * d[2] - c[2] * d[1]) - b[1] * (c[0] * d[2] - c[2] * d[0]) +
                        b[2] * (c[0] * d[1] - c[1] * d[0]);
     const double ratio2 = det * det / (36.0 * maxv * maxv);
-    if (ratio2 > SURE_WITHIN) {  // (whether it is also skinny does not matter: it is refined anyway)
-      *key = B2_top_ * ratio2;
-      return 2;
+    bool over = ratio2 > 1.0 + 1.0 / (1 << 20);
+    if (!over) {
+      load();
+      over = volume_over(P[0], P[1], P[2], P[3], maxv) > 0;
+    }
+    if (over) {
+      // Too large: the larger first. The key grows with the square of the volume ratio, so
+      // the queue's power-of-two buckets are factors of sqrt(2) in volume. Refining the
+      // largest tetrahedra first fills the interior before the boundary: fewer circumcentres
+      // land near the facets, and fewer facets are split for them (measured on the cube: 13%
+      // fewer vertices at max volume 1e-5 than in creation order).
+      *key = B2_top_ * std::max(1.0, ratio2);
+      return 2;  // (whether it is also skinny does not matter: it is refined anyway)
     }
   }
   const CellMeasure m = tet_measure(A, B, C, D);
   *key = m.r2;
-  return quality_top_ && m.r2 > B2_top_ * SURE_WITHIN ? 1 : 0;
+  if (!quality_top_) return 0;
+  if (m.r2 > B2_top_ * (1.0 + 1.0 / (1 << 20))) return 1;
+  load();
+  return radius_edge_over(P[0], P[1], P[2], P[3], opt_.top_radius_edge) > 0 ? 1 : 0;
 }
 
 double Engine::shortest_edge_tri(const FaceMesh& fm, int t) const {
