@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <utility>
 
 #include "core/point_store.hpp"
 #include "predicates/bigfloat.hpp"
@@ -179,6 +180,39 @@ static void test_lattice_rule(std::mt19937_64& g) {
   }
 }
 
+// The mesher's exact bounds on a tetrahedron (radius_edge_over, volume_over), at, above and
+// below ties: the tetrahedron below lies on the sphere of radius^2 2 about the origin and its
+// shortest edges have squared length 2 (radius-edge exactly 1); the second has volume exactly 1.
+static void test_bounds() {
+  const double t1[4][3] = {{-1, -1, 0}, {-1, 0, -1}, {-1, 0, 1}, {0, -1, -1}};
+  PointDef P[4];
+  for (int i = 0; i < 4; ++i) P[i] = PointDef::input(t1[i], 3);
+  for (int swap = 0; swap < 2; ++swap) {  // either orientation
+    CHECK(radius_edge_over(P[0], P[1], P[2], P[3], 1.0) == 0);
+    CHECK(radius_edge_over(P[0], P[1], P[2], P[3], 1.0 - 0x1p-52) == 1);
+    CHECK(radius_edge_over(P[0], P[1], P[2], P[3], 1.0 + 0x1p-52) == -1);
+    std::swap(P[0], P[1]);
+  }
+  // (-1, -1, 0) as a segment point: the midpoint of (-2, -2, 0) and (0, 0, 0)
+  const double a[3] = {-2, -2, 0}, b[3] = {0, 0, 0};
+  const PointDef S = PointDef::segment(a, b, 0.5, 3);
+  CHECK(radius_edge_over(S, P[1], P[2], P[3], 1.0) == 0);
+  CHECK(radius_edge_over(S, P[1], P[2], P[3], 0.5) == 1);
+  // a flat tetrahedron: infinite circumradius
+  const double f[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  PointDef F[4];
+  for (int i = 0; i < 4; ++i) F[i] = PointDef::input(f[i], 3);
+  CHECK(radius_edge_over(F[0], F[1], F[2], F[3], 1e300) == 1);
+  const double t2[4][3] = {{0, 0, 0}, {3, 0, 0}, {0, 2, 0}, {0, 0, 1}};
+  PointDef Q[4];
+  for (int i = 0; i < 4; ++i) Q[i] = PointDef::input(t2[i], 3);
+  CHECK(volume_over(Q[0], Q[1], Q[2], Q[3], 1.0) == 0);
+  CHECK(volume_over(Q[0], Q[1], Q[2], Q[3], 1.0 - 0x1p-53) == 1);
+  CHECK(volume_over(Q[0], Q[1], Q[2], Q[3], 1.0 + 0x1p-52) == -1);
+  CHECK(volume_over(Q[1], Q[0], Q[2], Q[3], 1.0 - 0x1p-53) == 1);
+  CHECK(volume_over(F[0], F[1], F[2], F[3], 0x1p-1000) == -1);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -187,6 +221,7 @@ int main() {
   test_implicit_points(g);
   test_static_filters(g);
   test_lattice_rule(g);
+  test_bounds();
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
