@@ -88,9 +88,20 @@ void Engine::run() {
   // triangle its circumcentre encroached when it was tried; later splits may have removed that
   // piece. The cells it left are tried again on the mesh as it is now, until a round inserts
   // nothing: every such excuse then holds on the final mesh (the one the harness re-checks).
+  // The same rounds certify the bounds: from here on every tetrahedron is decided exactly
+  // (certify_), and every one of the domain over a bound is queued again.
+  certify_ = true;
   for (int round = 0; round < 64 && !stopped_; ++round) {
     const int64_t before = steiner_;
-    if (requeue_terminated() == 0) break;
+    int64_t queued = requeue_terminated();
+    if (dim_ == 3 && vol_ && vol_->initialized()) {
+      const Triangulation3D& T = vol_->tri();
+      const int64_t pushes = queue_.pushes();
+      for (int32_t t = 0; t < T.num_slots(); ++t)
+        if (T.is_finite(t) && vol_->label(t) >= 0) push_tet(t);
+      queued += queue_.pushes() - pushes;
+    }
+    if (queued == 0) break;
     drain();
     if (steiner_ == before) break;
   }
@@ -665,9 +676,11 @@ int Engine::bad_tet(int32_t t, double* key) const {
   const double* D = ps_.coords(v[3]);
   const double maxv = region_max_size(vol_->label(t));
   // The doubles only order the queue and pick the cells that are clearly over a bound (by a
-  // relative 2^-20: refining a cell that meets its bound breaks no promise). Every cell the
-  // doubles would leave is decided exactly (radius_edge_over, volume_over): a bound is never
-  // missed because of a rounding.
+  // relative 2^-20: refining a cell that meets its bound breaks no promise). A cell the
+  // doubles put near a bound is decided exactly (radius_edge_over, volume_over) at once; the
+  // others the doubles leave are decided exactly in the final certification pass (run():
+  // certify_), so that a bound is never missed because of a rounding, while the many cells
+  // that refinement creates and destroys again are not all decided exactly.
   PointDef P[4];
   bool loaded = false;
   auto load = [&]() {
@@ -683,7 +696,7 @@ int Engine::bad_tet(int32_t t, double* key) const {
                        b[2] * (c[0] * d[1] - c[1] * d[0]);
     const double ratio2 = det * det / (36.0 * maxv * maxv);
     bool over = ratio2 > 1.0 + 1.0 / (1 << 20);
-    if (!over) {
+    if (!over && (certify_ || ratio2 > 1.0 - 1.0 / (1 << 20))) {
       load();
       over = volume_over(P[0], P[1], P[2], P[3], maxv) > 0;
     }
@@ -701,6 +714,7 @@ int Engine::bad_tet(int32_t t, double* key) const {
   *key = m.r2;
   if (!quality_top_) return 0;
   if (m.r2 > B2_top_ * (1.0 + 1.0 / (1 << 20))) return 1;
+  if (!certify_ && m.r2 < B2_top_ * (1.0 - 1.0 / (1 << 20))) return 0;
   load();
   return radius_edge_over(P[0], P[1], P[2], P[3], opt_.top_radius_edge) > 0 ? 1 : 0;
 }

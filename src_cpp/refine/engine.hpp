@@ -136,6 +136,9 @@ class Engine {
   // Quality (quality.hpp measures) and the queue.
   int bad_triangle(const FaceMesh& fm, int t, double* key) const;  // 0 good, 1 skinny, 2 large, 3 both
   int bad_tet(int32_t t, double* key) const;
+  // Once set, bad_tet decides every tetrahedron exactly (the final certification pass);
+  // before, only those the doubles put within a relative 2^-20 of a bound.
+  bool certify_ = false;
   void push_triangle(int face, int t);
   void push_tet(int32_t t);
   double region_max_size(int label) const;
