@@ -148,6 +148,7 @@ void Engine::run() {
   st_.seconds_refining = total - st_.seconds_conforming;
   for (const auto& fm : faces_) st_.remarks += fm->remarks();
   if (vol_) st_.remarks += vol_->remarks();
+  certify_ = true;  // a run stopped before the certification pass reports its cells exactly too
   if (opt_.self_check) run_self_check();
 }
 
