@@ -165,14 +165,14 @@ def test_ours_terminator_excuses_verified_on_the_mesh3d_regression() -> None:
     # The fuzz finding that left 101 unjustified small-angle cells: every excuse now holds
     # on the final mesh (the engine re-tries the terminator's cells at the end), some of them
     # through the terminator rule.
-    incremesh = pytest.importorskip("incremesh")
+    pytest.importorskip("incremesh")
     from harness.compare.base import Bounds
     from harness.compare.ours import Ours3DEngine
 
     path = FAMILIES.parent / "regressions" / "fuzz_mesh3d_wrong_fbdb8a6e5e.poly"
     plc = hio.read(path)
     m = Ours3DEngine().mesh(plc, Bounds(radius_edge=2.0), 120)
-    assert m.info["complete"] and incremesh
+    assert m.info["complete"]
     r = check_quality(m, plc, bounds={"max_radius_edge": 2.0}, max_witnesses=10**6)
     assert r.passed, r.message
     ctx = CheckContext(m, plc)

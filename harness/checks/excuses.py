@@ -133,7 +133,7 @@ class InputFeatures:
         self.small: dict[frozenset[int], dict[str, Any]] = {}
         self._pieces: tuple[list[tuple[int, ...]], list[list[int]]] | None = None
         self._centres: dict[int, tuple[Fraction, ...] | None] = {}
-        self._centres_meta: dict[str, Any] = {}
+        self._arrays: dict[str, Any] | None = None
         self._find_small_pairs()
 
     def name(self, fid: int) -> str:
@@ -338,8 +338,8 @@ class InputFeatures:
 
     def _piece_arrays(self) -> dict[str, Any]:
         """The protected pieces as arrays for the float filter (cached)."""
-        if "arrays" in self._centres_meta:
-            return self._centres_meta["arrays"]
+        if self._arrays is not None:
+            return self._arrays
         ctx = self.ctx
         rows, incident = self._protected()
         n = len(rows)
@@ -359,7 +359,7 @@ class InputFeatures:
         inc_r = np.asarray([r for r, cs in enumerate(incident) for _ in cs], dtype=np.int64)
         inc_c = np.asarray([c for cs in incident for c in cs], dtype=np.int64)
         out = {"R": R, "k": k, "l2": l2, "l2f": l2f, "inc_r": inc_r, "inc_c": inc_c}
-        self._centres_meta["arrays"] = out
+        self._arrays = out
         return out
 
     def terminator(self, cell: int) -> dict[str, Any] | None:
