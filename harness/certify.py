@@ -760,16 +760,23 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(func=run)
 
 
+def _read_snapshot(path: str, who: str) -> dict | None:
+    """The snapshot at ``path``, or None after one line on stderr saying why it is unreadable."""
+    try:
+        with open(path) as fh:
+            return json.load(fh)
+    except (OSError, json.JSONDecodeError) as exc:
+        print(f"harness certify: {who}cannot read {path}: {exc}", file=sys.stderr)
+        return None
+
+
 def run(ns: argparse.Namespace) -> int:
     from harness.certify_report import render
 
     path = os.path.join(ns.out, "certification.json")
     if ns.rerender:
-        try:
-            with open(path) as fh:
-                doc = json.load(fh)
-        except (OSError, json.JSONDecodeError) as exc:
-            print(f"harness certify: cannot read {path}: {exc}", file=sys.stderr)
+        doc = _read_snapshot(path, "")
+        if doc is None:
             return 2
         render(doc, ns.out)
         print(f"harness certify: re-rendered {ns.out}")
@@ -791,11 +798,8 @@ def run(ns: argparse.Namespace) -> int:
         return 2
     previous = None
     if ns.merge:
-        try:
-            with open(path) as fh:
-                previous = json.load(fh)
-        except (OSError, json.JSONDecodeError) as exc:
-            print(f"harness certify: --merge cannot read {path}: {exc}", file=sys.stderr)
+        previous = _read_snapshot(path, "--merge ")
+        if previous is None:
             return 2
         bad = validate_certification(previous)
         if bad:
