@@ -382,7 +382,8 @@ def run(ns: argparse.Namespace) -> int:
     os.makedirs(out, exist_ok=True)
     cases, manifests, notes = collect_cases(ns)
     if notes:
-        print(f"{len(notes)} manifest rows left out (slow, or surfaces rather than domains)")
+        print(f"{len(notes)} manifest rows left out (tagged slow or heavy: run them with "
+              f"--slow; or surfaces rather than domains)")
     extras = getattr(ns, "extras_status", None)
     if extras is not None and extras.line():
         print(extras.line())
