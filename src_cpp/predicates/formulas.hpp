@@ -153,5 +153,44 @@ constexpr T volume_bound_expr(const T* a, const T* b, const T* c, const T* d, co
   return six * six - det * det;
 }
 
+// Radius-edge ratio of a triangle against a bound B (2D, dim = 2: the first two coordinates;
+// or a triangle in 3D, dim = 3). With l_e the squared length of the edge opposite vertex e and
+// n2 = (2 area)^2, the circumradius is R^2 = l_0 l_1 l_2 / (4 n2), so R > B sqrt(l_e) exactly
+// when S[e] = l_(e+1) l_(e+2) - 4 B^2 n2 > 0 (dividing by l_e > 0); R exceeds B times the
+// shortest edge exactly when some S[e] > 0, and equals it when the largest is 0. Returns n2.
+template <class T>
+inline T triangle_radius_edge_terms(int dim, const T* a, const T* b, const T* c, const T& bound, T* S) {
+  T u[3], v[3], w[3];
+  for (int k = 0; k < dim; ++k) {
+    u[k] = b[k] - a[k];
+    v[k] = c[k] - a[k];
+    w[k] = c[k] - b[k];
+  }
+  const T nz = u[0] * v[1] - u[1] * v[0];
+  T n2 = nz * nz;
+  T l[3] = {w[0] * w[0] + w[1] * w[1], v[0] * v[0] + v[1] * v[1], u[0] * u[0] + u[1] * u[1]};
+  if (dim == 3) {
+    const T nx = u[1] * v[2] - u[2] * v[1];
+    const T ny = u[2] * v[0] - u[0] * v[2];
+    n2 = nx * nx + (ny * ny + n2);
+    l[0] = l[0] + w[2] * w[2];
+    l[1] = l[1] + v[2] * v[2];
+    l[2] = l[2] + u[2] * u[2];
+  }
+  const T four = bound + bound + bound + bound;  // 4 B, exact in every number type
+  const T k = four * bound * n2;                 // 4 B^2 n2
+  for (int e = 0; e < 3; ++e) S[e] = l[(e + 1) % 3] * l[(e + 2) % 3] - k;
+  return n2;
+}
+
+// Area of a planar triangle (first two coordinates) against a bound A: 4 A^2 - det^2 (< 0: the
+// area |det| / 2 is over A).
+template <class T>
+constexpr T area_bound_expr(const T* a, const T* b, const T* c, const T& bound) {
+  const T det = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  const T two = bound + bound;  // 2 A
+  return two * two - det * det;
+}
+
 }  // namespace formulas
 }  // namespace incremesh

@@ -340,6 +340,46 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   return -r.sign * o.sign;
 }
 
+int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
+  const PointDef* pts[3] = {&a, &b, &c};
+  {
+    ErrF P[3][3];
+    for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
+    ErrF S[3];
+    const ErrF N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], ef_input(bound), S);
+    if (certified_sign(N2) > 0) {
+      int negative = 0;
+      for (const ErrF& t : S) {
+        const int k = certified_sign(t);
+        if (k > 0) return 1;
+        negative += k < 0;
+      }
+      if (negative == 3) return -1;
+    }
+  }
+  BigFloat P[3][3];
+  for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
+  BigFloat S[3];
+  const BigFloat N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], BigFloat(bound), S);
+  if (N2.sign() == 0) return 1;  // degenerate: the circumradius is infinite
+  int worst = -1;
+  for (const BigFloat& t : S) worst = std::max(worst, t.sign());
+  return worst;
+}
+
+int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
+  const PointDef* pts[3] = {&a, &b, &c};
+  {
+    ErrF P[3][2];
+    for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
+    const int s = certified_sign(formulas::area_bound_expr(P[0], P[1], P[2], ef_input(bound)));
+    if (s != 0) return -s;
+  }
+  BigFloat P[3][2];
+  for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
+  return -formulas::area_bound_expr(P[0], P[1], P[2], BigFloat(bound)).sign();
+}
+
 int encroaches_segment(int dim, const double* a, const double* b, const double* p) {
   const Staged r = dim == 2 ? staged_raw<3, kSB2>({a, b, p}, 2, kSegmentBall2)
                             : staged_raw<3, kSB3>({a, b, p}, 3, kSegmentBall3);

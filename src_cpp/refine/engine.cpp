@@ -88,12 +88,22 @@ void Engine::run() {
   // triangle its circumcentre encroached when it was tried; later splits may have removed that
   // piece. The cells it left are tried again on the mesh as it is now, until a round inserts
   // nothing: every such excuse then holds on the final mesh (the one the harness re-checks).
-  // The same rounds certify the bounds: from here on every tetrahedron is decided exactly
-  // (certify_), and every one of the domain over a bound is queued again.
+  // The same rounds certify the bounds: from here on every cell is decided exactly (certify_),
+  // and every triangle and tetrahedron of the domain over a bound is queued again.
   certify_ = true;
   for (int round = 0; round < 64 && !stopped_; ++round) {
     const int64_t before = steiner_;
     int64_t queued = requeue_terminated();
+    if (dim_ == 2 || quality_face_) {
+      const int64_t pushes = queue_.pushes();
+      for (size_t f = 0; f < faces_.size(); ++f) {
+        const FaceMesh& fm = *faces_[f];
+        if (!fm.initialized()) continue;
+        for (int t = 0; t < fm.tri().num_slots(); ++t)
+          if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0) push_triangle(static_cast<int>(f), t);
+      }
+      queued += queue_.pushes() - pushes;
+    }
     if (dim_ == 3 && vol_ && vol_->initialized()) {
       const Triangulation3D& T = vol_->tri();
       const int64_t pushes = queue_.pushes();
@@ -450,7 +460,7 @@ Attempt Engine::rm_tri(const CellJob& job) {
   int bad = 0;
   if (!conformity) {
     double key;
-    bad = bad_triangle(fm, t, &key);
+    bad = bad_triangle(fm, t, &key, true);
     if (bad == 0) {
       ++st_.queue_stale;
       return Attempt::Stale;
@@ -587,7 +597,7 @@ Attempt Engine::rm_tet(const CellJob& job) {
     tet_stuck_reason_[static_cast<size_t>(t)] = why;
   };
   double key;
-  const int bad = bad_tet(t, &key);
+  const int bad = bad_tet(t, &key, true);
   if (bad == 0) {
     ++st_.queue_stale;
     return Attempt::Stale;
@@ -646,29 +656,64 @@ double Engine::region_max_size(int label) const {
   return a;
 }
 
-int Engine::bad_triangle(const FaceMesh& fm, int t, double* key) const {
+// The bounds are promised on the exact positions. A decision (exact: when a cell is taken off
+// the queue to be refined, when the run lists its cells over a bound, and for every cell in the
+// final certification rounds, certify_) goes through the predicates: radius_edge_over,
+// volume_over, triangle_radius_edge_over, area_over (a certified filter, then the exact stage).
+// Without exact, the doubles only screen which cells are queued and in what order: a cell they
+// put over a bound or within a relative 2^-20 of one is queued (and decided exactly when it
+// comes off the queue); a cell they put clearly within is not, and the certification rounds
+// decide it exactly at the end. So no bound is missed, and no cell is refined, because of a
+// rounding, while the many cells that refinement creates and destroys again are not each
+// decided exactly. Returns 0 within the bounds, 1 over the radius-edge bound, 2 over the size
+// bound (3: both; for tetrahedra a cell over its size bound returns 2).
+namespace {
+constexpr double kScreenLow = 1.0 - 1.0 / (1 << 20);  // the doubles' screen: below this, within
+}  // namespace
+
+int Engine::bad_triangle(const FaceMesh& fm, int t, double* key, bool exact) const {
   const Triangulation2D& T = fm.tri();
-  const double* A = ps_.coords(fm.store_of(T.vertex(t, 0)));
-  const double* B = ps_.coords(fm.store_of(T.vertex(t, 1)));
-  const double* C = ps_.coords(fm.store_of(T.vertex(t, 2)));
+  const int v[3] = {fm.store_of(T.vertex(t, 0)), fm.store_of(T.vertex(t, 1)), fm.store_of(T.vertex(t, 2))};
+  const double* A = ps_.coords(v[0]);
+  const double* B = ps_.coords(v[1]);
+  const double* C = ps_.coords(v[2]);
+  exact = exact || certify_;
+  PointDef P[3];
+  bool loaded = false;
+  auto load = [&]() {
+    if (!loaded)
+      for (int i = 0; i < 3; ++i) P[i] = ps_.def(v[i]);
+    loaded = true;
+  };
   int bad = 0;
+  const bool quality = dim_ == 2 ? quality_top_ : quality_face_;
+  const CellMeasure m = dim_ == 2 ? triangle_measure_2d(A, B, C) : triangle_measure(A, B, C);
+  *key = m.r2;
+  if (quality) {
+    const double B2 = dim_ == 2 ? B2_top_ : B2_face_;
+    if (exact) {
+      load();
+      const double bound = dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge;
+      if (triangle_radius_edge_over(dim_, P[0], P[1], P[2], bound) > 0) bad |= 1;
+    } else if (!(m.r2 < B2 * kScreenLow)) {
+      bad |= 1;
+    }
+  }
   if (dim_ == 2) {
-    const CellMeasure m = triangle_measure_2d(A, B, C);
-    *key = m.r2;
-    if (quality_top_ && m.r2 > B2_top_) bad |= 1;
     const double maxa = region_max_size(fm.label(t));
-    if (maxa > 0 && m.size2 > maxa * maxa) bad |= 2;
-  } else {
-    const CellMeasure m = triangle_measure(A, B, C);
-    *key = m.r2;
-    if (quality_face_ && m.r2 > B2_face_) bad |= 1;
+    if (maxa > 0) {
+      if (exact) {
+        load();
+        if (area_over(P[0], P[1], P[2], maxa) > 0) bad |= 2;
+      } else if (!(m.size2 < maxa * maxa * kScreenLow)) {
+        bad |= 2;
+      }
+    }
   }
   return bad;
 }
 
-// The bounds are promised on the exact positions: radius_edge_over and volume_over decide them
-// there (a certified filter, then the exact stage). The measures in doubles only order the queue.
-int Engine::bad_tet(int32_t t, double* key) const {
+int Engine::bad_tet(int32_t t, double* key, bool exact) const {
   const Triangulation3D& T = vol_->tri();
   const int32_t v[4] = {T.vertex(t, 0), T.vertex(t, 1), T.vertex(t, 2), T.vertex(t, 3)};
   const double* A = ps_.coords(v[0]);
@@ -676,12 +721,7 @@ int Engine::bad_tet(int32_t t, double* key) const {
   const double* C = ps_.coords(v[2]);
   const double* D = ps_.coords(v[3]);
   const double maxv = region_max_size(vol_->label(t));
-  // The doubles only order the queue and pick the cells that are clearly over a bound (by a
-  // relative 2^-20: refining a cell that meets its bound breaks no promise). A cell the
-  // doubles put near a bound is decided exactly (radius_edge_over, volume_over) at once; the
-  // others the doubles leave are decided exactly in the final certification pass (run():
-  // certify_), so that a bound is never missed because of a rounding, while the many cells
-  // that refinement creates and destroys again are not all decided exactly.
+  exact = exact || certify_;
   PointDef P[4];
   bool loaded = false;
   auto load = [&]() {
@@ -696,8 +736,8 @@ int Engine::bad_tet(int32_t t, double* key) const {
     const double det = b[0] * (c[1] * d[2] - c[2] * d[1]) - b[1] * (c[0] * d[2] - c[2] * d[0]) +
                        b[2] * (c[0] * d[1] - c[1] * d[0]);
     const double ratio2 = det * det / (36.0 * maxv * maxv);
-    bool over = ratio2 > 1.0 + 1.0 / (1 << 20);
-    if (!over && (certify_ || ratio2 > 1.0 - 1.0 / (1 << 20))) {
+    bool over = !(ratio2 < kScreenLow);
+    if (exact) {
       load();
       over = volume_over(P[0], P[1], P[2], P[3], maxv) > 0;
     }
@@ -714,8 +754,7 @@ int Engine::bad_tet(int32_t t, double* key) const {
   const CellMeasure m = tet_measure(A, B, C, D);
   *key = m.r2;
   if (!quality_top_) return 0;
-  if (m.r2 > B2_top_ * (1.0 + 1.0 / (1 << 20))) return 1;
-  if (!certify_ && m.r2 < B2_top_ * (1.0 - 1.0 / (1 << 20))) return 0;
+  if (!exact) return m.r2 < B2_top_ * kScreenLow ? 0 : 1;
   load();
   return radius_edge_over(P[0], P[1], P[2], P[3], opt_.top_radius_edge) > 0 ? 1 : 0;
 }
@@ -764,7 +803,7 @@ bool Engine::shortest_edge_excused_tet(int32_t t) const {
 void Engine::push_triangle(int face, int t) {
   const FaceMesh& fm = *faces_[static_cast<size_t>(face)];
   double key;
-  if (bad_triangle(fm, t, &key) == 0) return;
+  if (bad_triangle(fm, t, &key, false) == 0) return;
   CellJob j;
   j.key = key;
   j.mesh = face;
@@ -775,7 +814,7 @@ void Engine::push_triangle(int face, int t) {
 
 void Engine::push_tet(int32_t t) {
   double key;
-  if (bad_tet(t, &key) == 0) return;
+  if (bad_tet(t, &key, false) == 0) return;
   CellJob j;
   j.key = key;
   j.mesh = 0;
@@ -791,13 +830,13 @@ int Engine::unrefined_reason_top(int t) const {
   const std::vector<int8_t>* why;
   uint32_t gen;
   if (dim_ == 2) {
-    bad = bad_triangle(*top_face_, t, &key);
+    bad = bad_triangle(*top_face_, t, &key, true);
     if (bad == 1 && shortest_edge_excused_tri(*top_face_, t)) return 1;
     stuck = &face_stuck_[0];
     why = &face_stuck_reason_[0];
     gen = top_face_->tri().generation(t);
   } else {
-    bad = bad_tet(t, &key);
+    bad = bad_tet(t, &key, true);
     if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
     stuck = &tet_stuck_;
     why = &tet_stuck_reason_;

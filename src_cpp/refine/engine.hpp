@@ -134,10 +134,11 @@ class Engine {
   bool prepare_level(int level);  // Section 6 marking before a level's jobs; true if it queued work
 
   // Quality (quality.hpp measures) and the queue.
-  int bad_triangle(const FaceMesh& fm, int t, double* key) const;  // 0 good, 1 skinny, 2 large, 3 both
-  int bad_tet(int32_t t, double* key) const;
-  // Once set, bad_tet decides every tetrahedron exactly (the final certification pass);
-  // before, only those the doubles put within a relative 2^-20 of a bound.
+  // 0 good, 1 skinny, 2 large, 3 both. exact: decided on the exact positions (the predicates);
+  // otherwise a screen in doubles that may only queue too much (engine.cpp, before bad_triangle).
+  int bad_triangle(const FaceMesh& fm, int t, double* key, bool exact) const;
+  int bad_tet(int32_t t, double* key, bool exact) const;
+  // Once set, every decision is exact, queueing included (the final certification rounds).
   bool certify_ = false;
   void push_triangle(int face, int t);
   void push_tet(int32_t t);

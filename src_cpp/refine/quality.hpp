@@ -1,10 +1,11 @@
 // quality.hpp: the measures the refinement ranks simplices by (Definition 2.3: radius-edge
 // ratio), computed in doubles from the rounded positions.
 //
-// These are measures, not predicates: they decide which simplex to refine first and whether a
-// simplex is over its bound (a policy; a simplex whose ratio is within rounding of the bound
-// may go either way, and the harness re-checks the output's bounds exactly). They never decide
-// a combinatorial question of the triangulations.
+// These are measures, not predicates: they order the queue and screen which simplices are
+// queued at all (a simplex the doubles put within a relative 2^-20 of its bound is queued).
+// Whether a simplex is over its bound is decided exactly, by the predicates radius_edge_over,
+// volume_over, triangle_radius_edge_over and area_over (refine/engine.cpp, before
+// Engine::bad_triangle). They never decide a combinatorial question of the triangulations.
 #pragma once
 
 #include <cmath>

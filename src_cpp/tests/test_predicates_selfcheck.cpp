@@ -213,6 +213,42 @@ static void test_bounds() {
   CHECK(volume_over(F[0], F[1], F[2], F[3], 0x1p-1000) == -1);
 }
 
+// The same bounds on a triangle (triangle_radius_edge_over, area_over): (0,0), (2,0), (1,2) has
+// edges 2, sqrt 5, sqrt 5, circumradius 5/4 (radius-edge exactly 5/8) and area exactly 2; the
+// same triangle scaled by 5 and turned into the slanted plane through (5, 6, 8) (an isometry
+// with rational entries) has the same radius-edge ratio in 3D.
+static void test_triangle_bounds() {
+  const double t[3][2] = {{0, 0}, {2, 0}, {1, 2}};
+  PointDef P[3];
+  for (int i = 0; i < 3; ++i) P[i] = PointDef::input(t[i], 2);
+  for (int swap = 0; swap < 2; ++swap) {  // either orientation
+    CHECK(triangle_radius_edge_over(2, P[0], P[1], P[2], 0.625) == 0);
+    CHECK(triangle_radius_edge_over(2, P[0], P[1], P[2], 0.625 - 0x1p-53) == 1);
+    CHECK(triangle_radius_edge_over(2, P[0], P[1], P[2], 0.625 + 0x1p-53) == -1);
+    CHECK(area_over(P[0], P[1], P[2], 2.0) == 0);
+    CHECK(area_over(P[0], P[1], P[2], 2.0 - 0x1p-51) == 1);
+    CHECK(area_over(P[0], P[1], P[2], 2.0 + 0x1p-51) == -1);
+    std::swap(P[0], P[1]);
+  }
+  // (1, 2) as a segment point: the midpoint of (0, 0) and (2, 4)
+  const double a[2] = {0, 0}, b[2] = {2, 4};
+  const PointDef S = PointDef::segment(a, b, 0.5, 2);
+  CHECK(triangle_radius_edge_over(2, P[0], P[1], S, 0.625) == 0);
+  CHECK(area_over(P[0], P[1], S, 2.0) == 0);
+  const double u[3][3] = {{0, 0, 0}, {10, 0, 0}, {5, 6, 8}};
+  PointDef U[3];
+  for (int i = 0; i < 3; ++i) U[i] = PointDef::input(u[i], 3);
+  CHECK(triangle_radius_edge_over(3, U[0], U[1], U[2], 0.625) == 0);
+  CHECK(triangle_radius_edge_over(3, U[0], U[1], U[2], 0.625 - 0x1p-53) == 1);
+  CHECK(triangle_radius_edge_over(3, U[0], U[1], U[2], 0.625 + 0x1p-53) == -1);
+  // degenerate: infinite circumradius
+  const double d[3][3] = {{0, 0, 0}, {1, 1, 1}, {3, 3, 3}};
+  PointDef Dg[3];
+  for (int i = 0; i < 3; ++i) Dg[i] = PointDef::input(d[i], 3);
+  CHECK(triangle_radius_edge_over(3, Dg[0], Dg[1], Dg[2], 1e300) == 1);
+  CHECK(triangle_radius_edge_over(2, Dg[0], Dg[1], Dg[2], 1e300) == 1);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -222,6 +258,7 @@ int main() {
   test_static_filters(g);
   test_lattice_rule(g);
   test_bounds();
+  test_triangle_bounds();
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
