@@ -86,6 +86,7 @@ void PointDef::approx(int dim, double* out) const {
 namespace {
 using detail::filter_sign;
 using detail::load_def;
+using detail::num;
 
 struct Staged {
   int sign;
@@ -340,46 +341,6 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   return -r.sign * o.sign;
 }
 
-int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
-  const PointDef* pts[3] = {&a, &b, &c};
-  {
-    ErrF P[3][3];
-    for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
-    ErrF S[3];
-    const ErrF N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], ef_input(bound), S);
-    if (certified_sign(N2) > 0) {
-      int negative = 0;
-      for (const ErrF& t : S) {
-        const int k = certified_sign(t);
-        if (k > 0) return 1;
-        negative += k < 0;
-      }
-      if (negative == 3) return -1;
-    }
-  }
-  BigFloat P[3][3];
-  for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
-  BigFloat S[3];
-  const BigFloat N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], BigFloat(bound), S);
-  if (N2.sign() == 0) return 1;  // degenerate: the circumradius is infinite
-  int worst = -1;
-  for (const BigFloat& t : S) worst = std::max(worst, t.sign());
-  return worst;
-}
-
-int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
-  const PointDef* pts[3] = {&a, &b, &c};
-  {
-    ErrF P[3][2];
-    for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
-    const int s = certified_sign(formulas::area_bound_expr(P[0], P[1], P[2], ef_input(bound)));
-    if (s != 0) return -s;
-  }
-  BigFloat P[3][2];
-  for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
-  return -formulas::area_bound_expr(P[0], P[1], P[2], BigFloat(bound)).sign();
-}
-
 int encroaches_segment(int dim, const double* a, const double* b, const double* p) {
   const Staged r = dim == 2 ? staged_raw<3, kSB2>({a, b, p}, 2, kSegmentBall2)
                             : staged_raw<3, kSB3>({a, b, p}, 3, kSegmentBall3);
@@ -465,15 +426,16 @@ int big_radius_edge_sign(const BigFloat (&P)[4][3], const BigFloat& bound) {
   for (const BigFloat& s : S) worst = std::max(worst, s.sign());
   return worst;
 }
-}  // namespace
 
-int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
-  const PointDef* pts[4] = {&a, &b, &c, &d};
+// The bounds on a tetrahedron for any way of loading its four points' coordinates into a number
+// type (point definitions of any kind, or the doubles of explicit points).
+template <class Load>
+int radius_edge_over_impl(const Load& load, double bound) {
   {
     // The filter: with det^2 certified nonzero, one certified positive term decides +1, and
     // all six certified negative decide -1 (certified_sign of ErrF is 0 when undecided).
     ErrF P[4][3];
-    for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+    for (int j = 0; j < 4; ++j) load(j, P[j]);
     ErrF S[6];
     const ErrF D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], ef_input(bound), S);
     if (certified_sign(D2) > 0) {
@@ -487,21 +449,96 @@ int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, co
     }
   }
   BigFloat P[4][3];
-  for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+  for (int j = 0; j < 4; ++j) load(j, P[j]);
   return big_radius_edge_sign(P, BigFloat(bound));
 }
 
-int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
-  const PointDef* pts[4] = {&a, &b, &c, &d};
+template <class Load>
+int volume_over_impl(const Load& load, double bound) {
   {
     ErrF P[4][3];
-    for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+    for (int j = 0; j < 4; ++j) load(j, P[j]);
     const int s = certified_sign(formulas::volume_bound_expr(P[0], P[1], P[2], P[3], ef_input(bound)));
     if (s != 0) return -s;  // 0: undecided by the filter
   }
   BigFloat P[4][3];
-  for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+  for (int j = 0; j < 4; ++j) load(j, P[j]);
   return -formulas::volume_bound_expr(P[0], P[1], P[2], P[3], BigFloat(bound)).sign();
+}
+
+struct DefLoader {
+  const PointDef* const* pts;
+  template <class T>
+  void operator()(int j, T* out) const { load_def(*pts[j], 3, out); }
+};
+
+struct XyzLoader {
+  const double* const* pts;
+  template <class T>
+  void operator()(int j, T* out) const {
+    for (int k = 0; k < 3; ++k) out[k] = num(pts[j][k], static_cast<const T*>(nullptr));
+  }
+};
+}  // namespace
+
+int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
+  const PointDef* pts[4] = {&a, &b, &c, &d};
+  return radius_edge_over_impl(DefLoader{pts}, bound);
+}
+
+int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
+  const PointDef* pts[4] = {&a, &b, &c, &d};
+  return volume_over_impl(DefLoader{pts}, bound);
+}
+
+int radius_edge_over(const double* a, const double* b, const double* c, const double* d, double bound) {
+  const double* pts[4] = {a, b, c, d};
+  return radius_edge_over_impl(XyzLoader{pts}, bound);
+}
+
+int volume_over(const double* a, const double* b, const double* c, const double* d, double bound) {
+  const double* pts[4] = {a, b, c, d};
+  return volume_over_impl(XyzLoader{pts}, bound);
+}
+
+int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
+  const PointDef* pts[3] = {&a, &b, &c};
+  {
+    ErrF P[3][3];
+    for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
+    ErrF S[3];
+    const ErrF N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], ef_input(bound), S);
+    if (certified_sign(N2) > 0) {
+      int negative = 0;
+      for (const ErrF& t : S) {
+        const int k = certified_sign(t);
+        if (k > 0) return 1;
+        negative += k < 0;
+      }
+      if (negative == 3) return -1;
+    }
+  }
+  BigFloat P[3][3];
+  for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
+  BigFloat S[3];
+  const BigFloat N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], BigFloat(bound), S);
+  if (N2.sign() == 0) return 1;  // degenerate: the circumradius is infinite
+  int worst = -1;
+  for (const BigFloat& t : S) worst = std::max(worst, t.sign());
+  return worst;
+}
+
+int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
+  const PointDef* pts[3] = {&a, &b, &c};
+  {
+    ErrF P[3][2];
+    for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
+    const int s = certified_sign(formulas::area_bound_expr(P[0], P[1], P[2], ef_input(bound)));
+    if (s != 0) return -s;
+  }
+  BigFloat P[3][2];
+  for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
+  return -formulas::area_bound_expr(P[0], P[1], P[2], BigFloat(bound)).sign();
 }
 
 int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {

@@ -284,6 +284,9 @@ int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const 
 // equal, -1 when below. Bounds are finite doubles > 0.
 int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound);
 int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound);
+// The same for four explicit points (their doubles are their exact positions; 3 coordinates).
+int radius_edge_over(const double* a, const double* b, const double* c, const double* d, double bound);
+int volume_over(const double* a, const double* b, const double* c, const double* d, double bound);
 // The same bounds on a triangle: triangle_radius_edge_over in the plane (dim = 2, the first two
 // coordinates) or in space (dim = 3; a facet's triangle), a degenerate triangle is +1;
 // area_over: +1 when the planar triangle's area is over the bound, 0 when equal, -1 when below.

@@ -89,12 +89,14 @@ void Engine::run() {
   // piece. The cells it left are tried again on the mesh as it is now, until a round inserts
   // nothing: every such excuse then holds on the final mesh (the one the harness re-checks).
   // The same rounds certify the bounds: from here on every cell is decided exactly (certify_),
-  // and every triangle and tetrahedron of the domain over a bound is queued again.
+  // and in the first round every triangle and tetrahedron of the domain over a bound is queued
+  // again. (The cells created later are decided exactly as they are created, and a cell whose
+  // label changes is queued again by the relabelling, so later rounds need not look at all.)
   certify_ = true;
   for (int round = 0; round < 64 && !stopped_; ++round) {
     const int64_t before = steiner_;
     int64_t queued = requeue_terminated();
-    if (dim_ == 2 || quality_face_) {
+    if (round == 0 && (dim_ == 2 || quality_face_)) {
       const int64_t pushes = queue_.pushes();
       for (size_t f = 0; f < faces_.size(); ++f) {
         const FaceMesh& fm = *faces_[f];
@@ -104,7 +106,7 @@ void Engine::run() {
       }
       queued += queue_.pushes() - pushes;
     }
-    if (dim_ == 3 && vol_ && vol_->initialized()) {
+    if (round == 0 && dim_ == 3 && vol_ && vol_->initialized()) {
       const Triangulation3D& T = vol_->tri();
       const int64_t pushes = queue_.pushes();
       for (int32_t t = 0; t < T.num_slots(); ++t)
@@ -159,6 +161,15 @@ void Engine::run() {
   for (const auto& fm : faces_) st_.remarks += fm->remarks();
   if (vol_) st_.remarks += vol_->remarks();
   certify_ = true;  // a run stopped before the certification pass reports its cells exactly too
+  // A run that completed decided every final tetrahedron exactly in the certification rounds
+  // (those of the first round, the ones created or relabelled later as they came), and every
+  // one over a bound was then taken off the queue and left: it is in left_tets_. The listing
+  // decides only those again. A stopped run decides every cell when it is listed.
+  if (!stopped_ && dim_ == 3 && vol_ && vol_->initialized() && vol_->marked()) {
+    std::sort(left_tets_.begin(), left_tets_.end());
+    left_tets_.erase(std::unique(left_tets_.begin(), left_tets_.end()), left_tets_.end());
+    left_complete_ = true;
+  }
   if (opt_.self_check) run_self_check();
 }
 
@@ -364,7 +375,12 @@ void Engine::drain() {
     } else if (level == 2) {
       rm_tri(queue_.pop_cell(2));
     } else {
-      rm_tet(queue_.pop_cell(3));
+      const CellJob job = queue_.pop_cell(3);
+      rm_tet(job);
+      // Certification: a cell taken off the queue that is still there afterwards (left over a
+      // bound, or within it after all) is remembered for the listing (unrefined_reason_top).
+      if (certify_ && vol_->tri().is_finite(job.slot) && vol_->tri().generation(job.slot) == job.gen)
+        left_tets_.push_back(job.slot);
     }
   }
 }
@@ -722,6 +738,9 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
   const double* D = ps_.coords(v[3]);
   const double maxv = region_max_size(vol_->label(t));
   exact = exact || certify_;
+  // Exact decisions take the doubles when all four points are explicit (most are: circumcentres
+  // are), the point definitions otherwise.
+  const bool plain = ps_.is_explicit(v[0]) && ps_.is_explicit(v[1]) && ps_.is_explicit(v[2]) && ps_.is_explicit(v[3]);
   PointDef P[4];
   bool loaded = false;
   auto load = [&]() {
@@ -729,6 +748,7 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
       for (int i = 0; i < 4; ++i) P[i] = ps_.def(v[i]);
     loaded = true;
   };
+  *key = 0;
   if (maxv > 0) {
     const double b[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
     const double c[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
@@ -738,8 +758,12 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
     const double ratio2 = det * det / (36.0 * maxv * maxv);
     bool over = !(ratio2 < kScreenLow);
     if (exact) {
-      load();
-      over = volume_over(P[0], P[1], P[2], P[3], maxv) > 0;
+      if (plain) {
+        over = volume_over(A, B, C, D, maxv) > 0;
+      } else {
+        load();
+        over = volume_over(P[0], P[1], P[2], P[3], maxv) > 0;
+      }
     }
     if (over) {
       // Too large: the larger first. The key grows with the square of the volume ratio, so
@@ -751,12 +775,22 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
       return 2;  // (whether it is also skinny does not matter: it is refined anyway)
     }
   }
+  if (!quality_top_) return 0;
+  if (exact) {
+    int s;
+    if (plain) {
+      s = radius_edge_over(A, B, C, D, opt_.top_radius_edge);
+    } else {
+      load();
+      s = radius_edge_over(P[0], P[1], P[2], P[3], opt_.top_radius_edge);
+    }
+    if (s <= 0) return 0;
+    *key = tet_measure(A, B, C, D).r2;  // (only the queue's order: doubles)
+    return 1;
+  }
   const CellMeasure m = tet_measure(A, B, C, D);
   *key = m.r2;
-  if (!quality_top_) return 0;
-  if (!exact) return m.r2 < B2_top_ * kScreenLow ? 0 : 1;
-  load();
-  return radius_edge_over(P[0], P[1], P[2], P[3], opt_.top_radius_edge) > 0 ? 1 : 0;
+  return m.r2 < B2_top_ * kScreenLow ? 0 : 1;
 }
 
 double Engine::shortest_edge_tri(const FaceMesh& fm, int t) const {
@@ -836,6 +870,7 @@ int Engine::unrefined_reason_top(int t) const {
     why = &face_stuck_reason_[0];
     gen = top_face_->tri().generation(t);
   } else {
+    if (left_complete_ && !std::binary_search(left_tets_.begin(), left_tets_.end(), static_cast<int32_t>(t))) return 0;
     bad = bad_tet(t, &key, true);
     if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
     stuck = &tet_stuck_;

@@ -193,6 +193,10 @@ static void test_bounds() {
     CHECK(radius_edge_over(P[0], P[1], P[2], P[3], 1.0 + 0x1p-52) == -1);
     std::swap(P[0], P[1]);
   }
+  // the same on the doubles of explicit points
+  CHECK(radius_edge_over(t1[0], t1[1], t1[2], t1[3], 1.0) == 0);
+  CHECK(radius_edge_over(t1[1], t1[0], t1[2], t1[3], 1.0 - 0x1p-52) == 1);
+  CHECK(radius_edge_over(t1[0], t1[1], t1[2], t1[3], 1.0 + 0x1p-52) == -1);
   // (-1, -1, 0) as a segment point: the midpoint of (-2, -2, 0) and (0, 0, 0)
   const double a[3] = {-2, -2, 0}, b[3] = {0, 0, 0};
   const PointDef S = PointDef::segment(a, b, 0.5, 3);
@@ -211,6 +215,10 @@ static void test_bounds() {
   CHECK(volume_over(Q[0], Q[1], Q[2], Q[3], 1.0 + 0x1p-52) == -1);
   CHECK(volume_over(Q[1], Q[0], Q[2], Q[3], 1.0 - 0x1p-53) == 1);
   CHECK(volume_over(F[0], F[1], F[2], F[3], 0x1p-1000) == -1);
+  CHECK(volume_over(t2[0], t2[1], t2[2], t2[3], 1.0) == 0);
+  CHECK(volume_over(t2[1], t2[0], t2[2], t2[3], 1.0 - 0x1p-53) == 1);
+  CHECK(volume_over(t2[0], t2[1], t2[2], t2[3], 1.0 + 0x1p-52) == -1);
+  CHECK(radius_edge_over(f[0], f[1], f[2], f[3], 1e300) == 1);
 }
 
 // The same bounds on a triangle (triangle_radius_edge_over, area_over): (0,0), (2,0), (1,2) has
