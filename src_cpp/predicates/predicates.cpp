@@ -468,44 +468,25 @@ int volume_over_impl(const Load& load, double bound) {
 
 struct DefLoader {
   const PointDef* const* pts;
+  int dim;
   template <class T>
-  void operator()(int j, T* out) const { load_def(*pts[j], 3, out); }
+  void operator()(int j, T* out) const { load_def(*pts[j], dim, out); }
 };
 
 struct XyzLoader {
   const double* const* pts;
+  int dim;
   template <class T>
   void operator()(int j, T* out) const {
-    for (int k = 0; k < 3; ++k) out[k] = num(pts[j][k], static_cast<const T*>(nullptr));
+    for (int k = 0; k < dim; ++k) out[k] = num(pts[j][k], static_cast<const T*>(nullptr));
   }
 };
-}  // namespace
 
-int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
-  const PointDef* pts[4] = {&a, &b, &c, &d};
-  return radius_edge_over_impl(DefLoader{pts}, bound);
-}
-
-int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
-  const PointDef* pts[4] = {&a, &b, &c, &d};
-  return volume_over_impl(DefLoader{pts}, bound);
-}
-
-int radius_edge_over(const double* a, const double* b, const double* c, const double* d, double bound) {
-  const double* pts[4] = {a, b, c, d};
-  return radius_edge_over_impl(XyzLoader{pts}, bound);
-}
-
-int volume_over(const double* a, const double* b, const double* c, const double* d, double bound) {
-  const double* pts[4] = {a, b, c, d};
-  return volume_over_impl(XyzLoader{pts}, bound);
-}
-
-int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
-  const PointDef* pts[3] = {&a, &b, &c};
+template <class Load>
+int triangle_radius_edge_over_impl(int dim, const Load& load, double bound) {
   {
     ErrF P[3][3];
-    for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
+    for (int j = 0; j < 3; ++j) load(j, P[j]);
     ErrF S[3];
     const ErrF N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], ef_input(bound), S);
     if (certified_sign(N2) > 0) {
@@ -519,7 +500,7 @@ int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, con
     }
   }
   BigFloat P[3][3];
-  for (int j = 0; j < 3; ++j) load_def(*pts[j], dim, P[j]);
+  for (int j = 0; j < 3; ++j) load(j, P[j]);
   BigFloat S[3];
   const BigFloat N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], BigFloat(bound), S);
   if (N2.sign() == 0) return 1;  // degenerate: the circumradius is infinite
@@ -528,17 +509,58 @@ int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, con
   return worst;
 }
 
-int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
-  const PointDef* pts[3] = {&a, &b, &c};
+template <class Load>
+int area_over_impl(const Load& load, double bound) {
   {
     ErrF P[3][2];
-    for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
+    for (int j = 0; j < 3; ++j) load(j, P[j]);
     const int s = certified_sign(formulas::area_bound_expr(P[0], P[1], P[2], ef_input(bound)));
     if (s != 0) return -s;
   }
   BigFloat P[3][2];
-  for (int j = 0; j < 3; ++j) load_def(*pts[j], 2, P[j]);
+  for (int j = 0; j < 3; ++j) load(j, P[j]);
   return -formulas::area_bound_expr(P[0], P[1], P[2], BigFloat(bound)).sign();
+}
+}  // namespace
+
+int radius_edge_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
+  const PointDef* pts[4] = {&a, &b, &c, &d};
+  return radius_edge_over_impl(DefLoader{pts, 3}, bound);
+}
+
+int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double bound) {
+  const PointDef* pts[4] = {&a, &b, &c, &d};
+  return volume_over_impl(DefLoader{pts, 3}, bound);
+}
+
+int radius_edge_over(const double* a, const double* b, const double* c, const double* d, double bound) {
+  const double* pts[4] = {a, b, c, d};
+  return radius_edge_over_impl(XyzLoader{pts, 3}, bound);
+}
+
+int volume_over(const double* a, const double* b, const double* c, const double* d, double bound) {
+  const double* pts[4] = {a, b, c, d};
+  return volume_over_impl(XyzLoader{pts, 3}, bound);
+}
+
+int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
+  const PointDef* pts[3] = {&a, &b, &c};
+  return triangle_radius_edge_over_impl(dim, DefLoader{pts, dim}, bound);
+}
+
+int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bound) {
+  const PointDef* pts[3] = {&a, &b, &c};
+  return area_over_impl(DefLoader{pts, 2}, bound);
+}
+
+int triangle_radius_edge_over(int dim, const double* a, const double* b, const double* c, double bound) {
+  const double* pts[3] = {a, b, c};
+  return triangle_radius_edge_over_impl(dim, XyzLoader{pts, dim}, bound);
+}
+
+int area_over(const double* a, const double* b, const double* c, double bound) {
+  const double* pts[3] = {a, b, c};
+  return area_over_impl(XyzLoader{pts, 2}, bound);
 }
 
 int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {

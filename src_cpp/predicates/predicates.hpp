@@ -292,5 +292,8 @@ int volume_over(const double* a, const double* b, const double* c, const double*
 // area_over: +1 when the planar triangle's area is over the bound, 0 when equal, -1 when below.
 int triangle_radius_edge_over(int dim, const PointDef& a, const PointDef& b, const PointDef& c, double bound);
 int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bound);
+// The same for explicit points (dim coordinates each; area_over: 2).
+int triangle_radius_edge_over(int dim, const double* a, const double* b, const double* c, double bound);
+int area_over(const double* a, const double* b, const double* c, double bound);
 
 }  // namespace incremesh

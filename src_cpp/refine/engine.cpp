@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <cstdio>
+#include <optional>
 
 #include "delaunay/spatial_sort.hpp"
 #include "predicates/constructions.hpp"
@@ -161,13 +163,14 @@ void Engine::run() {
   for (const auto& fm : faces_) st_.remarks += fm->remarks();
   if (vol_) st_.remarks += vol_->remarks();
   certify_ = true;  // a run stopped before the certification pass reports its cells exactly too
-  // A run that completed decided every final tetrahedron exactly in the certification rounds
-  // (those of the first round, the ones created or relabelled later as they came), and every
-  // one over a bound was then taken off the queue and left: it is in left_tets_. The listing
-  // decides only those again. A stopped run decides every cell when it is listed.
-  if (!stopped_ && dim_ == 3 && vol_ && vol_->initialized() && vol_->marked()) {
-    std::sort(left_tets_.begin(), left_tets_.end());
-    left_tets_.erase(std::unique(left_tets_.begin(), left_tets_.end()), left_tets_.end());
+  // A run that completed decided every final cell of the top dimension exactly in the
+  // certification rounds (those of the first round, the ones created or relabelled later as
+  // they came), and every one over a bound was then taken off the queue and left: it is in
+  // left_top_. The listing decides only those again. A stopped run decides every cell when it
+  // is listed.
+  if (!stopped_ && (dim_ == 2 ? top_face_->initialized() : vol_ && vol_->initialized() && vol_->marked())) {
+    std::sort(left_top_.begin(), left_top_.end());
+    left_top_.erase(std::unique(left_top_.begin(), left_top_.end()), left_top_.end());
     left_complete_ = true;
   }
   if (opt_.self_check) run_self_check();
@@ -373,14 +376,17 @@ void Engine::drain() {
     if (level == 1) {
       split_job(queue_.pop_subsegment());
     } else if (level == 2) {
-      rm_tri(queue_.pop_cell(2));
+      const CellJob job = queue_.pop_cell(2);
+      rm_tri(job);
+      const Triangulation2D& T = faces_[static_cast<size_t>(job.mesh)]->tri();
+      if (certify_ && dim_ == 2 && T.is_alive(job.slot) && T.generation(job.slot) == job.gen) left_top_.push_back(job.slot);
     } else {
       const CellJob job = queue_.pop_cell(3);
       rm_tet(job);
       // Certification: a cell taken off the queue that is still there afterwards (left over a
       // bound, or within it after all) is remembered for the listing (unrefined_reason_top).
       if (certify_ && vol_->tri().is_finite(job.slot) && vol_->tri().generation(job.slot) == job.gen)
-        left_tets_.push_back(job.slot);
+        left_top_.push_back(job.slot);
     }
   }
 }
@@ -685,47 +691,71 @@ double Engine::region_max_size(int label) const {
 // bound (3: both; for tetrahedra a cell over its size bound returns 2).
 namespace {
 constexpr double kScreenLow = 1.0 - 1.0 / (1 << 20);  // the doubles' screen: below this, within
+
+// A cell's points for the exact decisions: their doubles when all are explicit (most are), their
+// definitions otherwise (built only then).
+template <int N>
+class CellPoints {
+ public:
+  CellPoints(const PointStore& ps, const int32_t* v) : ps_(ps), v_(v) {
+    for (int i = 0; i < N; ++i) plain_ = plain_ && ps.is_explicit(v[i]);
+  }
+  bool plain() const { return plain_; }
+  const double* x(int i) const { return ps_.coords(v_[i]); }
+  const PointDef& def(int i) {
+    if (!defs_) {
+      defs_.emplace();
+      for (int k = 0; k < N; ++k) (*defs_)[static_cast<size_t>(k)] = ps_.def(v_[k]);
+    }
+    return (*defs_)[static_cast<size_t>(i)];
+  }
+
+ private:
+  const PointStore& ps_;
+  const int32_t* v_;
+  bool plain_ = true;
+  std::optional<std::array<PointDef, N>> defs_;
+};
+
+int cell_radius_edge_over(int dim, CellPoints<3>& c, double bound) {
+  return c.plain() ? triangle_radius_edge_over(dim, c.x(0), c.x(1), c.x(2), bound)
+                   : triangle_radius_edge_over(dim, c.def(0), c.def(1), c.def(2), bound);
+}
+int cell_size_over(CellPoints<3>& c, double bound) {
+  return c.plain() ? area_over(c.x(0), c.x(1), c.x(2), bound) : area_over(c.def(0), c.def(1), c.def(2), bound);
+}
+int cell_radius_edge_over(CellPoints<4>& c, double bound) {
+  return c.plain() ? radius_edge_over(c.x(0), c.x(1), c.x(2), c.x(3), bound)
+                   : radius_edge_over(c.def(0), c.def(1), c.def(2), c.def(3), bound);
+}
+int cell_size_over(CellPoints<4>& c, double bound) {
+  return c.plain() ? volume_over(c.x(0), c.x(1), c.x(2), c.x(3), bound)
+                   : volume_over(c.def(0), c.def(1), c.def(2), c.def(3), bound);
+}
 }  // namespace
 
 int Engine::bad_triangle(const FaceMesh& fm, int t, double* key, bool exact) const {
   const Triangulation2D& T = fm.tri();
-  const int v[3] = {fm.store_of(T.vertex(t, 0)), fm.store_of(T.vertex(t, 1)), fm.store_of(T.vertex(t, 2))};
+  const int32_t v[3] = {fm.store_of(T.vertex(t, 0)), fm.store_of(T.vertex(t, 1)), fm.store_of(T.vertex(t, 2))};
   const double* A = ps_.coords(v[0]);
   const double* B = ps_.coords(v[1]);
   const double* C = ps_.coords(v[2]);
   exact = exact || certify_;
-  PointDef P[3];
-  bool loaded = false;
-  auto load = [&]() {
-    if (!loaded)
-      for (int i = 0; i < 3; ++i) P[i] = ps_.def(v[i]);
-    loaded = true;
-  };
-  int bad = 0;
   const bool quality = dim_ == 2 ? quality_top_ : quality_face_;
+  const double maxa = dim_ == 2 ? region_max_size(fm.label(t)) : -1;
+  *key = 0;
+  int bad = 0;
+  if (exact) {
+    CellPoints<3> cp(ps_, v);
+    if (quality && cell_radius_edge_over(dim_, cp, dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge) > 0) bad |= 1;
+    if (maxa > 0 && cell_size_over(cp, maxa) > 0) bad |= 2;
+    if (bad == 0) return 0;
+  }
   const CellMeasure m = dim_ == 2 ? triangle_measure_2d(A, B, C) : triangle_measure(A, B, C);
-  *key = m.r2;
-  if (quality) {
-    const double B2 = dim_ == 2 ? B2_top_ : B2_face_;
-    if (exact) {
-      load();
-      const double bound = dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge;
-      if (triangle_radius_edge_over(dim_, P[0], P[1], P[2], bound) > 0) bad |= 1;
-    } else if (!(m.r2 < B2 * kScreenLow)) {
-      bad |= 1;
-    }
-  }
-  if (dim_ == 2) {
-    const double maxa = region_max_size(fm.label(t));
-    if (maxa > 0) {
-      if (exact) {
-        load();
-        if (area_over(P[0], P[1], P[2], maxa) > 0) bad |= 2;
-      } else if (!(m.size2 < maxa * maxa * kScreenLow)) {
-        bad |= 2;
-      }
-    }
-  }
+  *key = m.r2;  // (only the queue's order: doubles)
+  if (exact) return bad;
+  if (quality && !(m.r2 < (dim_ == 2 ? B2_top_ : B2_face_) * kScreenLow)) bad |= 1;
+  if (maxa > 0 && !(m.size2 < maxa * maxa * kScreenLow)) bad |= 2;
   return bad;
 }
 
@@ -738,16 +768,8 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
   const double* D = ps_.coords(v[3]);
   const double maxv = region_max_size(vol_->label(t));
   exact = exact || certify_;
-  // Exact decisions take the doubles when all four points are explicit (most are: circumcentres
-  // are), the point definitions otherwise.
-  const bool plain = ps_.is_explicit(v[0]) && ps_.is_explicit(v[1]) && ps_.is_explicit(v[2]) && ps_.is_explicit(v[3]);
-  PointDef P[4];
-  bool loaded = false;
-  auto load = [&]() {
-    if (!loaded)
-      for (int i = 0; i < 4; ++i) P[i] = ps_.def(v[i]);
-    loaded = true;
-  };
+  std::optional<CellPoints<4>> cp;
+  if (exact) cp.emplace(ps_, v);
   *key = 0;
   if (maxv > 0) {
     const double b[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
@@ -756,15 +778,7 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
     const double det = b[0] * (c[1] * d[2] - c[2] * d[1]) - b[1] * (c[0] * d[2] - c[2] * d[0]) +
                        b[2] * (c[0] * d[1] - c[1] * d[0]);
     const double ratio2 = det * det / (36.0 * maxv * maxv);
-    bool over = !(ratio2 < kScreenLow);
-    if (exact) {
-      if (plain) {
-        over = volume_over(A, B, C, D, maxv) > 0;
-      } else {
-        load();
-        over = volume_over(P[0], P[1], P[2], P[3], maxv) > 0;
-      }
-    }
+    const bool over = exact ? cell_size_over(*cp, maxv) > 0 : !(ratio2 < kScreenLow);
     if (over) {
       // Too large: the larger first. The key grows with the square of the volume ratio, so
       // the queue's power-of-two buckets are factors of sqrt(2) in volume. Refining the
@@ -776,20 +790,10 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
     }
   }
   if (!quality_top_) return 0;
-  if (exact) {
-    int s;
-    if (plain) {
-      s = radius_edge_over(A, B, C, D, opt_.top_radius_edge);
-    } else {
-      load();
-      s = radius_edge_over(P[0], P[1], P[2], P[3], opt_.top_radius_edge);
-    }
-    if (s <= 0) return 0;
-    *key = tet_measure(A, B, C, D).r2;  // (only the queue's order: doubles)
-    return 1;
-  }
+  if (exact && cell_radius_edge_over(*cp, opt_.top_radius_edge) <= 0) return 0;
   const CellMeasure m = tet_measure(A, B, C, D);
-  *key = m.r2;
+  *key = m.r2;  // (only the queue's order: doubles)
+  if (exact) return 1;
   return m.r2 < B2_top_ * kScreenLow ? 0 : 1;
 }
 
@@ -863,6 +867,7 @@ int Engine::unrefined_reason_top(int t) const {
   const std::vector<uint32_t>* stuck;
   const std::vector<int8_t>* why;
   uint32_t gen;
+  if (left_complete_ && !std::binary_search(left_top_.begin(), left_top_.end(), static_cast<int32_t>(t))) return 0;
   if (dim_ == 2) {
     bad = bad_triangle(*top_face_, t, &key, true);
     if (bad == 1 && shortest_edge_excused_tri(*top_face_, t)) return 1;
@@ -870,7 +875,6 @@ int Engine::unrefined_reason_top(int t) const {
     why = &face_stuck_reason_[0];
     gen = top_face_->tri().generation(t);
   } else {
-    if (left_complete_ && !std::binary_search(left_tets_.begin(), left_tets_.end(), static_cast<int32_t>(t))) return 0;
     bad = bad_tet(t, &key, true);
     if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
     stuck = &tet_stuck_;

@@ -140,9 +140,10 @@ class Engine {
   int bad_tet(int32_t t, double* key, bool exact) const;
   // Once set, every decision is exact, queueing included (the final certification rounds).
   bool certify_ = false;
-  // The tetrahedra the certification rounds took off the queue and that stayed (run(): sorted
-  // and complete once left_complete_ is set).
-  std::vector<int32_t> left_tets_;
+  // The cells of the top dimension (2D: the planar mesh's triangles; 3D: tetrahedra) that the
+  // certification rounds took off the queue and that stayed (run(): sorted, and complete once
+  // left_complete_ is set).
+  std::vector<int32_t> left_top_;
   bool left_complete_ = false;
   void push_triangle(int face, int t);
   void push_tet(int32_t t);

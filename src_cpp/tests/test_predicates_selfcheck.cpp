@@ -249,12 +249,22 @@ static void test_triangle_bounds() {
   CHECK(triangle_radius_edge_over(3, U[0], U[1], U[2], 0.625) == 0);
   CHECK(triangle_radius_edge_over(3, U[0], U[1], U[2], 0.625 - 0x1p-53) == 1);
   CHECK(triangle_radius_edge_over(3, U[0], U[1], U[2], 0.625 + 0x1p-53) == -1);
+  // the same on the doubles of explicit points
+  CHECK(triangle_radius_edge_over(2, t[0], t[1], t[2], 0.625) == 0);
+  CHECK(triangle_radius_edge_over(2, t[1], t[0], t[2], 0.625 - 0x1p-53) == 1);
+  CHECK(triangle_radius_edge_over(2, t[0], t[1], t[2], 0.625 + 0x1p-53) == -1);
+  CHECK(area_over(t[1], t[0], t[2], 2.0) == 0);
+  CHECK(area_over(t[0], t[1], t[2], 2.0 - 0x1p-51) == 1);
+  CHECK(area_over(t[0], t[1], t[2], 2.0 + 0x1p-51) == -1);
+  CHECK(triangle_radius_edge_over(3, u[0], u[1], u[2], 0.625) == 0);
+  CHECK(triangle_radius_edge_over(3, u[2], u[1], u[0], 0.625 + 0x1p-53) == -1);
   // degenerate: infinite circumradius
   const double d[3][3] = {{0, 0, 0}, {1, 1, 1}, {3, 3, 3}};
   PointDef Dg[3];
   for (int i = 0; i < 3; ++i) Dg[i] = PointDef::input(d[i], 3);
   CHECK(triangle_radius_edge_over(3, Dg[0], Dg[1], Dg[2], 1e300) == 1);
   CHECK(triangle_radius_edge_over(2, Dg[0], Dg[1], Dg[2], 1e300) == 1);
+  CHECK(triangle_radius_edge_over(3, d[0], d[1], d[2], 1e300) == 1);
 }
 
 int main() {
