@@ -245,7 +245,10 @@ def _iter_records(
             threads_per_worker=1,
             processes=True,
             dashboard_address=None,
-            silence_logs=40,
+            # CRITICAL only: a task's failure comes back through its future (recorded below);
+            # what the workers would log besides is the cluster's own teardown (a heartbeat to
+            # a scheduler that already closed, printed as a traceback after the report).
+            silence_logs=50,
         )
         client = Client(cluster)
     try:
