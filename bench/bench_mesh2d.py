@@ -73,8 +73,12 @@ def main() -> None:
     sq_v = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
     sq_s = np.array([[0, 1], [1, 2], [2, 3], [3, 0]])
     rows = [run_case("unit_square", sq_v, sq_s, 30.0, area, a.repeat) for area in a.areas]
-    av, as_ = _read_poly(CORPUS / "triangle__A.poly")
-    rows.append(run_case("A.poly", av, as_, 30.0, None, max(a.repeat, 5)))
+    a_poly = CORPUS / "triangle__A.poly"
+    if a_poly.is_file():
+        av, as_ = _read_poly(a_poly)
+        rows.append(run_case("A.poly", av, as_, 30.0, None, max(a.repeat, 5)))
+    else:
+        print(f"A.poly: {a_poly} not found (the extra corpus; set INCREMESH_EXTRA_CORPUS): left out")
     print("CPU seconds; ratios are ours / Triangle -q (constrained) and / Triangle -qD (conforming)")
     print(f"{'case':12} {'max_area':>9} {'ours s':>8} {'tri s':>8} {'triD s':>8} {'t/q':>6} {'t/qD':>6} "
           f"{'ours V':>8} {'tri V':>8} {'triD V':>8} {'V/q':>6} {'V/qD':>6}")
