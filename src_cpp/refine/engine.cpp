@@ -4,9 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <array>
 #include <cstdio>
-#include <optional>
 
 #include "delaunay/spatial_sort.hpp"
 #include "predicates/constructions.hpp"
@@ -692,45 +690,35 @@ double Engine::region_max_size(int label) const {
 namespace {
 constexpr double kScreenLow = 1.0 - 1.0 / (1 << 20);  // the doubles' screen: below this, within
 
-// A cell's points for the exact decisions: their doubles when all are explicit (most are), their
-// definitions otherwise (built only then).
+// The exact decisions on a cell's points: on their doubles when all are explicit (most are:
+// circumcentres are), on their definitions otherwise (built only then, on the stack).
 template <int N>
-class CellPoints {
- public:
-  CellPoints(const PointStore& ps, const int32_t* v) : ps_(ps), v_(v) {
-    for (int i = 0; i < N; ++i) plain_ = plain_ && ps.is_explicit(v[i]);
-  }
-  bool plain() const { return plain_; }
-  const double* x(int i) const { return ps_.coords(v_[i]); }
-  const PointDef& def(int i) {
-    if (!defs_) {
-      defs_.emplace();
-      for (int k = 0; k < N; ++k) (*defs_)[static_cast<size_t>(k)] = ps_.def(v_[k]);
-    }
-    return (*defs_)[static_cast<size_t>(i)];
-  }
+bool all_explicit(const PointStore& ps, const int32_t* v) {
+  for (int i = 0; i < N; ++i)
+    if (!ps.is_explicit(v[i])) return false;
+  return true;
+}
 
- private:
-  const PointStore& ps_;
-  const int32_t* v_;
-  bool plain_ = true;
-  std::optional<std::array<PointDef, N>> defs_;
-};
-
-int cell_radius_edge_over(int dim, CellPoints<3>& c, double bound) {
-  return c.plain() ? triangle_radius_edge_over(dim, c.x(0), c.x(1), c.x(2), bound)
-                   : triangle_radius_edge_over(dim, c.def(0), c.def(1), c.def(2), bound);
+int cell_radius_edge_over(int dim, const PointStore& ps, const int32_t* v, double bound) {
+  if (all_explicit<3>(ps, v)) return triangle_radius_edge_over(dim, ps.coords(v[0]), ps.coords(v[1]), ps.coords(v[2]), bound);
+  const PointDef P[3] = {ps.def(v[0]), ps.def(v[1]), ps.def(v[2])};
+  return triangle_radius_edge_over(dim, P[0], P[1], P[2], bound);
 }
-int cell_size_over(CellPoints<3>& c, double bound) {
-  return c.plain() ? area_over(c.x(0), c.x(1), c.x(2), bound) : area_over(c.def(0), c.def(1), c.def(2), bound);
+int cell_area_over(const PointStore& ps, const int32_t* v, double bound) {
+  if (all_explicit<3>(ps, v)) return area_over(ps.coords(v[0]), ps.coords(v[1]), ps.coords(v[2]), bound);
+  const PointDef P[3] = {ps.def(v[0]), ps.def(v[1]), ps.def(v[2])};
+  return area_over(P[0], P[1], P[2], bound);
 }
-int cell_radius_edge_over(CellPoints<4>& c, double bound) {
-  return c.plain() ? radius_edge_over(c.x(0), c.x(1), c.x(2), c.x(3), bound)
-                   : radius_edge_over(c.def(0), c.def(1), c.def(2), c.def(3), bound);
+int cell_radius_edge_over(const PointStore& ps, const int32_t* v, double bound) {
+  if (all_explicit<4>(ps, v))
+    return radius_edge_over(ps.coords(v[0]), ps.coords(v[1]), ps.coords(v[2]), ps.coords(v[3]), bound);
+  const PointDef P[4] = {ps.def(v[0]), ps.def(v[1]), ps.def(v[2]), ps.def(v[3])};
+  return radius_edge_over(P[0], P[1], P[2], P[3], bound);
 }
-int cell_size_over(CellPoints<4>& c, double bound) {
-  return c.plain() ? volume_over(c.x(0), c.x(1), c.x(2), c.x(3), bound)
-                   : volume_over(c.def(0), c.def(1), c.def(2), c.def(3), bound);
+int cell_volume_over(const PointStore& ps, const int32_t* v, double bound) {
+  if (all_explicit<4>(ps, v)) return volume_over(ps.coords(v[0]), ps.coords(v[1]), ps.coords(v[2]), ps.coords(v[3]), bound);
+  const PointDef P[4] = {ps.def(v[0]), ps.def(v[1]), ps.def(v[2]), ps.def(v[3])};
+  return volume_over(P[0], P[1], P[2], P[3], bound);
 }
 }  // namespace
 
@@ -746,9 +734,8 @@ int Engine::bad_triangle(const FaceMesh& fm, int t, double* key, bool exact) con
   *key = 0;
   int bad = 0;
   if (exact) {
-    CellPoints<3> cp(ps_, v);
-    if (quality && cell_radius_edge_over(dim_, cp, dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge) > 0) bad |= 1;
-    if (maxa > 0 && cell_size_over(cp, maxa) > 0) bad |= 2;
+    if (quality && cell_radius_edge_over(dim_, ps_, v, dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge) > 0) bad |= 1;
+    if (maxa > 0 && cell_area_over(ps_, v, maxa) > 0) bad |= 2;
     if (bad == 0) return 0;
   }
   const CellMeasure m = dim_ == 2 ? triangle_measure_2d(A, B, C) : triangle_measure(A, B, C);
@@ -768,8 +755,6 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
   const double* D = ps_.coords(v[3]);
   const double maxv = region_max_size(vol_->label(t));
   exact = exact || certify_;
-  std::optional<CellPoints<4>> cp;
-  if (exact) cp.emplace(ps_, v);
   *key = 0;
   if (maxv > 0) {
     const double b[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
@@ -778,7 +763,7 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
     const double det = b[0] * (c[1] * d[2] - c[2] * d[1]) - b[1] * (c[0] * d[2] - c[2] * d[0]) +
                        b[2] * (c[0] * d[1] - c[1] * d[0]);
     const double ratio2 = det * det / (36.0 * maxv * maxv);
-    const bool over = exact ? cell_size_over(*cp, maxv) > 0 : !(ratio2 < kScreenLow);
+    const bool over = exact ? cell_volume_over(ps_, v, maxv) > 0 : !(ratio2 < kScreenLow);
     if (over) {
       // Too large: the larger first. The key grows with the square of the volume ratio, so
       // the queue's power-of-two buckets are factors of sqrt(2) in volume. Refining the
@@ -790,7 +775,7 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
     }
   }
   if (!quality_top_) return 0;
-  if (exact && cell_radius_edge_over(*cp, opt_.top_radius_edge) <= 0) return 0;
+  if (exact && cell_radius_edge_over(ps_, v, opt_.top_radius_edge) <= 0) return 0;
   const CellMeasure m = tet_measure(A, B, C, D);
   *key = m.r2;  // (only the queue's order: doubles)
   if (exact) return 1;
