@@ -192,5 +192,40 @@ constexpr T area_bound_expr(const T* a, const T* b, const T* c, const T& bound) 
   return two * two - det * det;
 }
 
+// Two squared lengths against each other: kc |cd|^2 - ka |ab|^2 (dim coordinates).
+template <class T>
+inline T weighted_length_diff(int dim, const T* a, const T* b, const T* c, const T* d, const T& ka, const T& kc) {
+  T ab = (b[0] - a[0]) * (b[0] - a[0]);
+  T cd = (d[0] - c[0]) * (d[0] - c[0]);
+  for (int k = 1; k < dim; ++k) {
+    ab = ab + (b[k] - a[k]) * (b[k] - a[k]);
+    cd = cd + (d[k] - c[k]) * (d[k] - c[k]);
+  }
+  return kc * cd - ka * ab;
+}
+
+// A triangle's circumradius R against a length |pq| (3D): 4 n2 |pq|^2 - l_0 l_1 l_2, with n2 =
+// (2 area)^2 and l_e the squared edges (R^2 = l_0 l_1 l_2 / (4 n2)); > 0 exactly when R < |pq|.
+template <class T>
+inline T circumradius_length_diff(const T* a, const T* b, const T* c, const T* p, const T* q) {
+  T u[3], v[3], w[3], r[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = b[k] - a[k];
+    v[k] = c[k] - a[k];
+    w[k] = c[k] - b[k];
+    r[k] = q[k] - p[k];
+  }
+  const T nx = u[1] * v[2] - u[2] * v[1];
+  const T ny = u[2] * v[0] - u[0] * v[2];
+  const T nz = u[0] * v[1] - u[1] * v[0];
+  const T n2 = nx * nx + (ny * ny + nz * nz);
+  const T lu = u[0] * u[0] + (u[1] * u[1] + u[2] * u[2]);
+  const T lv = v[0] * v[0] + (v[1] * v[1] + v[2] * v[2]);
+  const T lw = w[0] * w[0] + (w[1] * w[1] + w[2] * w[2]);
+  const T lr = r[0] * r[0] + (r[1] * r[1] + r[2] * r[2]);
+  const T four = n2 + n2 + n2 + n2;
+  return four * lr - lu * lv * lw;
+}
+
 }  // namespace formulas
 }  // namespace incremesh

@@ -14,6 +14,7 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace incremesh {
 
@@ -561,6 +562,35 @@ int triangle_radius_edge_over(int dim, const double* a, const double* b, const d
 int area_over(const double* a, const double* b, const double* c, double bound) {
   const double* pts[3] = {a, b, c};
   return area_over_impl(XyzLoader{pts, 2}, bound);
+}
+
+namespace {
+// Any polynomial of N point definitions: the ErrF filter, then BigFloat.
+template <int N, class F>
+int def_sign(const PointDef* const (&pts)[N], int dim, const F& f) {
+  {
+    ErrF P[N][3];
+    for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+    const int s = certified_sign(f(P));
+    if (s != 0) return s;
+  }
+  BigFloat P[N][3];
+  for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+  return f(P).sign();
+}
+}  // namespace
+
+int longer_than(int dim, const PointDef& c, const PointDef& d, double kc, const PointDef& a, const PointDef& b, double ka) {
+  return def_sign<4>({&a, &b, &c, &d}, dim, [&](auto& P) {
+    using T = std::decay_t<decltype(P[0][0])>;
+    const T* tag = nullptr;
+    return formulas::weighted_length_diff(dim, P[0], P[1], P[2], P[3], num(ka, tag), num(kc, tag));
+  });
+}
+
+int circumradius_below(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p, const PointDef& q) {
+  return def_sign<5>({&a, &b, &c, &p, &q}, 3,
+                     [&](auto& P) { return formulas::circumradius_length_diff(P[0], P[1], P[2], P[3], P[4]); });
 }
 
 int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {

@@ -295,5 +295,11 @@ int area_over(const PointDef& a, const PointDef& b, const PointDef& c, double bo
 // The same for explicit points (dim coordinates each; area_over: 2).
 int triangle_radius_edge_over(int dim, const double* a, const double* b, const double* c, double bound);
 int area_over(const double* a, const double* b, const double* c, double bound);
+// Lengths for the terminator rule (refine/features.hpp): longer_than: sign(kc |cd|^2 - ka
+// |ab|^2) (kc, ka finite doubles >= 0, dim coordinates); circumradius_below: +1 when the
+// circumradius of triangle abc (3D) is below |pq|, 0 when equal, -1 above (a degenerate
+// triangle's circumradius is infinite: -1).
+int longer_than(int dim, const PointDef& c, const PointDef& d, double kc, const PointDef& a, const PointDef& b, double ka);
+int circumradius_below(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p, const PointDef& q);
 
 }  // namespace incremesh

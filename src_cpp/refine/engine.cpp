@@ -287,32 +287,39 @@ int Engine::queue_hits(const Hits& hits) {
 // A Provisional point was rejected (the paper's exception, Figures 4 and 7): queue the one
 // simplex it returns, the lowest-dimensional one it met first (a subsegment before a facet).
 // Only if that one cannot be queued (unsplittable, excused) the next is tried. Returns the
-// number queued (0 or 1), or -1 when a subsegment it encroaches is protected by a small
-// input angle against a cell whose shortest edge is `shortest` (features.hpp: the cell is
-// then left as it is).
-int Engine::queue_rejection(double shortest) {
+// number queued (0 or 1), or -1 when a subsegment or facet triangle it encroaches is protected
+// by a small input angle and short against the cell of the n points `cell` (features.hpp: the
+// cell is then left as it is; n = 0: a cell that is never excused).
+int Engine::queue_rejection(const int32_t* cell, int n) {
+  // The terminator rule (features.hpp), decided exactly: the piece is short against the cell
+  // when it is short against each of the cell's edges (so against the shortest).
+  auto short_against_cell = [&](auto&& short_against) {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        if (!short_against(ps_.def(cell[i]), ps_.def(cell[j]))) return false;
+    return true;
+  };
   for (const Hit& h : hits_) {
+    if (n == 0) break;
     if (h.dim == 2) {
       // The same rule for a facet triangle of a facet meeting another feature at a small angle
-      // (a small dihedral): its circumcentre would make edges of about its circumradius.
+      // (a small dihedral): its circumcentre would make edges of about its circumradius R;
+      // short: R < the cell's shortest edge.
       if (!feat_.facet_in_small_pair(h.mesh)) continue;
       const FaceMesh& fm = *faces_[static_cast<size_t>(h.mesh)];
       const Triangulation2D& T = fm.tri();
       if (!T.is_alive(h.slot) || T.is_ghost(h.slot) || T.generation(h.slot) != h.gen) continue;
-      const double* P[3];
-      for (int i = 0; i < 3; ++i) P[i] = ps_.coords(fm.store_of(T.vertex(h.slot, i)));
-      const CellMeasure m = triangle_measure(P[0], P[1], P[2]);
-      double l2 = 0;  // the shortest edge's squared length: radius^2 = r2 * l2
-      for (int k = 0; k < 3; ++k) l2 += (P[m.short_a][k] - P[m.short_b][k]) * (P[m.short_a][k] - P[m.short_b][k]);
-      if (m.r2 * l2 < shortest * shortest) return -1;
+      const PointDef P[3] = {ps_.def(fm.store_of(T.vertex(h.slot, 0))), ps_.def(fm.store_of(T.vertex(h.slot, 1))),
+                             ps_.def(fm.store_of(T.vertex(h.slot, 2)))};
+      if (short_against_cell([&](const PointDef& x, const PointDef& y) { return circumradius_below(P[0], P[1], P[2], x, y) > 0; }))
+        return -1;
       continue;
     }
     if (h.dim != 1 || !em_.alive(h.slot) || !feat_.edge_in_small_pair(em_.sub(h.slot).edge)) continue;
-    const double* A = ps_.coords(em_.sub(h.slot).a);
-    const double* B = ps_.coords(em_.sub(h.slot).b);
-    double l2 = 0;
-    for (int k = 0; k < dim_; ++k) l2 += (A[k] - B[k]) * (A[k] - B[k]);
-    if (0.75 * std::sqrt(l2) < shortest) return -1;
+    // A subsegment of length l is short when 3 l / 4 < s: 16 s^2 - 9 l^2 > 0.
+    const PointDef A = ps_.def(em_.sub(h.slot).a), B = ps_.def(em_.sub(h.slot).b);
+    if (short_against_cell([&](const PointDef& x, const PointDef& y) { return longer_than(dim_, x, y, 16.0, A, B, 9.0) > 0; }))
+      return -1;
   }
   for (const int dim : {1, 2})
     for (const Hit& h : hits_) {
@@ -511,7 +518,8 @@ Attempt Engine::rm_tri(const CellJob& job) {
     // Conformity and size are never traded: a facet missing from the 3D mesh, or a triangle
     // over its region's area bound, is refined regardless of small input angles (only the
     // radius-edge bound is excused there).
-    const int queued = queue_rejection(conformity || (bad & 2) ? 0.0 : shortest_edge_tri(fm, t));
+    const int32_t tv[3] = {fm.store_of(T.vertex(t, 0)), fm.store_of(T.vertex(t, 1)), fm.store_of(T.vertex(t, 2))};
+    const int queued = queue_rejection(tv, conformity || (bad & 2) ? 0 : 3);  // size, conformity: never excused
     truncate_store(p);
     if (queued < 0) {
       mark_stuck(1);
@@ -645,7 +653,8 @@ Attempt Engine::rm_tet(const CellJob& job) {
   }
   if (r == Added::Rejected) {
     ++st_.provisional_rejections[3];
-    const int queued = queue_rejection(bad == 2 ? 0.0 : shortest_edge_tet(t));  // size: never excused
+    const int32_t tv[4] = {T.vertex(t, 0), T.vertex(t, 1), T.vertex(t, 2), T.vertex(t, 3)};
+    const int queued = queue_rejection(tv, bad == 2 ? 0 : 4);  // size: never excused
     truncate_store(p);
     if (queued < 0) {
       mark_stuck(1);
@@ -780,30 +789,6 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
   *key = m.r2;  // (only the queue's order: doubles)
   if (exact) return 1;
   return m.r2 < B2_top_ * kScreenLow ? 0 : 1;
-}
-
-double Engine::shortest_edge_tri(const FaceMesh& fm, int t) const {
-  double best = HUGE_VAL;
-  for (int i = 0; i < 3; ++i) {
-    const double* X = ps_.coords(fm.store_of(fm.tri().vertex(t, i)));
-    const double* Y = ps_.coords(fm.store_of(fm.tri().vertex(t, (i + 1) % 3)));
-    double l2 = 0;
-    for (int k = 0; k < dim_; ++k) l2 += (X[k] - Y[k]) * (X[k] - Y[k]);
-    best = std::min(best, l2);
-  }
-  return std::sqrt(best);
-}
-
-double Engine::shortest_edge_tet(int32_t t) const {
-  const Triangulation3D& T = vol_->tri();
-  double best = HUGE_VAL;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) {
-      const double* X = ps_.coords(T.vertex(t, i));
-      const double* Y = ps_.coords(T.vertex(t, j));
-      best = std::min(best, (X[0] - Y[0]) * (X[0] - Y[0]) + (X[1] - Y[1]) * (X[1] - Y[1]) + (X[2] - Y[2]) * (X[2] - Y[2]));
-    }
-  return std::sqrt(best);
 }
 
 bool Engine::shortest_edge_excused_tri(const FaceMesh& fm, int t) const {

@@ -123,7 +123,7 @@ class Engine {
   void after_commit(M& mesh);
   void insert_everywhere(int p, int hint_vertex);
   int queue_hits(const Hits& hits);
-  int queue_rejection(double shortest);
+  int queue_rejection(const int32_t* cell, int n);  // cell: n store ids (0: never excused)
 
   // The levels of Definition 4.1.
   void drain();
@@ -149,8 +149,6 @@ class Engine {
   void push_tet(int32_t t);
   double region_max_size(int label) const;
   bool shortest_edge_excused_tri(const FaceMesh& fm, int t) const;
-  double shortest_edge_tri(const FaceMesh& fm, int t) const;
-  double shortest_edge_tet(int32_t t) const;
   bool shortest_edge_excused_tet(int32_t t) const;
 
   int face_circumcentre(int face, int t);  // a new store point (-1: not representable)

@@ -31,7 +31,8 @@
 //     shortest edge: 3/4 of its length, the longest piece a split in its middle half leaves,
 //     is below that edge (Shewchuk's "terminator" for small angles, 2000). Around a small
 //     angle the cluster's pieces set the local size; cutting them because of a cell they
-//     already bound only feeds the cascade the angle forces. The piece that stopped a cell
+//     already bound only feeds the cascade the angle forces (the lengths are compared exactly:
+//     predicates longer_than, circumradius_below). The piece that stopped a cell
 //     may be split later for another reason: the cells left this way are tried again once
 //     the queue is empty (Engine::requeue_terminated), until a round inserts nothing, so the
 //     excuse holds on the mesh returned;

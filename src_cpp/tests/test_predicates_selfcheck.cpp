@@ -267,6 +267,34 @@ static void test_triangle_bounds() {
   CHECK(triangle_radius_edge_over(3, d[0], d[1], d[2], 1e300) == 1);
 }
 
+// The terminator's lengths (longer_than, circumradius_below) at, above and below ties: 16 * 3^2
+// = 9 * 4^2; the triangle (0,0,0), (10,0,0), (5,6,8) has circumradius exactly 25/4.
+static void test_terminator_lengths() {
+  const double a[3] = {0, 0, 0}, b[3] = {4, 0, 0}, c[3] = {1, 1, 1}, d3[3] = {1, 4, 1};
+  const PointDef A = PointDef::input(a, 3), B = PointDef::input(b, 3), C = PointDef::input(c, 3);
+  const PointDef D = PointDef::input(d3, 3);
+  CHECK(longer_than(3, C, D, 16.0, A, B, 9.0) == 0);
+  CHECK(longer_than(3, C, D, 16.0 + 0x1p-48, A, B, 9.0) == 1);
+  CHECK(longer_than(3, C, D, 16.0, A, B, 9.0 + 0x1p-49) == -1);
+  CHECK(longer_than(2, A, B, 1.0, C, D, 1.0) == 1);  // 16 against 9
+  // a segment point at the same place as B: the midpoint of (0,0,0) and (8,0,0)
+  const double e[3] = {8, 0, 0};
+  const PointDef Bs = PointDef::segment(a, e, 0.5, 3);
+  CHECK(longer_than(3, C, D, 16.0, A, Bs, 9.0) == 0);
+  const double u[3][3] = {{0, 0, 0}, {10, 0, 0}, {5, 6, 8}};
+  PointDef U[3];
+  for (int i = 0; i < 3; ++i) U[i] = PointDef::input(u[i], 3);
+  const double p[3] = {0, 0, 0}, q[3] = {6.25, 0, 0};
+  const double qu[3] = {6.25 + 0x1p-50, 0, 0}, qd[3] = {6.25 - 0x1p-50, 0, 0};
+  const PointDef P = PointDef::input(p, 3);
+  CHECK(circumradius_below(U[0], U[1], U[2], P, PointDef::input(q, 3)) == 0);
+  CHECK(circumradius_below(U[2], U[1], U[0], P, PointDef::input(qu, 3)) == 1);
+  CHECK(circumradius_below(U[0], U[1], U[2], P, PointDef::input(qd, 3)) == -1);
+  const double f[3][3] = {{0, 0, 0}, {1, 1, 1}, {3, 3, 3}};  // degenerate: infinite circumradius
+  CHECK(circumradius_below(PointDef::input(f[0], 3), PointDef::input(f[1], 3), PointDef::input(f[2], 3), P,
+                           PointDef::input(q, 3)) == -1);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -277,6 +305,7 @@ int main() {
   test_lattice_rule(g);
   test_bounds();
   test_triangle_bounds();
+  test_terminator_lengths();
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
