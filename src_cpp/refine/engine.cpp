@@ -791,21 +791,39 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
   return m.r2 < B2_top_ * kScreenLow ? 0 : 1;
 }
 
-bool Engine::shortest_edge_excused_tri(const FaceMesh& fm, int t) const {
+// The small-angle excuse (features.hpp) of a cell of n vertices: its shortest edge, found by
+// exact comparisons (longer_than), joins two features meeting at a small angle; on a tie, any
+// one of the shortest edges does.
+bool Engine::shortest_edge_excused(const int32_t* v, int n) const {
   if (!feat_.any_small()) return false;
-  const int v[3] = {fm.store_of(fm.tri().vertex(t, 0)), fm.store_of(fm.tri().vertex(t, 1)),
-                    fm.store_of(fm.tri().vertex(t, 2))};
-  const CellMeasure m = dim_ == 2 ? triangle_measure_2d(ps_.coords(v[0]), ps_.coords(v[1]), ps_.coords(v[2]))
-                                  : triangle_measure(ps_.coords(v[0]), ps_.coords(v[1]), ps_.coords(v[2]));
-  return feat_.excused_edge(vt_, v[m.short_a], v[m.short_b]);
+  PointDef P[4];
+  for (int i = 0; i < n; ++i) P[i] = ps_.def(v[i]);
+  int best[6][2];
+  int nbest = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const int c = nbest == 0 ? -1 : longer_than(dim_, P[i], P[j], 1.0, P[best[0][0]], P[best[0][1]], 1.0);
+      if (c > 0) continue;
+      if (c < 0) nbest = 0;
+      best[nbest][0] = i;
+      best[nbest][1] = j;
+      ++nbest;
+    }
+  for (int k = 0; k < nbest; ++k)
+    if (feat_.excused_edge(vt_, v[best[k][0]], v[best[k][1]])) return true;
+  return false;
+}
+
+bool Engine::shortest_edge_excused_tri(const FaceMesh& fm, int t) const {
+  const int32_t v[3] = {fm.store_of(fm.tri().vertex(t, 0)), fm.store_of(fm.tri().vertex(t, 1)),
+                        fm.store_of(fm.tri().vertex(t, 2))};
+  return shortest_edge_excused(v, 3);
 }
 
 bool Engine::shortest_edge_excused_tet(int32_t t) const {
-  if (!feat_.any_small()) return false;
   const Triangulation3D& T = vol_->tri();
-  const int v[4] = {T.vertex(t, 0), T.vertex(t, 1), T.vertex(t, 2), T.vertex(t, 3)};
-  const CellMeasure m = tet_measure(ps_.coords(v[0]), ps_.coords(v[1]), ps_.coords(v[2]), ps_.coords(v[3]));
-  return feat_.excused_edge(vt_, v[m.short_a], v[m.short_b]);
+  const int32_t v[4] = {T.vertex(t, 0), T.vertex(t, 1), T.vertex(t, 2), T.vertex(t, 3)};
+  return shortest_edge_excused(v, 4);
 }
 
 void Engine::push_triangle(int face, int t) {

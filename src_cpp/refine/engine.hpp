@@ -148,6 +148,7 @@ class Engine {
   void push_triangle(int face, int t);
   void push_tet(int32_t t);
   double region_max_size(int label) const;
+  bool shortest_edge_excused(const int32_t* v, int n) const;
   bool shortest_edge_excused_tri(const FaceMesh& fm, int t) const;
   bool shortest_edge_excused_tet(int32_t t) const;
 
