@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bindings/arrays.hpp"
@@ -201,17 +202,20 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   }
   if (out.error.status != PlcStatus::Ok) return plc_dicts::status(out.error);
   py::dict d = plc_dicts::status(out.error);
-  d["vertices"] = arr2<double>(out.xyz, 3);
-  d["tetrahedra"] = arr2<int32_t, int64_t>(out.tets, 4);
-  d["tet_region"] = arr1<int32_t, int64_t>(out.tet_region);
-  d["tet_attribute"] = arr1(out.tet_attribute);
-  d["vertex_kind"] = arr1(out.vkind);
-  d["vertex_segment"] = arr1<int32_t, int64_t>(out.vedge);
-  d["vertex_segment_ab"] = arr2<int32_t, int64_t>(out.vedge_ab, 2);
-  d["vertex_segment_s"] = arr1(out.vedge_s);
-  d["vertex_face"] = arr1<int32_t, int64_t>(out.vface);
-  d["vertex_face_frame"] = arr2<int32_t, int64_t>(out.vface_frame, 3);
-  d["vertex_face_uv"] = arr2<double>(out.vface_uv, 2);
+  // The large arrays are handed over, not copied (the tetrahedra stay where the mesher wrote
+  // them); the boundary's small int32 arrays are converted.
+  d["vertices"] = arrays::take(std::move(out.xyz), 3);
+  d["tetrahedra"] = arrays::shared(out.tets, 4);
+  out.tets = SharedArray<int64_t>();
+  d["tet_region"] = arrays::take(std::move(out.tet_region));
+  d["tet_attribute"] = arrays::take(std::move(out.tet_attribute));
+  d["vertex_kind"] = arrays::take(std::move(out.vkind));
+  d["vertex_segment"] = arrays::take(std::move(out.vedge));
+  d["vertex_segment_ab"] = arrays::take(std::move(out.vedge_ab), 2);
+  d["vertex_segment_s"] = arrays::take(std::move(out.vedge_s));
+  d["vertex_face"] = arrays::take(std::move(out.vface));
+  d["vertex_face_frame"] = arrays::take(std::move(out.vface_frame), 3);
+  d["vertex_face_uv"] = arrays::take(std::move(out.vface_uv), 2);
   d["triangles"] = arr2<int32_t, int64_t>(out.triangles, 3);
   d["triangle_facet"] = arr1<int32_t, int64_t>(out.triangle_facet);
   d["triangle_marker"] = arr1<int32_t, int64_t>(out.triangle_marker);
@@ -221,8 +225,8 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   d["edge_segment"] = arr1<int32_t, int64_t>(out.edge_segment);
   d["subsegments"] = arr2<int32_t, int64_t>(out.subsegments, 2);
   d["subsegment_edge"] = arr1<int32_t, int64_t>(out.subsegment_edge);
-  d["unrefined"] = arr1<int32_t, int64_t>(out.unrefined);
-  d["unrefined_reason"] = arr1(out.unrefined_reason);
+  d["unrefined"] = arrays::take(std::move(out.unrefined));
+  d["unrefined_reason"] = arrays::take(std::move(out.unrefined_reason));
   d["complete"] = out.complete;
   d["stop_reason"] = out.stop_reason;
   d["stats"] = stats_dict(out.stats);

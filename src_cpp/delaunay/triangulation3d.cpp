@@ -678,19 +678,34 @@ void Triangulation3D::compact_finite_tets() {
     for (int i = 0; i < 4; ++i) out[i] = v[i];
     ++row;
   }
+  drop_pages_after((row + 1) / 2 * sizeof(Tet));
+}
+
+void Triangulation3D::drop_pages_after(size_t used) {
 #if defined(__linux__)
   // Only for a block of the huge-page allocator (2 MiB aligned, a whole number of 2 MiB
   // pages): the pages after the last used record are dropped; reading them would give zeros.
   const size_t bytes = tets_.capacity() * sizeof(Tet);
   if (bytes >= kHugePageBytes) {
     char* base = reinterpret_cast<char*>(tets_.data());
-    const size_t used = (row + 1) / 2 * sizeof(Tet);
     const size_t page = 4096;
     const size_t from = (used + page - 1) / page * page;
     const size_t end = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
     if (from < end) madvise(base + from, end - from, MADV_DONTNEED);
   }
+#else
+  (void)used;
 #endif
+}
+
+std::shared_ptr<void> Triangulation3D::take_rows(int64_t count, int64_t** rows) {
+  drop_pages_after(static_cast<size_t>(count) * sizeof(Tet));
+  auto* held = new SlotArray(std::move(tets_));
+  tets_ = SlotArray();
+  *rows = reinterpret_cast<int64_t*>(held->data());
+  num_alive_ = num_ghosts_ = 0;
+  free_head_ = last_ = NO_TET;
+  return std::shared_ptr<void>(held, [](void* p) { delete static_cast<SlotArray*>(p); });
 }
 
 // --- self-check ----------------------------------------------------------------------------

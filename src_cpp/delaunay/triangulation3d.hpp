@@ -59,6 +59,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -204,6 +206,18 @@ class Triangulation3D {
     const Tet& rec = tets_[static_cast<size_t>(r >> 1)];
     return (r & 1) != 0 ? rec.adj : rec.v;
   }
+  // Output in place, for a caller that wants 64-bit rows (the mesher, mesh3d.cpp): a slot
+  // record and a row of 4 int64_t are both 32 bytes, so the rows can be written over the slot
+  // array itself instead of into a second array as large. For every finite slot t, in slot
+  // order, calls row(t, v, out) with v = t's 4 vertex ids; when it returns true, the 4 values
+  // it put in out[] become the next row r (stored in record r <= t, which has been read
+  // already). Returns the number of rows. Afterwards only take_rows() remains valid.
+  template <class F>
+  int64_t write_rows_in_place(F&& row);
+  // Hands over the slot array holding the `count` rows of write_rows_in_place (the pages after
+  // them are returned to the system first): *rows points at row 0, and the storage lives as
+  // long as a copy of the returned owner does. The triangulation is empty afterwards.
+  std::shared_ptr<void> take_rows(int64_t count, int64_t** rows);
 
  private:
   template <class Geom>
@@ -243,7 +257,10 @@ class Triangulation3D {
   // The adjacency entry of packed face 4t+f.
   int32_t& adj_of(int32_t packed) { return tets_[static_cast<size_t>(packed >> 2)].adj[packed & 3]; }
 
-  std::vector<Tet, HugePageAllocator<Tet>> tets_;
+  using SlotArray = std::vector<Tet, HugePageAllocator<Tet>>;
+  // Returns to the system the whole pages of the slot array after its first used_bytes.
+  void drop_pages_after(size_t used_bytes);
+  SlotArray tets_;
   std::vector<uint32_t, HugePageAllocator<uint32_t>> tet_gen_;
   // cavity-search marks (MARK_*), zero between insertions
   std::vector<uint8_t, HugePageAllocator<uint8_t>> tet_mark_;
@@ -275,6 +292,23 @@ class Triangulation3D {
 };
 
 // ---- templates ---------------------------------------------------------------------------
+
+template <class F>
+int64_t Triangulation3D::write_rows_in_place(F&& row) {
+  const size_t slots = tets_.size();
+  size_t r = 0;
+  for (size_t t = 0; t < slots; ++t) {
+    const Tet rec = tets_[t];  // a copy: row r may be written over record t itself (r == t)
+    if (rec.v[0] == DEAD || rec.v[3] == INFINITE_VERTEX) continue;
+    int64_t out[4];
+    if (!row(static_cast<int32_t>(t), rec.v, out)) continue;
+    std::memcpy(static_cast<void*>(&tets_[r]), out, sizeof(out));
+    ++r;
+  }
+  static_assert(sizeof(Tet) == 4 * sizeof(int64_t), "a row of 4 int64_t fills one slot record");
+  initialized_ = false;
+  return static_cast<int64_t>(r);
+}
 
 template <class F>
 void Triangulation3D::around_edge(int32_t t0, int32_t a, int32_t b, F&& f) const {

@@ -17,32 +17,53 @@ uint64_t predicate_total(bool exact) {
   return n;
 }
 
-void write_output(const Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, Mesh3DOutput* out) {
+// Writes the results in the order that needs the least memory at its peak: the vertices, the
+// boundary and the list of cells over a bound first (they read the whole engine), then, with
+// everything but the tetrahedra and their labels freed (Engine::release_for_output), the
+// tetrahedra themselves, written over the 3D kernel's slot array (write_rows_in_place).
+void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, Mesh3DOutput* out) {
   const PointStore& ps = eng.store();
   const VertexTable& vt = eng.vertices();
-  const VolumeMesh& vm = eng.volume();
-  const Triangulation3D& T = vm.tri();
+  VolumeMesh& vm = eng.volume();
+  Triangulation3D& T = vm.tri();
   const int nv = ps.size();
   std::vector<int32_t> newid(static_cast<size_t>(nv), -1);
-  std::vector<uint8_t> used(static_cast<size_t>(nv), 0);
-  for (int32_t t = 0; t < T.num_slots(); ++t)
-    if (T.is_finite(t) && vm.label(t) >= 0)
-      for (int i = 0; i < 4; ++i) used[static_cast<size_t>(T.vertex(t, i))] = 1;
+  int64_t ntets = 0;
+  {
+    std::vector<uint8_t> used(static_cast<size_t>(nv), 0);
+    for (int32_t t = 0; t < T.num_slots(); ++t)
+      if (T.is_finite(t) && vm.label(t) >= 0) {
+        ++ntets;
+        for (int i = 0; i < 4; ++i) used[static_cast<size_t>(T.vertex(t, i))] = 1;
+      }
+    int32_t k = 0;
+    for (int v = 0; v < nv; ++v) {
+      const VertexRole r = vt.role(v);
+      const bool keep = r == VertexRole::Input ||
+                        ((r == VertexRole::Segment || r == VertexRole::Face) && vt.in_top(v)) ||
+                        (r == VertexRole::Volume && vt.in_top(v) && used[static_cast<size_t>(v)]);
+      if (keep) newid[static_cast<size_t>(v)] = k++;
+    }
+    const size_t n = static_cast<size_t>(k);
+    out->xyz.reserve(3 * n);
+    out->vkind.reserve(n);
+    out->vedge.reserve(n);
+    out->vedge_ab.reserve(2 * n);
+    out->vedge_s.reserve(n);
+    out->vface.reserve(n);
+    out->vface_frame.reserve(3 * n);
+    out->vface_uv.reserve(2 * n);
+  }
   const auto& edges = eng.features().edges();
-  int k = 0;
   for (int v = 0; v < nv; ++v) {
+    if (newid[static_cast<size_t>(v)] < 0) continue;
     const VertexRole r = vt.role(v);
-    const bool keep = r == VertexRole::Input ||
-                      ((r == VertexRole::Segment || r == VertexRole::Face) && vt.in_top(v)) ||
-                      (r == VertexRole::Volume && vt.in_top(v) && used[static_cast<size_t>(v)]);
-    if (!keep) continue;
-    newid[static_cast<size_t>(v)] = k++;
     const double* X = ps.coords(v);
     out->xyz.insert(out->xyz.end(), X, X + 3);
     out->vkind.push_back(static_cast<int8_t>(r));
-    int32_t ab[2] = {-1, -1}, frame[3] = {-1, -1, -1};
+    int64_t ab[2] = {-1, -1}, frame[3] = {-1, -1, -1};
     double s = 0, uv[2] = {0, 0};
-    int32_t edge = -1, face = -1;
+    int64_t edge = -1, face = -1;
     if (r == VertexRole::Segment) {
       int32_t a, b;
       double t;
@@ -65,19 +86,6 @@ void write_output(const Engine& eng, const Mesh3DInput& in, const PlcRelations& 
     out->vface.push_back(face);
     out->vface_frame.insert(out->vface_frame.end(), frame, frame + 3);
     out->vface_uv.insert(out->vface_uv.end(), uv, uv + 2);
-  }
-  for (int32_t t = 0; t < T.num_slots(); ++t) {
-    if (!T.is_finite(t) || vm.label(t) < 0) continue;
-    const int idx = static_cast<int>(out->tet_region.size());
-    for (int i = 0; i < 4; ++i) out->tets.push_back(newid[static_cast<size_t>(T.vertex(t, i))]);
-    const int label = vm.label(t);
-    out->tet_region.push_back(label);
-    out->tet_attribute.push_back(label > 0 ? in.regions[static_cast<size_t>(label - 1)].attribute : 0.0);
-    const int why = eng.unrefined_reason_top(t);
-    if (why != 0) {
-      out->unrefined.push_back(idx);
-      out->unrefined_reason.push_back(static_cast<int8_t>(why));
-    }
   }
   // Facets: each face mesh's "in" triangles, and those of them that are faces of the 3D mesh
   // next to the domain (every one of them, when the run completed).
@@ -115,6 +123,34 @@ void write_output(const Engine& eng, const Mesh3DInput& in, const PlcRelations& 
     out->subsegments.push_back(b);
     out->subsegment_edge.push_back(em.sub(id).edge);
   }
+  // The cells over a bound (row numbers: the tetrahedra's order below).
+  int64_t row = 0;
+  for (int32_t t = 0; t < T.num_slots(); ++t) {
+    if (!T.is_finite(t) || vm.label(t) < 0) continue;
+    const int why = eng.unrefined_reason_top(t);
+    if (why != 0) {
+      out->unrefined.push_back(row);
+      out->unrefined_reason.push_back(static_cast<int8_t>(why));
+    }
+    ++row;
+  }
+  // The tetrahedra, with nothing else of the engine left.
+  eng.release_for_output();
+  out->tet_region.resize(static_cast<size_t>(ntets));
+  out->tet_attribute.resize(static_cast<size_t>(ntets));
+  size_t r = 0;
+  const int64_t rows = T.write_rows_in_place([&](int32_t t, const int32_t* v, int64_t* dst) {
+    const int label = vm.label(t);
+    if (label < 0) return false;
+    for (int i = 0; i < 4; ++i) dst[i] = newid[static_cast<size_t>(v[i])];
+    out->tet_region[r] = label;
+    out->tet_attribute[r] = label > 0 ? in.regions[static_cast<size_t>(label - 1)].attribute : 0.0;
+    ++r;
+    return true;
+  });
+  int64_t* data = nullptr;
+  std::shared_ptr<void> owner = T.take_rows(rows, &data);
+  out->tets = SharedArray<int64_t>(std::move(owner), data, static_cast<size_t>(4 * rows));
 }
 
 }  // namespace
@@ -163,6 +199,8 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.verbose = opt.verbose;
   Engine eng(std::move(ein), eo);
   eng.run();
+  // (the edge meshes are gone after write_output)
+  const int64_t unsplittable = eng.edge_meshes().unsplittable_count();
   write_output(eng, in, rel, out);
   out->complete = eng.complete();
   out->stop_reason = eng.complete() ? "complete" : eng.stop_reason();
@@ -178,7 +216,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   }
   st.queue_pushes = eng.queue_pushes();
   st.queue_stale = es.queue_stale;
-  st.unsplittable_segments = eng.edge_meshes().unsplittable_count();
+  st.unsplittable_segments = unsplittable;
   st.final_relabels = es.final_relabels;
   st.terminator_rechecks = es.terminator_rechecks;
   st.predicate_calls = predicate_total(false) - calls0;

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/shared_array.hpp"
 #include "plc/angles.hpp"
 #include "plc/plc.hpp"
 
@@ -78,16 +79,18 @@ struct Mesh3DStats {
 struct Mesh3DOutput {
   PlcResult error;                      // status Ok, or the input's problem (nothing else set)
   std::vector<double> xyz;              // 3 per output vertex (rounded positions)
-  std::vector<int32_t> tets;            // 4 per tetrahedron, positively oriented
-  std::vector<int32_t> tet_region;      // 0 default, k+1 for regions[k]
+  // 4 per tetrahedron, positively oriented; stored where the 3D kernel kept its tetrahedra
+  // (Triangulation3D::write_rows_in_place), so that the largest result costs no second array
+  SharedArray<int64_t> tets;
+  std::vector<int64_t> tet_region;      // 0 default, k+1 for regions[k]
   std::vector<double> tet_attribute;
   // Vertex provenance. Input vertices keep their input index; Steiner points follow.
   std::vector<int8_t> vkind;            // 0 input, 1 segment point, 2 facet point, 3 volume point
-  std::vector<int32_t> vedge;           // input edge (index into `edges`) of a segment point, else -1
-  std::vector<int32_t> vedge_ab;        // 2 per vertex: input vertex ids a, b ...
+  std::vector<int64_t> vedge;           // input edge (index into `edges`) of a segment point, else -1
+  std::vector<int64_t> vedge_ab;        // 2 per vertex: input vertex ids a, b ...
   std::vector<double> vedge_s;          //   ... and s: the position is exactly a + s (b - a)
-  std::vector<int32_t> vface;           // input facet of a facet point, else -1
-  std::vector<int32_t> vface_frame;     // 3 per vertex: input vertex ids o, p, q ...
+  std::vector<int64_t> vface;           // input facet of a facet point, else -1
+  std::vector<int64_t> vface_frame;     // 3 per vertex: input vertex ids o, p, q ...
   std::vector<double> vface_uv;         //   ... and 2 per vertex u, v: exactly o + u (p - o) + v (q - o)
   // Boundary: the 3D mesh's triangles lying on input facets, each facet's own face mesh (kept
   // independently: the paper's Lemma 4.7 says the two agree), the input edges and their pieces.
@@ -100,7 +103,7 @@ struct Mesh3DOutput {
   std::vector<int32_t> edge_segment;    // input segment index of each edge, or -1
   std::vector<int32_t> subsegments;     // 2 per piece of an input edge (output vertex ids)
   std::vector<int32_t> subsegment_edge; // its input edge
-  std::vector<int32_t> unrefined;       // tetrahedra left over a bound ...
+  std::vector<int64_t> unrefined;       // tetrahedra left over a bound ...
   std::vector<int8_t> unrefined_reason; //   ... and why (Unrefined)
   bool complete = false;
   std::string stop_reason;              // "complete", "max_steiner" or "time_limit"

@@ -998,4 +998,21 @@ void Engine::run_self_check() {
   self_check_ = "ok";
 }
 
+// ---------------------------------------------------------------------------------------------
+// output
+
+void Engine::release_for_output() {
+  queue_.release();
+  std::vector<uint32_t>().swap(tet_stuck_);
+  std::vector<int8_t>().swap(tet_stuck_reason_);
+  std::vector<std::vector<uint32_t>>().swap(face_stuck_);
+  std::vector<std::vector<int8_t>>().swap(face_stuck_reason_);
+  std::vector<std::unique_ptr<FaceMesh>>().swap(faces_);  // they refer to ps_, vt_, em_: first
+  top_face_ = nullptr;
+  if (vol_) vol_->tri().release_topology();
+  ps_ = PointStore(dim_);
+  vt_ = VertexTable();
+  em_ = EdgeMeshes();
+}
+
 }  // namespace incremesh

@@ -101,6 +101,7 @@ class Engine {
   const FaceMesh& face(int f) const { return *faces_[static_cast<size_t>(f)]; }
   int num_faces() const { return static_cast<int>(faces_.size()); }
   const VolumeMesh& volume() const { return *vol_; }
+  VolumeMesh& volume() { return *vol_; }
   bool complete() const { return !stopped_; }
   const std::string& stop_reason() const { return stop_reason_; }
   const EngineStats& stats() const { return st_; }
@@ -111,6 +112,12 @@ class Engine {
   // Returns 0 when within the bounds, else the reason (Unrefined codes: 1 small angle, 2
   // precision, 3 budget).
   int unrefined_reason_top(int t) const;
+  // Frees everything but the 3D mesh's tetrahedra and labels, for a caller that has read the
+  // rest of the results and now writes the tetrahedra out (mesh3d.cpp): this lowers the peak
+  // memory of the output. Afterwards only volume().tri()'s write_rows_in_place and take_rows,
+  // volume().label(), complete(), stop_reason(), stats(), queue_pushes(), self_check() and
+  // regions() remain valid.
+  void release_for_output();
 
  private:
   enum class Mode { Force, Provisional };

@@ -135,6 +135,11 @@ class WorkQueue {
   CellJob pop_cell(int dim) { return cells_[dim - 2].pop(); }
   size_t size(int dim) const { return dim == 1 ? subs_.size() : cells_[dim - 2].size(); }
   int64_t pushes() const { return pushes_; }
+  // Drops every job and frees the storage; pushes() keeps counting from where it was.
+  void release() {
+    std::deque<int32_t>().swap(subs_);
+    for (BucketQueue& c : cells_) c = BucketQueue();
+  }
 
  private:
   std::deque<int32_t> subs_;
