@@ -29,7 +29,7 @@ StoreStatus PointStore::check_input(const double* x) const {
 int PointStore::add_input(const double* x) {
   const int id = size();
   const double c[3] = {x[0], dim_ > 1 ? x[1] : 0.0, dim_ > 2 ? x[2] : 0.0};
-  xyz_.insert(xyz_.end(), c, c + 3);
+  xyz_.append(c, 3);
   kind_.push_back(PointKind::Input);
   explicit_.push_back(1);
   ref_.push_back(-1);
@@ -56,7 +56,7 @@ int PointStore::add_segment_point(int a, int b, double t) {
     x[i] = r.v;
     exact = exact && r.exact;
   }
-  xyz_.insert(xyz_.end(), x, x + 3);
+  xyz_.append(x, 3);
   kind_.push_back(PointKind::Segment);
   explicit_.push_back(exact ? 1 : 0);
   ref_.push_back(static_cast<int32_t>(segs_.size() - 1));
@@ -80,7 +80,7 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
     x[i] = r.v;
     exact = exact && r.exact;
   }
-  xyz_.insert(xyz_.end(), x, x + 3);
+  xyz_.append(x, 3);
   kind_.push_back(PointKind::Face);
   explicit_.push_back(exact ? 1 : 0);
   ref_.push_back(static_cast<int32_t>(faces_.size() - 1));

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/slot_array.hpp"
 #include "predicates/predicates.hpp"
 
 namespace incremesh {
@@ -75,7 +76,7 @@ class PointStore {
     double u, v;
   };
   int dim_;
-  std::vector<double> xyz_;  // 3 doubles per point (z = 0 in 2D)
+  SlotArray<double> xyz_;  // 3 doubles per point (z = 0 in 2D); grows without copies
   std::vector<PointKind> kind_;
   std::vector<uint8_t> explicit_;
   std::vector<int32_t> ref_;  // index into segs_ / faces_ (or -1)

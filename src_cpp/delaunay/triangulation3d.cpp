@@ -581,32 +581,32 @@ void Triangulation3D::note_vertices(int32_t t) {
 }
 
 // Depth-first search of the live tetrahedra having vertex a (its star, ghosts included),
-// through the faces that hold a. f(t) returns false to stop.
+// through the faces that hold a. f(t) returns false to stop. The visited slots carry MARK_STAR
+// in tet_mark_ (beside any cavity mark) until the search ends.
 template <class F>
 bool Triangulation3D::for_each_in_star(int32_t a, F&& f) const {
   const int32_t t0 = vertex_simplex(a);
   if (t0 == NO_TET || !is_alive(t0)) return false;
-  if (star_mark_.size() < tet_gen_.size()) star_mark_.resize(tet_gen_.size(), 0);
-  if (++star_round_ == 0) {
-    std::fill(star_mark_.begin(), star_mark_.end(), 0u);
-    star_round_ = 1;
-  }
   star_stack_.clear();
-  star_stack_.push_back(t0);
-  star_mark_[static_cast<size_t>(t0)] = star_round_;
+  star_seen_.clear();
+  auto visit = [&](int32_t t) {
+    tet_mark_[static_cast<size_t>(t)] |= MARK_STAR;
+    star_seen_.push_back(t);
+    star_stack_.push_back(t);
+  };
+  visit(t0);
   while (!star_stack_.empty()) {
     const int32_t t = star_stack_.back();
     star_stack_.pop_back();
-    if (!f(t)) return true;
+    if (!f(t)) break;
     const int32_t* tv = tet(t).v;
     for (int i = 0; i < 4; ++i) {
       if (tv[i] == a) continue;  // the face opposite a does not hold it
       const int32_t n = tet(t).adj[i] >> 2;
-      if (star_mark_[static_cast<size_t>(n)] == star_round_) continue;
-      star_mark_[static_cast<size_t>(n)] = star_round_;
-      star_stack_.push_back(n);
+      if ((tet_mark_[static_cast<size_t>(n)] & MARK_STAR) == 0) visit(n);
     }
   }
+  for (int32_t t : star_seen_) tet_mark_[static_cast<size_t>(t)] &= static_cast<uint8_t>(~MARK_STAR);
   return true;
 }
 
@@ -658,8 +658,8 @@ void Triangulation3D::release_topology() {
   decltype(tet_gen_)().swap(tet_gen_);
   decltype(tet_mark_)().swap(tet_mark_);
   std::vector<int32_t>().swap(vert_tet_);
-  std::vector<uint32_t>().swap(star_mark_);
   std::vector<int32_t>().swap(star_stack_);
+  std::vector<int32_t>().swap(star_seen_);
   std::vector<int32_t>().swap(stack_);
   initialized_ = false;
 }
@@ -683,14 +683,13 @@ void Triangulation3D::compact_finite_tets() {
 
 void Triangulation3D::drop_pages_after(size_t used) {
 #if defined(__linux__)
-  // Only for a block of the huge-page allocator (2 MiB aligned, a whole number of 2 MiB
+  // Only for a mapped slot array (slot_array.hpp: 2 MiB aligned, a whole number of 2 MiB
   // pages): the pages after the last used record are dropped; reading them would give zeros.
-  const size_t bytes = tets_.capacity() * sizeof(Tet);
-  if (bytes >= kHugePageBytes) {
+  const size_t end = tets_.mapped_bytes();
+  if (end != 0) {
     char* base = reinterpret_cast<char*>(tets_.data());
     const size_t page = 4096;
     const size_t from = (used + page - 1) / page * page;
-    const size_t end = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
     if (from < end) madvise(base + from, end - from, MADV_DONTNEED);
   }
 #else
@@ -700,12 +699,11 @@ void Triangulation3D::drop_pages_after(size_t used) {
 
 std::shared_ptr<void> Triangulation3D::take_rows(int64_t count, int64_t** rows) {
   drop_pages_after(static_cast<size_t>(count) * sizeof(Tet));
-  auto* held = new SlotArray(std::move(tets_));
-  tets_ = SlotArray();
+  auto* held = new SlotArray<Tet>(std::move(tets_));
   *rows = reinterpret_cast<int64_t*>(held->data());
   num_alive_ = num_ghosts_ = 0;
   free_head_ = last_ = NO_TET;
-  return std::shared_ptr<void>(held, [](void* p) { delete static_cast<SlotArray*>(p); });
+  return std::shared_ptr<void>(held, [](void* p) { delete static_cast<SlotArray<Tet>*>(p); });
 }
 
 // --- self-check ----------------------------------------------------------------------------

@@ -67,7 +67,7 @@
 
 #include "core/point_store.hpp"
 #include "delaunay/cavity.hpp"
-#include "delaunay/huge_page_allocator.hpp"
+#include "core/slot_array.hpp"
 
 namespace incremesh {
 
@@ -96,7 +96,7 @@ class Triangulation3D {
   static constexpr int32_t INFINITE_VERTEX = -1;
   static constexpr int32_t DEAD = -2;
   static constexpr int32_t NO_TET = -1;
-  static constexpr uint8_t MARK_NONE = 0, MARK_IN_CAVITY = 1, MARK_TESTED_OUT = 2;
+  static constexpr uint8_t MARK_NONE = 0, MARK_IN_CAVITY = 1, MARK_TESTED_OUT = 2, MARK_STAR = 0x80;
 
   // The triangulation keeps a reference to the store; vertices are store ids.
   explicit Triangulation3D(const PointStore& points);
@@ -242,9 +242,8 @@ class Triangulation3D {
   bool all_input_ = true;  // every vertex so far is explicit (Input/Volume): raw-coordinate predicates
   bool track_vertices_ = false;
   std::vector<int32_t> vert_tet_;             // per vertex: an incident live tetrahedron
-  mutable std::vector<uint32_t> star_mark_;   // star searches: slot visited in round star_round_
-  mutable uint32_t star_round_ = 0;
-  mutable std::vector<int32_t> star_stack_;
+  mutable std::vector<int32_t> star_stack_;   // star searches: slots to visit ...
+  mutable std::vector<int32_t> star_seen_;    //   ... and slots marked MARK_STAR
   bool initialized_ = false;
 
   // One slot: its vertices and its packed neighbours (see the storage note at the top).
@@ -257,13 +256,13 @@ class Triangulation3D {
   // The adjacency entry of packed face 4t+f.
   int32_t& adj_of(int32_t packed) { return tets_[static_cast<size_t>(packed >> 2)].adj[packed & 3]; }
 
-  using SlotArray = std::vector<Tet, HugePageAllocator<Tet>>;
   // Returns to the system the whole pages of the slot array after its first used_bytes.
   void drop_pages_after(size_t used_bytes);
-  SlotArray tets_;
-  std::vector<uint32_t, HugePageAllocator<uint32_t>> tet_gen_;
-  // cavity-search marks (MARK_*), zero between insertions
-  std::vector<uint8_t, HugePageAllocator<uint8_t>> tet_mark_;
+  SlotArray<Tet> tets_;
+  SlotArray<uint32_t> tet_gen_;
+  // cavity-search marks (MARK_*), zero between insertions, and the star searches' bit
+  // (MARK_STAR), set only during one search
+  mutable SlotArray<uint8_t> tet_mark_;
   int32_t free_head_ = NO_TET;
   int64_t num_alive_ = 0;
   int64_t num_ghosts_ = 0;

@@ -5,6 +5,10 @@
 
 #include <chrono>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "refine/engine.hpp"
 
 namespace incremesh {
@@ -17,10 +21,19 @@ uint64_t predicate_total(bool exact) {
   return n;
 }
 
-// Writes the results in the order that needs the least memory at its peak: the vertices, the
-// boundary and the list of cells over a bound first (they read the whole engine), then, with
-// everything but the tetrahedra and their labels freed (Engine::release_for_output), the
-// tetrahedra themselves, written over the 3D kernel's slot array (write_rows_in_place).
+// Gives the heap's free pages back to the system. glibc keeps the pages of freed blocks in its
+// heap, in pieces too small for the output's next large arrays, which would then come on top.
+void return_free_pages() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
+// Writes the results in the order that needs the least memory at its peak: the boundary and the
+// list of cells over a bound first (they read the whole engine), then the vertices with the
+// engine down to its points, tetrahedra and labels (Engine::release_for_output), then the
+// tetrahedra alone (Engine::release_vertices), written over the 3D kernel's slot array
+// (write_rows_in_place).
 void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, Mesh3DOutput* out) {
   const PointStore& ps = eng.store();
   const VertexTable& vt = eng.vertices();
@@ -55,38 +68,6 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
     out->vface_uv.reserve(2 * n);
   }
   const auto& edges = eng.features().edges();
-  for (int v = 0; v < nv; ++v) {
-    if (newid[static_cast<size_t>(v)] < 0) continue;
-    const VertexRole r = vt.role(v);
-    const double* X = ps.coords(v);
-    out->xyz.insert(out->xyz.end(), X, X + 3);
-    out->vkind.push_back(static_cast<int8_t>(r));
-    int64_t ab[2] = {-1, -1}, frame[3] = {-1, -1, -1};
-    double s = 0, uv[2] = {0, 0};
-    int64_t edge = -1, face = -1;
-    if (r == VertexRole::Segment) {
-      int32_t a, b;
-      double t;
-      ps.segment_def(v, &a, &b, &t);
-      edge = vt.edge(v);
-      ab[0] = a;
-      ab[1] = b;
-      s = t;
-    } else if (r == VertexRole::Face) {
-      int32_t o, p, q;
-      ps.face_def(v, &o, &p, &q, &uv[0], &uv[1]);
-      face = vt.face(v);
-      frame[0] = o;
-      frame[1] = p;
-      frame[2] = q;
-    }
-    out->vedge.push_back(edge);
-    out->vedge_ab.insert(out->vedge_ab.end(), ab, ab + 2);
-    out->vedge_s.push_back(s);
-    out->vface.push_back(face);
-    out->vface_frame.insert(out->vface_frame.end(), frame, frame + 3);
-    out->vface_uv.insert(out->vface_uv.end(), uv, uv + 2);
-  }
   // Facets: each face mesh's "in" triangles, and those of them that are faces of the 3D mesh
   // next to the domain (every one of them, when the run completed).
   for (int f = 0; f < eng.num_faces(); ++f) {
@@ -134,8 +115,44 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
     }
     ++row;
   }
-  // The tetrahedra, with nothing else of the engine left.
+  // The vertices, with the engine down to its store, vertex table, tetrahedra and labels ...
   eng.release_for_output();
+  return_free_pages();
+  for (int v = 0; v < nv; ++v) {
+    if (newid[static_cast<size_t>(v)] < 0) continue;
+    const VertexRole r = vt.role(v);
+    const double* X = ps.coords(v);
+    out->xyz.insert(out->xyz.end(), X, X + 3);
+    out->vkind.push_back(static_cast<int8_t>(r));
+    int64_t ab[2] = {-1, -1}, frame[3] = {-1, -1, -1};
+    double s = 0, uv[2] = {0, 0};
+    int64_t edge = -1, face = -1;
+    if (r == VertexRole::Segment) {
+      int32_t a, b;
+      double t;
+      ps.segment_def(v, &a, &b, &t);
+      edge = vt.edge(v);
+      ab[0] = a;
+      ab[1] = b;
+      s = t;
+    } else if (r == VertexRole::Face) {
+      int32_t o, p, q;
+      ps.face_def(v, &o, &p, &q, &uv[0], &uv[1]);
+      face = vt.face(v);
+      frame[0] = o;
+      frame[1] = p;
+      frame[2] = q;
+    }
+    out->vedge.push_back(edge);
+    out->vedge_ab.insert(out->vedge_ab.end(), ab, ab + 2);
+    out->vedge_s.push_back(s);
+    out->vface.push_back(face);
+    out->vface_frame.insert(out->vface_frame.end(), frame, frame + 3);
+    out->vface_uv.insert(out->vface_uv.end(), uv, uv + 2);
+  }
+  // ... and the tetrahedra, with nothing else of the engine left.
+  eng.release_vertices();
+  return_free_pages();
   out->tet_region.resize(static_cast<size_t>(ntets));
   out->tet_attribute.resize(static_cast<size_t>(ntets));
   size_t r = 0;

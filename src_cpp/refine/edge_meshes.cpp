@@ -11,7 +11,8 @@ void EdgeMeshes::init(const Features& feat, int nverts) {
   subs_.clear();
   unsplittable_.clear();
   by_ends_.clear();
-  vsub_.assign(static_cast<size_t>(nverts), {});
+  list_of_.assign(static_cast<size_t>(nverts), -1);
+  lists_.clear();
   count_.assign(static_cast<size_t>(nverts), 0);
   by_ends_.reserve(feat.edges().size() * 4);
   for (size_t e = 0; e < feat.edges().size(); ++e)
@@ -24,8 +25,8 @@ void EdgeMeshes::add(int a, int b, int edge) {
   unsplittable_.push_back(0);
   by_ends_[key(a, b)] = id;
   grow(std::max(a, b) + 1);
-  vsub_[static_cast<size_t>(a)].push_back(id);
-  vsub_[static_cast<size_t>(b)].push_back(id);
+  list_at(a).push_back(id);
+  list_at(b).push_back(id);
   count_[static_cast<size_t>(a)] = count_[static_cast<size_t>(b)] = 1;
 }
 
@@ -34,7 +35,7 @@ void EdgeMeshes::kill(int id) {
   s.alive = false;
   by_ends_.erase(key(s.a, s.b));
   for (const int v : {s.a, s.b}) {
-    auto& l = vsub_[static_cast<size_t>(v)];
+    auto& l = list_at(v);
     l.erase(std::remove(l.begin(), l.end(), id), l.end());
     count_[static_cast<size_t>(v)] = l.empty() ? 0 : 1;
   }

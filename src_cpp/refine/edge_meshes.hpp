@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <unordered_map>
 #include <vector>
 
@@ -46,7 +47,9 @@ class EdgeMeshes {
   // Alive subsegments at vertex v (empty for vertices on no edge).
   const std::vector<int32_t>& at(int v) const {
     static const std::vector<int32_t> none;
-    return static_cast<size_t>(v) < vsub_.size() ? vsub_[static_cast<size_t>(v)] : none;
+    return static_cast<size_t>(v) < list_of_.size() && list_of_[static_cast<size_t>(v)] >= 0
+               ? lists_[static_cast<size_t>(list_of_[static_cast<size_t>(v)])]
+               : none;
   }
   // Is v an end point of some alive subsegment? (one byte per vertex: the hot test)
   bool on_edge(int v) const { return static_cast<size_t>(v) < count_.size() && count_[static_cast<size_t>(v)] != 0; }
@@ -68,8 +71,8 @@ class EdgeMeshes {
   void add(int a, int b, int edge);
   void kill(int id);
   void grow(int n) {
-    if (static_cast<int>(vsub_.size()) < n) {
-      vsub_.resize(static_cast<size_t>(n));
+    if (static_cast<int>(list_of_.size()) < n) {
+      list_of_.resize(static_cast<size_t>(n), -1);
       count_.resize(static_cast<size_t>(n), 0);
     }
   }
@@ -78,8 +81,19 @@ class EdgeMeshes {
   std::vector<SubSeg> subs_;
   std::vector<uint8_t> unsplittable_;
   std::unordered_map<uint64_t, int32_t> by_ends_;
-  std::vector<std::vector<int32_t>> vsub_;
-  std::vector<uint8_t> count_;  // per vertex: vsub_ is not empty
+  // The alive subsegments at each vertex: lists_[list_of_[v]] (list_of_[v] = -1: none yet; only
+  // vertices on input edges get a list, so a vertex costs 4 bytes here, not a vector's 24).
+  std::vector<int32_t> list_of_;
+  std::deque<std::vector<int32_t>> lists_;  // (a deque: a new list moves no other)
+  std::vector<int32_t>& list_at(int v) {
+    int32_t& k = list_of_[static_cast<size_t>(v)];
+    if (k < 0) {
+      k = static_cast<int32_t>(lists_.size());
+      lists_.emplace_back();
+    }
+    return lists_[static_cast<size_t>(k)];
+  }
+  std::vector<uint8_t> count_;  // per vertex: at(v) is not empty
   int64_t unsplittable_count_ = 0;
 };
 

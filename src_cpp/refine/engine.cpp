@@ -1010,9 +1010,12 @@ void Engine::release_for_output() {
   std::vector<std::unique_ptr<FaceMesh>>().swap(faces_);  // they refer to ps_, vt_, em_: first
   top_face_ = nullptr;
   if (vol_) vol_->tri().release_topology();
+  em_ = EdgeMeshes();
+}
+
+void Engine::release_vertices() {
   ps_ = PointStore(dim_);
   vt_ = VertexTable();
-  em_ = EdgeMeshes();
 }
 
 }  // namespace incremesh

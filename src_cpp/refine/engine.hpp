@@ -112,12 +112,15 @@ class Engine {
   // Returns 0 when within the bounds, else the reason (Unrefined codes: 1 small angle, 2
   // precision, 3 budget).
   int unrefined_reason_top(int t) const;
-  // Frees everything but the 3D mesh's tetrahedra and labels, for a caller that has read the
-  // rest of the results and now writes the tetrahedra out (mesh3d.cpp): this lowers the peak
-  // memory of the output. Afterwards only volume().tri()'s write_rows_in_place and take_rows,
-  // volume().label(), complete(), stop_reason(), stats(), queue_pushes(), self_check() and
-  // regions() remain valid.
+  // For a caller that has read the rest of the results and now writes the vertices and the
+  // tetrahedra out (mesh3d.cpp), so that the output's peak memory is lower:
+  // release_for_output frees everything but the store, the vertex table and the 3D mesh's
+  // tetrahedra and labels; then release_vertices frees the store and the vertex table too.
+  // Afterwards only store() and vertices() (until release_vertices), volume().tri()'s
+  // write_rows_in_place and take_rows, volume().label(), complete(), stop_reason(), stats(),
+  // queue_pushes(), self_check() and regions() remain valid.
   void release_for_output();
+  void release_vertices();
 
  private:
   enum class Mode { Force, Provisional };

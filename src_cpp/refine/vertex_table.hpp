@@ -47,11 +47,8 @@ class VertexTable {
   void add(int32_t v, VertexRole role, const int32_t* faces, int nfaces) {
     if (static_cast<size_t>(v) != role_.size()) grow_to(v);
     role_.push_back(role);
-    edge_.push_back(-1);
     face_.push_back(-1);
-    param_.push_back(SegParam{});
-    parent_a_.push_back(-1);
-    parent_b_.push_back(-1);
+    seg_.push_back(-1);
     in_top_.push_back(0);
     fbegin_.push_back(static_cast<int32_t>(frefs_.size()));
     fcount_.push_back(static_cast<int16_t>(nfaces));
@@ -61,27 +58,30 @@ class VertexTable {
   void truncate(int32_t n) {
     if (static_cast<size_t>(n) >= role_.size()) return;
     frefs_.resize(static_cast<size_t>(fbegin_[static_cast<size_t>(n)]));
-    for (auto* v : {&edge_, &face_, &parent_a_, &parent_b_, &fbegin_}) v->resize(static_cast<size_t>(n));
+    for (auto* v : {&face_, &seg_, &fbegin_}) v->resize(static_cast<size_t>(n));
     role_.resize(static_cast<size_t>(n));
-    param_.resize(static_cast<size_t>(n));
     in_top_.resize(static_cast<size_t>(n));
+    // (entries of the forgotten vertices not at the back stay unreferenced: harmless)
+    while (!segs_.empty() && segs_.back().vertex >= n) segs_.pop_back();
     fcount_.resize(static_cast<size_t>(n));
   }
   int32_t size() const { return static_cast<int32_t>(role_.size()); }
 
   VertexRole role(int32_t v) const { return role_[static_cast<size_t>(v)]; }
-  int32_t edge(int32_t v) const { return edge_[static_cast<size_t>(v)]; }
+  int32_t edge(int32_t v) const { return seg(v) != nullptr ? seg(v)->edge : -1; }
   int32_t face(int32_t v) const { return face_[static_cast<size_t>(v)]; }
-  SegParam param(int32_t v) const { return param_[static_cast<size_t>(v)]; }
-  int32_t parent_a(int32_t v) const { return parent_a_[static_cast<size_t>(v)]; }
-  int32_t parent_b(int32_t v) const { return parent_b_[static_cast<size_t>(v)]; }
+  SegParam param(int32_t v) const { return seg(v) != nullptr ? seg(v)->param : SegParam{}; }
+  int32_t parent_a(int32_t v) const { return seg(v) != nullptr ? seg(v)->parent_a : -1; }
+  int32_t parent_b(int32_t v) const { return seg(v) != nullptr ? seg(v)->parent_b : -1; }
   bool in_top(int32_t v) const { return in_top_[static_cast<size_t>(v)] != 0; }
   void set_in_top(int32_t v) { in_top_[static_cast<size_t>(v)] = 1; }
   void set_segment(int32_t v, int32_t edge, SegParam p, int32_t pa, int32_t pb) {
-    edge_[static_cast<size_t>(v)] = edge;
-    param_[static_cast<size_t>(v)] = p;
-    parent_a_[static_cast<size_t>(v)] = pa;
-    parent_b_[static_cast<size_t>(v)] = pb;
+    int32_t& k = seg_[static_cast<size_t>(v)];
+    if (k < 0) {
+      k = static_cast<int32_t>(segs_.size());
+      segs_.emplace_back();
+    }
+    segs_[static_cast<size_t>(k)] = SegInfo{edge, pa, pb, v, p};
   }
   void set_face(int32_t v, int32_t face) { face_[static_cast<size_t>(v)] = face; }
 
@@ -105,9 +105,19 @@ class VertexTable {
   void grow_to(int32_t v) {
     while (static_cast<int32_t>(role_.size()) < v) add(static_cast<int32_t>(role_.size()), VertexRole::Aux, nullptr, 0);
   }
+  // What only segment points have (most vertices are volume points): one entry per segment
+  // point, found through seg_ (-1: none), so that a vertex costs 16 bytes here, not 40.
+  struct SegInfo {
+    int32_t edge, parent_a, parent_b, vertex;
+    SegParam param;
+  };
+  const SegInfo* seg(int32_t v) const {
+    const int32_t k = seg_[static_cast<size_t>(v)];
+    return k < 0 ? nullptr : &segs_[static_cast<size_t>(k)];
+  }
   std::vector<VertexRole> role_;
-  std::vector<int32_t> edge_, face_, parent_a_, parent_b_;
-  std::vector<SegParam> param_;
+  std::vector<int32_t> face_, seg_;
+  std::vector<SegInfo> segs_;
   std::vector<uint8_t> in_top_;
   std::vector<int32_t> fbegin_;
   std::vector<int16_t> fcount_;

@@ -106,7 +106,7 @@ class VolumeMesh {
   int pending_ = -1;
   bool label_safe_ = true;
 
-  std::vector<int32_t> labels_;
+  SlotArray<int32_t> labels_;  // per slot of tri_ (grows with it, without copies: slot_array.hpp)
   std::vector<int32_t> holes_, regions_;  // store ids of the seeds
   std::vector<int32_t> unknown_;          // tetrahedra created with an unknown label
   bool marked_ = false;

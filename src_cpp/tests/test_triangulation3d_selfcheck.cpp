@@ -8,6 +8,7 @@
 // exact Delaunay property of the results is checked independently by tests/test_delaunay3d.py.
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <set>
 #include <vector>
@@ -200,7 +201,7 @@ void run_sphere_and_centre() {
 }
 
 // compact_finite_tets: the rows are finite_tets()'s, in the same order, also when the slot array
-// is a huge-page block whose tail is returned to the system (here about 200,000 slots).
+// is a mapped block whose tail is returned to the system (here about 200,000 slots).
 void run_compaction() {
   PointStore ps(3);
   std::mt19937_64 rng(7);
@@ -226,9 +227,75 @@ void run_compaction() {
   CHECK(mismatches == 0);
 }
 
+// write_rows_in_place / take_rows: the kept rows are finite_tets()'s, in the same order, as 64-bit
+// values, in storage that outlives the triangulation; the slot array grew without a reserve
+// (through the mapped growth of slot_array.hpp, about 200,000 slots).
+void run_rows_in_place() {
+  PointStore ps(3);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 30000; ++i) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    ps.add_input(p);
+  }
+  std::vector<int64_t> expected;
+  std::shared_ptr<void> owner;
+  int64_t* rows = nullptr;
+  int64_t kept = 0;
+  {
+    Triangulation3D T(ps);
+    CHECK(T.init(0, 1, 2, 3));
+    for (int v = 4; v < ps.size(); ++v) CHECK(T.insert(v) == InsertStatus::Inserted);
+    CHECK(T.num_slots() * 32 > (4 << 20));
+    std::string why;
+    CHECK(T.is_valid(0, &why));
+    const int64_t m = T.num_finite_tets();
+    std::vector<int64_t> all(static_cast<size_t>(4 * m));
+    T.finite_tets(all.data());
+    for (int64_t r = 0; r < m; r += 2) expected.insert(expected.end(), &all[static_cast<size_t>(4 * r)], &all[static_cast<size_t>(4 * r + 4)]);
+    T.release_topology();
+    int64_t seen = 0;
+    kept = T.write_rows_in_place([&](int32_t, const int32_t* v, int64_t* out) {
+      const bool keep = seen++ % 2 == 0;  // every other finite tetrahedron
+      for (int i = 0; i < 4; ++i) out[i] = v[i];
+      return keep;
+    });
+    CHECK(seen == m);
+    owner = T.take_rows(kept, &rows);
+  }
+  CHECK(kept * 4 == static_cast<int64_t>(expected.size()));
+  int64_t mismatches = 0;
+  for (size_t i = 0; i < expected.size(); ++i) mismatches += rows[i] != expected[i];
+  CHECK(mismatches == 0);
+}
+
+// SlotArray: contents survive growth past the mapped threshold (moved pages), moves and swaps.
+void run_slot_array() {
+  SlotArray<uint32_t> a;
+  const uint32_t n = 3u << 20;  // 12 MiB: several mapped growths
+  for (uint32_t i = 0; i < n; ++i) a.push_back(i * 2654435761u);
+  CHECK(a.size() == n);
+  CHECK(a.capacity() >= n);
+  int64_t bad = 0;
+  for (uint32_t i = 0; i < n; ++i) bad += a[i] != i * 2654435761u;
+  CHECK(bad == 0);
+  SlotArray<uint32_t> b(std::move(a));
+  CHECK(a.size() == 0 && a.data() == nullptr && b.size() == n && b[n - 1] == (n - 1) * 2654435761u);
+  SlotArray<uint32_t> c;
+  c.assign(10, 7u);
+  c.swap(b);
+  CHECK(b.size() == 10 && b[9] == 7u && c.size() == n && c[12345] == 12345u * 2654435761u);
+  c.resize(n + 5, 9u);
+  CHECK(c[n + 4] == 9u && c[n - 1] == (n - 1) * 2654435761u);
+  b = std::move(c);
+  CHECK(b.size() == n + 5 && c.size() == 0);
+}
+
 }  // namespace
 
 int main() {
+  run_slot_array();
+  run_rows_in_place();
   run_compaction();
   for (uint64_t seed = 1; seed <= 4; ++seed) {
     run(seed, false);
