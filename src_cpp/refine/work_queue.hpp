@@ -47,10 +47,24 @@ struct CellJob {
   uint32_t gen = 0;    // its generation when queued
 };
 
-class BucketQueue {
- public:
+// One queued tetrahedron: level 3 has a single polytope (the volume, mesh 0), so 16 bytes.
+struct TetJob {
+  double key = 0;
+  int32_t slot = -1;
+  uint32_t gen = 0;
+};
+
+// The bucket queue's constants, and its levels' common name.
+struct BucketQueue {
   static constexpr int NB = 64;
   static constexpr double TOP = 1e300;  // key of conformity jobs: the top bucket
+};
+
+// A bucket queue. Item: what a bucket stores, CellJob (level 2) or TetJob (level 3); push and
+// pop speak CellJob.
+template <class Item>
+class Buckets : public BucketQueue {
+ public:
 
   // bound2: the squared radius-edge bound the keys are measured against.
   void set_bound(double bound2) { bound2_ = bound2 > 0 ? bound2 : 1.0; }
@@ -62,41 +76,45 @@ class BucketQueue {
       const int e = std::ilogb(q.key / bound2_);
       k = 1 + std::min(NB - 3, std::max(0, e));
     }
-    b_[k].items.push_back(q);
+    b_[k].push_back(pack(q));
     if (k > top_) top_ = k;
     ++size_;
   }
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
   CellJob pop() {
-    while (b_[top_].head == b_[top_].items.size()) --top_;  // (emptied buckets are cleared)
-    Bucket& b = b_[top_];
-    const CellJob q = b.items[b.head++];
-    if (b.head == b.items.size()) {
-      release_if_large(&b);
-      b.items.clear();
-      b.head = 0;
-    } else if (b.head > 4096 && 2 * b.head > b.items.size()) {
-      b.items.erase(b.items.begin(), b.items.begin() + static_cast<std::ptrdiff_t>(b.head));
-      b.head = 0;
-    }
+    while (b_[top_].empty()) --top_;
+    std::deque<Item>& b = b_[top_];
+    const CellJob q = unpack(b.front());
+    b.pop_front();
     --size_;
     return q;
   }
 
  private:
-  struct Bucket {
-    std::vector<CellJob> items;
-    size_t head = 0;
-  };
-  // An emptied bucket gives its storage back when it is large: a refinement queues and drops
-  // millions of jobs, and the buckets' capacities would otherwise stay allocated for the whole
-  // run (measured on the cube at max volume 1e-6: 96 MiB, a third of the peak memory).
-  static constexpr size_t kKeepBytes = size_t{64} << 10;
-  static void release_if_large(Bucket* b) {
-    if (b->items.capacity() * sizeof(CellJob) > kKeepBytes) std::vector<CellJob>().swap(b->items);
+  static CellJob pack(const CellJob& q, CellJob*) { return q; }
+  static TetJob pack(const CellJob& q, TetJob*) {
+    TetJob t;
+    t.key = q.key;
+    t.slot = q.slot;
+    t.gen = q.gen;
+    return t;
   }
-  Bucket b_[NB];
+  static Item pack(const CellJob& q) { return pack(q, static_cast<Item*>(nullptr)); }
+  static CellJob unpack(const CellJob& q) { return q; }
+  static CellJob unpack(const TetJob& t) {
+    CellJob q;
+    q.key = t.key;
+    q.mesh = 0;
+    q.slot = t.slot;
+    q.gen = t.gen;
+    return q;
+  }
+
+  // FIFO buckets as deques: their storage follows the jobs waiting (a refinement queues and
+  // drops millions of them; measured on the cube at max volume 1e-6, up to 1.2 million at once),
+  // where vectors would keep their largest capacity for the whole run.
+  std::deque<Item> b_[NB];
   int top_ = 0;
   size_t size_ = 0;
   double bound2_ = 1.0;
@@ -105,8 +123,8 @@ class BucketQueue {
 class WorkQueue {
  public:
   void set_bounds(double bound2_level2, double bound2_level3) {
-    cells_[0].set_bound(bound2_level2);
-    cells_[1].set_bound(bound2_level3);
+    level2_.set_bound(bound2_level2);
+    level3_.set_bound(bound2_level3);
   }
   void push_subsegment(int32_t sub) {
     subs_.push_back(sub);
@@ -114,36 +132,39 @@ class WorkQueue {
   }
   // dim 2 or 3
   void push_cell(int dim, const CellJob& j) {
-    cells_[dim - 2].push(j);
+    if (dim == 2) level2_.push(j);
+    else level3_.push(j);
     ++pushes_;
   }
   // The lowest non-empty level (1, 2, 3), or 0 when everything is done.
   int lowest() const {
     if (!subs_.empty()) return 1;
-    if (!cells_[0].empty()) return 2;
-    if (!cells_[1].empty()) return 3;
+    if (!level2_.empty()) return 2;
+    if (!level3_.empty()) return 3;
     return 0;
   }
   bool empty_below(int dim) const {  // no job of dimension < dim
-    return subs_.empty() && (dim <= 2 || cells_[0].empty());
+    return subs_.empty() && (dim <= 2 || level2_.empty());
   }
   int32_t pop_subsegment() {
     const int32_t s = subs_.front();
     subs_.pop_front();
     return s;
   }
-  CellJob pop_cell(int dim) { return cells_[dim - 2].pop(); }
-  size_t size(int dim) const { return dim == 1 ? subs_.size() : cells_[dim - 2].size(); }
+  CellJob pop_cell(int dim) { return dim == 2 ? level2_.pop() : level3_.pop(); }
+  size_t size(int dim) const { return dim == 1 ? subs_.size() : dim == 2 ? level2_.size() : level3_.size(); }
   int64_t pushes() const { return pushes_; }
   // Drops every job and frees the storage; pushes() keeps counting from where it was.
   void release() {
     std::deque<int32_t>().swap(subs_);
-    for (BucketQueue& c : cells_) c = BucketQueue();
+    level2_ = Buckets<CellJob>();
+    level3_ = Buckets<TetJob>();
   }
 
  private:
   std::deque<int32_t> subs_;
-  BucketQueue cells_[2];
+  Buckets<CellJob> level2_;
+  Buckets<TetJob> level3_;
   int64_t pushes_ = 0;
 };
 
