@@ -9,6 +9,7 @@ src_cpp/mesh3d/mesh3d.hpp); the properties of the meshes are tested in test_mesh
 from __future__ import annotations
 
 import dataclasses
+import gc
 import inspect
 import math
 import sys
@@ -132,6 +133,34 @@ def test_result_fields_dtypes_and_shapes() -> None:
     assert np.array_equal(r.vertices[:k], plc.vertices) and np.all(r.vertex_kind[:k] == 0)
     # the input edges: every facet polygon edge once, sorted (a < b)
     assert sorted(map(tuple, r.edges.tolist())) == sorted(map(tuple, plc.all_edges().tolist()))
+
+
+def test_result_arrays_keep_their_storage_alive() -> None:
+    """The mesher hands its large arrays over without a copy (the tetrahedra stay where the 3D
+    kernel kept its slots, src_cpp/mesh3d/mesh3d.hpp): each array, and a view of one, keeps its
+    storage alive alone, after the result is gone and another run has reused the memory, and is
+    an ordinary C-contiguous, writable array."""
+    r = incremesh.mesh3d(cube_minus_pyramid(), max_volume=1 / 512)
+    names = [k for k, v in vars(r).items() if isinstance(v, np.ndarray)]
+    assert "tetrahedra" in names and "tet_region" in names and "vertices" in names
+    copies = {k: getattr(r, k).copy() for k in names}
+    kept = {k: getattr(r, k) for k in names}
+    tail = r.tetrahedra[-7:]
+    tail_copy = tail.copy()
+    del r
+    kept_tets = kept.pop("tetrahedra")
+    gc.collect()
+    other = incremesh.mesh3d(unit_cube(), max_volume=1 / 512)
+    assert len(other.tetrahedra) > 0
+    for k, a in kept.items():
+        assert a.flags.c_contiguous and a.flags.writeable, k
+        assert np.array_equal(a, copies[k]) and a.dtype == copies[k].dtype, k
+    del kept_tets
+    gc.collect()
+    incremesh.mesh3d(unit_cube(), max_volume=1 / 512)
+    assert np.array_equal(tail, tail_copy)
+    tail[0, 0] = tail[0, 1]  # writable
+    assert tail[0, 0] == tail_copy[0, 1]
 
 
 def test_binding_returns_every_field_but_the_python_ones() -> None:
