@@ -59,13 +59,15 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/point_store.hpp"
 #include "delaunay/cavity.hpp"
-#include "delaunay/huge_page_allocator.hpp"
+#include "core/slot_array.hpp"
 
 namespace incremesh {
 
@@ -94,7 +96,7 @@ class Triangulation3D {
   static constexpr int32_t INFINITE_VERTEX = -1;
   static constexpr int32_t DEAD = -2;
   static constexpr int32_t NO_TET = -1;
-  static constexpr uint8_t MARK_NONE = 0, MARK_IN_CAVITY = 1, MARK_TESTED_OUT = 2;
+  static constexpr uint8_t MARK_NONE = 0, MARK_IN_CAVITY = 1, MARK_TESTED_OUT = 2, MARK_STAR = 0x80;
 
   // The triangulation keeps a reference to the store; vertices are store ids.
   explicit Triangulation3D(const PointStore& points);
@@ -204,6 +206,18 @@ class Triangulation3D {
     const Tet& rec = tets_[static_cast<size_t>(r >> 1)];
     return (r & 1) != 0 ? rec.adj : rec.v;
   }
+  // Output in place, for a caller that wants 64-bit rows (the mesher, mesh3d.cpp): a slot
+  // record and a row of 4 int64_t are both 32 bytes, so the rows can be written over the slot
+  // array itself instead of into a second array as large. For every finite slot t, in slot
+  // order, calls row(t, v, out) with v = t's 4 vertex ids; when it returns true, the 4 values
+  // it put in out[] become the next row r (stored in record r <= t, which has been read
+  // already). Returns the number of rows. Afterwards only take_rows() remains valid.
+  template <class F>
+  int64_t write_rows_in_place(F&& row);
+  // Hands over the slot array holding the `count` rows of write_rows_in_place (the pages after
+  // them are returned to the system first): *rows points at row 0, and the storage lives as
+  // long as a copy of the returned owner does. The triangulation is empty afterwards.
+  std::shared_ptr<void> take_rows(int64_t count, int64_t** rows);
 
  private:
   template <class Geom>
@@ -228,9 +242,8 @@ class Triangulation3D {
   bool all_input_ = true;  // every vertex so far is explicit (Input/Volume): raw-coordinate predicates
   bool track_vertices_ = false;
   std::vector<int32_t> vert_tet_;             // per vertex: an incident live tetrahedron
-  mutable std::vector<uint32_t> star_mark_;   // star searches: slot visited in round star_round_
-  mutable uint32_t star_round_ = 0;
-  mutable std::vector<int32_t> star_stack_;
+  mutable std::vector<int32_t> star_stack_;   // star searches: slots to visit ...
+  mutable std::vector<int32_t> star_seen_;    //   ... and slots marked MARK_STAR
   bool initialized_ = false;
 
   // One slot: its vertices and its packed neighbours (see the storage note at the top).
@@ -243,10 +256,13 @@ class Triangulation3D {
   // The adjacency entry of packed face 4t+f.
   int32_t& adj_of(int32_t packed) { return tets_[static_cast<size_t>(packed >> 2)].adj[packed & 3]; }
 
-  std::vector<Tet, HugePageAllocator<Tet>> tets_;
-  std::vector<uint32_t, HugePageAllocator<uint32_t>> tet_gen_;
-  // cavity-search marks (MARK_*), zero between insertions
-  std::vector<uint8_t, HugePageAllocator<uint8_t>> tet_mark_;
+  // Returns to the system the whole pages of the slot array after its first used_bytes.
+  void drop_pages_after(size_t used_bytes);
+  SlotArray<Tet> tets_;
+  SlotArray<uint32_t> tet_gen_;
+  // cavity-search marks (MARK_*), zero between insertions, and the star searches' bit
+  // (MARK_STAR), set only during one search
+  mutable SlotArray<uint8_t> tet_mark_;
   int32_t free_head_ = NO_TET;
   int64_t num_alive_ = 0;
   int64_t num_ghosts_ = 0;
@@ -275,6 +291,23 @@ class Triangulation3D {
 };
 
 // ---- templates ---------------------------------------------------------------------------
+
+template <class F>
+int64_t Triangulation3D::write_rows_in_place(F&& row) {
+  const size_t slots = tets_.size();
+  size_t r = 0;
+  for (size_t t = 0; t < slots; ++t) {
+    const Tet rec = tets_[t];  // a copy: row r may be written over record t itself (r == t)
+    if (rec.v[0] == DEAD || rec.v[3] == INFINITE_VERTEX) continue;
+    int64_t out[4];
+    if (!row(static_cast<int32_t>(t), rec.v, out)) continue;
+    std::memcpy(static_cast<void*>(&tets_[r]), out, sizeof(out));
+    ++r;
+  }
+  static_assert(sizeof(Tet) == 4 * sizeof(int64_t), "a row of 4 int64_t fills one slot record");
+  initialized_ = false;
+  return static_cast<int64_t>(r);
+}
 
 template <class F>
 void Triangulation3D::around_edge(int32_t t0, int32_t a, int32_t b, F&& f) const {
