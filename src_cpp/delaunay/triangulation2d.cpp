@@ -98,7 +98,7 @@ int Triangulation2D::new_triangle(int a, int b, int c) {
     t = num_slots_++;
     if (num_slots_ > static_cast<int>(tri_gen_.size())) {
       // grow every per-slot array together, geometrically
-      const size_t n = std::max<size_t>(64, 2 * tri_gen_.size());
+      const size_t n = std::max<size_t>(4, 2 * tri_gen_.size());  // 4: a first triangle and its ghosts
       tri_v_.resize(3 * n, DEAD);
       tri_adj_.resize(3 * n, -1);
       tri_gen_.resize(n, 0);

@@ -182,14 +182,18 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   if (out->error.status != PlcStatus::Ok) return out->error.status;
   out->angles = classify_angles(plc, rel);
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
+  // The engine takes the checked input over: the coordinates, polygons, holes and edge-facet
+  // lists move (write_output() reads only rel.edges[e].segment from here on).
   EngineInput ein;
   ein.dim = 3;
-  ein.xyz = plc.xyz;
-  for (const PlcEdge& e : rel.edges) ein.edges.push_back({e.a, e.b, e.facets});
-  for (const PlcFacet& F : plc.facets) {
+  ein.xyz = std::move(plc.xyz);
+  ein.edges.reserve(rel.edges.size());
+  for (PlcEdge& e : rel.edges) ein.edges.push_back({e.a, e.b, std::move(e.facets)});
+  ein.facets.reserve(plc.facets.size());
+  for (PlcFacet& F : plc.facets) {
     InputFacet f;
-    f.polygons = F.polygons;
-    f.holes = F.holes;
+    f.polygons = std::move(F.polygons);
+    f.holes = std::move(F.holes);
     for (int i = 0; i < 3; ++i) f.frame[i] = F.frame[i];
     f.marker = F.marker;
     ein.facets.push_back(std::move(f));

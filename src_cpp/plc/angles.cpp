@@ -67,6 +67,7 @@ Frame facet_frame(const Plc& plc, const PlcFacet& F) {
 struct Sector {
   V3 r0, r1;
   double a0 = 0, span = 0;
+  int32_t y0 = -1, y1 = -1;  // the far ends of the facet edges along r0 and r1
 };
 struct Wedges {
   bool full = false;
@@ -126,10 +127,11 @@ class AngleClassifier {
     }
   }
 
-  // The sectors of facet f around its vertex x.
-  Wedges wedges(int32_t f, int32_t x) {
+  // The sectors of facet f around its vertex x, into *out (its storage reused).
+  void wedges(int32_t f, int32_t x, Wedges* out) {
     const PlcFacet& F = plc_.facets[static_cast<size_t>(f)];
-    std::vector<int32_t> nb;  // facet edges at x: their other ends
+    std::vector<int32_t>& nb = nb_;  // facet edges at x: their other ends
+    nb.clear();
     for (const auto& poly : F.polygons) {
       const size_t m = poly.size();
       if (m < 2) continue;
@@ -145,10 +147,12 @@ class AngleClassifier {
     }
     std::sort(nb.begin(), nb.end());
     nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-    Wedges W;
+    Wedges& W = *out;
+    W.full = false;
+    W.in.clear();
     if (nb.empty()) {  // an isolated vertex of the facet: the facet surrounds it
       W.full = true;
-      return W;
+      return;
     }
     // Counterclockwise order around x in the facet's projection, decided exactly: upper
     // half-plane first, then by orientation (edges at x never share a direction).
@@ -170,28 +174,34 @@ class AngleClassifier {
       region(f).edge_sides(x, nb[i], &left, &right);  // the sector counterclockwise after x -> nb[i]
       if (!left) continue;
       Sector s;
-      s.r0 = direction(x, nb[i]);
-      s.r1 = direction(x, nb[(i + 1) % k]);
+      s.y0 = nb[i];
+      s.y1 = nb[(i + 1) % k];
+      s.r0 = direction(x, s.y0);
+      s.r1 = direction(x, s.y1);
       s.a0 = std::atan2(dot(s.r0, fr.w), dot(s.r0, fr.u));
       const double a1 = std::atan2(dot(s.r1, fr.w), dot(s.r1, fr.u));
       s.span = k == 1 ? 2 * kPi : std::fmod(a1 - s.a0 + 4 * kPi, 2 * kPi);
       W.in.push_back(s);
     }
-    return W;
   }
 
   // The smallest angle (degrees) between the unit ray d from x and a ray from x into the
   // facet (NaN if the facet has no sector at x).
   double ray_angle(const Wedges& W, const Frame& fr, const V3& d) const {
+    return ray_angle(W, fr, d, [&](const Sector& s) { return std::min(angle_deg(d, s.r0), angle_deg(d, s.r1)); });
+  }
+  // The same, with the angle between d and a sector's two rays given by to_rays(sector)
+  // (at_vertices() caches those; the values are the ones angle_deg(d, r) gives).
+  template <class ToRays>
+  double ray_angle(const Wedges& W, const Frame& fr, const V3& d, ToRays&& to_rays) const {
     const double dn = dot(d, fr.n), du = dot(d, fr.u), dw = dot(d, fr.w);
     const double planar = std::hypot(du, dw);
-    const double to_plane = atan2_deg(std::fabs(dn), planar);
-    if (W.full) return to_plane;
+    if (W.full) return atan2_deg(std::fabs(dn), planar);
     double best = NAN;
     const double th = std::atan2(dw, du);
     for (const Sector& s : W.in) {
-      if (planar > 0 && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span) return to_plane;
-      const double a = std::min(angle_deg(d, s.r0), angle_deg(d, s.r1));
+      if (planar > 0 && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span) return atan2_deg(std::fabs(dn), planar);
+      const double a = to_rays(s);
       if (std::isnan(best) || a < best) best = a;
     }
     return best;
@@ -199,20 +209,55 @@ class AngleClassifier {
 
   void at_vertices(PlcAngle* sf, PlcAngle* ff) {
     std::vector<Wedges> W;
+    // ray_angle of facet i (of fs) and the direction of edge k (of es), computed once per
+    // vertex: the facet-facet rays below are facet edges at x, the same directions.
+    std::vector<double> ray;
+    std::vector<uint8_t> have;
+    std::vector<V3> dir;
+    std::vector<double> pair;
     for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
       const auto& fs = rel_.vertex_facets[static_cast<size_t>(x)];
       const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
       if (fs.empty()) continue;
-      W.clear();
-      for (int32_t f : fs) W.push_back(wedges(f, x));
+      if (W.size() < fs.size()) W.resize(fs.size());  // W[i] for i < fs.size(): reused storage
+      for (size_t i = 0; i < fs.size(); ++i) wedges(fs[i], x, &W[i]);
+      const size_t ne = es.size();
+      dir.clear();
+      for (int32_t e : es) dir.push_back(direction(x, other_end(e, x)));
+      ray.assign(fs.size() * ne, 0.0);
+      have.assign(fs.size() * ne, 0);
+      // The edge (index into es) of a ray from x towards vertex y.
+      auto edge_towards = [&](int32_t y) {
+        for (size_t k = 0; k < ne; ++k)
+          if (other_end(es[k], x) == y) return k;
+        return ne;
+      };
+      // The angle between the directions of edges k and j (angle_deg(dir[k], dir[j])), once.
+      pair.assign(ne * ne, NAN);
+      auto edge_angle = [&](size_t k, size_t j) {
+        double& a = pair[k * ne + j];
+        if (std::isnan(a)) a = angle_deg(dir[k], dir[j]);  // never NaN for unit directions
+        return a;
+      };
+      auto ray_at = [&](size_t i, size_t k) {
+        if (!have[i * ne + k]) {
+          ray[i * ne + k] = ray_angle(W[i], frames_[static_cast<size_t>(fs[i])], dir[k], [&](const Sector& s) {
+            const size_t k0 = edge_towards(s.y0), k1 = edge_towards(s.y1);
+            return std::min(k0 < ne ? edge_angle(k, k0) : angle_deg(dir[k], s.r0),
+                            k1 < ne ? edge_angle(k, k1) : angle_deg(dir[k], s.r1));
+          });
+          have[i * ne + k] = 1;
+        }
+        return ray[i * ne + k];
+      };
       for (size_t i = 0; i < fs.size(); ++i) {
-        const Frame& fr = frames_[static_cast<size_t>(fs[i])];
-        for (int32_t e : es) {
+        for (size_t k = 0; k < ne; ++k) {
+          const int32_t e = es[k];
           if (contains(rel_.edges[static_cast<size_t>(e)].facets, fs[i])) continue;
-          const double a = ray_angle(W[i], fr, direction(x, other_end(e, x)));
-          keep_min(sf, a, x, e, fs[i]);
+          keep_min(sf, ray_at(i, k), x, e, fs[i]);
         }
       }
+
       for (size_t i = 0; i < fs.size(); ++i)
         for (size_t j = i + 1; j < fs.size(); ++j) {
           bool share_edge = false;
@@ -227,8 +272,13 @@ class AngleClassifier {
           };
           for (int side = 0; side < 2; ++side) {
             const size_t p = side ? j : i, q = side ? i : j;
-            const Frame& fq = frames_[static_cast<size_t>(fs[q])];
-            for (const Sector& s : W[p].in) take(std::min(ray_angle(W[q], fq, s.r0), ray_angle(W[q], fq, s.r1)));
+            for (const Sector& s : W[p].in) {
+              const size_t k0 = edge_towards(s.y0), k1 = edge_towards(s.y1);
+              const Frame& fq = frames_[static_cast<size_t>(fs[q])];
+              const double a0 = k0 < ne ? ray_at(q, k0) : ray_angle(W[q], fq, s.r0);
+              const double a1 = k1 < ne ? ray_at(q, k1) : ray_angle(W[q], fq, s.r1);
+              take(std::min(a0, a1));
+            }
           }
           keep_min(ff, best, x, fs[i], fs[j]);
         }
@@ -264,6 +314,7 @@ class AngleClassifier {
   const PlcRelations& rel_;
   std::vector<std::unique_ptr<FacetRegion>> regions_;
   std::vector<Frame> frames_;
+  std::vector<int32_t> nb_;  // wedges()' scratch
 };
 
 }  // namespace

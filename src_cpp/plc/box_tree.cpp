@@ -36,6 +36,8 @@ BoxTree::BoxTree(std::vector<Box3> boxes) : boxes_(std::move(boxes)) {
     nodes_.reserve(2 * boxes_.size() / kLeaf + 2);
     build(items.data(), 0, static_cast<int32_t>(boxes_.size()));
   }
+  leaf_boxes_.reserve(order_.size());
+  for (const int32_t i : order_) leaf_boxes_.push_back(boxes_[static_cast<size_t>(i)]);
 }
 
 int32_t BoxTree::build(void* items_ptr, int32_t begin, int32_t end) {
@@ -82,10 +84,8 @@ void BoxTree::query(const Box3& q, std::vector<int32_t>* out) const {
     const Node& n = nodes_[static_cast<size_t>(stack[--top])];
     if (!n.box.overlaps(q)) continue;
     if (n.left < 0) {
-      for (int32_t i = n.begin; i < n.end; ++i) {
-        const int32_t j = order_[static_cast<size_t>(i)];
-        if (boxes_[static_cast<size_t>(j)].overlaps(q)) out->push_back(j);
-      }
+      for (int32_t i = n.begin; i < n.end; ++i)
+        if (leaf_boxes_[static_cast<size_t>(i)].overlaps(q)) out->push_back(order_[static_cast<size_t>(i)]);
     } else {
       stack[top++] = n.left;
       stack[top++] = n.right;

@@ -41,7 +41,7 @@ class BoxTree {
 
  private:
   static constexpr int kLeaf = 4;
-  struct Node {
+  struct alignas(64) Node {  // one cache line
     Box3 box;
     int32_t begin, end;   // range in order_ (leaves)
     int32_t left, right;  // children, -1 for a leaf
@@ -49,6 +49,7 @@ class BoxTree {
   int32_t build(void* items, int32_t begin, int32_t end);  // items: the build's scratch array
   std::vector<Box3> boxes_;
   std::vector<int32_t> order_;
+  std::vector<Box3> leaf_boxes_;  // boxes_[order_[i]]: the leaves' boxes, contiguous
   std::vector<Node> nodes_;
 };
 

@@ -152,6 +152,12 @@ class IntersectionCheck {
     const int32_t* fr = plc_.facets[static_cast<size_t>(f)].frame;
     return orient3d(P(fr[0]), P(fr[1]), P(fr[2]), P(v));
   }
+  // Is vertex v in the plane of facet f? A vertex f lists is, without a predicate: stage 3
+  // found every facet exactly planar (the orient3d of such a point is an exact zero, which
+  // only the exact stage can certify).
+  bool in_plane_of(int32_t f, int32_t v) const {
+    return contains(rel_.vertex_facets[static_cast<size_t>(v)], f) || side_of_plane(f, v) == 0;
+  }
   // For a triangle facet: both ends of the edge strictly outside one side of the triangle in
   // the facet's projection, so the edge's shadow misses the triangle's and the edge cannot
   // meet it. Decided by filtered orient2d_projected, it spares the exact orient3d that edges
@@ -337,8 +343,7 @@ class IntersectionCheck {
         for (size_t j = i + 1; j < E.facets.size(); ++j) {
           const int32_t f = E.facets[i], g = E.facets[j];
           const PlcFacet& G = plc_.facets[static_cast<size_t>(g)];
-          if (side_of_plane(f, G.frame[0]) != 0 || side_of_plane(f, G.frame[1]) != 0 || side_of_plane(f, G.frame[2]) != 0)
-            continue;
+          if (!in_plane_of(f, G.frame[0]) || !in_plane_of(f, G.frame[1]) || !in_plane_of(f, G.frame[2])) continue;
           bool lf, rf, lg, rg;
           region(f).edge_sides(E.a, E.b, &lf, &rf);
           region(g).edge_sides(E.a, E.b, &lg, &rg);

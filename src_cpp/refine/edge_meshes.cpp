@@ -14,6 +14,7 @@ void EdgeMeshes::init(const Features& feat, int nverts) {
   list_of_.assign(static_cast<size_t>(nverts), -1);
   lists_.clear();
   count_.assign(static_cast<size_t>(nverts), 0);
+  stars_.clear();
   by_ends_.reserve(feat.edges().size() * 4);
   for (size_t e = 0; e < feat.edges().size(); ++e)
     add(feat.edges()[e].v0, feat.edges()[e].v1, static_cast<int>(e));
@@ -23,21 +24,57 @@ void EdgeMeshes::add(int a, int b, int edge) {
   const int id = static_cast<int>(subs_.size());
   subs_.push_back({a, b, edge, true});
   unsplittable_.push_back(0);
-  by_ends_[key(a, b)] = id;
+  by_ends_.put(a, b, id);
   grow(std::max(a, b) + 1);
   list_at(a).push_back(id);
   list_at(b).push_back(id);
   count_[static_cast<size_t>(a)] = count_[static_cast<size_t>(b)] = 1;
+  star_add(a, b, id);
+  star_add(b, a, id);
+}
+
+void EdgeMeshes::star_add(int v, int other, int id) {
+  Star& s = stars_[static_cast<size_t>(list_of_[static_cast<size_t>(v)])];
+  if (s.n < Star::K) {
+    s.other[s.n] = other;
+    s.id[s.n] = id;
+  }
+  ++s.n;
+}
+
+// Called after id left v's list: when the count drops back to K, the inline arrays are
+// rebuilt from the list (they held only the first K while it was larger).
+void EdgeMeshes::star_remove(int v, int id) {
+  const int32_t k = list_of_[static_cast<size_t>(v)];
+  Star& s = stars_[static_cast<size_t>(k)];
+  if (s.n > Star::K) {
+    if (--s.n > Star::K) return;
+    const auto& l = lists_[static_cast<size_t>(k)];
+    for (int i = 0; i < s.n; ++i) {
+      const SubSeg& t = subs_[static_cast<size_t>(l[static_cast<size_t>(i)])];
+      s.id[i] = l[static_cast<size_t>(i)];
+      s.other[i] = t.a == v ? t.b : t.a;
+    }
+    return;
+  }
+  for (int i = 0; i < s.n; ++i)
+    if (s.id[i] == id) {
+      s.other[i] = s.other[s.n - 1];
+      s.id[i] = s.id[s.n - 1];
+      --s.n;
+      return;
+    }
 }
 
 void EdgeMeshes::kill(int id) {
   SubSeg& s = subs_[static_cast<size_t>(id)];
   s.alive = false;
-  by_ends_.erase(key(s.a, s.b));
+  by_ends_.erase(s.a, s.b);
   for (const int v : {s.a, s.b}) {
     auto& l = list_at(v);
     l.erase(std::remove(l.begin(), l.end(), id), l.end());
     count_[static_cast<size_t>(v)] = l.empty() ? 0 : 1;
+    star_remove(v, id);
   }
 }
 

@@ -13,11 +13,11 @@
 
 #include <cstdint>
 #include <deque>
-#include <unordered_map>
 #include <vector>
 
 #include "core/point_store.hpp"
 #include "refine/features.hpp"
+#include "refine/pair_table.hpp"
 #include "refine/vertex_table.hpp"
 
 namespace incremesh {
@@ -41,8 +41,11 @@ class EdgeMeshes {
   // The alive subsegment with end points a, b, or -1.
   int find(int a, int b) const {
     if (!on_edge(a) || !on_edge(b)) return -1;
-    auto it = by_ends_.find(key(a, b));
-    return it == by_ends_.end() ? -1 : it->second;
+    const Star& s = stars_[static_cast<size_t>(list_of_[static_cast<size_t>(a)])];
+    if (s.n > Star::K) return by_ends_.find(a, b);
+    for (int i = 0; i < s.n; ++i)
+      if (s.other[i] == b) return s.id[i];
+    return -1;
   }
   // Alive subsegments at vertex v (empty for vertices on no edge).
   const std::vector<int32_t>& at(int v) const {
@@ -64,10 +67,6 @@ class EdgeMeshes {
   int64_t unsplittable_count() const { return unsplittable_count_; }
 
  private:
-  static uint64_t key(int a, int b) {
-    if (a > b) std::swap(a, b);
-    return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-  }
   void add(int a, int b, int edge);
   void kill(int id);
   void grow(int n) {
@@ -80,7 +79,7 @@ class EdgeMeshes {
   const Features* feat_ = nullptr;
   std::vector<SubSeg> subs_;
   std::vector<uint8_t> unsplittable_;
-  std::unordered_map<uint64_t, int32_t> by_ends_;
+  PairTable by_ends_;  // alive subsegments by end points
   // The alive subsegments at each vertex: lists_[list_of_[v]] (list_of_[v] = -1: none yet; only
   // vertices on input edges get a list, so a vertex costs 4 bytes here, not a vector's 24).
   std::vector<int32_t> list_of_;
@@ -90,9 +89,23 @@ class EdgeMeshes {
     if (k < 0) {
       k = static_cast<int32_t>(lists_.size());
       lists_.emplace_back();
+      stars_.emplace_back();
     }
     return lists_[static_cast<size_t>(k)];
   }
+  // The same alive subsegments inline, for the vertices that have a list (stars_[list_of_[v]]):
+  // their other ends and ids in one cache line, so that find() on the vertices of a cavity
+  // reads memory the cavity search already touched. A vertex with more than K of them is
+  // looked up in by_ends_ (n still counts them all).
+  struct alignas(64) Star {
+    static constexpr int K = 7;
+    int32_t other[K];
+    int32_t id[K];
+    int32_t n = 0;
+  };
+  std::vector<Star> stars_;
+  void star_add(int v, int other, int id);
+  void star_remove(int v, int id);
   std::vector<uint8_t> count_;  // per vertex: at(v) is not empty
   int64_t unsplittable_count_ = 0;
 };

@@ -15,6 +15,15 @@ FaceMesh::FaceMesh(int index, const PointStore& ps, const PlaneGeometry& geom, b
       local_ids_(local_ids),
       tri_(local_ids ? geom.with_local_ids(&local_) : geom) {
   all_edges_ = feat.dim() == 2;
+  if (local_ids_ && static_cast<size_t>(index) < feat.facets().size()) {
+    // A facet's mesh starts with its polygons' vertices: room for them at once (most facets
+    // of a triangulated surface never get another point).
+    size_t n = 0;
+    for (const auto& poly : feat.facets()[static_cast<size_t>(index)].polygons) n += poly.size();
+    local_.reserve(n);
+    inserted_.reserve(n);
+    waiting_.reserve(std::min<size_t>(n, 4));
+  }
 }
 
 int32_t FaceMesh::assign_local(int v) {
@@ -251,6 +260,11 @@ int FaceMesh::find_triangle(int a, int b, int c) const {
   if (!initialized_) return -1;
   const int la = local_of(a), lb = local_of(b), lc = local_of(c);
   if (la < 0 || lb < 0 || lc < 0) return -1;
+  return find_triangle_local(la, lb, lc);
+}
+
+int FaceMesh::find_triangle_local(int la, int lb, int lc) const {
+  if (!initialized_) return -1;
   const int s = tri_.find_edge(la, lb);  // slot of edge la -> lb, in a triangle with it on its left
   if (s >= 0) {
     const int t = s / 3;

@@ -97,6 +97,8 @@ class FaceMesh {
   // --- queries --------------------------------------------------------------------------------
   // Slot of the live triangle with store vertices a, b, c (any order), or -1.
   int find_triangle(int a, int b, int c) const;
+  // The same for local ids la, lb, lc (each >= 0) of store vertices in this mesh.
+  int find_triangle_local(int la, int lb, int lc) const;
   // The live triangles at store vertex v, appended to out (ghosts excluded).
   void triangles_at(int v, std::vector<int32_t>* out) const;
 

@@ -42,7 +42,9 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   vfacets_.assign(nv, {});
   acute_.assign(nv, 0);
   has_small_.assign(edges_.size() + facets_.size(), 0);
-  small_pairs_.clear();
+  partner_ptr_.assign(edges_.size() + facets_.size() + 1, 0);
+  partners_.clear();
+  pending_pairs_.clear();
   for (size_t e = 0; e < edges_.size(); ++e) {
     vedges_[static_cast<size_t>(edges_[e].v0)].push_back(static_cast<int32_t>(e));
     vedges_[static_cast<size_t>(edges_[e].v1)].push_back(static_cast<int32_t>(e));
@@ -134,7 +136,51 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         }
       }
   }
-  if (dim_ < 3) return;
+  if (dim_ < 3) {
+    finish_pairs();
+    return;
+  }
+
+  // Coplanar clusters: facets joined across a common edge when each frame vertex of one lies
+  // in the other's plane (then their planes are the same plane, exactly). A vertex of any
+  // facet of f's cluster is in f's plane without a predicate; on the flat parts of a
+  // triangulated surface this replaces most exact zeros of the edge-facet test below by one
+  // per edge.
+  std::vector<int32_t> cluster(facets_.size());
+  for (size_t f = 0; f < facets_.size(); ++f) cluster[f] = static_cast<int32_t>(f);
+  auto root = [&](int32_t f) {
+    while (cluster[static_cast<size_t>(f)] != f) {
+      int32_t& up = cluster[static_cast<size_t>(f)];
+      up = cluster[static_cast<size_t>(up)];  // path halving
+      f = up;
+    }
+    return f;
+  };
+  auto lists = [&](int32_t v, int32_t f) {
+    const auto& l = vfacets_[static_cast<size_t>(v)];
+    return std::find(l.begin(), l.end(), f) != l.end();
+  };
+  for (const InputEdge& E : edges_) {
+    if (E.facets.size() < 2) continue;
+    const int32_t f = E.facets[0];
+    const InputFacet& F = facets_[static_cast<size_t>(f)];
+    for (size_t i = 1; i < E.facets.size(); ++i) {
+      const int32_t g = E.facets[i];
+      if (root(f) == root(g)) continue;
+      bool same = true;
+      for (int k = 0; k < 3 && same; ++k) {
+        const int32_t v = facets_[static_cast<size_t>(g)].frame[k];
+        same = lists(v, f) || orient3d(ps, F.frame[0], F.frame[1], F.frame[2], v) == 0;
+      }
+      if (same) cluster[static_cast<size_t>(root(g))] = root(f);
+    }
+  }
+  auto in_plane_combinatorially = [&](int32_t x, int32_t f) {
+    const int32_t r = root(f);
+    for (const int32_t g : vfacets_[static_cast<size_t>(x)])
+      if (root(g) == r) return true;
+    return false;
+  };
 
   // Edge-facet pairs at a shared input vertex (the edge not in the facet's plane).
   for (size_t z = 0; z < nv; ++z) {
@@ -144,7 +190,10 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       for (const int32_t f : vfacets_[z]) {
         if (std::find(E.facets.begin(), E.facets.end(), f) != E.facets.end()) continue;
         const InputFacet& F = facets_[static_cast<size_t>(f)];
-        if (orient3d(ps, F.frame[0], F.frame[1], F.frame[2], x) == 0) continue;  // in the plane
+        // In the plane: x a vertex of f's coplanar cluster (facets are exactly planar), or
+        // decided exactly.
+        if (in_plane_combinatorially(x, f)) continue;
+        if (orient3d(ps, F.frame[0], F.frame[1], F.frame[2], x) == 0) continue;
         double d[3];
         sub3(P(x), P(static_cast<int>(z)), d);
         const double s = std::fabs(dot3(d, &normal[3 * static_cast<size_t>(f)])) / norm3(d);
@@ -163,12 +212,13 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   // its outer loop's directed edges when the loop turns counterclockwise about the facet's
   // normal (to the right of its holes' loops); next to an edge inside the facet (a 2-vertex
   // polygon, or a loop subdividing it) it lies on both sides.
+  std::vector<double> areas;  // material()'s scratch: each polygon's signed area term
   auto material = [&](int f, int a, int b, std::vector<std::array<double, 3>>* dirs) {
     const InputFacet& F = facets_[static_cast<size_t>(f)];
     const double* n = &normal[3 * static_cast<size_t>(f)];
     double best_area = -1;
     int outer = -1;
-    std::vector<double> areas(F.polygons.size(), 0.0);
+    areas.assign(F.polygons.size(), 0.0);
     for (size_t k = 0; k < F.polygons.size(); ++k) {
       const auto& L = F.polygons[k];
       if (L.size() < 3) continue;
@@ -203,11 +253,15 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       }
     }
   };
+  std::vector<std::vector<std::array<double, 3>>> dirs;  // per facet of the edge (storage reused)
   for (size_t e = 0; e < edges_.size(); ++e) {
     const InputEdge& E = edges_[e];
     if (E.facets.size() < 2) continue;
-    std::vector<std::vector<std::array<double, 3>>> dirs(E.facets.size());
-    for (size_t i = 0; i < E.facets.size(); ++i) material(E.facets[i], E.v0, E.v1, &dirs[i]);
+    if (dirs.size() < E.facets.size()) dirs.resize(E.facets.size());
+    for (size_t i = 0; i < E.facets.size(); ++i) {
+      dirs[i].clear();
+      material(E.facets[i], E.v0, E.v1, &dirs[i]);
+    }
     for (size_t i = 0; i < E.facets.size(); ++i)
       for (size_t j = i + 1; j < E.facets.size(); ++j) {
         double ang = 180.0;
@@ -217,6 +271,23 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         if (ang < thr) add_pair(facet_feature(E.facets[i]), facet_feature(E.facets[j]));
       }
   }
+  finish_pairs();
+}
+
+void Features::finish_pairs() {
+  std::sort(pending_pairs_.begin(), pending_pairs_.end());
+  pending_pairs_.erase(std::unique(pending_pairs_.begin(), pending_pairs_.end()), pending_pairs_.end());
+  const size_t nfeat = edges_.size() + facets_.size();
+  partner_ptr_.assign(nfeat + 1, 0);
+  partners_.clear();
+  partners_.reserve(pending_pairs_.size());
+  for (const auto& pr : pending_pairs_) {
+    ++partner_ptr_[static_cast<size_t>(pr.first) + 1];
+    partners_.push_back(pr.second);
+  }
+  for (size_t a = 0; a < nfeat; ++a) partner_ptr_[a + 1] += partner_ptr_[a];
+  pending_pairs_.clear();
+  pending_pairs_.shrink_to_fit();
 }
 
 int Features::add_edge(int v0, int v1) {
@@ -225,6 +296,10 @@ int Features::add_edge(int v0, int v1) {
   vedges_[static_cast<size_t>(v0)].push_back(e);
   vedges_[static_cast<size_t>(v1)].push_back(e);
   has_small_.insert(has_small_.begin() + e, 0);
+  // Feature ids from e on move up by one: an empty partner list at e (2D: nothing after it).
+  for (int32_t& b : partners_)
+    if (b >= e) ++b;
+  partner_ptr_.insert(partner_ptr_.begin() + e + 1, partner_ptr_[static_cast<size_t>(e)]);
   return e;
 }
 
@@ -251,21 +326,31 @@ int Features::features_of(const VertexTable& vt, int v, int32_t* out, int cap) c
 }
 
 bool Features::small_pair(int32_t a, int32_t b) const {
-  return a != b && small_pairs_.count(key(a, b)) != 0;
+  return a != b && std::binary_search(partners_begin(a), partners_end(a), b);
 }
 
 bool Features::excused_edge(const VertexTable& vt, int u, int w) const {
-  if (small_pairs_.empty()) return false;
+  if (partners_.empty()) return false;
   int32_t fu[64], fw[64];
   const int nu = features_of(vt, u, fu, 64), nw = features_of(vt, w, fw, 64);
   auto has = [](const int32_t* l, int n, int32_t x) { return std::find(l, l + n, x) != l + n; };
+  // Some A of u's features not on w and some B of w's not on u meet at a small angle: each
+  // A's sorted partner list merged with w's features, sorted.
+  int32_t sw[64];
+  int ns = 0;
+  for (int j = 0; j < nw; ++j)
+    if (has_small_[static_cast<size_t>(fw[j])] && !has(fu, nu, fw[j])) sw[ns++] = fw[j];
+  if (ns == 0) return false;
+  std::sort(sw, sw + ns);
   for (int i = 0; i < nu; ++i) {
     const int32_t A = fu[i];
     if (!has_small_[static_cast<size_t>(A)] || has(fw, nw, A)) continue;
-    for (int j = 0; j < nw; ++j) {
-      const int32_t B = fw[j];
-      if (!has_small_[static_cast<size_t>(B)] || has(fu, nu, B)) continue;
-      if (small_pair(A, B)) return true;
+    const int32_t* p = partners_begin(A);
+    const int32_t* const pe = partners_end(A);
+    for (int j = 0; j < ns && p != pe;) {
+      if (*p < sw[j]) ++p;
+      else if (sw[j] < *p) ++j;
+      else return true;
     }
   }
   return false;
@@ -281,7 +366,7 @@ bool Features::excused_segment_encroachment(const VertexTable& vt, int edge, int
 
 // v lies on a feature B, not on feature F, and B meets F at a small angle.
 bool Features::excused_by_feature(const VertexTable& vt, int32_t F, int v) const {
-  if (small_pairs_.empty()) return false;
+  if (partners_.empty()) return false;
   if (!has_small_[static_cast<size_t>(F)]) return false;
   int32_t fv[64];
   const int n = features_of(vt, v, fv, 64);

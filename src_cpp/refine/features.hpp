@@ -43,7 +43,7 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "core/point_store.hpp"
@@ -95,7 +95,7 @@ class Features {
   int add_edge(int v0, int v1);
 
   // The policy above.
-  bool any_small() const { return !small_pairs_.empty(); }
+  bool any_small() const { return !partners_.empty(); }
   // Does input edge e meet another feature at a small angle?
   bool edge_in_small_pair(int e) const { return has_small_[static_cast<size_t>(e)] != 0; }
   // Does input facet f meet another feature at a small angle (a small dihedral or edge-facet
@@ -112,15 +112,16 @@ class Features {
   double min_edge_edge = 180, min_edge_facet = 180, min_dihedral = 180;
 
  private:
-  static uint64_t key(int32_t a, int32_t b) {
-    if (a > b) std::swap(a, b);
-    return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-  }
   bool excused_by_feature(const VertexTable& vt, int32_t F, int v) const;
   void add_pair(int32_t a, int32_t b) {
-    small_pairs_.insert(key(a, b));
+    pending_pairs_.push_back({a, b});
+    pending_pairs_.push_back({b, a});
     has_small_[static_cast<size_t>(a)] = has_small_[static_cast<size_t>(b)] = 1;
   }
+  void finish_pairs();  // pending_pairs_ -> partners_
+  // The features meeting feature a at a small angle, sorted.
+  const int32_t* partners_begin(int32_t a) const { return partners_.data() + partner_ptr_[static_cast<size_t>(a)]; }
+  const int32_t* partners_end(int32_t a) const { return partners_.data() + partner_ptr_[static_cast<size_t>(a) + 1]; }
   int dim_ = 2, nverts_ = 0;
   double small_deg_ = 60;
   std::vector<InputEdge> edges_;
@@ -128,7 +129,10 @@ class Features {
   std::vector<std::vector<int32_t>> vedges_, vfacets_;
   std::vector<uint8_t> acute_;
   std::vector<uint8_t> has_small_;  // per feature: in some small pair
-  std::unordered_set<uint64_t> small_pairs_;
+  // The small pairs, both ways, as sorted adjacency lists (CSR): the partners of feature a
+  // are partners_[partner_ptr_[a] .. partner_ptr_[a + 1]).
+  std::vector<int32_t> partner_ptr_, partners_;
+  std::vector<std::pair<int32_t, int32_t>> pending_pairs_;  // during build()
 };
 
 }  // namespace incremesh

@@ -52,7 +52,12 @@ class VertexTable {
     in_top_.push_back(0);
     fbegin_.push_back(static_cast<int32_t>(frefs_.size()));
     fcount_.push_back(static_cast<int16_t>(nfaces));
-    for (int i = 0; i < nfaces; ++i) frefs_.push_back({faces[i], -1});
+    uint32_t mask = 0;
+    for (int i = 0; i < nfaces; ++i) {
+      frefs_.push_back({faces[i], -1});
+      mask |= face_bit(faces[i]);
+    }
+    fmask_.push_back(mask);
   }
   // Forget entries from store id n on (abandoned Provisional points are the last ones).
   void truncate(int32_t n) {
@@ -64,6 +69,7 @@ class VertexTable {
     // (entries of the forgotten vertices not at the back stay unreferenced: harmless)
     while (!segs_.empty() && segs_.back().vertex >= n) segs_.pop_back();
     fcount_.resize(static_cast<size_t>(n));
+    fmask_.resize(static_cast<size_t>(n));
   }
   int32_t size() const { return static_cast<int32_t>(role_.size()); }
 
@@ -88,6 +94,13 @@ class VertexTable {
   // The face meshes of v.
   int nfaces(int32_t v) const { return fcount_[static_cast<size_t>(v)]; }
   const FaceRef* faces(int32_t v) const { return frefs_.data() + fbegin_[static_cast<size_t>(v)]; }
+  // A 32-bit signature of the face meshes of v: one bit per face (a hash of its id), so
+  // that three vertices whose signatures have no common bit certainly share no face mesh
+  // (a filter on ids: it never hides a common face; 0 iff v is on no face).
+  static uint32_t face_bit(int32_t f) {
+    return uint32_t{1} << ((static_cast<uint64_t>(static_cast<uint32_t>(f)) * 0x9E3779B97F4A7C15ULL) >> 59);
+  }
+  uint32_t face_mask(int32_t v) const { return fmask_[static_cast<size_t>(v)]; }
   // Local id of v in face mesh f (-1: not inserted there, or not on it).
   int32_t local_in(int32_t v, int32_t f) const {
     const FaceRef* r = faces(v);
@@ -106,7 +119,8 @@ class VertexTable {
     while (static_cast<int32_t>(role_.size()) < v) add(static_cast<int32_t>(role_.size()), VertexRole::Aux, nullptr, 0);
   }
   // What only segment points have (most vertices are volume points): one entry per segment
-  // point, found through seg_ (-1: none), so that a vertex costs 16 bytes here, not 40.
+  // point, found through seg_ (-1: none), so that a vertex costs 20 bytes here (4 of them the
+  // face signature), not 40.
   struct SegInfo {
     int32_t edge, parent_a, parent_b, vertex;
     SegParam param;
@@ -121,6 +135,7 @@ class VertexTable {
   std::vector<uint8_t> in_top_;
   std::vector<int32_t> fbegin_;
   std::vector<int16_t> fcount_;
+  std::vector<uint32_t> fmask_;  // face_mask(): 4 bytes per vertex
   std::vector<FaceRef> frefs_;
 };
 

@@ -27,9 +27,13 @@ bool VolumeMesh::facet_of(int a, int b, int c, int* face, int* slot) const {
   const FaceRef* r = vt_.faces(a);
   for (int k = 0, n = vt_.nfaces(a); k < n; ++k) {
     const int F = r[k].face;
-    if (r[k].local < 0 || vt_.local_in(b, F) < 0 || vt_.local_in(c, F) < 0) continue;
+    if (r[k].local < 0) continue;
+    const int lb = vt_.local_in(b, F);
+    if (lb < 0) continue;
+    const int lc = vt_.local_in(c, F);
+    if (lc < 0) continue;
     const FaceMesh& fm = *faces_[static_cast<size_t>(F)];
-    const int t = fm.find_triangle(a, b, c);
+    const int t = fm.find_triangle_local(r[k].local, lb, lc);
     if (t >= 0 && fm.label(t) != LABEL_OUT) {
       *face = F;
       *slot = t;

@@ -65,8 +65,10 @@ class VolumeMesh {
   // Is the 3D triangle abc a facet ("in" or not yet marked triangle of a face mesh)? Then
   // *face and *slot name it.
   bool facet_of(int a, int b, int c, int* face, int* slot) const;
+  // False when a, b, c certainly share no face mesh (then abc is no facet): one array read
+  // per vertex (VertexTable::face_mask).
   bool may_be_facet(int a, int b, int c) const {
-    return a >= 0 && b >= 0 && c >= 0 && vt_.nfaces(a) > 0 && vt_.nfaces(b) > 0 && vt_.nfaces(c) > 0;
+    return a >= 0 && b >= 0 && c >= 0 && (vt_.face_mask(a) & vt_.face_mask(b) & vt_.face_mask(c)) != 0;
   }
   // Checks a facet / subsegment that is an element of the mesh against the vertices of the
   // tetrahedra around it (a Delaunay face or edge is encroached iff one of them is inside its

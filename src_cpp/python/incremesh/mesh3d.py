@@ -65,6 +65,7 @@ VERTEX_KINDS = {0: "input", 1: "segment", 2: "facet", 3: "volume"}
 DEFAULTS: dict[str, Any] = dict(_core.mesh3d_defaults())
 
 _INT32_MAX = 2**31 - 1
+_I64 = np.dtype(np.int64)
 
 
 @dataclass
@@ -152,7 +153,7 @@ def _float_rows(x: Any, cols: int, what: str) -> npt.NDArray[np.float64]:
 def _facet_parts(f: Any, i: int) -> tuple[list[npt.NDArray[np.int64]], Any, int | None]:
     """(polygons, hole points or None, marker or None) of one facet given in any accepted form."""
     if hasattr(f, "polygons"):
-        polys = [p if isinstance(p, np.ndarray) and p.dtype == np.int64 and p.ndim == 1
+        polys = [p if type(p) is np.ndarray and (p.dtype is _I64 or p.dtype == _I64) and p.ndim == 1
                  else _index_array(p, f"facet {i} polygon {k}") for k, p in enumerate(f.polygons)]
         return polys, getattr(f, "holes", None), getattr(f, "marker", None)
     if (
@@ -230,28 +231,43 @@ def _flatten(
     if facet_holes is not None and len(facet_holes) != nf:
         raise ValueError(f"mesh3d: facet_holes has {len(facet_holes)} entries for {nf} facets")
     polys: list[np.ndarray] = []
-    poly_ptr, facet_ptr, hole_ptr = [0], [0], [0]
+    facet_ptr, hole_ptr = [0], [0]
     holes: list[np.ndarray] = []
-    markers = np.zeros(nf, dtype=np.int64)
+    markers = [0] * nf  # an int64 array at the end (item assignment into numpy is slower)
     for i, f in enumerate(facets):
-        ps, fh, fm = _facet_parts(f, i)
-        for p in ps:
-            polys.append(p)
-            poly_ptr.append(poly_ptr[-1] + len(p))
+        ps = getattr(f, "polygons", None)
+        if (  # the common case (a harness.plc.Facet with one int64 loop), without a call
+            type(ps) is list
+            and len(ps) == 1
+            and type(ps[0]) is np.ndarray
+            and ps[0].dtype is _I64
+            and ps[0].ndim == 1
+        ):
+            fh, fm = getattr(f, "holes", None), getattr(f, "marker", None)
+        else:
+            ps, fh, fm = _facet_parts(f, i)
+        polys.extend(ps)
         facet_ptr.append(len(polys))
         if facet_holes is not None:
             fh = facet_holes[i]
-        if fh is None or (isinstance(fh, np.ndarray) and fh.size == 0):
+        if fh is None or (
+            (type(fh) in (list, tuple) and not fh) or (isinstance(fh, np.ndarray) and fh.size == 0)
+        ):
             hole_ptr.append(hole_ptr[-1])
         else:
             h = _float_rows(fh, 3, f"facet {i} holes")
             holes.append(h)
             hole_ptr.append(hole_ptr[-1] + len(h))
         m = facet_markers[i] if facet_markers is not None else fm
-        if m is not None:
+        if type(m) is int:  # the common case first: numbers.Integral is an ABC check
+            markers[i] = m
+        elif m is not None:
             if not isinstance(m, numbers.Integral) or isinstance(m, bool):
                 raise ValueError(f"mesh3d: facet {i} marker must be an integer, got {m!r}")
             markers[i] = int(m)
+    poly_ptr = np.zeros(len(polys) + 1, dtype=np.int64)
+    if polys:
+        np.cumsum([len(p) for p in polys], out=poly_ptr[1:])
     pv = np.concatenate(polys) if polys else np.zeros(0, dtype=np.int64)
     # Indices beyond 32 bits cannot reach the engine; name them here as the engine would.
     for what, arr in (("segment", s.reshape(-1)), ("facet", pv)):
@@ -272,11 +288,11 @@ def _flatten(
         "vertices": np.ascontiguousarray(v),
         "segments": s,
         "poly_vertices": pv,
-        "poly_ptr": np.asarray(poly_ptr, dtype=np.int64),
+        "poly_ptr": poly_ptr,
         "facet_ptr": np.asarray(facet_ptr, dtype=np.int64),
         "facet_holes": np.concatenate(holes) if holes else np.zeros((0, 3)),
         "facet_hole_ptr": np.asarray(hole_ptr, dtype=np.int64),
-        "facet_markers": markers,
+        "facet_markers": np.asarray(markers, dtype=np.int64).reshape(nf),
     }
 
 

@@ -1,0 +1,88 @@
+// test_refine_tables_selfcheck.cpp: a C++-only self-test of the refinement's lookup tables,
+// built with -DINCREMESH_CPP_TESTS=ON and run by ctest: the flat pair table
+// (refine/pair_table.hpp) against std::map under a long deterministic sequence of inserts,
+// overwrites and erases (backward-shift deletion must keep every probe chain intact, also
+// through the table's growth), and the face signatures of the vertex table
+// (refine/vertex_table.hpp): vertices sharing a face always share a signature bit.
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "refine/pair_table.hpp"
+#include "refine/vertex_table.hpp"
+
+#include "check.hpp"
+
+using namespace incremesh;
+
+namespace {
+
+uint64_t lcg(uint64_t* s) {
+  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+  return *s >> 33;
+}
+
+void test_pair_table_against_map() {
+  PairTable t;
+  std::map<std::pair<int32_t, int32_t>, int32_t> ref;
+  uint64_t s = 12345;
+  for (int step = 0; step < 200000; ++step) {
+    // Few distinct ids: many repeated keys, overwrites and erases of present keys.
+    const int32_t a = static_cast<int32_t>(lcg(&s) % 300), b = static_cast<int32_t>(lcg(&s) % 300);
+    const std::pair<int32_t, int32_t> k = a < b ? std::make_pair(a, b) : std::make_pair(b, a);
+    const uint64_t op = lcg(&s) % 10;
+    if (op < 5) {
+      const int32_t v = static_cast<int32_t>(lcg(&s) % 1000);
+      t.put(a, b, v);
+      ref[k] = v;
+    } else if (op < 8) {
+      t.erase(b, a);  // either order names the same pair
+      ref.erase(k);
+    } else {
+      const auto it = ref.find(k);
+      CHECK(t.find(a, b) == (it == ref.end() ? PairTable::NONE : it->second));
+    }
+    CHECK(t.size() == ref.size());
+  }
+  for (const auto& kv : ref) CHECK(t.find(kv.first.first, kv.first.second) == kv.second);
+  for (int32_t a = 0; a < 300; ++a)
+    for (int32_t b = a; b < 300; ++b) CHECK(t.contains(a, b) == (ref.count({a, b}) != 0));
+  // Erasing everything leaves an empty table that still answers.
+  for (const auto& kv : ref) t.erase(kv.first.first, kv.first.second);
+  CHECK(t.empty());
+  CHECK(t.find(1, 2) == PairTable::NONE);
+}
+
+void test_face_signatures() {
+  VertexTable vt;
+  uint64_t s = 99;
+  std::vector<std::vector<int32_t>> faces(500);
+  for (int32_t v = 0; v < 500; ++v) {
+    const int n = static_cast<int>(lcg(&s) % 8);
+    for (int i = 0; i < n; ++i) faces[static_cast<size_t>(v)].push_back(static_cast<int32_t>(lcg(&s) % 2000));
+    vt.add(v, VertexRole::Input, faces[static_cast<size_t>(v)].data(), n);
+    CHECK((vt.face_mask(v) == 0) == (n == 0));
+  }
+  // No false negatives: three vertices on a common face have a common bit.
+  for (int32_t a = 0; a < 500; a += 7)
+    for (int32_t b = 1; b < 500; b += 11)
+      for (int32_t c = 2; c < 500; c += 13) {
+        bool common = false;
+        for (const int32_t f : faces[static_cast<size_t>(a)])
+          for (const int32_t g : faces[static_cast<size_t>(b)])
+            for (const int32_t h : faces[static_cast<size_t>(c)]) common = common || (f == g && g == h);
+        if (common) CHECK((vt.face_mask(a) & vt.face_mask(b) & vt.face_mask(c)) != 0);
+      }
+  vt.truncate(250);
+  CHECK(vt.size() == 250);
+}
+
+}  // namespace
+
+int main() {
+  test_pair_table_against_map();
+  test_face_signatures();
+  if (failures == 0) std::printf("test_refine_tables_selfcheck: ok\n");
+  return failures != 0;
+}
