@@ -22,10 +22,11 @@ import time
 from pathlib import Path
 from typing import Any
 
+from incremesh import plc as L
+
 import harness.io as hio
 from harness.generators import families3d
 from harness.validate import validate
-from incremesh import plc as L
 
 ROOT = Path(__file__).resolve().parent.parent
 
