@@ -695,7 +695,8 @@ double Engine::region_max_size(int label) const {
 // decide it exactly at the end. So no bound is missed, and no cell is refined, because of a
 // rounding, while the many cells that refinement creates and destroys again are not each
 // decided exactly. Returns 0 within the bounds, 1 over the radius-edge bound, 2 over the size
-// bound (3: both; for tetrahedra a cell over its size bound returns 2).
+// bound (a cell over its size bound is refined whatever its shape: an exact decision then
+// leaves the radius-edge bound undecided; the screen may return 3, both).
 namespace {
 constexpr double kScreenLow = 1.0 - 1.0 / (1 << 20);  // the doubles' screen: below this, within
 
@@ -743,8 +744,10 @@ int Engine::bad_triangle(const FaceMesh& fm, int t, double* key, bool exact) con
   *key = 0;
   int bad = 0;
   if (exact) {
-    if (quality && cell_radius_edge_over(dim_, ps_, v, dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge) > 0) bad |= 1;
+    // Over its size bound, a triangle is refined whatever its shape (and never excused): its
+    // radius-edge bound is then not decided (2, not 3).
     if (maxa > 0 && cell_area_over(ps_, v, maxa) > 0) bad |= 2;
+    if (bad == 0 && quality && cell_radius_edge_over(dim_, ps_, v, dim_ == 2 ? opt_.top_radius_edge : opt_.face_radius_edge) > 0) bad |= 1;
     if (bad == 0) return 0;
   }
   const CellMeasure m = dim_ == 2 ? triangle_measure_2d(A, B, C) : triangle_measure(A, B, C);

@@ -144,7 +144,7 @@ class Engine {
   bool prepare_level(int level);  // Section 6 marking before a level's jobs; true if it queued work
 
   // Quality (quality.hpp measures) and the queue.
-  // 0 good, 1 skinny, 2 large, 3 both. exact: decided on the exact positions (the predicates);
+  // 0 good, 1 skinny, 2 large (3 both: the screen only). exact: decided on the exact positions;
   // otherwise a screen in doubles that may only queue too much (engine.cpp, before bad_triangle).
   int bad_triangle(const FaceMesh& fm, int t, double* key, bool exact) const;
   int bad_tet(int32_t t, double* key, bool exact) const;
