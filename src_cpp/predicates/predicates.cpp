@@ -419,12 +419,27 @@ int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const 
 }
 
 namespace {
-int big_radius_edge_sign(const BigFloat (&P)[4][3], const BigFloat& bound) {
-  BigFloat S[6];
-  const BigFloat D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], bound, S);
-  if (D2.sign() == 0) return 1;  // flat: the circumradius is infinite
+// "R > B l" from the radius-edge terms (formulas.hpp): + when some term is +, 0 when the largest
+// is 0, - when all are -; a zero denominator (a flat simplex: infinite circumradius) is +. The
+// filter's version returns 0 when undecided (with the denominator certified nonzero, one
+// certified positive term decides +1, and all K certified negative decide -1).
+template <int K>
+int filter_terms_sign(const ErrF& den, const ErrF (&S)[K]) {
+  if (certified_sign(den) <= 0) return 0;
+  int negative = 0;
+  for (const ErrF& t : S) {
+    const int k = certified_sign(t);
+    if (k > 0) return 1;
+    negative += k < 0;
+  }
+  return negative == K ? -1 : 0;
+}
+
+template <int K>
+int exact_terms_sign(const BigFloat& den, const BigFloat (&S)[K]) {
+  if (den.sign() == 0) return 1;
   int worst = -1;
-  for (const BigFloat& s : S) worst = std::max(worst, s.sign());
+  for (const BigFloat& t : S) worst = std::max(worst, t.sign());
   return worst;
 }
 
@@ -433,25 +448,18 @@ int big_radius_edge_sign(const BigFloat (&P)[4][3], const BigFloat& bound) {
 template <class Load>
 int radius_edge_over_impl(const Load& load, double bound) {
   {
-    // The filter: with det^2 certified nonzero, one certified positive term decides +1, and
-    // all six certified negative decide -1 (certified_sign of ErrF is 0 when undecided).
     ErrF P[4][3];
     for (int j = 0; j < 4; ++j) load(j, P[j]);
     ErrF S[6];
     const ErrF D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], ef_input(bound), S);
-    if (certified_sign(D2) > 0) {
-      int negative = 0;
-      for (const ErrF& t : S) {
-        const int k = certified_sign(t);
-        if (k > 0) return 1;
-        negative += k < 0;
-      }
-      if (negative == 6) return -1;
-    }
+    const int s = filter_terms_sign(D2, S);
+    if (s != 0) return s;
   }
   BigFloat P[4][3];
   for (int j = 0; j < 4; ++j) load(j, P[j]);
-  return big_radius_edge_sign(P, BigFloat(bound));
+  BigFloat S[6];
+  const BigFloat D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], BigFloat(bound), S);
+  return exact_terms_sign(D2, S);
 }
 
 template <class Load>
@@ -490,24 +498,14 @@ int triangle_radius_edge_over_impl(int dim, const Load& load, double bound) {
     for (int j = 0; j < 3; ++j) load(j, P[j]);
     ErrF S[3];
     const ErrF N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], ef_input(bound), S);
-    if (certified_sign(N2) > 0) {
-      int negative = 0;
-      for (const ErrF& t : S) {
-        const int k = certified_sign(t);
-        if (k > 0) return 1;
-        negative += k < 0;
-      }
-      if (negative == 3) return -1;
-    }
+    const int s = filter_terms_sign(N2, S);
+    if (s != 0) return s;
   }
   BigFloat P[3][3];
   for (int j = 0; j < 3; ++j) load(j, P[j]);
   BigFloat S[3];
   const BigFloat N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], BigFloat(bound), S);
-  if (N2.sign() == 0) return 1;  // degenerate: the circumradius is infinite
-  int worst = -1;
-  for (const BigFloat& t : S) worst = std::max(worst, t.sign());
-  return worst;
+  return exact_terms_sign(N2, S);
 }
 
 template <class Load>
