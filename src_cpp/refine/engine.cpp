@@ -293,10 +293,12 @@ int Engine::queue_hits(const Hits& hits) {
 int Engine::queue_rejection(const int32_t* cell, int n) {
   // The terminator rule (features.hpp), decided exactly: the piece is short against the cell
   // when it is short against each of the cell's edges (so against the shortest).
+  PointDef C[4];
+  for (int i = 0; i < n; ++i) C[i] = ps_.def(cell[i]);
   auto short_against_cell = [&](auto&& short_against) {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j)
-        if (!short_against(ps_.def(cell[i]), ps_.def(cell[j]))) return false;
+        if (!short_against(C[i], C[j])) return false;
     return true;
   };
   for (const Hit& h : hits_) {

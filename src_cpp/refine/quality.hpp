@@ -8,6 +8,7 @@
 // Engine::bad_triangle). They never decide a combinatorial question of the triangulations.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace incremesh {
@@ -15,7 +16,6 @@ namespace incremesh {
 struct CellMeasure {
   double r2 = 0;     // (circumradius / shortest edge)^2; +inf for a degenerate simplex
   double size2 = 0;  // area^2 (triangle) or volume^2 (tetrahedron): compare with a bound^2
-  int short_a = 0, short_b = 1;  // local indices of the shortest edge's end points
 };
 
 // A planar triangle (the first two coordinates).
@@ -25,11 +25,7 @@ inline CellMeasure triangle_measure_2d(const double* A, const double* B, const d
   const double ca = (A[0] - C[0]) * (A[0] - C[0]) + (A[1] - C[1]) * (A[1] - C[1]);
   const double cross = (B[0] - A[0]) * (C[1] - A[1]) - (B[1] - A[1]) * (C[0] - A[0]);
   CellMeasure r;
-  double lmin = ab;  // ab is opposite vertex 2
-  r.short_a = 0;
-  r.short_b = 1;
-  if (bc < lmin) lmin = bc, r.short_a = 1, r.short_b = 2;
-  if (ca < lmin) lmin = ca, r.short_a = 2, r.short_b = 0;
+  const double lmin = std::min(ab, std::min(bc, ca));
   const double n2 = cross * cross;
   r.r2 = n2 > 0 ? (ab * bc * ca / lmin) / (4.0 * n2) : HUGE_VAL;
   r.size2 = 0.25 * n2;
@@ -53,8 +49,6 @@ inline CellMeasure triangle_measure(const double* A, const double* B, const doub
   for (int i = 1; i < 3; ++i)
     if (l2[i] < l2[m]) m = i;
   CellMeasure r;
-  r.short_a = (m + 1) % 3;
-  r.short_b = (m + 2) % 3;
   // R = abc / (4 area): R^2 / lmin^2 = (product of the two longer squared edges) / (4 (2A)^2 / 4)
   r.r2 = n2 > 0 ? (l2[0] * l2[1] * l2[2] / l2[m]) / (4.0 * n2) : HUGE_VAL;
   r.size2 = 0.25 * n2;
@@ -86,11 +80,7 @@ inline CellMeasure tet_measure(const double* A, const double* B, const double* C
       const double* X = P[i];
       const double* Y = P[j];
       const double l = (X[0] - Y[0]) * (X[0] - Y[0]) + (X[1] - Y[1]) * (X[1] - Y[1]) + (X[2] - Y[2]) * (X[2] - Y[2]);
-      if (l < lmin) {
-        lmin = l;
-        r.short_a = i;
-        r.short_b = j;
-      }
+      lmin = std::min(lmin, l);
     }
   r.r2 = det != 0 && std::isfinite(R2) ? R2 / lmin : HUGE_VAL;
   r.size2 = det * det / 36.0;
