@@ -70,22 +70,18 @@ int main() {
     const double y[2] = {u(g), u(g) + 8.5};
     outside.push_back(ps.add_input(y));
   }
-  int checked = 0;
   for (const int p : inside) {
     const int w = T.locate(p);
     const int s = T.locate_by_scan(p);
     CHECK(holds(T, w, p));
     CHECK(holds(T, s, p));
-    ++checked;
   }
   for (const int p : outside) {
     const int w = T.locate(p);
     const int s = T.locate_by_scan(p);
     CHECK(w >= 0 && T.is_alive(w) && T.is_ghost(w));
     CHECK(s >= 0 && T.is_alive(s) && T.is_ghost(s));
-    ++checked;
   }
-  CHECK(checked == static_cast<int>(inside.size() + outside.size()));
-  if (failures == 0) std::printf("triangulation2d self-check: all checks passed (%d queries)\n", checked);
+  if (failures == 0) std::printf("triangulation2d self-check: all checks passed (%zu queries)\n", inside.size() + outside.size());
   return failures != 0;
 }
