@@ -133,6 +133,8 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
   s["queue_stale"] = t.queue_stale;
   s["remarks"] = t.remarks;
   s["unsplittable_segments"] = t.unsplittable_segments;
+  s["small_angle_pairs"] = t.small_angle_pairs;
+  s["acute_vertices"] = t.acute_vertices;
   s["predicate_calls"] = t.predicate_calls;
   s["predicate_exact"] = t.predicate_exact;
   s["seconds"] = t.seconds;

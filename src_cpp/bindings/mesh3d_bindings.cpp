@@ -123,6 +123,8 @@ py::dict stats_dict(const Mesh3DStats& t) {
   s["queue_pushes"] = t.queue_pushes;
   s["queue_stale"] = t.queue_stale;
   s["unsplittable_segments"] = t.unsplittable_segments;
+  s["small_angle_pairs"] = t.small_angle_pairs;
+  s["acute_vertices"] = t.acute_vertices;
   s["final_relabels"] = t.final_relabels;
   s["terminator_rechecks"] = t.terminator_rechecks;
   s["predicate_calls"] = t.predicate_calls;

@@ -94,7 +94,7 @@ Mesh2DStatus mesh2d(const Mesh2DInput& in, const Mesh2DOptions& opt, Mesh2DOutpu
   EngineInput ein;
   ein.dim = 2;
   ein.xyz = in.xy;
-  for (size_t k = 0; k + 1 < in.segments.size(); k += 2) ein.edges.push_back({in.segments[k], in.segments[k + 1], {}});
+  for (size_t k = 0; k + 1 < in.segments.size(); k += 2) ein.edges.push_back({in.segments[k], in.segments[k + 1], {}, {}});
   ein.holes = in.holes;
   for (const Region2D& r : in.regions) {
     EngineRegion er;
@@ -130,6 +130,8 @@ Mesh2DStatus mesh2d(const Mesh2DInput& in, const Mesh2DOptions& opt, Mesh2DOutpu
   st.queue_stale = es.queue_stale;
   st.remarks = es.remarks;
   st.unsplittable_segments = eng.edge_meshes().unsplittable_count();
+  st.small_angle_pairs = eng.features().num_small_pairs();
+  st.acute_vertices = eng.features().num_acute();
   st.predicate_calls = predicate_total(false) - calls0;
   st.predicate_exact = predicate_total(true) - exact0;
   st.self_check = eng.self_check();

@@ -68,6 +68,8 @@ struct Mesh2DStats {
   int64_t provisional_attempts = 0, provisional_aborts = 0;
   int64_t queue_pushes = 0, queue_stale = 0, remarks = 0;
   int64_t unsplittable_segments = 0;
+  int64_t small_angle_pairs = 0;  // segment pairs meeting below small_angle_deg (refine/features.hpp)
+  int64_t acute_vertices = 0;     // input vertices where they meet
   uint64_t predicate_calls = 0, predicate_exact = 0;
   double seconds = 0;
   std::string self_check;  // "" not run, "ok", or is_valid's message

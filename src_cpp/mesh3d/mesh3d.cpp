@@ -4,11 +4,13 @@
 #include "mesh3d/mesh3d.hpp"
 
 #include <chrono>
+#include <memory>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
+#include "plc/facet_region.hpp"
 #include "refine/engine.hpp"
 
 namespace incremesh {
@@ -182,19 +184,40 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   if (out->error.status != PlcStatus::Ok) return out->error.status;
   out->angles = classify_angles(plc, rel);
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
+  // The sides of each edge its facets' regions lie on (dihedral angles, refine/features.hpp),
+  // decided before the coordinates move to the engine.
+  std::vector<std::vector<uint8_t>> sides(rel.edges.size());
+  {
+    std::vector<std::unique_ptr<FacetRegion>> regions(plc.facets.size());
+    for (size_t e = 0; e < rel.edges.size(); ++e) {
+      const PlcEdge& E = rel.edges[e];
+      if (E.facets.size() < 2) continue;
+      for (const int32_t f : E.facets) {
+        auto& R = regions[static_cast<size_t>(f)];
+        if (!R) R = std::make_unique<FacetRegion>(plc, f);
+        bool left = false, right = false;
+        R->edge_sides(E.a, E.b, &left, &right);
+        sides[e].push_back(static_cast<uint8_t>((left ? 1 : 0) | (right ? 2 : 0)));
+      }
+    }
+  }
   // The engine takes the checked input over: the coordinates, polygons, holes and edge-facet
   // lists move (write_output() reads only rel.edges[e].segment from here on).
   EngineInput ein;
   ein.dim = 3;
   ein.xyz = std::move(plc.xyz);
   ein.edges.reserve(rel.edges.size());
-  for (PlcEdge& e : rel.edges) ein.edges.push_back({e.a, e.b, std::move(e.facets)});
+  for (size_t e = 0; e < rel.edges.size(); ++e) {
+    PlcEdge& E = rel.edges[e];
+    ein.edges.push_back({E.a, E.b, std::move(E.facets), std::move(sides[e])});
+  }
   ein.facets.reserve(plc.facets.size());
   for (PlcFacet& F : plc.facets) {
     InputFacet f;
     f.polygons = std::move(F.polygons);
     f.holes = std::move(F.holes);
     for (int i = 0; i < 3; ++i) f.frame[i] = F.frame[i];
+    f.region_axis = F.axis;
     f.marker = F.marker;
     ein.facets.push_back(std::move(f));
   }
@@ -222,6 +245,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eng.run();
   // (the edge meshes are gone after write_output)
   const int64_t unsplittable = eng.edge_meshes().unsplittable_count();
+  const int64_t small_pairs = eng.features().num_small_pairs(), acute = eng.features().num_acute();
   write_output(eng, in, rel, out);
   out->complete = eng.complete();
   out->stop_reason = eng.complete() ? "complete" : eng.stop_reason();
@@ -238,6 +262,8 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   st.queue_pushes = eng.queue_pushes();
   st.queue_stale = es.queue_stale;
   st.unsplittable_segments = unsplittable;
+  st.small_angle_pairs = small_pairs;
+  st.acute_vertices = acute;
   st.final_relabels = es.final_relabels;
   st.terminator_rechecks = es.terminator_rechecks;
   st.predicate_calls = predicate_total(false) - calls0;

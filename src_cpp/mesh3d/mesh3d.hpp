@@ -67,6 +67,8 @@ struct Mesh3DStats {
   int64_t provisional_rejections[4] = {0, 0, 0, 0};
   int64_t queue_pushes = 0, queue_stale = 0;
   int64_t unsplittable_segments = 0;
+  int64_t small_angle_pairs = 0;  // feature pairs meeting below small_angle_deg (refine/features.hpp)
+  int64_t acute_vertices = 0;     // input vertices where such edges (or an edge and a facet) meet
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator rule, examined again at the end
   uint64_t predicate_calls = 0, predicate_exact = 0;

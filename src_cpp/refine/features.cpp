@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 
+#include "predicates/angle_threshold.hpp"
+
 namespace incremesh {
 
 namespace {
@@ -26,6 +28,24 @@ double angle_deg(const double* u, const double* v) {
   if (!(nu > 0) || !(nv > 0)) return 180.0;
   const double c = std::max(-1.0, std::min(1.0, dot3(u, v) / (nu * nv)));
   return std::acos(c) * 180.0 / M_PI;
+}
+
+// The angle in degrees between s1 (n1 x d) and s2 (n2 x d) (a measure; the decision is
+// AngleThreshold::compare_dihedral's), n_i = (p_i - o_i) x (q_i - o_i), d = b - a.
+double dihedral_deg(const double* o1, const double* p1, const double* q1, int s1, const double* o2,
+                    const double* p2, const double* q2, int s2, const double* a, const double* b) {
+  double u[3], w[3], n1[3], n2[3], d[3], m1[3], m2[3];
+  sub3(b, a, d);
+  sub3(p1, o1, u);
+  sub3(q1, o1, w);
+  cross3(u, w, n1);
+  sub3(p2, o2, u);
+  sub3(q2, o2, w);
+  cross3(u, w, n2);
+  cross3(n1, d, m1);
+  cross3(n2, d, m2);
+  for (int k = 0; k < 3; ++k) m1[k] *= s1, m2[k] *= s2;
+  return angle_deg(m1, m2);
 }
 
 }  // namespace
@@ -58,7 +78,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   }
   const double* X = ps.coords(0);
   auto P = [&](int v) { return X + 3 * static_cast<size_t>(v); };
-  const double thr = small_angle_deg;
+  const AngleThreshold thr(small_angle_deg);
 
   // Facet frames for the facet points: three vertices of the facet, exactly not collinear,
   // chosen so that o + u (p - o) + v (q - o) is as often as possible exact in doubles (a corner
@@ -128,9 +148,8 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
           da[k] = P(xa)[k] - P(static_cast<int>(z))[k];
           db[k] = P(xb)[k] - P(static_cast<int>(z))[k];
         }
-        const double ang = angle_deg(da, db);
-        min_edge_edge = std::min(min_edge_edge, ang);
-        if (ang < thr) {
+        min_edge_edge = std::min(min_edge_edge, angle_deg(da, db));  // a measure (statistics)
+        if (thr.compare_at(dim, P(static_cast<int>(z)), P(xa), P(xb)) < 0) {
           add_pair(l[i], l[j]);
           acute_[z] = 1;
         }
@@ -197,9 +216,8 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         double d[3];
         sub3(P(x), P(static_cast<int>(z)), d);
         const double s = std::fabs(dot3(d, &normal[3 * static_cast<size_t>(f)])) / norm3(d);
-        const double ang = std::asin(std::min(1.0, s)) * 180.0 / M_PI;
-        min_edge_facet = std::min(min_edge_facet, ang);
-        if (ang < thr) {
+        min_edge_facet = std::min(min_edge_facet, std::asin(std::min(1.0, s)) * 180.0 / M_PI);
+        if (thr.compare_to_plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(static_cast<int>(z)), P(x)) < 0) {
           add_pair(e, facet_feature(f));
           acute_[z] = 1;
         }
@@ -208,67 +226,36 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   }
 
   // Facet-facet pairs along a shared input edge: the dihedral angle between the half-planes
-  // holding the facets' material next to the edge. A facet's material lies to the left of
-  // its outer loop's directed edges when the loop turns counterclockwise about the facet's
-  // normal (to the right of its holes' loops); next to an edge inside the facet (a 2-vertex
-  // polygon, or a loop subdividing it) it lies on both sides.
-  std::vector<double> areas;  // material()'s scratch: each polygon's signed area term
-  auto material = [&](int f, int a, int b, std::vector<std::array<double, 3>>* dirs) {
-    const InputFacet& F = facets_[static_cast<size_t>(f)];
-    const double* n = &normal[3 * static_cast<size_t>(f)];
-    double best_area = -1;
-    int outer = -1;
-    areas.assign(F.polygons.size(), 0.0);
-    for (size_t k = 0; k < F.polygons.size(); ++k) {
-      const auto& L = F.polygons[k];
-      if (L.size() < 3) continue;
-      double s = 0;
-      for (size_t i = 0; i < L.size(); ++i) {
-        double c[3];
-        cross3(P(L[i]), P(L[(i + 1) % L.size()]), c);
-        s += dot3(c, n);
-      }
-      areas[k] = s;
-      if (std::fabs(s) > best_area) best_area = std::fabs(s), outer = static_cast<int>(k);
-    }
-    double d[3], side[3];
-    sub3(P(b), P(a), d);
-    cross3(n, d, side);  // left of a -> b about n
-    const double ns = norm3(side);
-    if (!(ns > 0)) return;
-    for (double& c : side) c /= ns;
-    for (size_t k = 0; k < F.polygons.size(); ++k) {
-      const auto& L = F.polygons[k];
-      const size_t m = L.size();
-      if (m < 2) continue;
-      for (size_t i = 0; i < (m == 2 ? 1 : m); ++i) {
-        const int x = L[i], y = L[(i + 1) % m];
-        const int dir = (x == a && y == b) ? 1 : ((x == b && y == a) ? -1 : 0);
-        if (dir == 0) continue;
-        int which = 0;  // +1: material left of a -> b, -1: right, 0: both sides
-        if (m >= 3 && static_cast<int>(k) == outer) which = (areas[k] > 0 ? 1 : -1) * dir;
-        else if (m >= 3 && !F.holes.empty()) which = (areas[k] > 0 ? -1 : 1) * dir;
-        if (which >= 0) dirs->push_back({side[0], side[1], side[2]});
-        if (which <= 0) dirs->push_back({-side[0], -side[1], -side[2]});
-      }
-    }
-  };
-  std::vector<std::vector<std::array<double, 3>>> dirs;  // per facet of the edge (storage reused)
+  // holding the facets' material next to the edge (InputEdge::sides, decided exactly from the
+  // facets' regions; a facet with material on both sides of the edge, e.g. an edge inside it,
+  // offers both half-planes). Side s (+1 left, -1 right of v0 -> v1 in the region's
+  // projection) is the direction s * sigma * (n x d) in space, n the frame normal, d = v1 - v0
+  // and sigma the sign of the frame's orientation in that projection.
   for (size_t e = 0; e < edges_.size(); ++e) {
     const InputEdge& E = edges_[e];
-    if (E.facets.size() < 2) continue;
-    if (dirs.size() < E.facets.size()) dirs.resize(E.facets.size());
-    for (size_t i = 0; i < E.facets.size(); ++i) {
-      dirs[i].clear();
-      material(E.facets[i], E.v0, E.v1, &dirs[i]);
-    }
+    if (E.facets.size() < 2 || E.sides.size() != E.facets.size()) continue;
     for (size_t i = 0; i < E.facets.size(); ++i)
       for (size_t j = i + 1; j < E.facets.size(); ++j) {
+        const InputFacet& A = facets_[static_cast<size_t>(E.facets[i])];
+        const InputFacet& B = facets_[static_cast<size_t>(E.facets[j])];
+        const int sa = orient2d_projected(ps, A.frame[0], A.frame[1], A.frame[2], A.region_axis);
+        const int sb = orient2d_projected(ps, B.frame[0], B.frame[1], B.frame[2], B.region_axis);
+        bool small = false;
         double ang = 180.0;
-        for (const auto& u : dirs[i])
-          for (const auto& w : dirs[j]) ang = std::min(ang, angle_deg(u.data(), w.data()));
-        min_dihedral = std::min(min_dihedral, ang);
-        if (ang < thr) add_pair(facet_feature(E.facets[i]), facet_feature(E.facets[j]));
+        for (int ka = 0; ka < 2; ++ka) {
+          if (!(E.sides[i] & (1 << ka))) continue;
+          const int da = (ka == 0 ? 1 : -1) * sa;
+          for (int kb = 0; kb < 2; ++kb) {
+            if (!(E.sides[j] & (1 << kb))) continue;
+            const int db = (kb == 0 ? 1 : -1) * sb;
+            ang = std::min(ang, dihedral_deg(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), da,
+                                             P(B.frame[0]), P(B.frame[1]), P(B.frame[2]), db, P(E.v0), P(E.v1)));
+            small = small || thr.compare_dihedral(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), da, P(B.frame[0]),
+                                                  P(B.frame[1]), P(B.frame[2]), db, P(E.v0), P(E.v1)) < 0;
+          }
+        }
+        min_dihedral = std::min(min_dihedral, ang);  // a measure (statistics)
+        if (small) add_pair(facet_feature(E.facets[i]), facet_feature(E.facets[j]));
       }
   }
   finish_pairs();
@@ -292,7 +279,7 @@ void Features::finish_pairs() {
 
 int Features::add_edge(int v0, int v1) {
   const int e = static_cast<int>(edges_.size());
-  edges_.push_back({v0, v1, {}});
+  edges_.push_back({v0, v1, {}, {}});
   vedges_[static_cast<size_t>(v0)].push_back(e);
   vedges_[static_cast<size_t>(v1)].push_back(e);
   has_small_.insert(has_small_.begin() + e, 0);

@@ -13,8 +13,11 @@
 //     (decided exactly), and the angle between A and B's plane is below the threshold;
 //   - (3D) A and B are facets sharing an input edge, and the dihedral angle between them
 //     there (between the half-planes holding their material) is below the threshold.
-// Angles are measures computed in doubles: they choose a refinement policy, they never decide
-// a combinatorial question. The policy (the rule the harness re-checks independently):
+// "Below the threshold" is decided exactly (predicates/angle_threshold.hpp; for thresholds that
+// are not multiples of 30 or 45 degrees, an angle within about 1e-15 of cos^2 of the threshold
+// is undecided and counted as not small, the conservative side), and so is the side of an edge
+// a facet's material lies on (plc/facet_region.hpp). The policy (the rule the harness re-checks
+// independently, with rationals):
 //   - a cell (triangle, tetrahedron, facet) over its radius-edge bound is not refined when its
 //     shortest edge uw has u on a feature A, w on a feature B, u not on B, w not on A, and A, B
 //     meet at a small angle (its shape is forced by that angle; Ruppert's concentric shells
@@ -54,6 +57,11 @@ namespace incremesh {
 struct InputEdge {
   int32_t v0 = -1, v1 = -1;       // input vertex ids
   std::vector<int32_t> facets;    // facets containing the edge (3D), sorted
+  // (3D) per facet of `facets`: where that facet's region lies next to the edge, in the
+  // facet's region projection (InputFacet::region_axis): bit 1 on the left of v0 -> v1
+  // (orient2d_projected(v0, v1, x) > 0 for x beside the edge), bit 2 on the right. Decided
+  // exactly (plc/facet_region.hpp, FacetRegion::edge_sides); used for dihedral angles.
+  std::vector<uint8_t> sides;
   bool in_facet(int32_t f) const {
     for (const int32_t g : facets)
       if (g == f) return true;
@@ -66,6 +74,7 @@ struct InputFacet {
   std::vector<double> holes;                   // 3 per hole point in the plane
   int32_t frame[3] = {-1, -1, -1};             // three input vertices, exactly not collinear
   int axis = 2, sign = 1;                      // projection plane of its 2D mesh (triangulation2d.hpp)
+  int region_axis = 2;                         // the projection InputEdge::sides are given in
   int32_t marker = 0;
 };
 
@@ -96,6 +105,13 @@ class Features {
 
   // The policy above.
   bool any_small() const { return !partners_.empty(); }
+  // How many feature pairs meet at a small angle, and how many input vertices are acute.
+  int64_t num_small_pairs() const { return static_cast<int64_t>(partners_.size() / 2); }
+  int64_t num_acute() const {
+    int64_t k = 0;
+    for (const uint8_t a : acute_) k += a;
+    return k;
+  }
   // Does input edge e meet another feature at a small angle?
   bool edge_in_small_pair(int e) const { return has_small_[static_cast<size_t>(e)] != 0; }
   // Does input facet f meet another feature at a small angle (a small dihedral or edge-facet

@@ -4,6 +4,7 @@
 // this one checks laws that need no oracle: exact degeneracies of integer families, sign
 // flips under swaps, BigFloat identities across the whole exponent range, implicit points
 // exactly on their features, and static filters agreeing with the staged predicates.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <utility>
 
 #include "core/point_store.hpp"
+#include "predicates/angle_threshold.hpp"
 #include "predicates/bigfloat.hpp"
 #include "predicates/constructions.hpp"
 #include "predicates/predicates.hpp"
@@ -295,6 +297,54 @@ static void test_terminator_lengths() {
                            PointDef::input(q, 3)) == -1);
 }
 
+// Angles against thresholds (angle_threshold.hpp): exact at ties of rational cos^2, and the
+// enclosure of an irrational threshold's cos^2 consistent with the doubles away from ties.
+static void test_angle_thresholds(std::mt19937_64& g) {
+  const double z[3] = {0, 0, 0}, x[3] = {-3, 3, 0}, y[3] = {-3, 0, 3};  // exactly 60 degrees
+  CHECK(AngleThreshold(60).compare_at(3, z, x, y) == 0);
+  CHECK(AngleThreshold(std::nextafter(60.0, 90.0)).compare_at(3, z, x, y) == -1);
+  CHECK(AngleThreshold(std::nextafter(60.0, 0.0)).compare_at(3, z, x, y) == 1);
+  CHECK(AngleThreshold(90).compare_at(2, z, x, y) == -1);  // (-3, 3) and (-3, 0): 45 degrees
+  CHECK(AngleThreshold(45).compare_at(2, z, x, y) == 0);
+  CHECK(AngleThreshold(30).compare_at(2, z, x, y) == 1);
+  // the segment z -> (1, 0, 1) makes 45 degrees with the plane z = 0
+  const double o[3] = {0, 0, 0}, p[3] = {1, 0, 0}, q[3] = {0, 1, 0}, w[3] = {1, 0, 1};
+  CHECK(AngleThreshold(45).compare_to_plane(o, p, q, z, w) == 0);
+  CHECK(AngleThreshold(44.9).compare_to_plane(o, p, q, z, w) == 1);
+  CHECK(AngleThreshold(45.1).compare_to_plane(o, p, q, z, w) == -1);
+  CHECK(AngleThreshold(std::nextafter(45.0, 90.0)).compare_to_plane(o, p, q, z, w) == -1);
+  // half-planes of the planes z = 0 and x = 0 along the y axis (a = origin, b = (0, 1, 0)):
+  // n1 = (0, 0, 1), n1 x d = (-1, 0, 0); plane x = 0 through o, (0, 0, 1), (0, 1, 0):
+  // n2 = (-1, 0, 0), n2 x d = (0, 0, -1): 90 degrees apart, 180 - 90 with the sides flipped
+  const double b[3] = {0, 1, 0}, o2[3] = {0, 0, 0}, p2[3] = {0, 0, 1}, q2[3] = {0, 1, 0};
+  CHECK(AngleThreshold(90).compare_dihedral(o, p, q, 1, o2, p2, q2, 1, z, b) == 0);
+  CHECK(AngleThreshold(90).compare_dihedral(o, p, q, -1, o2, p2, q2, 1, z, b) == 0);
+  CHECK(AngleThreshold(89).compare_dihedral(o, p, q, 1, o2, p2, q2, 1, z, b) == 1);
+  // a 45-degree wedge: the half-plane of z = 0 towards (1, 0, 0) (side -1: -(n1 x d)) and the
+  // plane through the y axis and (1, 0, 1), n = (1, 0, -1), n x d = (1, 0, 1) (side +1)
+  const double p3[3] = {1, 0, 1};
+  CHECK(AngleThreshold(45).compare_dihedral(o, p, q, -1, o, b, p3, 1, z, b) == 0);
+  CHECK(AngleThreshold(45).compare_dihedral(o, p, q, -1, o, b, p3, -1, z, b) == 1);   // 135
+  CHECK(AngleThreshold(135).compare_dihedral(o, p, q, -1, o, b, p3, -1, z, b) == 0);
+  CHECK(AngleThreshold(44.99).compare_dihedral(o, p, q, -1, o, b, p3, 1, z, b) == 1);
+  // random directions at irrational thresholds: agrees with the doubles away from ties
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double thresholds[] = {10.0, 20.7, 37.5, 59.9, 69.29518894536457, 100.0, 170.0};
+  for (const double t : thresholds) {
+    const AngleThreshold T(t);
+    CHECK(!T.rational());
+    for (int k = 0; k < 2000; ++k) {
+      const double u[3] = {U(g), U(g), U(g)}, v[3] = {U(g), U(g), U(g)};
+      const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+      const double nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      const double nv = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      const double phi = std::acos(std::max(-1.0, std::min(1.0, uv / (nu * nv)))) * 180.0 / M_PI;
+      if (std::fabs(phi - t) < 1e-6) continue;
+      CHECK(T.compare_at(3, z, u, v) == (phi > t ? 1 : -1));
+    }
+  }
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -306,6 +356,7 @@ int main() {
   test_bounds();
   test_triangle_bounds();
   test_terminator_lengths();
+  test_angle_thresholds(g);
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
