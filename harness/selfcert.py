@@ -187,7 +187,7 @@ def run_selfcert(cases: int = DEFAULT_CASES, seed: int = 0) -> SelfcertResult:
 
 
 def format_table(result: SelfcertResult, by_family: bool = False) -> str:
-    w = 32 if by_family else 22
+    w = max([32 if by_family else 22] + [len(p.predicate) + 2 for p in result.predicates])
     head = f"{'predicate':<{w}}{'cases':>7}{'degen':>7}{'exact-stage':>13}{'agree':>8}{'agree%':>9}"
     lines = [head, "-" * len(head)]
     for p in result.predicates:

@@ -14,7 +14,8 @@ from incremesh import predicates as P
 
 PREDICATES = [
     "orient2d", "orient3d", "incircle", "insphere", "encroaches_segment", "encroaches_triangle",
-    "orient2d_projected",
+    "orient2d_projected", "radius_edge_over", "volume_over", "triangle_radius_edge_over",
+    "area_over",
 ]  # fmt: skip
 
 

@@ -259,6 +259,10 @@ DEGENERATE_FAMILY = {
     "encroaches_segment": "thales3d",
     "encroaches_triangle": "great_circle",
     "orient2d_projected": "collinear",
+    "radius_edge_over": "corner_tie",
+    "volume_over": "volume_tie",
+    "triangle_radius_edge_over": "ratio_tie",
+    "area_over": "area_tie",
 }
 
 

@@ -28,7 +28,11 @@ Sign conventions (identical to ``incremesh.predicates``):
   a, b, c (centred at the circumcentre of the triangle, in its plane); 0 on its sphere or if
   a, b, c are collinear;
 * ``orient2d_projected(a, b, c, axis)``: orient2d after dropping coordinate ``axis`` of 3D
-  points, the other two kept in order.
+  points, the other two kept in order;
+* ``radius_edge_over(a, b, c, d, bound)`` / ``triangle_radius_edge_over(a, b, c, bound)``:
+  sign of R - bound * l (circumradius, shortest edge), +1 when degenerate (R infinite);
+* ``volume_over(a, b, c, d, bound)`` / ``area_over(a, b, c, bound)``: sign of |volume| -
+  bound, |area| - bound.
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ Vec = tuple[Fraction, ...]
 __all__ = [
     "Vec",
     "add",
+    "area_over",
     "circumcenter2d",
     "circumcenter3d",
     "cross",
@@ -58,12 +63,15 @@ __all__ = [
     "orient2d_projected",
     "orient3d",
     "project",
+    "radius_edge_over",
     "scale",
     "sign",
     "squared_distance",
     "sub",
     "to_exact",
     "triangle_circumcenter3d",
+    "triangle_radius_edge_over",
+    "volume_over",
 ]
 
 
@@ -318,3 +326,44 @@ def orient2d_projected(a: Any, b: Any, c: Any, axis: int) -> int:
     """orient2d of 3D points a, b, c after dropping coordinate ``axis``."""
     pa, pb, pc = _points("abc", (a, b, c), 3)
     return orient2d(project(pa, axis), project(pb, axis), project(pc, axis))
+
+
+# --------------------------------------------------------------------------- the meshers' bounds
+
+
+def _shortest_squared(pts: Sequence[Vec]) -> Fraction:
+    return min(dot(sub(p, q), sub(p, q)) for i, p in enumerate(pts) for q in pts[i + 1:])
+
+
+def radius_edge_over(a: Any, b: Any, c: Any, d: Any, bound: Number) -> int:
+    """Sign of R - bound * l for tetrahedron abcd (R its circumradius, l its shortest edge);
+    +1 for a flat tetrahedron (no circumsphere: R infinite)."""
+    pts = _points("abcd", (a, b, c, d), 3)
+    x = circumcenter3d(*pts)
+    if x is None:
+        return 1
+    B = _f(bound)
+    return sign(dot(sub(pts[0], x), sub(pts[0], x)) - B * B * _shortest_squared(pts))
+
+
+def volume_over(a: Any, b: Any, c: Any, d: Any, bound: Number) -> int:
+    """Sign of |volume of abcd| - bound (volume = det[b-a; c-a; d-a] / 6)."""
+    pa, pb, pc, pd = _points("abcd", (a, b, c, d), 3)
+    return sign(abs(det3(sub(pb, pa), sub(pc, pa), sub(pd, pa))) / 6 - _f(bound))
+
+
+def triangle_radius_edge_over(a: Any, b: Any, c: Any, bound: Number) -> int:
+    """Sign of R - bound * l for triangle abc (2D or 3D; R its circumradius, l its shortest
+    edge); +1 for collinear points (R infinite)."""
+    pts = _points("abc", (a, b, c), None)
+    x = triangle_circumcenter3d(*pts)
+    if x is None:
+        return 1
+    B = _f(bound)
+    return sign(dot(sub(pts[0], x), sub(pts[0], x)) - B * B * _shortest_squared(pts))
+
+
+def area_over(a: Any, b: Any, c: Any, bound: Number) -> int:
+    """Sign of |area of abc| - bound for 2D points (area = det[b-a; c-a] / 2)."""
+    pa, pb, pc = _points("abc", (a, b, c), 2)
+    return sign(abs(det2(sub(pb, pa), sub(pc, pa))) / 2 - _f(bound))

@@ -56,7 +56,7 @@ class FacePt:
     v: float
 
 
-Arg = Union[Point, SegPt, FacePt, int]  # int: the axis of orient2d_projected
+Arg = Union[Point, SegPt, FacePt, int, float]  # int: an axis (orient2d_projected); float: a bound
 Case = tuple[Arg, ...]
 
 PREDICATES: tuple[str, ...] = (
@@ -67,6 +67,10 @@ PREDICATES: tuple[str, ...] = (
     "encroaches_segment",
     "encroaches_triangle",
     "orient2d_projected",
+    "radius_edge_over",
+    "volume_over",
+    "triangle_radius_edge_over",
+    "area_over",
 )
 
 
@@ -574,6 +578,138 @@ def _axis_edge_projection(src: Source) -> Case:
     return (*pts, axis)
 
 
+# --------------------------------------------------------------------------- the meshers' bounds
+#
+# Arguments: the points, then the bound (a float > 0). Exact ties place a shape whose ratio or
+# size is a known dyadic number with a random axis permutation and reflection, a dyadic scale
+# and an integer offset (all exact), so that R = bound * l or |size| = bound holds exactly.
+
+# (a, b, c, d) with a^2 + b^2 + c^2 = d^2 and d / (2 min(a, b, c)) dyadic: the corner
+# tetrahedron with legs a, b, c has R = d / 2 and shortest edge min(a, b, c).
+PYTHAGOREAN_QUADRUPLES = ((1, 2, 2, 3), (2, 3, 6, 7), (1, 4, 8, 9), (4, 4, 7, 9), (2, 6, 9, 11),
+                          (1, 12, 12, 17), (8, 9, 12, 17), (2, 10, 11, 15))
+# triangles (integer vertices) with R / l dyadic: isosceles (-1, 0), (1, 0), (0, h), h = 2^k
+# ((1 + h^2) / (4 h)); right triangles with legs 8, 15 and 16, 63 (17 / 16, 65 / 32)
+RATIO_TRIANGLES = (
+    (((-1, 0), (1, 0), (0, 2)), 0.625),
+    (((-1, 0), (1, 0), (0, 4)), 1.0625),
+    (((-1, 0), (1, 0), (0, 8)), 2.03125),
+    (((-1, 0), (1, 0), (0, 16)), 4.015625),
+    (((0, 0), (8, 0), (0, 15)), 1.0625),
+    (((0, 0), (16, 0), (0, 63)), 2.03125),
+)
+
+
+def _place(src: Source, vecs: Sequence[Sequence[int]], dim: int, e: int) -> list[Point]:
+    """Integer vectors (dim coordinates) permuted, reflected and offset as integers, then
+    scaled by 2^e: exact, and distances scale by 2^e exactly."""
+    perm = _sample(src, list(range(dim)), dim)
+    flips = [_sign(src) for _ in range(dim)]
+    off = _int_vec(src, dim, 1 << 10)
+    out = []
+    for v in vecs:
+        w = [flips[k] * v[perm[k]] + off[k] for k in range(dim)]
+        out.append(_ints_to_point(w, e))
+    return _sample(src, out, len(out))
+
+
+def _size_scale(src: Source) -> int:
+    """A binary exponent for size ties: the bound (scaled by 2^(3e) or 2^(2e)) stays a normal
+    or exactly representable subnormal double."""
+    k = src.integer(0, 7)
+    if k == 0:
+        return src.integer(-340, -320)
+    if k == 1:
+        return src.integer(20, 30)
+    return src.integer(-30, 30)
+
+
+def _bound(src: Source, lo: float, hi: float) -> float:
+    return lo + (hi - lo) * src.unit()
+
+
+def corner_tetrahedron_tie(src: Source) -> Case:
+    """A tetrahedron with R = bound * l exactly (bound = d / (2 min(a, b, c)))."""
+    a, b, c, d = _choice(src, PYTHAGOREAN_QUADRUPLES)
+    legs = _sample(src, [a, b, c], 3)
+    vecs = [(0, 0, 0), (legs[0], 0, 0), (0, legs[1], 0), (0, 0, legs[2])]
+    return (*_place(src, vecs, 3, _scale(src)), d / (2 * min(a, b, c)))
+
+
+def volume_tie(src: Source) -> Case:
+    """An integer tetrahedron (scaled by 2^e) and bound = its exact |volume|: rows (a, 0, 0),
+    (x, b, 0), (y, z, c) from a vertex, det = a b c with c a multiple of 3 (volume dyadic)."""
+    a, b, c = src.integer(1, 64), src.integer(1, 64), 3 * src.integer(1, 21)
+    x, y, z = (src.integer(-64, 64) for _ in range(3))
+    vecs = [(0, 0, 0), (a, 0, 0), (x, b, 0), (y, z, c)]
+    e = _size_scale(src)
+    return (*_place(src, vecs, 3, e), math.ldexp(a * b * c // 3, 3 * e - 1))
+
+
+def triangle_ratio_tie(src: Source, dim: int) -> Case:
+    """A triangle with R = bound * l exactly, in 2D or in a coordinate plane of 3D."""
+    tri, ratio = _choice(src, RATIO_TRIANGLES)
+    vecs = [(*v, 0) for v in tri] if dim == 3 else [tuple(v) for v in tri]
+    return (*_place(src, vecs, dim, _scale(src)), ratio)
+
+
+def area_tie(src: Source) -> Case:
+    """An integer triangle (scaled by 2^e) and bound = its exact |area|: (0, 0), (a, 0),
+    (x, b), det = a b."""
+    a, b, x = src.integer(1, 64), src.integer(1, 64), src.integer(-64, 64)
+    e = _size_scale(src)
+    return (*_place(src, [(0, 0), (a, 0), (x, b)], 2, e), math.ldexp(a * b, 2 * e - 1))
+
+
+def _bound_families() -> list[Family]:
+    F = Family
+    rho = (lambda s: _bound(s, 0.5, 4.0))
+    return [
+        # radius_edge_over
+        F("radius_edge_over", "random",
+          lambda s: (*(random_point(s, 3) for _ in range(4)), rho(s))),
+        F("radius_edge_over", "random_wide",
+          lambda s: (*(random_point(s, 3, True) for _ in range(4)), rho(s))),
+        F("radius_edge_over", "corner_tie", corner_tetrahedron_tie, 0),
+        F("radius_edge_over", "coplanar_flat",
+          lambda s: (*coplanar_slanted_points(s, 4), rho(s)), 1),
+        F("radius_edge_over", "face_points_flat", lambda s: (*face_points(s, 4), rho(s)), 1),
+        F("radius_edge_over", "mixed_implicit", lambda s: (*_mixed_3d(s, 4), rho(s))),
+        F("radius_edge_over", "special_values", lambda s: (*special_args(s, 4, 3), rho(s))),
+        # volume_over
+        F("volume_over", "random",
+          lambda s: (*(random_point(s, 3) for _ in range(4)), _bound(s, 1e-3, 0.3))),
+        F("volume_over", "volume_tie", volume_tie, 0),
+        F("volume_over", "mixed_implicit",
+          lambda s: (*_mixed_3d(s, 4), _bound(s, 1e-3, 0.3))),
+        F("volume_over", "special_values",
+          lambda s: (*special_args(s, 4, 3), _bound(s, 1e-3, 0.3))),
+        # triangle_radius_edge_over
+        F("triangle_radius_edge_over", "random",
+          lambda s: (*(random_point(s, 2) for _ in range(3)), rho(s))),
+        F("triangle_radius_edge_over", "random3d",
+          lambda s: (*(random_point(s, 3) for _ in range(3)), rho(s))),
+        F("triangle_radius_edge_over", "ratio_tie", lambda s: triangle_ratio_tie(s, 2), 0),
+        F("triangle_radius_edge_over", "ratio_tie3d", lambda s: triangle_ratio_tie(s, 3), 0),
+        F("triangle_radius_edge_over", "collinear",
+          lambda s: (*collinear_points(s, 3, s.integer(2, 3)), rho(s)), 1),
+        F("triangle_radius_edge_over", "segment_points",
+          lambda s: (*_seg_mixed_2d(s, 3), rho(s))),
+        F("triangle_radius_edge_over", "face_points",
+          lambda s: (*face_points(s, 3), rho(s))),
+        F("triangle_radius_edge_over", "mixed_implicit",
+          lambda s: (*_mixed_3d(s, 3), rho(s))),
+        # area_over
+        F("area_over", "random",
+          lambda s: (*(random_point(s, 2) for _ in range(3)), _bound(s, 1e-3, 1.0))),
+        F("area_over", "area_tie", area_tie, 0),
+        F("area_over", "segment_points",
+          lambda s: (*_seg_mixed_2d(s, 3), _bound(s, 1e-3, 1.0))),
+        F("area_over", "special_values",
+          lambda s: (*special_args(s, 3, 2), _bound(s, 1e-3, 1.0))),
+    ]
+
+
 def _families() -> list[Family]:
     F = Family
     fams: list[Family] = [
@@ -807,6 +943,7 @@ def _families() -> list[Family]:
             lambda s: (*special_args(s, 3, 3), s.integer(0, 2)),
         ),
     ]
+    fams += _bound_families()
     # near-degenerate twins of every exactly degenerate family made of plain points
     near = []
     for f in fams:
@@ -816,6 +953,7 @@ def _families() -> list[Family]:
 
 
 NO_NEAR = {
+    "face_points_flat",
     "face_points_one_plane",
     "face_points_one_plane_wide",
     "face_points_one_plane_tiny",

@@ -99,6 +99,52 @@ int py_orient2d_projected(py::handle a, py::handle b, py::handle c, int axis) {
   return orient2d_projected(A.def, B.def, C.def, axis);
 }
 
+double check_bound(double bound, const char* fn) {
+  if (!std::isfinite(bound) || !(bound > 0))
+    throw py::value_error(std::string(fn) + ": argument 'bound' must be a finite number > 0 (got " +
+                          std::to_string(bound) + ")");
+  return bound;
+}
+
+int py_radius_edge_over(py::handle a, py::handle b, py::handle c, py::handle d, double bound) {
+  const char* fn = "radius_edge_over";
+  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
+      D = parse_point(d, fn, "d");
+  require_dim(A, 3, fn, "a");
+  require_dim(B, 3, fn, "b");
+  require_dim(C, 3, fn, "c");
+  require_dim(D, 3, fn, "d");
+  return radius_edge_over(A.def, B.def, C.def, D.def, check_bound(bound, fn));
+}
+
+int py_volume_over(py::handle a, py::handle b, py::handle c, py::handle d, double bound) {
+  const char* fn = "volume_over";
+  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
+      D = parse_point(d, fn, "d");
+  require_dim(A, 3, fn, "a");
+  require_dim(B, 3, fn, "b");
+  require_dim(C, 3, fn, "c");
+  require_dim(D, 3, fn, "d");
+  return volume_over(A.def, B.def, C.def, D.def, check_bound(bound, fn));
+}
+
+int py_triangle_radius_edge_over(py::handle a, py::handle b, py::handle c, double bound) {
+  const char* fn = "triangle_radius_edge_over";
+  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c");
+  require_dim(B, A.dim, fn, "b");
+  require_dim(C, A.dim, fn, "c");
+  return triangle_radius_edge_over(A.dim, A.def, B.def, C.def, check_bound(bound, fn));
+}
+
+int py_area_over(py::handle a, py::handle b, py::handle c, double bound) {
+  const char* fn = "area_over";
+  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c");
+  require_dim(A, 2, fn, "a");
+  require_dim(B, 2, fn, "b");
+  require_dim(C, 2, fn, "c");
+  return area_over(A.def, B.def, C.def, check_bound(bound, fn));
+}
+
 py::dict py_stats() {
   py::dict d;
   for (int i = 0; i < static_cast<int>(Pred::Count); ++i) {
@@ -236,6 +282,42 @@ const char* const DOC_ORIENT2D_PROJECTED =
     "\n\n>>> orient2d_projected((0, 0, 5), (1, 0, 6), (0, 1, 7), 2)\n1\n"
     ">>> orient2d_projected((0, 0, 5), (1, 0, 6), (0, 1, 7), 0)\n-1\n";
 
+const char* const DOC_RADIUS_EDGE_OVER =
+    "The mesher's quality bound on a tetrahedron (3D): is its radius-edge ratio over `bound`?\n\n"
+    "+1 if the circumradius R exceeds bound times the shortest edge l, -1 if R < bound * l, 0\n"
+    "if R = bound * l exactly. A flat tetrahedron (infinite R) is +1. `bound` must be a finite\n"
+    "number > 0, else ValueError.\n\n" IM_POINTS_NOTE
+    "\n\n>>> radius_edge_over((0, 0, 0), (2, 0, 0), (0, 3, 0), (0, 0, 6), 1.75)\n0\n"
+    ">>> radius_edge_over((0, 0, 0), (2, 0, 0), (0, 3, 0), (0, 0, 6), 2.0)\n-1\n"
+    ">>> radius_edge_over((0, 0, 0), (2, 0, 0), (0, 3, 0), (1, 1, 0), 100.0)\n1\n";
+
+const char* const DOC_VOLUME_OVER =
+    "The mesher's size bound on a tetrahedron (3D): is its volume over `bound`?\n\n"
+    "+1 if |volume| > bound, -1 if below, 0 if equal (exactly). `bound` must be a finite number\n"
+    "> 0, else ValueError.\n\n" IM_POINTS_NOTE
+    "\n\n>>> volume_over((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 3), 0.5)\n0\n"
+    ">>> volume_over((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 3), 0.25)\n1\n"
+    ">>> volume_over((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 3), 1.0)\n-1\n";
+
+const char* const DOC_TRIANGLE_RADIUS_EDGE_OVER =
+    "The meshers' quality bound on a triangle (2D, or 3D: a facet's triangle): is its\n"
+    "radius-edge ratio over `bound`?\n\n"
+    "+1 if the circumradius R exceeds bound times the shortest edge l, -1 if R < bound * l, 0\n"
+    "if equal (exactly). A degenerate triangle (collinear points, infinite R) is +1. The three\n"
+    "points have the same dimension, 2 or 3. `bound` must be a finite number > 0, else\n"
+    "ValueError.\n\n" IM_POINTS_NOTE
+    "\n\n>>> triangle_radius_edge_over((0, 0), (8, 0), (0, 15), 1.0625)\n0\n"
+    ">>> triangle_radius_edge_over((0, 0, 1), (8, 0, 1), (0, 15, 1), 1.0)\n1\n"
+    ">>> triangle_radius_edge_over((0, 0), (2, 0), (1, 1.5), 1.0)\n-1\n";
+
+const char* const DOC_AREA_OVER =
+    "The 2D mesher's size bound on a triangle: is its area over `bound`?\n\n"
+    "+1 if |area| > bound, -1 if below, 0 if equal (exactly). `bound` must be a finite number\n"
+    "> 0, else ValueError.\n\n" IM_POINTS_NOTE
+    "\n\n>>> area_over((0, 0), (2, 0), (0, 3), 3.0)\n0\n"
+    ">>> area_over((0, 0), (2, 0), (0, 3), 2.5)\n1\n"
+    ">>> area_over((0, 0), (0, 3), (2, 0), 4.0)\n-1\n";
+
 #undef IM_POINTS_NOTE
 
 void register_predicates(py::module_& m) {
@@ -251,6 +333,13 @@ void register_predicates(py::module_& m) {
         DOC_ENCROACHES_TRIANGLE);
   p.def("orient2d_projected", &py_orient2d_projected, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("axis"),
         DOC_ORIENT2D_PROJECTED);
+  p.def("radius_edge_over", &py_radius_edge_over, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"),
+        py::arg("bound"), DOC_RADIUS_EDGE_OVER);
+  p.def("volume_over", &py_volume_over, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("d"), py::arg("bound"),
+        DOC_VOLUME_OVER);
+  p.def("triangle_radius_edge_over", &py_triangle_radius_edge_over, py::arg("a"), py::arg("b"), py::arg("c"),
+        py::arg("bound"), DOC_TRIANGLE_RADIUS_EDGE_OVER);
+  p.def("area_over", &py_area_over, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("bound"), DOC_AREA_OVER);
   p.def("stats", &py_stats, "Per predicate: {'calls': n, 'exact': m} since the last reset_stats().");
   p.def("reset_stats", &reset_pred_stats, "Set every predicate's call and exact-stage counters to 0.");
   p.attr("MAX_ABS") = kMaxAbs;

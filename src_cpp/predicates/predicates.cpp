@@ -36,6 +36,10 @@ const char* pred_name(Pred p) {
     case Pred::EncroachesSegment: return "encroaches_segment";
     case Pred::EncroachesTriangle: return "encroaches_triangle";
     case Pred::Orient2dProjected: return "orient2d_projected";
+    case Pred::RadiusEdgeOver: return "radius_edge_over";
+    case Pred::VolumeOver: return "volume_over";
+    case Pred::TriangleRadiusEdgeOver: return "triangle_radius_edge_over";
+    case Pred::AreaOver: return "area_over";
     default: return "?";
   }
 }
@@ -453,6 +457,7 @@ int radius_edge_over_impl(const Load& load, double bound) {
     ErrF S[6];
     const ErrF D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], ef_input(bound), S);
     const int s = filter_terms_sign(D2, S);
+    count(Pred::RadiusEdgeOver, s == 0);
     if (s != 0) return s;
   }
   BigFloat P[4][3];
@@ -468,6 +473,7 @@ int volume_over_impl(const Load& load, double bound) {
     ErrF P[4][3];
     for (int j = 0; j < 4; ++j) load(j, P[j]);
     const int s = certified_sign(formulas::volume_bound_expr(P[0], P[1], P[2], P[3], ef_input(bound)));
+    count(Pred::VolumeOver, s == 0);
     if (s != 0) return -s;  // 0: undecided by the filter
   }
   BigFloat P[4][3];
@@ -499,6 +505,7 @@ int triangle_radius_edge_over_impl(int dim, const Load& load, double bound) {
     ErrF S[3];
     const ErrF N2 = formulas::triangle_radius_edge_terms(dim, P[0], P[1], P[2], ef_input(bound), S);
     const int s = filter_terms_sign(N2, S);
+    count(Pred::TriangleRadiusEdgeOver, s == 0);
     if (s != 0) return s;
   }
   BigFloat P[3][3];
@@ -514,6 +521,7 @@ int area_over_impl(const Load& load, double bound) {
     ErrF P[3][2];
     for (int j = 0; j < 3; ++j) load(j, P[j]);
     const int s = certified_sign(formulas::area_bound_expr(P[0], P[1], P[2], ef_input(bound)));
+    count(Pred::AreaOver, s == 0);
     if (s != 0) return -s;
   }
   BigFloat P[3][2];

@@ -83,6 +83,10 @@ enum class Pred : int {
   EncroachesSegment,
   EncroachesTriangle,
   Orient2dProjected,
+  RadiusEdgeOver,          // the mesher's bounds (radius_edge_over etc. below)
+  VolumeOver,
+  TriangleRadiusEdgeOver,
+  AreaOver,
   Count
 };
 const char* pred_name(Pred p);

@@ -21,6 +21,12 @@ function                                   meaning of +1
                                            collinear; for p in the plane of abc, the in-circle test
 ``orient2d_projected(a, b, c, axis)``      orient2d after dropping coordinate ``axis`` (0: (y, z);
                                            1: (x, z); 2: (x, y))
+``radius_edge_over(a, b, c, d, bound)``    circumradius > bound * shortest edge (tetrahedron; a
+                                           flat one is +1): the 3D mesher's quality decision
+``volume_over(a, b, c, d, bound)``         abs(volume) > bound: the 3D mesher's size decision
+``triangle_radius_edge_over(...)``         (a, b, c, bound): circumradius > bound * shortest edge
+                                           (triangle in 2D or 3D; degenerate is +1)
+``area_over(a, b, c, bound)``              abs(area) > bound (2D): the 2D mesher's size decision
 =========================================  =====================================================
 
 Balls are open: 0 means on the circle or sphere, which does not encroach.
@@ -47,6 +53,10 @@ insphere = _p.insphere
 encroaches_segment = _p.encroaches_segment
 encroaches_triangle = _p.encroaches_triangle
 orient2d_projected = _p.orient2d_projected
+radius_edge_over = _p.radius_edge_over
+volume_over = _p.volume_over
+triangle_radius_edge_over = _p.triangle_radius_edge_over
+area_over = _p.area_over
 reset_stats = _p.reset_stats
 MAX_ABS: float = _p.MAX_ABS
 
@@ -58,6 +68,7 @@ def stats() -> dict[str, dict[str, int]]:
 
 __all__ = [
     "MAX_ABS",
+    "area_over",
     "encroaches_segment",
     "encroaches_triangle",
     "incircle",
@@ -65,6 +76,9 @@ __all__ = [
     "orient2d",
     "orient2d_projected",
     "orient3d",
+    "radius_edge_over",
     "reset_stats",
     "stats",
+    "triangle_radius_edge_over",
+    "volume_over",
 ]
