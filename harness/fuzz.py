@@ -6,7 +6,8 @@ properties checked per target, and the findings written to ``--out``
 
 Targets (``harness fuzz --list``): ``delaunay3d``, ``delaunay2d``, ``in-plane`` (Delaunay
 triangulation of coplanar 3D points inside their plane), ``mesh2d`` (20.7 degrees),
-``mesh2d-q30`` (30 degrees), ``mesh3d`` (radius-edge 2). A target whose library function is
+``mesh2d-q30`` (30 degrees), ``mesh3d`` (radius-edge 2), ``angles3d``, ``angles2d`` (the
+small-angle classification). A target whose library function is
 missing is skipped with a message. Findings go to ``OUT/MANIFEST.tsv`` with the expected
 outcome ``mesh``; a row already listed there (e.g. corrected by hand to a known limitation)
 is kept as it is.
@@ -47,6 +48,11 @@ agreement of each facet's own mesh (when the mesher reports one) pass, and the c
 overrun its budget (:func:`budget_problems`). ``cmp-tetgen3d`` is the same target with TetGen
 as the engine under test (judged by the checks TetGen promises), which proves the machinery
 on a real engine.
+
+The small-angle targets ``angles3d`` and ``angles2d`` compare the meshers' classification of
+the input's feature pairs meeting below a threshold (60, 45, 37.5 and 70 degrees; the
+library's ``stats["small_angle_pairs"]``) with the harness's exact one
+(:class:`harness.checks.excuses.InputFeatures`): the counts must be equal.
 
 Comparator targets (``cmp-triangle``, ``cmp-tetgen``, ``cmp-tetgen3d``; only when named) run
 another engine through :mod:`harness.compare` and judge it by the checks it promises, which
@@ -596,6 +602,56 @@ def _engine(name: str) -> Callable[[], tuple[bool, str]]:
     return avail
 
 
+SMALL_ANGLE_THRESHOLDS = (60.0, 45.0, 37.5, 70.0)  # rational and irrational cos^2
+
+
+def call_small_angles(plc: PLC) -> dict[float, int] | None:
+    """Worker side: the library's small-angle classification of ``plc`` (the number of
+    feature pairs meeting below each threshold of :data:`SMALL_ANGLE_THRESHOLDS`, from
+    ``stats["small_angle_pairs"]`` of a run without Steiner points); None when the library
+    refuses the input (its validator is fuzzed by the mesher targets)."""
+    import incremesh
+
+    out: dict[float, int] = {}
+    for theta in SMALL_ANGLE_THRESHOLDS:
+        try:
+            if plc.dim == 3:
+                r = incremesh.mesh3d(plc, max_steiner=0, small_angle=theta,
+                                     max_radius_edge=None, max_facet_radius_edge=None)
+            else:
+                kw: dict[str, Any] = {}
+                if plc.holes is not None and len(plc.holes):
+                    kw["holes"] = plc.holes
+                r = incremesh.mesh2d(plc.vertices, plc.segments, max_steiner=0,
+                                     small_angle=theta, convex_hull=not len(plc.segments),
+                                     **kw)
+        except incremesh.PLCError:
+            return None
+        out[theta] = int(r.stats["small_angle_pairs"])
+    return out
+
+
+def small_angle_problems(plc: PLC, counts: dict[float, int] | None) -> list[str]:
+    """The library's small-angle pairs against the harness's exact classification
+    (:class:`harness.checks.excuses.InputFeatures`, rationals): the counts must be equal."""
+    if counts is None:
+        return []
+    from harness.checks._context import CheckContext
+    from harness.checks.excuses import InputFeatures
+    from harness.mesh import Mesh
+
+    ctx = CheckContext(Mesh(plc.vertices, np.zeros((0, plc.dim + 1), np.int64)), plc)
+    out = []
+    for theta, ours in counts.items():
+        feats = InputFeatures(ctx, theta)
+        if feats.undecided:
+            continue  # the harness could not decide an angle: nothing to compare
+        if ours != len(feats.small):
+            out.append(f"small-angle pairs at {theta} degrees: library {ours}, harness "
+                       f"{len(feats.small)} (exact)")
+    return out
+
+
 def _points(dim: int) -> Callable[[], st.SearchStrategy[PLC]]:
     def strat() -> st.SearchStrategy[PLC]:
         from harness.generators.strategies import point_sets
@@ -693,6 +749,14 @@ def _targets() -> dict[str, Target]:
                mesh_problems, _lib("mesh2d"), options="-pq30",
                description="incremesh.mesh2d at 30 degrees (radius-edge 1): termination"),
         _mesher3d_target("mesh3d", "incremesh3d"),
+        Target("angles3d", 3, _plc3_degenerate, f"{me}:call_small_angles",
+               lambda plc, _t: (plc,), small_angle_problems, _lib("mesh3d"), options="-p",
+               description="the 3D mesher's small-angle classification (feature pairs below "
+                           "60, 45, 37.5, 70 degrees) against the harness's exact one"),
+        Target("angles2d", 2, _pslg_inputs, f"{me}:call_small_angles",
+               lambda plc, _t: (plc,), small_angle_problems, _lib("mesh2d"), options="-p",
+               description="the 2D mesher's small-angle classification against the "
+                           "harness's exact one"),
         _mesher3d_target("cmp-tetgen3d", "tetgen", comparator=True),
     ]
     for engine, dim, strat, re_bound in (("triangle", 2, _pslg_inputs, math.sqrt(2.0)),

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import harness.io as hio
 from harness import fuzz
 from harness.cli import main as cli_main
 from harness.plc import PLC
@@ -302,7 +303,7 @@ def test_default_targets_are_the_library_ones(tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
     defaults = [n for n, t in fuzz.TARGETS.items() if not (t.probe or t.comparator)]
     assert set(defaults) == {"delaunay3d", "delaunay2d", "in-plane", "mesh2d", "mesh2d-q30",
-                             "mesh3d"}
+                             "mesh3d", "angles3d", "angles2d"}
     assert all(fuzz.TARGETS[n].func.startswith("harness.fuzz:call_") for n in defaults)
 
 
@@ -389,3 +390,21 @@ def test_report_counts_examples_distinct_inputs_and_calls(tmp_path: Path) -> Non
     assert not res.findings
     assert res.examples == 20 and 0 < res.distinct <= 20 and res.calls == res.distinct
     assert f"20 examples ({res.distinct} distinct inputs, {res.calls} calls)" in lines[-1]
+
+
+def test_small_angle_targets_compare_with_the_exact_classification(tmp_path: Path) -> None:
+    pytest.importorskip("incremesh")
+    path = Path(__file__).resolve().parent.parent / "corpus" / "regressions" / (
+        "angles_regular_tetrahedron_60.poly")
+    plc = hio.read(path)
+    counts = fuzz.call_small_angles(plc)
+    assert counts is not None and counts[60.0] == 12
+    assert fuzz.small_angle_problems(plc, counts) == []
+    # a wrong count (the doubles' classification before it was exact: 24 at 60 degrees) fails
+    wrong = {**counts, 60.0: 24}
+    probs = fuzz.small_angle_problems(plc, wrong)
+    assert len(probs) == 1 and "library 24, harness 12" in probs[0]
+    for name in ("angles3d", "angles2d"):
+        res = fuzz.run_campaign(fuzz.TARGETS[name], examples=8, seed=0, out=tmp_path,
+                                timeout=30, shrink=False)
+        assert res.calls > 0 and not res.findings, (name, res.findings)
