@@ -1189,6 +1189,10 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
     edges = rep.edges
     el = edges.tolist()
     ss = (math.inf, (-1, -1, -1))
+    # theta <= 60 degrees decided exactly: the cosines in floats (normalised directions) are
+    # within 1e-14 of the exact ones, so a pair with cos < 0.5 - 1e-9 is above 60 degrees; the
+    # others are decided on the exact coordinates (angle <= 60 iff c > 0 and 4 c^2 >= |a|^2 |b|^2).
+    ss_exact: tuple[int, int, int] | None = None
     for x, inc in enumerate(rep.vertex_edges):
         if len(inc) < 2:
             continue
@@ -1201,6 +1205,16 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
         a = math.degrees(math.acos(c[iu][k]))
         if a < ss[0]:
             ss = (a, (x, int(inc[iu[0][k]]), int(inc[iu[1][k]])))
+        if ss_exact is None:
+            near = c[iu] >= 0.5 - 1e-9
+            for i, j in zip(iu[0][near].tolist(), iu[1][near].tolist()):
+                px = [Fraction(float(v)) for v in fv[x]]
+                va = [Fraction(float(v)) - w for v, w in zip(fv[other[i]], px)]
+                vb = [Fraction(float(v)) - w for v, w in zip(fv[other[j]], px)]
+                ce = sum(p * q for p, q in zip(va, vb))
+                if ce > 0 and 4 * ce * ce >= sum(p * p for p in va) * sum(q * q for q in vb):
+                    ss_exact = (x, int(inc[i]), int(inc[j]))
+                    break
     if ss[0] < math.inf:
         ar.min_segment_segment, ar.witness_segment_segment = ss
     if plc.dim == 3 and geoms:
@@ -1250,9 +1264,9 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
         if dh[0] < math.inf:
             ar.min_dihedral, ar.witness_dihedral = dh
     viol = []
-    if ar.min_segment_segment <= THETA_SEGMENT_SEGMENT:
+    if ss_exact is not None:
         viol.append(f"segment-segment angle {ar.min_segment_segment:.3f} <= "
-                    f"{THETA_SEGMENT_SEGMENT} at {ar.witness_segment_segment}")
+                    f"{THETA_SEGMENT_SEGMENT} at {ss_exact} (exact)")
     if ar.min_segment_facet <= PHI_SEGMENT_FACET:
         viol.append(f"segment-facet angle {ar.min_segment_facet:.3f} <= "
                     f"{PHI_SEGMENT_FACET:.3f} at {ar.witness_segment_facet}")

@@ -112,3 +112,35 @@ def test_right_dihedral_angles_at_a_ninety_degree_threshold() -> None:
     at45 = _ours_pairs(plc, 45.0)
     assert at45 == _harness_pairs(plc, 45.0)
     assert _ours_pairs(plc, 45.5) == _harness_pairs(plc, 45.5) > at45
+
+
+@pytest.mark.parametrize("name", ["regressions/angles_regular_tetrahedron_offset.poly",
+                                  "regressions/angles_regular_tetrahedron_60.poly",
+                                  "families/fam3d_tetrahedron.poly"])
+def test_exactly_sixty_degrees_is_outside_theorem_5_2(name: str) -> None:
+    # theta > 60 is required: a face angle of exactly 60 degrees (an equilateral face) breaks
+    # it, whatever the floats of acos say (60.00000000000001 on the offset tetrahedron)
+    import harness.validate as hv
+
+    plc = hio.read(CORPUS / name)
+    h = incremesh.mesh3d(plc, max_steiner=0).hypotheses
+    assert not h.segment_segment_ok and not h.meets_hypotheses
+    rep = hv.validate(plc)
+    assert any(v.startswith("segment-segment") for v in rep.angles.violations)
+
+
+def test_right_angles_of_slanted_boxes_meet_theorem_5_2() -> None:
+    import harness.validate as hv
+
+    # a box rotated by the exact rotation (3/5, 4/5) about z and (5/13, 12/13) about x, scaled
+    # by 2^-3: right face and dihedral angles, in doubles exactly
+    rz = np.array([[3, -4, 0], [4, 3, 0], [0, 0, 5]])
+    rx = np.array([[13, 0, 0], [0, 5, -12], [0, 12, 5]])
+    V0 = np.array([[x, y, z] for z in (0, 2) for y in (0, 3) for x in (0, 5)], float)
+    V = V0 @ (rx @ rz).T / 8.0
+    quads = [[0, 1, 3, 2], [4, 5, 7, 6], [0, 1, 5, 4], [2, 3, 7, 6], [0, 2, 6, 4],
+             [1, 3, 7, 5]]
+    plc = PLC(3, V, facets=[Facet([np.array(q)]) for q in quads])
+    h = incremesh.mesh3d(plc, max_steiner=0).hypotheses
+    assert h.segment_segment_ok and h.dihedral_ok and h.meets_hypotheses
+    assert hv.validate(plc).satisfies_theorem_5_2

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "plc/facet_region.hpp"
+#include "predicates/angle_threshold.hpp"
 #include "predicates/predicates.hpp"
 
 namespace incremesh {
@@ -91,10 +92,10 @@ class AngleClassifier {
     auto ok = [](const PlcAngle& a, double bound, bool strict) {
       return std::isnan(a.degrees) || (strict ? a.degrees > bound : a.degrees >= bound);
     };
-    out.segment_segment_ok = ok(out.segment_segment, kTheorem52SegmentSegmentDeg, true);
+    out.segment_segment_ok = segment_segment_exact();
     out.segment_facet_ok = ok(out.segment_facet, kTheorem52SegmentFacetDeg, true);
     out.facet_facet_ok = ok(out.facet_facet, kTheorem52FacetFacetDeg, true);
-    out.dihedral_ok = ok(out.dihedral, kTheorem52DihedralDeg, false);
+    out.dihedral_ok = plc_.dim != 3 || plc_.facets.empty() || dihedral_exact();
     out.meets_hypotheses = out.segment_segment_ok && out.segment_facet_ok && out.facet_facet_ok && out.dihedral_ok;
     return out;
   }
@@ -283,6 +284,51 @@ class AngleClassifier {
           keep_min(ff, best, x, fs[i], fs[j]);
         }
     }
+  }
+
+  // theta > 60 degrees for every two edges at a vertex, decided exactly.
+  bool segment_segment_exact() const {
+    const AngleThreshold t(kTheorem52SegmentSegmentDeg);
+    for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
+      const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+      for (size_t i = 0; i < es.size(); ++i)
+        for (size_t j = i + 1; j < es.size(); ++j)
+          if (t.compare_at(dim(), P(x), P(other_end(es[i], x)), P(other_end(es[j], x))) != 1) return false;
+    }
+    return true;
+  }
+
+  // Dihedral angles >= 90 degrees, decided exactly: the half-planes of the two facets' material
+  // (FacetRegion::edge_sides, in the projection along the facet's axis) compared by
+  // AngleThreshold::compare_dihedral, whose side s is the direction s (n x d) with n the frame
+  // normal (p - o) x (q - o): the projection's left side is sigma (n x d), sigma the sign of the
+  // frame's orientation in that projection.
+  bool dihedral_exact() {
+    const AngleThreshold t(kTheorem52DihedralDeg);
+    for (const PlcEdge& E : rel_.edges) {
+      if (E.facets.size() < 2) continue;
+      for (size_t i = 0; i < E.facets.size(); ++i)
+        for (size_t j = i + 1; j < E.facets.size(); ++j) {
+          const int32_t f[2] = {E.facets[i], E.facets[j]};
+          int dirs[2][2], nd[2] = {0, 0};
+          for (int k = 0; k < 2; ++k) {
+            const PlcFacet& F = plc_.facets[static_cast<size_t>(f[k])];
+            const int sigma = orient2d_projected(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), F.axis);
+            bool left, right;
+            region(f[k]).edge_sides(E.a, E.b, &left, &right);
+            if (left) dirs[k][nd[k]++] = sigma;
+            if (right) dirs[k][nd[k]++] = -sigma;
+          }
+          const PlcFacet& A = plc_.facets[static_cast<size_t>(f[0])];
+          const PlcFacet& B = plc_.facets[static_cast<size_t>(f[1])];
+          for (int a = 0; a < nd[0]; ++a)
+            for (int b = 0; b < nd[1]; ++b)
+              if (t.compare_dihedral(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), dirs[0][a], P(B.frame[0]),
+                                     P(B.frame[1]), P(B.frame[2]), dirs[1][b], P(E.a), P(E.b)) < 0)
+                return false;
+        }
+    }
+    return true;
   }
 
   void dihedral(PlcAngle* best) {

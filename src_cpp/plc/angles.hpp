@@ -21,8 +21,11 @@
 //                    (between the directions into each region, perpendicular to the edge).
 // Each minimum comes with where it is realised (`at`: a vertex, or the edge for dihedral
 // angles) and the two features (`a`, `b`). NaN (and ids -1) when no such pair exists, which
-// does not violate a hypothesis. Exactly 90-degree dihedral angles are computed exactly 90
-// when the inward directions are exactly orthogonal in doubles (axis-aligned boxes).
+// does not violate a hypothesis. segment_segment_ok (every angle > 60) and dihedral_ok (every
+// dihedral angle >= 90) are decided exactly (predicates/angle_threshold.hpp), so exactly
+// 60-degree angles and exactly right dihedral angles of slanted inputs are classified
+// right; segment_facet_ok and facet_facet_ok compare the measured minima (doubles) with
+// arccos(1 / (2 sqrt 2)). The harness decides all four exactly (harness/validate.py).
 #pragma once
 
 #include <cmath>
