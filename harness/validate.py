@@ -657,7 +657,7 @@ def validate(plc: PLC, *, volume: bool = False, split_nonplanar: bool = False,
     rep.errors = col.errors
     rep.ok = not col.errors
     if angles and rep.ok:
-        rep.angles = input_angles(plc, rep, geoms)
+        rep.angles = input_angles(plc, rep, geoms, pts)
     return rep
 
 
@@ -1116,22 +1116,26 @@ def _ang(a: Vec, b: Vec) -> float:
 class _Wedges:
     """Per facet: float frame (u, w, n) and, per vertex, its corner wedges (3D unit rays)."""
 
-    def __init__(self, g: _FacetGeom, fv: list[list[float]]) -> None:
+    def __init__(self, g: _FacetGeom, fv: list[list[float]], pts: list[IPoint]) -> None:
         assert g.frame is not None
         o, p, q = (fv[k] for k in g.frame)
         self.n = _vunit(_vcross(_vsub(p, o), _vsub(q, o)))
         self.u = _vunit(_vsub(p, o))
         self.w = _vcross(self.n, self.u)
+        # the same normal exactly (integer points), for the exact material directions
+        io, ip, iq = (pts[k] for k in g.frame)
+        N = _vcross(_vsub(ip, io), _vsub(iq, io))
         self.corners: dict[int, list[tuple[Vec, Vec, float, float]]] = {}
         self.full: set[int] = set()
         self.inward: dict[tuple[int, int], list[Vec]] = {}
+        # exact twins of `inward` (integer vectors, same directions): dihedral >= 90 decided on them
+        self.inward_exact: dict[tuple[int, int], list[IPoint]] = {}
         for k, loop in enumerate(g.loop_ids):
             depth = sum(1 for j, other in enumerate(g.loops)
                         if j != k and _h_in_loop(g.loops[k][0], 1, other))
-            p2 = [(_vdot(_vsub(fv[x], o), self.u), _vdot(_vsub(fv[x], o), self.w)) for x in loop]
             m = len(loop)
-            area = sum(p2[i][0] * p2[(i + 1) % m][1] - p2[(i + 1) % m][0] * p2[i][1]
-                       for i in range(m))
+            # orientation about N, exactly: sign of sum of (P_i x P_i+1) . N
+            area = sum(_vdot(_vcross(pts[loop[i]], pts[loop[(i + 1) % m]]), N) for i in range(m))
             s = (1 if area > 0 else -1) * (-1) ** depth
             for i, x in enumerate(loop):
                 prev, nxt = loop[i - 1], loop[(i + 1) % m]
@@ -1143,6 +1147,8 @@ class _Wedges:
                 self.corners.setdefault(x, []).append((start, end, a0, span))
                 inward = tuple(s * c for c in _vcross(self.n, r_next))
                 self.inward.setdefault((min(x, nxt), max(x, nxt)), []).append(inward)
+                exact = tuple(s * c for c in _vcross(N, _vsub(pts[nxt], pts[x])))
+                self.inward_exact.setdefault((min(x, nxt), max(x, nxt)), []).append(exact)
         for poly in g.polys:
             if len(poly) <= 2:
                 for x in poly:
@@ -1152,6 +1158,9 @@ class _Wedges:
                 d = _vcross(self.n, _vunit(_vsub(fv[poly[1]], fv[poly[0]])))
                 self.inward.setdefault((min(poly), max(poly)), []).extend(
                     [d, (-d[0], -d[1], -d[2])])
+                de = _vcross(N, _vsub(pts[poly[1]], pts[poly[0]]))
+                self.inward_exact.setdefault((min(poly), max(poly)), []).extend(
+                    [de, (-de[0], -de[1], -de[2])])
 
     def ray_angle(self, x: int, d: Vec) -> float:
         """Smallest angle (degrees) between unit ray d from vertex x and the facet near x."""
@@ -1172,7 +1181,8 @@ class _Wedges:
         return [r for c in self.corners.get(x, []) for r in (c[0], c[1])]
 
 
-def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> AngleReport:
+def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom],
+                 pts: list[IPoint]) -> AngleReport:
     """The input angles of Theorem 5.2 (numpy, degrees) and whether its hypotheses hold.
 
     segment-segment: at every vertex, between every two edges (input segments and facet
@@ -1181,7 +1191,10 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
     facet-facet rays: for two facets sharing vertex x but no edge at x, the smallest angle
     between rays from x into each. dihedral: between two facets sharing an edge, the angle
     between their half-planes. Thresholds: module constants (strict for the first three,
-    >= 90 degrees for dihedrals, as in the paper's "bounded below by").
+    >= 90 degrees for dihedrals, as in the paper's "bounded below by"). The angles are
+    measured in floats; segment-segment <= 60 and dihedral < 90 are decided exactly (integer
+    coordinates), so exactly 60-degree and exactly right angles are classified right; the
+    arccos(1 / (2 sqrt 2)) comparisons use the measures.
     """
     fv = np.asarray(plc.vertices, dtype=np.float64)
     fl = fv.tolist()
@@ -1217,8 +1230,9 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
                     break
     if ss[0] < math.inf:
         ar.min_segment_segment, ar.witness_segment_segment = ss
+    dh_exact: tuple[int, int, int] | None = None
     if plc.dim == 3 and geoms:
-        wedges = [_Wedges(g, fl) for g in geoms]
+        wedges = [_Wedges(g, fl, pts) for g in geoms]
         sf = (math.inf, (-1, -1, -1))
         ff = (math.inf, (-1, -1, -1))
         for x in range(plc.n_vertices):
@@ -1261,6 +1275,11 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
                             ang = _ang(p, q)
                             if ang < dh[0]:
                                 dh = (ang, (e, fs[i], fs[j]))
+                    if dh_exact is None:  # below 90 degrees iff the dot product is > 0
+                        for pe in wedges[fs[i]].inward_exact.get(key, []):
+                            for qe in wedges[fs[j]].inward_exact.get(key, []):
+                                if _vdot(pe, qe) > 0:
+                                    dh_exact = (e, fs[i], fs[j])
         if dh[0] < math.inf:
             ar.min_dihedral, ar.witness_dihedral = dh
     viol = []
@@ -1273,9 +1292,9 @@ def input_angles(plc: PLC, rep: ValidationReport, geoms: list[_FacetGeom]) -> An
     if ar.min_facet_facet_ray <= PHI_FACET_FACET_RAYS:
         viol.append(f"facet-facet ray angle {ar.min_facet_facet_ray:.3f} <= "
                     f"{PHI_FACET_FACET_RAYS:.3f} at {ar.witness_facet_facet_ray}")
-    if ar.min_dihedral < DIHEDRAL_MIN:
+    if dh_exact is not None:
         viol.append(f"dihedral angle {ar.min_dihedral:.3f} < {DIHEDRAL_MIN} at "
-                    f"{ar.witness_dihedral}")
+                    f"{dh_exact} (exact)")
     ar.violations = viol
     ar.satisfies_theorem_5_2 = not viol  # nan (no such pair) compares False: not a violation
     return ar

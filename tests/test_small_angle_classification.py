@@ -144,3 +144,15 @@ def test_right_angles_of_slanted_boxes_meet_theorem_5_2() -> None:
     h = incremesh.mesh3d(plc, max_steiner=0).hypotheses
     assert h.segment_segment_ok and h.dihedral_ok and h.meets_hypotheses
     assert hv.validate(plc).satisfies_theorem_5_2
+
+
+def test_exactly_right_dihedral_angles_of_a_slanted_box_are_inside() -> None:
+    # the float measure of the smallest dihedral angle is 89.99999999999999 here
+    import harness.validate as hv
+
+    plc = hio.read(CORPUS / "regressions" / "angles_slanted_box_right_dihedrals.poly")
+    rep = hv.validate(plc)
+    assert rep.angles.min_dihedral == pytest.approx(90.0, abs=1e-9)
+    assert rep.satisfies_theorem_5_2, rep.angles.violations
+    h = incremesh.mesh3d(plc, max_steiner=0).hypotheses
+    assert h.dihedral_ok and h.meets_hypotheses

@@ -25,7 +25,7 @@
 // dihedral angle >= 90) are decided exactly (predicates/angle_threshold.hpp), so exactly
 // 60-degree angles and exactly right dihedral angles of slanted inputs are classified
 // right; segment_facet_ok and facet_facet_ok compare the measured minima (doubles) with
-// arccos(1 / (2 sqrt 2)). The harness decides all four exactly (harness/validate.py).
+// arccos(1 / (2 sqrt 2)); harness/validate.py decides the same two exactly, independently.
 #pragma once
 
 #include <cmath>
