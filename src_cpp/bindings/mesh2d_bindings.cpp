@@ -63,7 +63,8 @@ using arrays::arr2;
 
 py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_area, int64_t max_steiner,
-                   double time_limit, double small_angle, bool convex_hull, bool offcenters, bool self_check) {
+                   double time_limit, double small_angle, bool convex_hull, bool offcenters, bool self_check,
+                   bool rounded_points) {
   Arr V = Arr::ensure(vertices);
   if (!V || V.ndim() != 2 || V.shape(1) != 2) {
     PyErr_Clear();
@@ -99,6 +100,7 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
   opt.convex_hull = convex_hull;
   opt.offcenters = offcenters;
   opt.self_check = self_check;
+  opt.rounded_points = rounded_points;
   Mesh2DOutput out;
   {
     py::gil_scoped_release nogil;
@@ -137,6 +139,8 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
   s["acute_vertices"] = t.acute_vertices;
   s["predicate_calls"] = t.predicate_calls;
   s["predicate_exact"] = t.predicate_exact;
+  s["inexact_steiner"] = t.inexact_steiner;
+  s["rounded_points"] = rounded_points;
   s["seconds"] = t.seconds;
   s["self_check"] = t.self_check;
   d["stats"] = s;
@@ -146,7 +150,10 @@ py::dict py_mesh2d(const py::object& vertices, const py::object& segments, const
 void register_mesh2d(py::module_& m) {
   m.def("mesh2d_raw", &py_mesh2d, py::arg("vertices"), py::arg("segments"), py::arg("holes"), py::arg("regions"),
         py::arg("max_radius_edge"), py::arg("max_area"), py::arg("max_steiner"), py::arg("time_limit"),
-        py::arg("small_angle"), py::arg("convex_hull"), py::arg("offcenters"), py::arg("self_check") = false, "Internal: the 2D mesher; use incremesh.mesh2d.");
+        py::arg("small_angle"), py::arg("convex_hull"), py::arg("offcenters"), py::arg("self_check") = false,
+        py::arg("rounded_points") = false,
+        "Internal: the 2D mesher; use incremesh.mesh2d. rounded_points is benchmark only: every Steiner point "
+        "rounded to doubles and taken as exact; the mesh is not exactly conforming.");
 }
 
 incremesh::BindingRegistrar reg_mesh2d("mesh2d", &register_mesh2d);

@@ -129,6 +129,7 @@ py::dict stats_dict(const Mesh3DStats& t) {
   s["terminator_rechecks"] = t.terminator_rechecks;
   s["predicate_calls"] = t.predicate_calls;
   s["predicate_exact"] = t.predicate_exact;
+  s["inexact_steiner"] = t.inexact_steiner;
   s["seconds_conforming"] = t.seconds_conforming;
   s["seconds_refining"] = t.seconds_refining;
   s["seconds"] = t.seconds;
@@ -141,7 +142,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
                    const py::object& facet_hole_ptr, const py::object& facet_markers, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_facet_radius_edge,
                    double max_volume, int64_t max_steiner, double time_limit, double small_angle, bool self_check,
-                   int verbose) {
+                   int verbose, bool rounded_points) {
   Arr V = float_rows(vertices, 3, "vertices");
   IArr S = IArr::ensure(segments);
   if (!S || S.ndim() != 2 || S.shape(1) != 2) {
@@ -194,6 +195,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   opt.small_angle_deg = small_angle;
   opt.self_check = self_check;
   opt.verbose = verbose;
+  opt.rounded_points = rounded_points;
 
   const PlcResult seeds = check_seeds(in);
   if (seeds.status != PlcStatus::Ok) return plc_dicts::status(seeds);
@@ -231,7 +233,9 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   d["unrefined_reason"] = arrays::take(std::move(out.unrefined_reason));
   d["complete"] = out.complete;
   d["stop_reason"] = out.stop_reason;
-  d["stats"] = stats_dict(out.stats);
+  py::dict stats = stats_dict(out.stats);
+  stats["rounded_points"] = rounded_points;
+  d["stats"] = stats;
   d["angles"] = plc_dicts::angles(out.angles);
   return d;
 }
@@ -256,8 +260,9 @@ void register_mesh3d(py::module_& m) {
         py::arg("poly_ptr"), py::arg("facet_ptr"), py::arg("facet_holes"), py::arg("facet_hole_ptr"),
         py::arg("facet_markers"), py::arg("holes"), py::arg("regions"), py::arg("max_radius_edge"),
         py::arg("max_facet_radius_edge"), py::arg("max_volume"), py::arg("max_steiner"), py::arg("time_limit"),
-        py::arg("small_angle"), py::arg("self_check"), py::arg("verbose"),
-        "Internal: the 3D mesher; use incremesh.mesh3d.");
+        py::arg("small_angle"), py::arg("self_check"), py::arg("verbose"), py::arg("rounded_points") = false,
+        "Internal: the 3D mesher; use incremesh.mesh3d. rounded_points is benchmark only: every Steiner point "
+        "rounded to doubles and taken as exact; the mesh is not exactly conforming.");
   m.def("mesh3d_defaults", &py_mesh3d_defaults, "Internal: the C++ defaults of the 3D mesher's options.");
 }
 

@@ -42,6 +42,11 @@ int PointStore::add_volume_point(const double* x) {
   return id;
 }
 
+void PointStore::push_steiner_exactness(bool exact) {
+  if (!exact) ++inexact_steiner_;
+  explicit_.push_back(exact ? 1 : (rounded_points_ ? 2 : 0));
+}
+
 int PointStore::add_segment_point(int a, int b, double t) {
   if (a < 0 || b < 0 || a >= size() || b >= size() || !is_input(a) || !is_input(b)) return -1;
   const int id = size();
@@ -58,7 +63,7 @@ int PointStore::add_segment_point(int a, int b, double t) {
   }
   xyz_.append(x, 3);
   kind_.push_back(PointKind::Segment);
-  explicit_.push_back(exact ? 1 : 0);
+  push_steiner_exactness(exact);
   ref_.push_back(static_cast<int32_t>(segs_.size() - 1));
   return id;
 }
@@ -82,7 +87,7 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
   }
   xyz_.append(x, 3);
   kind_.push_back(PointKind::Face);
-  explicit_.push_back(exact ? 1 : 0);
+  push_steiner_exactness(exact);
   ref_.push_back(static_cast<int32_t>(faces_.size() - 1));
   return id;
 }
@@ -125,6 +130,7 @@ void PointStore::truncate(int n) {
     const PointKind k = kind_.back();
     if (k == PointKind::Segment) segs_.pop_back();
     if (k == PointKind::Face) faces_.pop_back();
+    if ((k == PointKind::Segment || k == PointKind::Face) && explicit_.back() != 1) --inexact_steiner_;
     kind_.pop_back();
     explicit_.pop_back();
     ref_.pop_back();

@@ -18,6 +18,12 @@
 // coords(i) holds rounded coordinates of every vertex (exact for inputs) for output, point
 // location hints and constructions; predicates never use the rounded coordinates of an
 // implicit point.
+// Benchmark only, set_rounded_points(true): every segment and face point made afterwards is
+// taken as explicit, its rounded doubles standing for it in every predicate (the definition
+// and the kind are kept). This is the "same mesher with rounded points" that the cost of exact
+// Steiner points is measured against (bench/bench_exact_points.py); its meshes are not
+// exactly conforming and certify nothing (the 3D mesher keeps an exact twin store for its
+// facet meshes: refine/engine.hpp, EngineOptions::rounded_points).
 //
 // The id-based predicates at the bottom take the fast inlined path when every argument is an
 // input point, and build PointDefs otherwise.
@@ -66,6 +72,13 @@ class PointStore {
   // Remove the most recently added points down to size n (abandoned Provisional insertions).
   void truncate(int n);
 
+  // Benchmark only (see the header): round every later segment and face point.
+  void set_rounded_points(bool on) { rounded_points_ = on; }
+  bool rounded_points() const { return rounded_points_; }
+  // Segment and face points whose doubles are not their exact position: the implicit ones,
+  // or with rounded points the ones that were rounded.
+  int64_t inexact_steiner() const { return inexact_steiner_; }
+
  private:
   struct SegmentRef {
     int32_t a, b;
@@ -75,13 +88,16 @@ class PointStore {
     int32_t o, p, q;
     double u, v;
   };
+  void push_steiner_exactness(bool exact);
   int dim_;
   SlotArray<double> xyz_;  // 3 doubles per point (z = 0 in 2D); grows without copies
   std::vector<PointKind> kind_;
-  std::vector<uint8_t> explicit_;
+  std::vector<uint8_t> explicit_;  // 0 implicit, 1 exact doubles, 2 rounded (rounded_points_)
   std::vector<int32_t> ref_;  // index into segs_ / faces_ (or -1)
   std::vector<SegmentRef> segs_;
   std::vector<FaceRef> faces_;
+  bool rounded_points_ = false;
+  int64_t inexact_steiner_ = 0;
 };
 
 // ---- predicates on vertex ids -------------------------------------------------------------

@@ -114,8 +114,10 @@ Mesh2DStatus mesh2d(const Mesh2DInput& in, const Mesh2DOptions& opt, Mesh2DOutpu
   eo.convex_hull = opt.convex_hull;
   eo.offcenters = opt.offcenters;
   eo.self_check = opt.self_check;
+  eo.rounded_points = opt.rounded_points;
   Engine eng(std::move(ein), eo);
   eng.run();
+  const int64_t inexact_steiner = eng.store().inexact_steiner();
   write_output(eng, in, out);
   out->complete = eng.complete();
   out->stop_reason = eng.complete() ? "complete" : eng.stop_reason();
@@ -134,6 +136,7 @@ Mesh2DStatus mesh2d(const Mesh2DInput& in, const Mesh2DOptions& opt, Mesh2DOutpu
   st.acute_vertices = eng.features().num_acute();
   st.predicate_calls = predicate_total(false) - calls0;
   st.predicate_exact = predicate_total(true) - exact0;
+  st.inexact_steiner = inexact_steiner;
   st.self_check = eng.self_check();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out->status = Mesh2DStatus::Ok;

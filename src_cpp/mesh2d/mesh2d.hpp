@@ -37,6 +37,9 @@ struct Mesh2DOptions {
   bool convex_hull = false;                     // -c: convex hull edges become segments
   bool offcenters = false;                      // Ungor off-centres instead of circumcentres
   bool self_check = false;                      // run Triangulation2D::is_valid(1) at the end
+  // Benchmark only, no user option: every segment point rounded to its doubles and taken as
+  // exact (PointStore::set_rounded_points); the mesh is then not exactly conforming.
+  bool rounded_points = false;
 };
 
 struct Mesh2DInput {
@@ -71,6 +74,9 @@ struct Mesh2DStats {
   int64_t small_angle_pairs = 0;  // segment pairs meeting below small_angle_deg (refine/features.hpp)
   int64_t acute_vertices = 0;     // input vertices where they meet
   uint64_t predicate_calls = 0, predicate_exact = 0;
+  // Segment points whose doubles are not their exact position (implicit ones; with
+  // rounded_points, the ones rounded).
+  int64_t inexact_steiner = 0;
   double seconds = 0;
   std::string self_check;  // "" not run, "ok", or is_valid's message
 };

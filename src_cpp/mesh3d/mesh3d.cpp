@@ -241,11 +241,13 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.small_angle_deg = opt.small_angle_deg;
   eo.self_check = opt.self_check;
   eo.verbose = opt.verbose;
+  eo.rounded_points = opt.rounded_points;
   Engine eng(std::move(ein), eo);
   eng.run();
-  // (the edge meshes are gone after write_output)
+  // (the edge meshes and the store are gone after write_output)
   const int64_t unsplittable = eng.edge_meshes().unsplittable_count();
   const int64_t small_pairs = eng.features().num_small_pairs(), acute = eng.features().num_acute();
+  const int64_t inexact_steiner = eng.store().inexact_steiner();
   write_output(eng, in, rel, out);
   out->complete = eng.complete();
   out->stop_reason = eng.complete() ? "complete" : eng.stop_reason();
@@ -264,6 +266,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   st.unsplittable_segments = unsplittable;
   st.small_angle_pairs = small_pairs;
   st.acute_vertices = acute;
+  st.inexact_steiner = inexact_steiner;
   st.final_relabels = es.final_relabels;
   st.terminator_rechecks = es.terminator_rechecks;
   st.predicate_calls = predicate_total(false) - calls0;

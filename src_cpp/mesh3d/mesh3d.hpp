@@ -48,6 +48,12 @@ struct Mesh3DOptions {
   double small_angle_deg = 60.0;        // input angles below this are protected
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
+  // Benchmark only, no user option: every Steiner point rounded to its doubles and taken as
+  // exact (PointStore::set_rounded_points) by the 3D mesh and the engine's decisions, to
+  // measure what exact Steiner points cost; the facets' own 2D meshes keep exact points (they
+  // need exactly coplanar points: EngineOptions::rounded_points). The mesh is then not
+  // exactly conforming and the output promises above do not hold.
+  bool rounded_points = false;
 };
 
 struct Mesh3DInput {
@@ -72,6 +78,9 @@ struct Mesh3DStats {
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator rule, examined again at the end
   uint64_t predicate_calls = 0, predicate_exact = 0;
+  // Segment and facet points whose doubles are not their exact position (implicit ones; with
+  // rounded_points, the ones rounded).
+  int64_t inexact_steiner = 0;
   double seconds_conforming = 0;  // input vertices and the conforming mesh
   double seconds_refining = 0;    // quality and size refinement
   double seconds = 0;             // everything, output included

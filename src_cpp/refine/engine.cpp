@@ -23,6 +23,7 @@ bool in_range(const double* x, int dim) {
 Engine::Engine(EngineInput in, EngineOptions opt) : dim_(in.dim), opt_(opt), ps_(in.dim) {
   nin_ = static_cast<int>(in.xyz.size() / static_cast<size_t>(dim_));
   ps_.reserve(4 * nin_ + 64);
+  ps_.set_rounded_points(opt_.rounded_points);
   for (int i = 0; i < nin_; ++i) ps_.add_input(&in.xyz[static_cast<size_t>(i) * static_cast<size_t>(dim_)]);
   pending_edges_ = std::move(in.edges);
   pending_facets_ = std::move(in.facets);
@@ -57,14 +58,19 @@ void Engine::run() {
     top_face_->set_holes(holes);
     top_face_->set_regions(regions);
   } else {
+    if (ps_.rounded_points()) face_ps_ = std::make_unique<PointStore>(dim_);
+    sync_face_store();
     for (size_t f = 0; f < feat_.facets().size(); ++f) {
       const InputFacet& F = feat_.facets()[f];
-      PlaneGeometry g = PlaneGeometry::in_face(ps_, F.axis, F.sign);
+      PlaneGeometry g = PlaneGeometry::in_face(face_store(), F.axis, F.sign);
       const double* O = ps_.coords(F.frame[0]);
       if (O[F.axis] == ps_.coords(F.frame[1])[F.axis] && O[F.axis] == ps_.coords(F.frame[2])[F.axis]) g = g.axis_aligned();
-      faces_.push_back(std::make_unique<FaceMesh>(static_cast<int>(f), ps_, g, true, feat_, vt_, em_));
+      faces_.push_back(std::make_unique<FaceMesh>(static_cast<int>(f), face_store(), g, true, feat_, vt_, em_));
       std::vector<int32_t> fh;
-      for (size_t h = 0; h + 3 <= F.holes.size(); h += 3) fh.push_back(faces_.back()->add_seed(aux(&F.holes[h])));
+      for (size_t h = 0; h + 3 <= F.holes.size(); h += 3) {
+        fh.push_back(faces_.back()->add_seed(aux(&F.holes[h])));
+        sync_face_store();
+      }
       faces_.back()->set_holes(fh);
     }
     vol_ = std::make_unique<VolumeMesh>(ps_, feat_, vt_, em_, faces_);
@@ -441,7 +447,28 @@ bool Engine::prepare_level(int level) {
 
 void Engine::truncate_store(int n) {
   ps_.truncate(n);
+  if (face_ps_) face_ps_->truncate(n);
   vt_.truncate(n);
+}
+
+void Engine::sync_face_store() {
+  if (!face_ps_) return;
+  for (int i = face_ps_->size(); i < ps_.size(); ++i) {
+    int a, b, c;
+    double s, t;
+    switch (ps_.kind(i)) {
+      case PointKind::Input: face_ps_->add_input(ps_.coords(i)); break;
+      case PointKind::Volume: face_ps_->add_volume_point(ps_.coords(i)); break;
+      case PointKind::Segment:
+        ps_.segment_def(i, &a, &b, &s);
+        face_ps_->add_segment_point(a, b, s);
+        break;
+      case PointKind::Face:
+        ps_.face_def(i, &a, &b, &c, &s, &t);
+        face_ps_->add_face_point(a, b, c, s, t);
+        break;
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -455,6 +482,7 @@ void Engine::split_job(int sub) {
   const SubSeg s = em_.sub(sub);
   const int p = em_.split(sub, ps_, vt_);
   if (p < 0) return;  // unsplittable in doubles: counted by the edge meshes
+  sync_face_store();
   ++steiner_;
   ++st_.vertices[1];
   for (const int32_t f : feat_.edges()[static_cast<size_t>(s.edge)].facets)
@@ -558,16 +586,19 @@ int Engine::face_circumcentre(int face, int t) {
     if (opt_.offcenters && quality_top_) offcenter(fm, t, cc);
     if (!in_range(cc, 2)) return -1;
     const int p = ps_.add_volume_point(cc);
+    sync_face_store();
     vt_.add(p, VertexRole::Volume, nullptr, 0);
     return p;
   }
   const InputFacet& F = feat_.facets()[static_cast<size_t>(face)];
   double u = 0, v = 0, err = 0;
-  if (!facet_circumcenter(ps_.def(a), ps_.def(b), ps_.def(c), ps_.coords(F.frame[0]), ps_.coords(F.frame[1]),
+  const PointStore& fs = face_store();  // the facet's mesh's own (exact) points
+  if (!facet_circumcenter(fs.def(a), fs.def(b), fs.def(c), ps_.coords(F.frame[0]), ps_.coords(F.frame[1]),
                           ps_.coords(F.frame[2]), &u, &v, &err))
     return -1;
   if (PointStore::check_value(u) != StoreStatus::Ok || PointStore::check_value(v) != StoreStatus::Ok) return -1;
   const int p = ps_.add_face_point(F.frame[0], F.frame[1], F.frame[2], u, v);
+  sync_face_store();
   if (p < 0) return -1;
   const int32_t f = face;
   vt_.add(p, VertexRole::Face, &f, 1);
@@ -645,6 +676,7 @@ Attempt Engine::rm_tet(const CellJob& job) {
     return Attempt::Unrepresentable;
   }
   const int p = ps_.add_volume_point(cc);
+  sync_face_store();
   vt_.add(p, VertexRole::Volume, nullptr, 0);
   ++st_.provisional_attempts[3];
   const Added r = add_point(*vol_, p, Mode::Provisional, t);
@@ -1017,12 +1049,14 @@ void Engine::release_for_output() {
   std::vector<std::vector<int8_t>>().swap(face_stuck_reason_);
   std::vector<std::unique_ptr<FaceMesh>>().swap(faces_);  // they refer to ps_, vt_, em_: first
   top_face_ = nullptr;
+  face_ps_.reset();
   if (vol_) vol_->tri().release_topology();
   em_ = EdgeMeshes();
 }
 
 void Engine::release_vertices() {
   ps_ = PointStore(dim_);
+  face_ps_.reset();
   vt_ = VertexTable();
 }
 

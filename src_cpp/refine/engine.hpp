@@ -61,6 +61,13 @@ struct EngineOptions {
   bool offcenters = false;   // 2D: Ungor's off-centres instead of circumcentres
   bool self_check = false;
   int verbose = 0;
+  // Benchmark only: Steiner points rounded to doubles (PointStore::set_rounded_points) in
+  // every predicate of the top mesh (2D: the planar mesh; 3D: the 3D mesh, its encroachment
+  // tests and the quality decisions). A 3D facet's own 2D mesh keeps them exact (face_ps_
+  // below): its in-circle test (PlaneGeometry::in_face, a 3D ball) and its orientation (a
+  // projection) agree only on exactly coplanar points, and rounded points off a slanted facet's
+  // plane corrupt it. The mesh is then not exactly conforming.
+  bool rounded_points = false;
 };
 
 struct EngineInput {
@@ -171,10 +178,14 @@ class Engine {
   void run_self_check();
   int64_t count_missing() const;
   void truncate_store(int n);
+  // The store the 3D facets' own meshes see: ps_, or with rounded_points its exact twin.
+  const PointStore& face_store() const { return face_ps_ ? *face_ps_ : ps_; }
+  void sync_face_store();  // append to face_ps_ the points of ps_ it has not got yet
 
   const int dim_;
   EngineOptions opt_;
   PointStore ps_;
+  std::unique_ptr<PointStore> face_ps_;  // rounded_points in 3D only: the same points, exact
   VertexTable vt_;
   Features feat_;
   EdgeMeshes em_;

@@ -75,6 +75,7 @@ def mesh2d(
     convex_hull: bool = False,
     offcenters: bool = False,
     self_check: bool = False,
+    _rounded_points: bool = False,
 ) -> Mesh2DResult:
     """Quality conforming Delaunay mesh of a planar straight-line graph.
 
@@ -92,6 +93,9 @@ def mesh2d(
     the inputs measured so far). ``self_check=True`` runs the triangulation's own exact
     validity check (adjacency, orientation, local Delaunay) at the end: ``stats["self_check"]``.
     Bad input raises ``ValueError`` naming the vertex, segment or seed.
+    ``_rounded_points`` is benchmark only, not a user option (bench/bench_exact_points.py):
+    every segment point is rounded to its doubles and taken as exact; the mesh is then not
+    exactly conforming and nothing above is certified.
     """
     v = np.asarray(vertices, dtype=np.float64)
     if v.ndim != 2 or v.shape[1] != 2:
@@ -139,5 +143,6 @@ def mesh2d(
         convex_hull=bool(convex_hull),
         offcenters=bool(offcenters),
         self_check=bool(self_check),
+        rounded_points=bool(_rounded_points),
     )
     return Mesh2DResult(**d)

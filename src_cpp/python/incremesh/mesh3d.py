@@ -341,6 +341,7 @@ def mesh3d(
     small_angle: float = DEFAULTS["small_angle"],
     self_check: bool = False,
     verbose: bool | int = False,
+    _rounded_points: bool = False,
 ) -> Mesh3DResult:
     """Quality conforming Delaunay tetrahedralization of a 3D piecewise linear complex.
 
@@ -383,6 +384,11 @@ def mesh3d(
     - ``self_check`` [``-C``]: run the engine's exact self-checks at the end (validity,
       conformity, local Delaunay, each facet mesh = the 3D mesh on it): ``stats["self_check"]``.
     - ``verbose`` [``-V``]: a progress line on stderr every few seconds.
+    - ``_rounded_points``: benchmark only, not a user option (bench/bench_exact_points.py):
+      every Steiner point is rounded to its doubles and taken as exact by the 3D mesh and the
+      refinement decisions (the facets' own 2D meshes keep exact points: they need exactly
+      coplanar ones), to measure what exact Steiner points cost. The mesh is then not exactly
+      conforming and nothing the module docstring promises is certified.
 
     Bad input raises a named :class:`incremesh.plc.PLCError` subclass (``ValueError``) whose
     message names the offending vertex, segment, facet or seed; a bad option raises
@@ -437,6 +443,7 @@ def mesh3d(
         small_angle=angle,
         self_check=bool(self_check),
         verbose=int(verbose),
+        rounded_points=bool(_rounded_points),
         **arrays,
     )
     status = d.pop("status")
