@@ -13,6 +13,11 @@ CPU time of ``--repeat`` runs (the two modes alternate), vertex and cell counts,
 points whose doubles are not exact (implicit with exact points, rounded otherwise), the
 predicate calls that reached the exact stage, complete / stop_reason, and the ratio
 exact / rounded. An axis-aligned unit cube is the control (no implicit points: ratio ~1).
+Where the rounded 3D mesher does not finish (or does extra work: it is not a faithful mesher
+on slanted facets, see EngineOptions::rounded_points in src_cpp/refine/engine.hpp), the same
+run also prints the exact mode's time on each rotated cube over the axis-aligned cube at the
+same bound: nearly the same mesh, with its Steiner points implicit (rotcube), or nearly all
+exact (rotcube_int: integer corners, dyadic midpoints).
 With ``--check`` the rounded mesh of each case also runs the engine's self-check (untimed).
 
 Cases (3D): ``cube`` (axis-aligned control), ``rotcube`` (the unit cube under a generic
@@ -43,8 +48,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_CASES = (
-    "cube:1e-4,rotcube:1e-4,rotcube_int:1e-4,sheared_box:1e-4,octahedron:1e-4,fandisk,"
-    "rotsquare2d:1e-5,ngon2d:1e-5"
+    "cube:1e-5,rotcube:1e-5,rotcube_int:1e-5,sheared_box:1e-4,octahedron:1e-4,fandisk,"
+    "rotsquare2d:1e-6,ngon2d:1e-6"
 )
 TIME_LIMIT = 600.0  # seconds per exact run; a rounded run gets 10x the exact one's CPU time
 # (at least 10 s): a rounded run that does not end is reported (complete False), never waited for
@@ -242,6 +247,18 @@ def main() -> None:
             ),
             flush=True,
         )
+    by = {(x["case"], x["mode"]): x for x in rows}
+    for case in a.cases.split(","):
+        name, _, bound = case.partition(":")
+        base = by.get((f"cube:{bound}" if bound else "cube", "exact"))
+        if name.startswith("rotcube") and base and (case, "exact") in by:
+            x = by[(case, "exact")]
+            print(
+                f"{case:>18}  exact / exact on the axis-aligned cube: time "
+                f"{x['cpu_s'] / base['cpu_s']:.3f}x  vertices "
+                f"{x['vertices'] / base['vertices']:.3f}x  cells {x['cells'] / base['cells']:.3f}x  (inexact Steiner points "
+                f"{x['inexact_steiner']:,} / {base['inexact_steiner']:,})"
+            )
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     print(
         f"load average after: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}; this process "
