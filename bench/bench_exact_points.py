@@ -256,7 +256,8 @@ def main() -> None:
             print(
                 f"{case:>18}  exact / exact on the axis-aligned cube: time "
                 f"{x['cpu_s'] / base['cpu_s']:.3f}x  vertices "
-                f"{x['vertices'] / base['vertices']:.3f}x  cells {x['cells'] / base['cells']:.3f}x  (inexact Steiner points "
+                f"{x['vertices'] / base['vertices']:.3f}x  cells {x['cells'] / base['cells']:.3f}x"
+                "  (inexact Steiner points "
                 f"{x['inexact_steiner']:,} / {base['inexact_steiner']:,})"
             )
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
