@@ -14,6 +14,40 @@ namespace incremesh {
 
 namespace {
 
+// hilbert_index for a dimension fixed at compile time (its loops unrolled); the same bits.
+template <int dim>
+uint64_t hilbert_index_of(const uint32_t* q, int bits) {
+  uint32_t x[3] = {0, 0, 0};
+  for (int k = 0; k < dim; ++k) x[k] = q[k];
+  // Undo the excess work: for each bit plane from the top, invert or exchange the
+  // low bits so that every sub-cube is visited in the curve's orientation.
+  // Branch-free: `set` is all ones when bit b of axis k is set.
+  for (int b = bits - 1; b > 0; --b) {
+    const uint32_t low = (uint32_t{1} << b) - 1;
+    for (int k = 0; k < dim; ++k) {
+      const uint32_t set = 0u - ((x[k] >> b) & 1u);
+      const uint32_t swap = (x[0] ^ x[k]) & low & ~set;  // exchange when clear
+      x[0] ^= (low & set) | swap;                        // invert when set
+      x[k] ^= swap;
+    }
+  }
+  // Gray encoding of the transposed index.
+  for (int k = 1; k < dim; ++k) x[k] ^= x[k - 1];
+  uint32_t flip = 0;
+  for (int b = bits - 1; b > 0; --b) flip ^= (0u - ((x[dim - 1] >> b) & 1u)) & ((uint32_t{1} << b) - 1);
+  for (int k = 0; k < dim; ++k) x[k] ^= flip;
+  // Interleave: the most significant bit of the index is the top bit of axis 0.
+  uint64_t h = 0;
+  for (int b = bits - 1; b >= 0; --b) {
+    for (int k = 0; k < dim; ++k) h = (h << 1) | ((x[k] >> b) & 1u);
+  }
+  return h;
+}
+
+}  // namespace
+
+namespace {
+
 // splitmix64 (Steele, Lea and Flood 2014): a tiny, well-mixed, fully specified generator,
 // so the order is the same on every platform and standard library.
 struct SplitMix64 {
@@ -69,7 +103,7 @@ std::vector<uint64_t> hilbert_keys(const double* xyz, int n, int dim) {
       q[k] = (v >= 0) ? (v < cells ? static_cast<uint32_t>(v) : top) : 0;
       if (q[k] > top) q[k] = top;
     }
-    keys[static_cast<size_t>(i)] = hilbert_index(q, dim, bits);
+    keys[static_cast<size_t>(i)] = dim == 3 ? hilbert_index_of<3>(q, bits) : hilbert_index_of<2>(q, bits);
   }
   return keys;
 }
@@ -87,31 +121,7 @@ void sort_by_key(std::vector<int32_t>& idx, size_t begin, size_t end,
 }  // namespace
 
 uint64_t hilbert_index(const uint32_t* q, int dim, int bits) {
-  uint32_t x[3] = {0, 0, 0};
-  for (int k = 0; k < dim; ++k) x[k] = q[k];
-  // Undo the excess work: for each bit plane from the top, invert or exchange the
-  // low bits so that every sub-cube is visited in the curve's orientation.
-  // Branch-free: `set` is all ones when bit b of axis k is set.
-  for (int b = bits - 1; b > 0; --b) {
-    const uint32_t low = (uint32_t{1} << b) - 1;
-    for (int k = 0; k < dim; ++k) {
-      const uint32_t set = 0u - ((x[k] >> b) & 1u);
-      const uint32_t swap = (x[0] ^ x[k]) & low & ~set;  // exchange when clear
-      x[0] ^= (low & set) | swap;                        // invert when set
-      x[k] ^= swap;
-    }
-  }
-  // Gray encoding of the transposed index.
-  for (int k = 1; k < dim; ++k) x[k] ^= x[k - 1];
-  uint32_t flip = 0;
-  for (int b = bits - 1; b > 0; --b) flip ^= (0u - ((x[dim - 1] >> b) & 1u)) & ((uint32_t{1} << b) - 1);
-  for (int k = 0; k < dim; ++k) x[k] ^= flip;
-  // Interleave: the most significant bit of the index is the top bit of axis 0.
-  uint64_t h = 0;
-  for (int b = bits - 1; b >= 0; --b) {
-    for (int k = 0; k < dim; ++k) h = (h << 1) | ((x[k] >> b) & 1u);
-  }
-  return h;
+  return dim == 3 ? hilbert_index_of<3>(q, bits) : hilbert_index_of<2>(q, bits);
 }
 
 std::vector<int32_t> hilbert_order(const double* xyz, int n, int dim) {

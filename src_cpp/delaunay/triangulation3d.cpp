@@ -369,9 +369,11 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
       prefetch(&tet(adj[f] >> 2));
     }
   };
-  stack_.clear();
+  // The queue and the boundary are written through raw pointers into buffers that only grow
+  // (room for the at most 4 entries of one tetrahedron is made before it is looked at), and are
+  // copied into cavity_ and boundary_ at the end: the search loop has no call in it.
+  size_t nq = 0, nbd = 0;
   tet_mark_[static_cast<size_t>(t0)] = in_cavity;
-  cavity_.push_back(t0);
   prefetch_neighbours(t0);
   for (size_t q = 0;; ++q) {
     int32_t t;
@@ -382,12 +384,16 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
       faces = ALL_FACES;
       nfaces = 4;
     } else {
-      if (q > stack_.size()) break;
+      if (q > nq) break;
       const int32_t packed = stack_[q - 1];
       t = packed >> 2;
       faces = OTHER[packed & 3];
       nfaces = 3;
     }
+    if (nq + 4 > stack_.size()) stack_.resize(2 * nq + 64);
+    if (nbd + 4 > boundary_scratch_.size()) boundary_scratch_.resize(2 * nbd + 64);
+    int32_t* queue = stack_.data();
+    int32_t* bnd = boundary_scratch_.data();
     const int32_t* adj = tet(t).adj;
     for (int r = 0; r < nfaces; ++r) {
       const int f = faces[r];
@@ -400,16 +406,20 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
                                                   : conflict_with(g, n, v);
         if (in) {
           mark = in_cavity;
-          cavity_.push_back(n);
-          stack_.push_back(adj[f]);  // 4n + (the face of n that faces t)
+          queue[nq++] = adj[f];  // 4n + (the face of n that faces t)
           prefetch_neighbours(n);
           continue;
         }
         mark = tested_out;
       }
-      boundary_.push_back(4 * t + f);
+      bnd[nbd++] = 4 * t + f;
     }
   }
+  // The cavity in search order: t0, then the queue's tetrahedra.
+  cavity_.resize(nq + 1);
+  cavity_[0] = t0;
+  for (size_t k = 0; k < nq; ++k) cavity_[k + 1] = stack_[k] >> 2;
+  boundary_.assign(boundary_scratch_.data(), boundary_scratch_.data() + nbd);
   cavity_vertex_ = v;
   return CavityStatus::Ready;
 }
@@ -512,6 +522,7 @@ void Triangulation3D::commit(InsertResult* out) {
 // and their branches predictable, and nothing per vertex is touched (no global array).
 void Triangulation3D::pair_new_faces() {
   const size_t nb = created_.size();
+  if (pair_new_faces_dense()) return;
   size_t size = 512;
   while (size < 16 * nb) size *= 2;
   if (edge_slots_.size() < size) {
@@ -555,6 +566,66 @@ void Triangulation3D::pair_new_faces() {
       nt.adj[nf.i] = table[h].face;
     }
   }
+}
+
+// The common case of pair_new_faces, without hashing: the cavity boundary's vertices get local
+// numbers 0..V-1 in order of appearance (a per-vertex stamp, so nothing is cleared between
+// insertions), and the new face over the directed edge (x, y) is written at row x, column y of
+// a V x V matrix; its partner is then read at row y, column x. A triangulated sphere with F
+// triangles has exactly V = F / 2 + 2 vertices, so the matrix's side is known before the first
+// number is given. When it exceeds DENSE_MAX_VERTICES (large cavities, mostly near the hull),
+// or if the count of numbers given does not match (a boundary that were not a sphere), this
+// returns false and the caller pairs through the hash table instead (the numbers are masked so
+// that no write leaves the matrix meanwhile).
+bool Triangulation3D::pair_new_faces_dense() {
+  constexpr uint32_t DENSE_MAX_VERTICES = 64;
+  const size_t nb = created_.size();
+  const size_t side = nb / 2 + 2;
+  if ((nb & 1) != 0 || side > DENSE_MAX_VERTICES) return false;
+  // Vertex w (INFINITE_VERTEX included) has its stamp at w + 1: (round << 8) | local number.
+  const size_t need = static_cast<size_t>(ps_.size()) + 1;
+  if (vertex_local_.size() < need) vertex_local_.resize(need, 0);
+  if (++local_round_ == (uint32_t{1} << 24)) {  // wrap-around: forget every old stamp
+    std::fill(vertex_local_.begin(), vertex_local_.end(), 0u);
+    local_round_ = 1;
+  }
+  const uint32_t stamp = local_round_ << 8;
+  uint32_t* vl = vertex_local_.data();
+  if (local_of_.size() < 4 * nb) local_of_.resize(4 * nb);
+  uint8_t* loc = local_of_.data();
+  if (edge_matrix_.empty()) edge_matrix_.resize(DENSE_MAX_VERTICES * DENSE_MAX_VERTICES);
+  int32_t* m = edge_matrix_.data();
+  uint32_t count = 0;
+  for (size_t b = 0; b < nb; ++b) {
+    const int32_t n = created_[b];
+    const int32_t* v = tet(n).v;
+    const int f = created_f_[b];
+    uint8_t* l = loc + 4 * b;
+    for (const int pos : OTHER[f]) {
+      uint32_t& e = vl[static_cast<size_t>(v[pos] + 1)];
+      const uint32_t old = e;
+      const bool fresh = (old & ~uint32_t{0xFF}) != stamp;
+      const uint32_t id = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
+      count += fresh ? 1u : 0u;
+      e = stamp | id;
+      l[pos] = static_cast<uint8_t>(id);
+    }
+    for (int r = 0; r < 3; ++r) {
+      const NewFace& nf = NEW_FACE[f][r];
+      m[l[nf.j] * side + l[nf.k]] = 4 * n + nf.i;
+    }
+  }
+  if (count != side) return false;
+  for (size_t b = 0; b < nb; ++b) {
+    Tet& nt = tet(created_[b]);
+    const int f = created_f_[b];
+    const uint8_t* l = loc + 4 * b;
+    for (int r = 0; r < 3; ++r) {
+      const NewFace& nf = NEW_FACE[f][r];
+      nt.adj[nf.i] = m[l[nf.k] * side + l[nf.j]];
+    }
+  }
+  return true;
 }
 
 InsertStatus Triangulation3D::insert(int32_t v, InsertResult* out, int32_t hint) {
@@ -661,6 +732,11 @@ void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(star_stack_);
   std::vector<int32_t>().swap(star_seen_);
   std::vector<int32_t>().swap(stack_);
+  std::vector<int32_t>().swap(boundary_scratch_);
+  std::vector<EdgeSlot>().swap(edge_slots_);
+  std::vector<uint32_t>().swap(vertex_local_);
+  std::vector<uint8_t>().swap(local_of_);
+  std::vector<int32_t>().swap(edge_matrix_);
   initialized_ = false;
 }
 

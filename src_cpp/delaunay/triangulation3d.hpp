@@ -234,6 +234,7 @@ class Triangulation3D {
   int32_t new_slot();
   void kill_slot(int32_t t);
   void pair_new_faces();
+  bool pair_new_faces_dense();
   int32_t locate_by_scan(int32_t v);
   void clear_marks();
 
@@ -274,7 +275,8 @@ class Triangulation3D {
   int32_t cavity_vertex_ = -1;
   std::vector<int32_t> cavity_;
   std::vector<int32_t> boundary_;
-  std::vector<int32_t> stack_;
+  std::vector<int32_t> stack_;             // find_cavity's queue (only grows)
+  std::vector<int32_t> boundary_scratch_;  // find_cavity's boundary, then copied (only grows)
   // The last commit: the new tetrahedra and the position of the new vertex in each.
   std::vector<int32_t> created_;
   std::vector<int8_t> created_f_;
@@ -286,6 +288,13 @@ class Triangulation3D {
   };
   std::vector<EdgeSlot> edge_slots_;
   uint32_t edge_round_ = 0;
+  // pair_new_faces_dense: per vertex + 1, (round << 8) | local number of the boundary vertex,
+  // valid when round == local_round_; the local numbers of each new tetrahedron's vertices
+  // (4 per created tetrahedron); the directed-edge matrix over local numbers.
+  std::vector<uint32_t> vertex_local_;
+  uint32_t local_round_ = 0;
+  std::vector<uint8_t> local_of_;
+  std::vector<int32_t> edge_matrix_;
 
   Triangulation3DStats stats_;
 };
