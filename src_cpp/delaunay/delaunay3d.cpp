@@ -89,6 +89,7 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
   }
   run->tri_ = std::make_unique<Triangulation3D>(store);
   Triangulation3D& tri = *run->tri_;
+  tri.track_generations(false);  // no slot handles are kept between insertions here
   tri.reserve_vertices(n);
   tri.set_static_filter_extent(extent, quantum);
   tri.init(a, b, c, d);

@@ -86,7 +86,7 @@ void Triangulation3D::reserve_vertices(int64_t n) {
   // so an over-estimate costs address space, not memory.
   const size_t slots = static_cast<size_t>(n) * 7 + 64;
   tets_.reserve(slots);
-  tet_gen_.reserve(slots);
+  if (track_generations_) tet_gen_.reserve(slots);
   tet_mark_.reserve(slots);
 }
 
@@ -166,16 +166,18 @@ int Triangulation3D::orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
 
 // --- slots ---------------------------------------------------------------------------
 
+// Dead slots wait on a stack (last killed, first reused): a slot of the cavity just destroyed,
+// whose record is still in cache, is the next to be filled, and taking one reads no record.
 int32_t Triangulation3D::new_slot() {
   ++num_alive_;
-  if (free_head_ != NO_TET) {
-    const int32_t t = free_head_;
-    free_head_ = tet(t).v[1];
+  if (!free_slots_.empty()) {
+    const int32_t t = free_slots_.back();
+    free_slots_.pop_back();
     return t;
   }
   const int32_t t = num_slots();
   tets_.push_back(Tet{{DEAD, DEAD, DEAD, DEAD}, {-1, -1, -1, -1}});
-  tet_gen_.push_back(0);
+  if (track_generations_) tet_gen_.push_back(0);
   tet_mark_.push_back(0);
   return t;
 }
@@ -183,9 +185,8 @@ int32_t Triangulation3D::new_slot() {
 void Triangulation3D::kill_slot(int32_t t) {
   --num_alive_;
   tet(t).v[0] = DEAD;
-  tet(t).v[1] = free_head_;
-  free_head_ = t;
-  ++tet_gen_[static_cast<size_t>(t)];
+  free_slots_.push_back(t);
+  if (track_generations_) ++tet_gen_[static_cast<size_t>(t)];
   tet_mark_[static_cast<size_t>(t)] = MARK_NONE;
 }
 
@@ -212,7 +213,7 @@ bool Triangulation3D::init(int32_t a, int32_t b, int32_t c, int32_t d) {
   tets_.clear();
   tet_gen_.clear();
   tet_mark_.clear();
-  free_head_ = NO_TET;
+  free_slots_.clear();
   num_alive_ = num_ghosts_ = 0;
   const int32_t t = new_slot();
   const int32_t v[4] = {a, b, c, d};
@@ -362,18 +363,25 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
   // queue's length before they are read.
   constexpr uint8_t in_cavity = MARK_IN_CAVITY;
   constexpr uint8_t tested_out = MARK_TESTED_OUT;
-  auto prefetch_neighbours = [&](int32_t t) {
-    const int32_t* adj = tet(t).adj;
+  // The slot arrays do not move during the search; their addresses are held in locals so that
+  // the byte-sized mark stores (which may alias anything) do not force them to be reloaded.
+  const Tet* const tets = tets_.data();
+  uint8_t* const marks = tet_mark_.data();
+  auto prefetch_neighbours = [tets, marks](int32_t t) {
+    const int32_t* adj = tets[t].adj;
     for (int f = 0; f < 4; ++f) {
-      prefetch(&tet_mark_[static_cast<size_t>(adj[f] >> 2)]);
-      prefetch(&tet(adj[f] >> 2));
+      prefetch(&marks[adj[f] >> 2]);
+      prefetch(&tets[adj[f] >> 2]);
     }
   };
   // The queue and the boundary are written through raw pointers into buffers that only grow
   // (room for the at most 4 entries of one tetrahedron is made before it is looked at), and are
   // copied into cavity_ and boundary_ at the end: the search loop has no call in it.
   size_t nq = 0, nbd = 0;
-  tet_mark_[static_cast<size_t>(t0)] = in_cavity;
+  int32_t* queue = stack_.data();
+  int32_t* bnd = boundary_scratch_.data();
+  size_t queue_room = stack_.size(), bnd_room = boundary_scratch_.size();
+  marks[t0] = in_cavity;
   prefetch_neighbours(t0);
   for (size_t q = 0;; ++q) {
     int32_t t;
@@ -385,23 +393,29 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
       nfaces = 4;
     } else {
       if (q > nq) break;
-      const int32_t packed = stack_[q - 1];
+      const int32_t packed = queue[q - 1];
       t = packed >> 2;
       faces = OTHER[packed & 3];
       nfaces = 3;
     }
-    if (nq + 4 > stack_.size()) stack_.resize(2 * nq + 64);
-    if (nbd + 4 > boundary_scratch_.size()) boundary_scratch_.resize(2 * nbd + 64);
-    int32_t* queue = stack_.data();
-    int32_t* bnd = boundary_scratch_.data();
-    const int32_t* adj = tet(t).adj;
+    if (nq + 4 > queue_room) {
+      stack_.resize(2 * nq + 64);
+      queue = stack_.data();
+      queue_room = stack_.size();
+    }
+    if (nbd + 4 > bnd_room) {
+      boundary_scratch_.resize(2 * nbd + 64);
+      bnd = boundary_scratch_.data();
+      bnd_room = boundary_scratch_.size();
+    }
+    const int32_t* adj = tets[t].adj;
     for (int r = 0; r < nfaces; ++r) {
       const int f = faces[r];
       const int32_t n = adj[f] >> 2;
-      uint8_t& mark = tet_mark_[static_cast<size_t>(n)];
+      uint8_t& mark = marks[n];
       if (mark == in_cavity) continue;
       if (mark != tested_out) {
-        const int32_t* nv = tet(n).v;
+        const int32_t* nv = tets[n].v;
         const bool in = nv[3] != INFINITE_VERTEX ? g.in_sphere(nv[0], nv[1], nv[2], nv[3], v) > 0
                                                   : conflict_with(g, n, v);
         if (in) {
@@ -454,17 +468,24 @@ void Triangulation3D::commit(InsertResult* out) {
   created_f_.resize(nb);
   int64_t ghosts_created = 0;
   int32_t last_finite = NO_TET;
+  // The slots first (taking one may grow the arrays), then the records through local pointers
+  // (the byte-sized mark stores may alias anything: members would be reloaded after each).
+  for (size_t b = 0; b < nb; ++b) created_[b] = new_slot();
+  Tet* const tets = tets_.data();
+  uint8_t* const marks = tet_mark_.data();
+  const int32_t* const bnd = boundary_.data();
+  const int32_t* const cr = created_.data();
+  int8_t* const cf = created_f_.data();
   for (size_t b = 0; b < nb; ++b) {
-    const int32_t packed = boundary_[b];
+    const int32_t packed = bnd[b];
     const int32_t t = packed >> 2;
     const int f = packed & 3;
-    const int32_t n = new_slot();  // before taking references: it may grow the array
-    Tet& nt = tet(n);
-    const Tet& ct = tet(t);
+    const int32_t n = cr[b];
+    Tet& nt = tets[n];
+    const Tet& ct = tets[t];
     const int32_t outside = ct.adj[f];
-    tet_mark_[static_cast<size_t>(outside >> 2)] = MARK_NONE;
-    created_[b] = n;
-    created_f_[b] = static_cast<int8_t>(f);
+    marks[outside >> 2] = MARK_NONE;
+    cf[b] = static_cast<int8_t>(f);
     for (int i = 0; i < 4; ++i) nt.v[i] = ct.v[i];
     nt.v[f] = v;
     if (nt.v[3] == INFINITE_VERTEX) {
@@ -473,7 +494,7 @@ void Triangulation3D::commit(InsertResult* out) {
       last_finite = n;
     }
     nt.adj[f] = outside;
-    adj_of(outside) = 4 * n + f;
+    tets[outside >> 2].adj[outside & 3] = 4 * n + f;
   }
   pair_new_faces();
   int64_t ghosts_removed = 0;
@@ -595,11 +616,14 @@ bool Triangulation3D::pair_new_faces_dense() {
   uint8_t* loc = local_of_.data();
   if (edge_matrix_.empty()) edge_matrix_.resize(DENSE_MAX_VERTICES * DENSE_MAX_VERTICES);
   int32_t* m = edge_matrix_.data();
+  Tet* const tets = tets_.data();  // locals: the byte stores below may alias any member
+  const int32_t* const cr = created_.data();
+  const int8_t* const cf = created_f_.data();
   uint32_t count = 0;
   for (size_t b = 0; b < nb; ++b) {
-    const int32_t n = created_[b];
-    const int32_t* v = tet(n).v;
-    const int f = created_f_[b];
+    const int32_t n = cr[b];
+    const int32_t* v = tets[n].v;
+    const int f = cf[b];
     uint8_t* l = loc + 4 * b;
     for (const int pos : OTHER[f]) {
       uint32_t& e = vl[static_cast<size_t>(v[pos] + 1)];
@@ -617,8 +641,8 @@ bool Triangulation3D::pair_new_faces_dense() {
   }
   if (count != side) return false;
   for (size_t b = 0; b < nb; ++b) {
-    Tet& nt = tet(created_[b]);
-    const int f = created_f_[b];
+    Tet& nt = tets[cr[b]];
+    const int f = cf[b];
     const uint8_t* l = loc + 4 * b;
     for (int r = 0; r < 3; ++r) {
       const NewFace& nf = NEW_FACE[f][r];
@@ -728,6 +752,7 @@ void Triangulation3D::finite_tets(int64_t* out) const {
 void Triangulation3D::release_topology() {
   decltype(tet_gen_)().swap(tet_gen_);
   decltype(tet_mark_)().swap(tet_mark_);
+  decltype(free_slots_)().swap(free_slots_);
   std::vector<int32_t>().swap(vert_tet_);
   std::vector<int32_t>().swap(star_stack_);
   std::vector<int32_t>().swap(star_seen_);
@@ -778,7 +803,8 @@ std::shared_ptr<void> Triangulation3D::take_rows(int64_t count, int64_t** rows) 
   auto* held = new SlotArray<Tet>(std::move(tets_));
   *rows = reinterpret_cast<int64_t*>(held->data());
   num_alive_ = num_ghosts_ = 0;
-  free_head_ = last_ = NO_TET;
+  free_slots_.clear();
+  last_ = NO_TET;
   return std::shared_ptr<void>(held, [](void* p) { delete static_cast<SlotArray<Tet>*>(p); });
 }
 

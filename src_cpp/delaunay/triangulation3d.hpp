@@ -16,8 +16,9 @@
 //   tets_[t].adj[f] = 4t'+f' : t' is the neighbour across face f of t (face f is opposite
 //                   vertex f) and f' is the same face seen from t',
 //   tet_gen_[t]     generation of the slot, bumped whenever the slot dies, so that
-//                   (slot, generation) handles queued elsewhere can be dropped lazily,
-// and a free list threaded through dead slots (v[0] = DEAD, v[1] = next). A slot's vertices
+//                   (slot, generation) handles queued elsewhere can be dropped lazily
+//                   (unless track_generations(false): then not kept at all),
+// and a stack of dead slots (v[0] = DEAD), the last killed reused first. A slot's vertices
 // and neighbours are one 32-byte record aligned to 32 bytes, so that they share one cache line:
 // every step of an insertion that reads a tetrahedron reads both, and the meshes are far larger
 // than the caches.
@@ -145,6 +146,10 @@ class Triangulation3D {
   // Keep, for every vertex, one live tetrahedron incident to it (vertex_simplex). Off by
   // default (the standalone Delaunay kernel does not need it); turn on before inserting.
   void track_vertex_simplices(bool on) { track_vertices_ = on; }
+  // Generations (generation(t)) are tracked by default; a caller that never keeps slot handles
+  // across insertions (the standalone Delaunay driver) turns them off before init, which saves
+  // their array (4 bytes per slot) and the scattered write each killed slot costs.
+  void track_generations(bool on) { track_generations_ = on; }
   // A live tetrahedron having v as a vertex (finite when v has one), or NO_TET.
   int32_t vertex_simplex(int32_t v) const {
     return static_cast<size_t>(v) < vert_tet_.size() ? vert_tet_[static_cast<size_t>(v)] : NO_TET;
@@ -180,7 +185,10 @@ class Triangulation3D {
   int32_t neighbor(int32_t t, int f) const { return tet(t).adj[f] >> 2; }
   int neighbor_face(int32_t t, int f) const { return tet(t).adj[f] & 3; }
   int32_t neighbor_slot(int32_t t, int f) const { return tet(t).adj[f]; }
-  uint32_t generation(int32_t t) const { return tet_gen_[static_cast<size_t>(t)]; }
+  // 0 for every slot when generations are not tracked.
+  uint32_t generation(int32_t t) const {
+    return track_generations_ ? tet_gen_[static_cast<size_t>(t)] : 0;
+  }
   int64_t num_finite_tets() const { return num_alive_ - num_ghosts_; }
   int64_t num_ghost_tets() const { return num_ghosts_; }
   int64_t num_vertices() const { return num_vertices_; }
@@ -264,7 +272,8 @@ class Triangulation3D {
   // cavity-search marks (MARK_*), zero between insertions, and the star searches' bit
   // (MARK_STAR), set only during one search
   mutable SlotArray<uint8_t> tet_mark_;
-  int32_t free_head_ = NO_TET;
+  SlotArray<int32_t> free_slots_;  // dead slots, the last killed on top
+  bool track_generations_ = true;
   int64_t num_alive_ = 0;
   int64_t num_ghosts_ = 0;
   int64_t num_vertices_ = 0;
