@@ -182,12 +182,22 @@ int32_t Triangulation3D::new_slot() {
   return t;
 }
 
-void Triangulation3D::kill_slot(int32_t t) {
-  --num_alive_;
-  tet(t).v[0] = DEAD;
-  free_slots_.push_back(t);
-  if (track_generations_) ++tet_gen_[static_cast<size_t>(t)];
-  tet_mark_[static_cast<size_t>(t)] = MARK_NONE;
+// Kills the cavity's slots (in cavity order, so the last one is reused first) and returns how
+// many of them were ghosts.
+int64_t Triangulation3D::kill_cavity() {
+  free_slots_.append(cavity_.data(), cavity_.size());
+  num_alive_ -= static_cast<int64_t>(cavity_.size());
+  Tet* const tets = tets_.data();  // locals: the byte-sized mark stores may alias any member
+  uint8_t* const marks = tet_mark_.data();
+  uint32_t* const gens = track_generations_ ? tet_gen_.data() : nullptr;
+  int64_t ghosts = 0;
+  for (const int32_t t : cavity_) {
+    ghosts += tets[t].v[3] == INFINITE_VERTEX ? 1 : 0;
+    tets[t].v[0] = DEAD;
+    if (gens != nullptr) ++gens[t];
+    marks[t] = MARK_NONE;
+  }
+  return ghosts;
 }
 
 // Marks are set by find_cavity only on the cavity and on the tetrahedra tested outside it
@@ -497,11 +507,7 @@ void Triangulation3D::commit(InsertResult* out) {
     tets[outside >> 2].adj[outside & 3] = 4 * n + f;
   }
   pair_new_faces();
-  int64_t ghosts_removed = 0;
-  for (int32_t t : cavity_) {
-    if (tet(t).v[3] == INFINITE_VERTEX) ++ghosts_removed;
-    kill_slot(t);
-  }
+  const int64_t ghosts_removed = kill_cavity();
   num_ghosts_ += ghosts_created - ghosts_removed;
   ++num_vertices_;
   ++stats_.inserted;

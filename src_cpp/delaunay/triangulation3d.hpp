@@ -240,7 +240,7 @@ class Triangulation3D {
   bool conflict(int32_t t, int32_t v) const;
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
   int32_t new_slot();
-  void kill_slot(int32_t t);
+  int64_t kill_cavity();
   void pair_new_faces();
   bool pair_new_faces_dense();
   int32_t locate_by_scan(int32_t v);
