@@ -26,46 +26,46 @@ void require_dim(const Arg& a, int dim, const char* fn, const char* name) {
                           "D point, expected " + std::to_string(dim) + "D");
 }
 
+// A point argument of a fixed dimension (parse_point, then require_dim).
+Arg point_arg(py::handle h, int dim, const char* fn, const char* name) {
+  Arg a = parse_point(h, fn, name);
+  require_dim(a, dim, fn, name);
+  return a;
+}
+
 int py_orient2d(py::handle a, py::handle b, py::handle c) {
   const char* fn = "orient2d";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c");
-  require_dim(A, 2, fn, "a");
-  require_dim(B, 2, fn, "b");
-  require_dim(C, 2, fn, "c");
+  const Arg A = point_arg(a, 2, fn, "a");
+  const Arg B = point_arg(b, 2, fn, "b");
+  const Arg C = point_arg(c, 2, fn, "c");
   return orient2d(A.def, B.def, C.def);
 }
 
 int py_orient3d(py::handle a, py::handle b, py::handle c, py::handle d) {
   const char* fn = "orient3d";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
-      D = parse_point(d, fn, "d");
-  require_dim(A, 3, fn, "a");
-  require_dim(B, 3, fn, "b");
-  require_dim(C, 3, fn, "c");
-  require_dim(D, 3, fn, "d");
+  const Arg A = point_arg(a, 3, fn, "a");
+  const Arg B = point_arg(b, 3, fn, "b");
+  const Arg C = point_arg(c, 3, fn, "c");
+  const Arg D = point_arg(d, 3, fn, "d");
   return orient3d(A.def, B.def, C.def, D.def);
 }
 
 int py_incircle(py::handle a, py::handle b, py::handle c, py::handle d) {
   const char* fn = "incircle";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
-      D = parse_point(d, fn, "d");
-  require_dim(A, 2, fn, "a");
-  require_dim(B, 2, fn, "b");
-  require_dim(C, 2, fn, "c");
-  require_dim(D, 2, fn, "d");
+  const Arg A = point_arg(a, 2, fn, "a");
+  const Arg B = point_arg(b, 2, fn, "b");
+  const Arg C = point_arg(c, 2, fn, "c");
+  const Arg D = point_arg(d, 2, fn, "d");
   return incircle(A.def, B.def, C.def, D.def);
 }
 
 int py_insphere(py::handle a, py::handle b, py::handle c, py::handle d, py::handle e) {
   const char* fn = "insphere";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
-      D = parse_point(d, fn, "d"), E = parse_point(e, fn, "e");
-  require_dim(A, 3, fn, "a");
-  require_dim(B, 3, fn, "b");
-  require_dim(C, 3, fn, "c");
-  require_dim(D, 3, fn, "d");
-  require_dim(E, 3, fn, "e");
+  const Arg A = point_arg(a, 3, fn, "a");
+  const Arg B = point_arg(b, 3, fn, "b");
+  const Arg C = point_arg(c, 3, fn, "c");
+  const Arg D = point_arg(d, 3, fn, "d");
+  const Arg E = point_arg(e, 3, fn, "e");
   return insphere(A.def, B.def, C.def, D.def, E.def);
 }
 
@@ -79,12 +79,10 @@ int py_encroaches_segment(py::handle a, py::handle b, py::handle p) {
 
 int py_encroaches_triangle(py::handle a, py::handle b, py::handle c, py::handle p) {
   const char* fn = "encroaches_triangle";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
-      P = parse_point(p, fn, "p");
-  require_dim(A, 3, fn, "a");
-  require_dim(B, 3, fn, "b");
-  require_dim(C, 3, fn, "c");
-  require_dim(P, 3, fn, "p");
+  const Arg A = point_arg(a, 3, fn, "a");
+  const Arg B = point_arg(b, 3, fn, "b");
+  const Arg C = point_arg(c, 3, fn, "c");
+  const Arg P = point_arg(p, 3, fn, "p");
   return encroaches_triangle(A.def, B.def, C.def, P.def);
 }
 
@@ -92,10 +90,9 @@ int py_orient2d_projected(py::handle a, py::handle b, py::handle c, int axis) {
   const char* fn = "orient2d_projected";
   if (axis < 0 || axis > 2)
     throw py::value_error(std::string(fn) + ": argument 'axis' must be 0, 1 or 2 (got " + std::to_string(axis) + ")");
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c");
-  require_dim(A, 3, fn, "a");
-  require_dim(B, 3, fn, "b");
-  require_dim(C, 3, fn, "c");
+  const Arg A = point_arg(a, 3, fn, "a");
+  const Arg B = point_arg(b, 3, fn, "b");
+  const Arg C = point_arg(c, 3, fn, "c");
   return orient2d_projected(A.def, B.def, C.def, axis);
 }
 
@@ -108,23 +105,19 @@ double check_bound(double bound, const char* fn) {
 
 int py_radius_edge_over(py::handle a, py::handle b, py::handle c, py::handle d, double bound) {
   const char* fn = "radius_edge_over";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
-      D = parse_point(d, fn, "d");
-  require_dim(A, 3, fn, "a");
-  require_dim(B, 3, fn, "b");
-  require_dim(C, 3, fn, "c");
-  require_dim(D, 3, fn, "d");
+  const Arg A = point_arg(a, 3, fn, "a");
+  const Arg B = point_arg(b, 3, fn, "b");
+  const Arg C = point_arg(c, 3, fn, "c");
+  const Arg D = point_arg(d, 3, fn, "d");
   return radius_edge_over(A.def, B.def, C.def, D.def, check_bound(bound, fn));
 }
 
 int py_volume_over(py::handle a, py::handle b, py::handle c, py::handle d, double bound) {
   const char* fn = "volume_over";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c"),
-      D = parse_point(d, fn, "d");
-  require_dim(A, 3, fn, "a");
-  require_dim(B, 3, fn, "b");
-  require_dim(C, 3, fn, "c");
-  require_dim(D, 3, fn, "d");
+  const Arg A = point_arg(a, 3, fn, "a");
+  const Arg B = point_arg(b, 3, fn, "b");
+  const Arg C = point_arg(c, 3, fn, "c");
+  const Arg D = point_arg(d, 3, fn, "d");
   return volume_over(A.def, B.def, C.def, D.def, check_bound(bound, fn));
 }
 
@@ -138,10 +131,9 @@ int py_triangle_radius_edge_over(py::handle a, py::handle b, py::handle c, doubl
 
 int py_area_over(py::handle a, py::handle b, py::handle c, double bound) {
   const char* fn = "area_over";
-  Arg A = parse_point(a, fn, "a"), B = parse_point(b, fn, "b"), C = parse_point(c, fn, "c");
-  require_dim(A, 2, fn, "a");
-  require_dim(B, 2, fn, "b");
-  require_dim(C, 2, fn, "c");
+  const Arg A = point_arg(a, 2, fn, "a");
+  const Arg B = point_arg(b, 2, fn, "b");
+  const Arg C = point_arg(c, 2, fn, "c");
   return area_over(A.def, B.def, C.def, check_bound(bound, fn));
 }
 

@@ -89,12 +89,10 @@ class AngleClassifier {
       at_vertices(&out.segment_facet, &out.facet_facet);
       dihedral(&out.dihedral);
     }
-    auto ok = [](const PlcAngle& a, double bound, bool strict) {
-      return std::isnan(a.degrees) || (strict ? a.degrees > bound : a.degrees >= bound);
-    };
+    auto ok = [](const PlcAngle& a, double bound) { return std::isnan(a.degrees) || a.degrees > bound; };
     out.segment_segment_ok = segment_segment_exact();
-    out.segment_facet_ok = ok(out.segment_facet, kTheorem52SegmentFacetDeg, true);
-    out.facet_facet_ok = ok(out.facet_facet, kTheorem52FacetFacetDeg, true);
+    out.segment_facet_ok = ok(out.segment_facet, kTheorem52SegmentFacetDeg);
+    out.facet_facet_ok = ok(out.facet_facet, kTheorem52FacetFacetDeg);
     out.dihedral_ok = plc_.dim != 3 || plc_.facets.empty() || dihedral_exact();
     out.meets_hypotheses = out.segment_segment_ok && out.segment_facet_ok && out.facet_facet_ok && out.dihedral_ok;
     return out;

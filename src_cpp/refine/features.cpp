@@ -2,7 +2,6 @@
 #include "refine/features.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "predicates/angle_threshold.hpp"
