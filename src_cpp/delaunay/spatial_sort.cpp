@@ -44,10 +44,6 @@ uint64_t hilbert_index_of(const uint32_t* q, int bits) {
   return h;
 }
 
-}  // namespace
-
-namespace {
-
 // splitmix64 (Steele, Lea and Flood 2014): a tiny, well-mixed, fully specified generator,
 // so the order is the same on every platform and standard library.
 struct SplitMix64 {
