@@ -82,8 +82,8 @@ def main() -> int:
         rows.append(row)
         print(f"{name:24s} {len(plc.facets):8d} {t_all:9.3f} {rel.seconds['intersections']:11.3f} "
               f"{t_cls:9.3f} {anchor}", flush=True)
-    print("CPU seconds (process_time, best of %d); load average at the end %.1f"
-          % (ns.repeat, os.getloadavg()[0]))
+    print(f"CPU seconds (process_time, best of {ns.repeat}); load average at the end "
+          f"{os.getloadavg()[0]:.1f}")
     if ns.json:
         Path(ns.json).write_text(json.dumps(rows, indent=2))
     return 0

@@ -294,6 +294,30 @@ def test_random_inputs_mostly_stay_in_the_filter(pred: str) -> None:
     assert s["exact"] <= 10  # measured 0 on this seed; at most 5% allowed
 
 
+@pytest.mark.parametrize(
+    "pred,name",
+    [
+        ("insphere", "near_cospherical_face_points"),
+        ("encroaches_triangle", "near_cocircular_face_points"),
+    ],
+)
+def test_nearly_degenerate_face_points_are_decided_by_the_double_double_filter(
+    pred: str, name: str
+) -> None:
+    # face points of a slanted facet that would be cocircular on an axis-aligned one: beyond the
+    # double filter, within the double-double one (DdF), so BigFloat is rarely needed
+    fam = G.family(pred, name)
+    src = G.RandomSource(random.Random(11))
+    cases = [fam.generate(src) for _ in range(100)]
+    P.reset_stats()
+    for c in cases:
+        assert lib(pred, c) == oracle(pred, c), c
+    s = P.stats()[pred]
+    assert s["calls"] == 100
+    assert s["dd"] >= 80  # measured on this seed: see the test's output on failure
+    assert s["exact"] <= 10
+
+
 # --------------------------------------------------------------------------- selfcert
 
 

@@ -773,6 +773,7 @@ def _families() -> list[Family]:
             0,
         ),
         F("insphere", "mixed_implicit", lambda s: _mixed_3d(s, 5)),
+        F("insphere", "near_cospherical_face_points", _near_cospherical_face),
         # encroaches_segment
         F("encroaches_segment", "random2d", lambda s: tuple(random_point(s, 2) for _ in range(3))),
         F("encroaches_segment", "random3d", lambda s: tuple(random_point(s, 3) for _ in range(3))),
@@ -814,6 +815,11 @@ def _families() -> list[Family]:
         F("encroaches_triangle", "cube", lambda s: tuple(_cube_sample(s, 4))),
         F("encroaches_triangle", "grid", lambda s: tuple(_grid_sample(s, 4, 3))),
         F("encroaches_triangle", "face_point_p", _face_point_p),
+        F(
+            "encroaches_triangle",
+            "near_cocircular_face_points",
+            lambda s: tuple(near_cocircular_face_points(s, 4)),
+        ),
         F("encroaches_triangle", "mixed_implicit", lambda s: _mixed_3d(s, 4)),
         # orient2d_projected
         F(
@@ -1001,6 +1007,30 @@ def _face_with_frame(src: Source) -> Case:
     o, p, q = face_frame(src)
     pool: list[Arg] = [o, p, q, FacePt(o, p, q, *any_uv(src)), FacePt(o, p, q, *any_uv(src))]
     return tuple(_sample(src, pool, 4))
+
+
+def near_cocircular_face_points(src: Source, n: int) -> list[FacePt]:
+    """n face points of a rounded rotated unit frame whose (u, v) lie on one circle: on an
+    exactly orthonormal frame they would be cocircular; on the rounded one they miss by about
+    an ulp (the points of a slanted facet that would be degenerate on an axis-aligned one)."""
+    a, b = 2 * math.pi * src.unit(), 2 * math.pi * src.unit()
+    e1 = (math.cos(a), math.sin(a), 0.0)
+    e2 = (-math.sin(a) * math.cos(b), math.cos(a) * math.cos(b), math.sin(b))
+    o = random_point(src, 3)
+    p = tuple(o[i] + e1[i] for i in range(3))
+    q = tuple(o[i] + e2[i] for i in range(3))
+    r = _choice(src, CIRCLE_RADII[:2])
+    ring = _sample(src, list(lattice_circle(r)), n)
+    cu, cv = src.integer(-8, 8) / 32, src.integer(-8, 8) / 32
+    return [FacePt(o, p, q, cu + x / (4 * r), cv + y / (4 * r)) for x, y in ring]
+
+
+def _near_cospherical_face(src: Source) -> Case:
+    """insphere: three near-cocircular face points, an apex off their plane, a fourth one."""
+    f = near_cocircular_face_points(src, 4)
+    o = f[0].o
+    apex = (o[0] + 0.3 * src.unit(), o[1] + 0.3 * src.unit(), o[2] + 0.5 + 0.3 * src.unit())
+    return (f[0], f[1], f[2], apex, f[3])
 
 
 def _face_point_p(src: Source) -> Case:

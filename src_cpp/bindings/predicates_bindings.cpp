@@ -144,6 +144,7 @@ py::dict py_stats() {
     py::dict e;
     e["calls"] = static_cast<uint64_t>(pred_stats(p).calls);
     e["exact"] = static_cast<uint64_t>(pred_stats(p).exact);
+    e["dd"] = static_cast<uint64_t>(pred_stats(p).dd);
     d[pred_name(p)] = e;
   }
   return d;

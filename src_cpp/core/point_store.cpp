@@ -50,7 +50,7 @@ void PointStore::push_steiner_exactness(bool exact) {
 int PointStore::add_segment_point(int a, int b, double t) {
   if (a < 0 || b < 0 || a >= size() || b >= size() || !is_input(a) || !is_input(b)) return -1;
   const int id = size();
-  segs_.push_back({a, b, t});
+  segs_.push_back({a, b, t, FilterCoords{}});
   // Compute before pushing: push_back may reallocate xyz_, which A and B point into.
   const double* A = coords(a);
   const double* B = coords(b);
@@ -61,6 +61,7 @@ int PointStore::add_segment_point(int a, int b, double t) {
     x[i] = r.v;
     exact = exact && r.exact;
   }
+  segs_.back().fc = incremesh::filter_coords(PointDef::segment(A, B, t, dim_), dim_);
   xyz_.append(x, 3);
   kind_.push_back(PointKind::Segment);
   push_steiner_exactness(exact);
@@ -72,7 +73,7 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
   for (const int w : {o, p, q})
     if (w < 0 || w >= size() || !is_input(w)) return -1;
   const int id = size();
-  faces_.push_back({o, p, q, u, v});
+  faces_.push_back({o, p, q, u, v, FilterCoords{}});
   const double* O = coords(o);
   const double* P = coords(p);
   const double* Q = coords(q);
@@ -85,6 +86,7 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
     x[i] = r.v;
     exact = exact && r.exact;
   }
+  faces_.back().fc = incremesh::filter_coords(PointDef::face(O, P, Q, u, v, dim_), dim_);
   xyz_.append(x, 3);
   kind_.push_back(PointKind::Face);
   push_steiner_exactness(exact);
@@ -123,6 +125,16 @@ PointDef PointStore::def(int i) const {
     }
   }
   return PointDef{};
+}
+
+void PointStore::filter_coords(int i, FilterCoords* out) const {
+  if (is_explicit(i)) {
+    const double* x = coords(i);
+    *out = FilterCoords{{x[0], x[1], x[2]}, {0, 0, 0}};
+    return;
+  }
+  const int32_t r = ref_[static_cast<size_t>(i)];
+  *out = kind(i) == PointKind::Segment ? segs_[static_cast<size_t>(r)].fc : faces_[static_cast<size_t>(r)].fc;
 }
 
 void PointStore::truncate(int n) {

@@ -65,9 +65,22 @@ class PointStore {
   void segment_def(int i, int* a, int* b, double* t) const;
   void face_def(int i, int* o, int* p, int* q, double* u, double* v) const;
   PointDef def(int i) const;
+  // The point's coordinates in the predicates' ErrF filter (predicates.hpp, FilterCoords):
+  // its doubles with error 0 when explicit, otherwise kept from when it was made.
+  void filter_coords(int i, FilterCoords* out) const;
   bool is_input(int i) const { return kind(i) == PointKind::Input; }
   // The stored doubles are the exact position (Input, Volume, or exactly representable).
   bool is_explicit(int i) const { return explicit_[static_cast<size_t>(i)] != 0; }
+
+  // Degeneracies certified by the definitions alone (no arithmetic): every point lies on the
+  // plane of one face frame (a face point of that frame, a frame vertex, or a segment point
+  // between two frame vertices), resp. on the line of one segment point's end points (an end
+  // point or a segment point of the same two). Exact: a face point is exactly on its frame's
+  // plane, a segment point exactly on its line. false means "not known", not "not degenerate".
+  template <int N>
+  bool on_one_frame_plane(const int (&ids)[N]) const;
+  template <int N>
+  bool on_one_segment_line(const int (&ids)[N]) const;
 
   // Remove the most recently added points down to size n (abandoned Provisional insertions).
   void truncate(int n);
@@ -83,10 +96,12 @@ class PointStore {
   struct SegmentRef {
     int32_t a, b;
     double t;
+    FilterCoords fc;
   };
   struct FaceRef {
     int32_t o, p, q;
     double u, v;
+    FilterCoords fc;
   };
   void push_steiner_exactness(bool exact);
   int dim_;
@@ -100,55 +115,147 @@ class PointStore {
   int64_t inexact_steiner_ = 0;
 };
 
+template <int N>
+bool PointStore::on_one_frame_plane(const int (&ids)[N]) const {
+  const FaceRef* frame = nullptr;
+  for (const int i : ids)
+    if (kind(i) == PointKind::Face) {
+      frame = &faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+      break;
+    }
+  if (!frame) return false;
+  const auto in_frame = [frame](int v) { return v == frame->o || v == frame->p || v == frame->q; };
+  for (const int i : ids) {
+    switch (kind(i)) {
+      case PointKind::Face: {
+        const FaceRef& f = faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+        if (f.o != frame->o || f.p != frame->p || f.q != frame->q) return false;
+        break;
+      }
+      case PointKind::Segment: {
+        const SegmentRef& g = segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+        if (!in_frame(g.a) || !in_frame(g.b)) return false;
+        break;
+      }
+      case PointKind::Input:
+        if (!in_frame(i)) return false;
+        break;
+      case PointKind::Volume: return false;
+    }
+  }
+  return true;
+}
+
+template <int N>
+bool PointStore::on_one_segment_line(const int (&ids)[N]) const {
+  const SegmentRef* line = nullptr;
+  for (const int i : ids)
+    if (kind(i) == PointKind::Segment) {
+      line = &segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+      break;
+    }
+  if (!line) return false;
+  for (const int i : ids) {
+    switch (kind(i)) {
+      case PointKind::Segment: {
+        const SegmentRef& g = segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+        if (!((g.a == line->a && g.b == line->b) || (g.a == line->b && g.b == line->a))) return false;
+        break;
+      }
+      case PointKind::Input:
+        if (i != line->a && i != line->b) return false;
+        break;
+      default: return false;
+    }
+  }
+  return true;
+}
+
 // ---- predicates on vertex ids -------------------------------------------------------------
+// When some argument is implicit, the filter stage reads the store's FilterCoords and the exact
+// stages fetch definitions through StoreDefs (predicates.hpp).
+class StoreDefs final : public DefSource {
+ public:
+  StoreDefs(const PointStore& s, const int* ids) : s_(s), ids_(ids) {}
+  PointDef def(int j) const override { return s_.def(ids_[j]); }
+
+ private:
+  const PointStore& s_;
+  const int* ids_;
+};
+template <int N>
+void load_filter_coords(const PointStore& s, const int (&ids)[N], FilterCoords (&out)[N]) {
+  for (int j = 0; j < N; ++j) s.filter_coords(ids[j], &out[j]);
+}
+// f(filter coordinates, definition source) for the N vertex ids.
+template <int N, class F>
+int on_store(const PointStore& s, const int (&ids)[N], F f) {
+  FilterCoords fc[N];
+  load_filter_coords(s, ids, fc);
+  return f(fc, StoreDefs(s, ids));
+}
+
 inline int orient2d(const PointStore& s, int a, int b, int c) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c)) return orient2d(s.coords(a), s.coords(b), s.coords(c));
-  return orient2d(s.def(a), s.def(b), s.def(c));
+  if (s.on_one_segment_line<3>({a, b, c})) {
+    ++pred_stats(Pred::Orient2d).calls;  // collinear by the definitions
+    return 0;
+  }
+  return on_store<3>(s, {a, b, c}, [](auto& f, const DefSource& d) { return orient2d(f, d); });
 }
 inline int orient3d(const PointStore& s, int a, int b, int c, int d) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d))
     return orient3d(s.coords(a), s.coords(b), s.coords(c), s.coords(d));
-  return orient3d(s.def(a), s.def(b), s.def(c), s.def(d));
+  if (s.on_one_frame_plane<4>({a, b, c, d}) || s.on_one_segment_line<4>({a, b, c, d})) {
+    ++pred_stats(Pred::Orient3d).calls;  // coplanar by the definitions
+    return 0;
+  }
+  return on_store<4>(s, {a, b, c, d}, [](auto& f, const DefSource& g) { return orient3d(f, g); });
 }
 inline int incircle(const PointStore& s, int a, int b, int c, int d) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d))
     return incircle(s.coords(a), s.coords(b), s.coords(c), s.coords(d));
-  return incircle(s.def(a), s.def(b), s.def(c), s.def(d));
+  return on_store<4>(s, {a, b, c, d}, [](auto& f, const DefSource& g) { return incircle(f, g); });
 }
 inline int incircle_ccw(const PointStore& s, int a, int b, int c, int d) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d))
     return incircle_ccw(s.coords(a), s.coords(b), s.coords(c), s.coords(d));
-  return incircle_ccw(s.def(a), s.def(b), s.def(c), s.def(d));
+  return on_store<4>(s, {a, b, c, d}, [](auto& f, const DefSource& g) { return incircle_ccw(f, g); });
 }
 inline int insphere(const PointStore& s, int a, int b, int c, int d, int e) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d) && s.is_explicit(e))
     return insphere(s.coords(a), s.coords(b), s.coords(c), s.coords(d), s.coords(e));
-  return insphere(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e));
+  return on_store<5>(s, {a, b, c, d, e}, [](auto& f, const DefSource& g) { return insphere(f, g); });
 }
 inline int insphere_pos(const PointStore& s, int a, int b, int c, int d, int e) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d) && s.is_explicit(e))
     return insphere_pos(s.coords(a), s.coords(b), s.coords(c), s.coords(d), s.coords(e));
-  return insphere_pos(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e));
+  return on_store<5>(s, {a, b, c, d, e}, [](auto& f, const DefSource& g) { return insphere_pos(f, g); });
 }
 inline int encroaches_segment(const PointStore& s, int a, int b, int p) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(p))
     return encroaches_segment(s.dim(), s.coords(a), s.coords(b), s.coords(p));
-  return encroaches_segment(s.dim(), s.def(a), s.def(b), s.def(p));
+  const int dim = s.dim();
+  return on_store<3>(s, {a, b, p}, [dim](auto& f, const DefSource& g) { return encroaches_segment(dim, f, g); });
 }
 inline int encroaches_triangle(const PointStore& s, int a, int b, int c, int p) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(p))
     return encroaches_triangle(s.coords(a), s.coords(b), s.coords(c), s.coords(p));
-  return encroaches_triangle(s.def(a), s.def(b), s.def(c), s.def(p));
+  return on_store<4>(s, {a, b, c, p}, [](auto& f, const DefSource& g) { return encroaches_triangle(f, g); });
 }
 inline int incircle_projected(const PointStore& s, int a, int b, int c, int d, int axis) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d))
     return incircle_projected(s.coords(a), s.coords(b), s.coords(c), s.coords(d), axis);
-  return incircle_projected(s.def(a), s.def(b), s.def(c), s.def(d), axis);
+  return on_store<4>(s, {a, b, c, d}, [axis](auto& f, const DefSource& g) { return incircle_projected(f, g, axis); });
 }
 inline int orient2d_projected(const PointStore& s, int a, int b, int c, int axis) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c))
     return orient2d_projected(s.coords(a), s.coords(b), s.coords(c), axis);
-  return orient2d_projected(s.def(a), s.def(b), s.def(c), axis);
+  if (s.on_one_segment_line<3>({a, b, c})) {
+    ++pred_stats(Pred::Orient2dProjected).calls;  // collinear by the definitions
+    return 0;
+  }
+  return on_store<3>(s, {a, b, c}, [axis](auto& f, const DefSource& g) { return orient2d_projected(f, g, axis); });
 }
 
 }  // namespace incremesh

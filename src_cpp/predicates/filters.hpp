@@ -41,6 +41,30 @@
 // far fewer than 2^12 of them in a chain, so the final test inflates e by (1 + 2^-40):
 //   |v| > e (1 + 2^-40).
 // Infinite or NaN values (overflow) never certify a sign and go to the exact stage.
+//
+// DdF: the same dynamic filter carried in double-double precision (third stage).
+// ---------------------------------------------------------------------------------
+// For implicit points that are nearly degenerate but not exactly so (points of a slanted
+// facet that would be cocircular on an axis-aligned one: their insphere value is a few units
+// in the last place of its terms, below ErrF's bound). A value is the unevaluated sum
+// hi + lo of two doubles, carried with a bound e on |hi + lo - exact| that each operation
+// updates from error-free transformations (Knuth's two-sum, Dekker's two-product) and the
+// rounding bounds of the few operations that are rounded:
+//   x +- y : (s, r) = two_sum(x.hi, +-y.hi) exactly; t = x.lo +- y.lo and w = r + t rounded
+//            (each off by at most u times its computed magnitude; sums that underflow are
+//            exact); result two_sum(s, w), again exact: e = e_x + e_y + u (|t| + |w|).
+//   x * y  : (p, r) = two_product(x.hi, y.hi) exactly (Dekker's conditions of ExactCheckF
+//            below; when they fail, e is infinite and the stage gives up); the cross terms
+//            c1 = x.hi y.lo, c2 = x.lo y.hi, c3 = x.lo y.lo and their sums c = (c1 + c2) + c3,
+//            w = r + c are rounded, each product off by at most u |computed| + 2^-1075, each
+//            sum by u |computed|; result two_sum(p, w).
+//            e = |x| e_y + |y| e_x + e_x e_y + u (|c1| + |c2| + |c3| + |c1 + c2| + |c| + |w|)
+//                + 4 kTinyAbs, with |x| = |x.hi| + |x.lo|.
+// The bound's own roundings are covered as for ErrF (final inflation by 1 + 2^-40, kTinyAbs
+// per node). The value's sign is certified when |hi| (1 - 2^-50) > e (1 + 2^-40): a two_sum
+// result has |lo| <= u |hi| (and hi = 0 only when lo = 0), so |hi + lo| >= |hi| (1 - u).
+// Non-finite values never certify. The relative precision is about 2^-100 instead of 2^-50,
+// at roughly ten times ErrF's cost and a small fraction of BigFloat's.
 #pragma once
 
 #include <algorithm>
@@ -207,6 +231,74 @@ inline double final_bound(const ErrF& r) { return r.e * (1.0 + 0x1p-40); }
 inline int certified_sign(const ErrF& r) {
   const double bound = final_bound(r);
   if (std::fabs(r.v) > bound) return (r.v > 0) - (r.v < 0);  // false for NaN and an infinite bound
+  return 0;
+}
+
+// ---- DdF (see the header) ---------------------------------------------------------------
+struct DdF {
+  double hi, lo;  // value hi + lo (hi + lo is a two_sum result: |lo| <= u |hi|)
+  double e;       // bound on |hi + lo - exact value|
+};
+
+inline void two_sum(double a, double b, double& s, double& r) {
+  s = a + b;
+  const double bv = s - a;
+  const double av = s - bv;
+  r = (a - av) + (b - bv);
+}
+// Dekker's product; false (nothing written) when its exactness conditions fail.
+inline bool two_product(double a, double b, double& p, double& r) {
+  p = a * b;
+  if (!(std::fabs(a) <= 0x1p995) || !(std::fabs(b) <= 0x1p995)) return false;
+  if (p == 0.0) {
+    r = 0.0;
+    return a == 0.0 || b == 0.0;
+  }
+  if (!(std::fabs(p) >= 0x1p-969)) return false;
+  constexpr double kSplit = 134217729.0;  // 2^27 + 1
+  const double ca = kSplit * a, ah = ca - (ca - a), al = a - ah;
+  const double cb = kSplit * b, bh = cb - (cb - b), bl = b - bh;
+  r = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+  return true;
+}
+
+inline DdF dd_input(double x) { return {x, 0.0, 0.0}; }
+inline DdF dd_add(const DdF& a, double bhi, double blo, double be) {
+  double s, r;
+  two_sum(a.hi, bhi, s, r);
+  const double t = a.lo + blo;
+  const double w = r + t;
+  DdF out;
+  two_sum(s, w, out.hi, out.lo);
+  out.e = a.e + be + kUnitRoundoff * (std::fabs(t) + std::fabs(w)) + kTinyAbs;
+  return out;
+}
+inline DdF operator+(const DdF& a, const DdF& b) { return dd_add(a, b.hi, b.lo, b.e); }
+inline DdF operator-(const DdF& a, const DdF& b) { return dd_add(a, -b.hi, -b.lo, b.e); }
+inline DdF operator-(const DdF& a) { return {-a.hi, -a.lo, a.e}; }
+inline DdF operator*(const DdF& a, const DdF& b) {
+  double p, r;
+  if (!two_product(a.hi, b.hi, p, r)) return {a.hi * b.hi, 0.0, HUGE_VAL};
+  const double c1 = a.hi * b.lo, c2 = a.lo * b.hi, c3 = a.lo * b.lo;
+  const double c12 = c1 + c2;
+  const double c = c12 + c3;
+  const double w = r + c;
+  DdF out;
+  two_sum(p, w, out.hi, out.lo);
+  const double ma = std::fabs(a.hi) + std::fabs(a.lo), mb = std::fabs(b.hi) + std::fabs(b.lo);
+  out.e = ma * b.e + mb * a.e + a.e * b.e +
+          kUnitRoundoff * (std::fabs(c1) + std::fabs(c2) + std::fabs(c3) + std::fabs(c12) + std::fabs(c) +
+                           std::fabs(w)) +
+          4 * kTinyAbs;
+  return out;
+}
+
+inline int certified_sign(const DdF& r) {
+  // An overflow leaves hi or e infinite or NaN (both absorb under the updates): never certified.
+  if (!std::isfinite(r.hi) || !std::isfinite(r.e)) return 0;
+  const double bound = r.e * (1.0 + 0x1p-40);
+  // hi = 0 means the value 0, which is never certified.
+  if (std::fabs(r.hi) * (1.0 - 0x1p-50) > bound) return (r.hi > 0) - (r.hi < 0);
   return 0;
 }
 

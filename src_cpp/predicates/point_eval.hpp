@@ -12,6 +12,7 @@ namespace detail {
 // ---- number-type plumbing -------------------------------------------------------------
 inline ErrF num(double x, const ErrF*) { return ef_input(x); }
 inline ExactCheckF num(double x, const ExactCheckF*) { return xf_input(x); }
+inline DdF num(double x, const DdF*) { return dd_input(x); }
 inline BigFloat num(double x, const BigFloat*) { return BigFloat(x); }
 
 inline int filter_sign(const ErrF& r) { return certified_sign(r); }

@@ -1,8 +1,9 @@
 // predicates.cpp: staged evaluation of every predicate (filter, then exact) and the counters.
 //
 // The staging is generic: a predicate is a polynomial from formulas.hpp, evaluated first in
-// a filter type (StaticF for input points, ErrF when any argument is an implicit point) and,
-// only when the filter cannot certify its sign, exactly in BigFloat. Implicit points enter
+// a filter type (StaticF for input points, ErrF when any argument is an implicit point, then
+// its double-double twin DdF) and, only when the filters cannot certify its sign, exactly in
+// BigFloat. Implicit points enter
 // the exact stage through their definitions (A + t (B - A), O + u (P - O) + v (Q - O)),
 // which BigFloat evaluates without rounding.
 #include "predicates/predicates.hpp"
@@ -24,6 +25,7 @@ void reset_pred_stats() {
   for (auto& s : g_pred_stats) {
     s.calls.reset();
     s.exact.reset();
+    s.dd.reset();
   }
 }
 
@@ -95,7 +97,8 @@ using detail::num;
 
 struct Staged {
   int sign;
-  bool exact;  // whether the exact stage ran
+  bool exact;       // whether the exact stage ran
+  bool dd = false;  // whether the double-double filter decided
 };
 
 // The exact stages for input points: ExactCheckF (exact when nothing rounds), then BigFloat.
@@ -127,7 +130,31 @@ Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
   return {exact_raw<N>(pts, dim, f), true};
 }
 
-// Any point kinds: StaticF when all are input points, ErrF otherwise, then BigFloat.
+// The double-double filter (DdF, filters.hpp) on point definitions: the certified sign, or 0.
+template <int N, class F>
+int dd_sign(const PointDef* const (&pts)[N], int dim, F f) {
+  DdF P[N][3];
+  for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+  return certified_sign(f(P));
+}
+
+// The exact stages on point definitions, once a filter has failed: ExactCheckF (exact when
+// nothing rounds), DdF (a filter, so a sign it certifies does not count as exact), BigFloat.
+template <int N, class F>
+Staged exact_def(const PointDef* const (&pts)[N], int dim, F f) {
+  {
+    ExactCheckF P[N][3] = {};
+    for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+    const int s = certified_sign(f(P));
+    if (s != kUndecided) return {s, true};
+  }
+  if (const int s = dd_sign<N>(pts, dim, f)) return {s, false, true};
+  BigFloat P[N][3];
+  for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+  return {f(P).sign(), true};
+}
+
+// Any point kinds: StaticF when all are input points; otherwise ErrF, then exact_def.
 template <int N, int K, class F>
 Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
   bool all_input = true;
@@ -143,15 +170,27 @@ Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
     const int s = filter_sign(f(P));
     if (s != 0) return {s, false};
   }
+  return exact_def<N>(pts, dim, f);
+}
+
+// The same from precomputed ErrF coordinates (FilterCoords, predicates.hpp): the definitions
+// are fetched only when the filter fails.
+template <int N, class F>
+Staged staged_fc(const FilterCoords (&fc)[N], int dim, const DefSource& src, F f) {
   {
-    ExactCheckF P[N][3] = {};
-    for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
-    const int s = certified_sign(f(P));
-    if (s != kUndecided) return {s, true};
+    ErrF P[N][3];
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < dim; ++i) P[j][i] = ErrF{fc[j].v[i], fc[j].e[i]};
+    const int s = filter_sign(f(P));
+    if (s != 0) return {s, false};
   }
-  BigFloat P[N][3];
-  for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
-  return {f(P).sign(), true};
+  PointDef d[N];
+  const PointDef* pts[N];
+  for (int j = 0; j < N; ++j) {
+    d[j] = src.def(j);
+    pts[j] = &d[j];
+  }
+  return exact_def<N>(pts, dim, f);
 }
 
 constexpr auto kOrient2d = detail::kOrient2dF;
@@ -169,10 +208,11 @@ constexpr int kTB = depth_of<4>(kTriangleBall);
 constexpr int kSB2 = depth_of<3>(kSegmentBall2);
 constexpr int kSB3 = depth_of<3>(kSegmentBall3);
 
-inline void count(Pred id, bool exact) {
+inline void count(Pred id, bool exact, bool dd = false) {
   PredStats& s = pred_stats(id);
   ++s.calls;
   if (exact) ++s.exact;
+  if (dd) ++s.dd;
 }
 
 // The drop-one-coordinate projection of a point definition (projection is linear, so the
@@ -206,6 +246,14 @@ int triangle_ball_exact_sign(const T (&P)[4][3]) {
   return -kTriangleBall(P).sign();
 }
 
+// The stages after a failed ErrF filter on implicit points: DdF, then BigFloat.
+Staged encroaches_triangle_after_filter(const PointDef* const (&pts)[4]) {
+  if (const int d = dd_sign<4>(pts, 3, kTriangleBall)) return {-d, false, true};
+  BigFloat P[4][3];
+  for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
+  return {triangle_ball_exact_sign(P), true};
+}
+
 Staged encroaches_triangle_staged(const PointDef* const (&pts)[4]) {
   bool all_input = true;
   for (const PointDef* p : pts) all_input = all_input && p->kind == PointKind::Input;
@@ -232,6 +280,7 @@ Staged encroaches_triangle_staged(const PointDef* const (&pts)[4]) {
     for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
     const int s = filter_sign(kTriangleBall(P));
     if (s != 0) return {-s, false};
+    return encroaches_triangle_after_filter(pts);
   }
   BigFloat P[4][3];
   for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
@@ -327,29 +376,29 @@ double common_power_of_two(const double* x, int64_t n) {
 int incircle(const double* a, const double* b, const double* c, const double* d) {
   const Staged o = staged_raw<3, kO2>({a, b, c}, 2, kOrient2d);
   if (o.sign == 0) {
-    count(Pred::Incircle, o.exact);
+    count(Pred::Incircle, o.exact, o.dd);
     return 0;
   }
   const Staged r = staged_raw<4, kIC>({a, b, c, d}, 2, kIncircle);
-  count(Pred::Incircle, o.exact || r.exact);
+  count(Pred::Incircle, o.exact || r.exact, o.dd || r.dd);
   return r.sign * o.sign;
 }
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
   const Staged o = staged_raw<4, kO3>({a, b, c, d}, 3, kOrient3d);
   if (o.sign == 0) {
-    count(Pred::Insphere, o.exact);
+    count(Pred::Insphere, o.exact, o.dd);
     return 0;
   }
   const Staged r = staged_raw<5, kIS>({a, b, c, d, e}, 3, kInsphere);
-  count(Pred::Insphere, o.exact || r.exact);
+  count(Pred::Insphere, o.exact || r.exact, o.dd || r.dd);
   return -r.sign * o.sign;
 }
 
 int encroaches_segment(int dim, const double* a, const double* b, const double* p) {
   const Staged r = dim == 2 ? staged_raw<3, kSB2>({a, b, p}, 2, kSegmentBall2)
                             : staged_raw<3, kSB3>({a, b, p}, 3, kSegmentBall3);
-  count(Pred::EncroachesSegment, r.exact);
+  count(Pred::EncroachesSegment, r.exact, r.dd);
   return -r.sign;
 }
 
@@ -357,7 +406,7 @@ int encroaches_triangle(const double* a, const double* b, const double* c, const
   const PointDef A = PointDef::input(a, 3), B = PointDef::input(b, 3), C = PointDef::input(c, 3),
                  Q = PointDef::input(p, 3);
   const Staged r = encroaches_triangle_staged({&A, &B, &C, &Q});
-  count(Pred::EncroachesTriangle, r.exact);
+  count(Pred::EncroachesTriangle, r.exact, r.dd);
   return r.sign;
 }
 
@@ -365,7 +414,7 @@ int orient2d_projected(const double* a, const double* b, const double* c, int ax
   const int i = axis == 0 ? 1 : 0, j = axis == 2 ? 1 : 2;
   const double A[2] = {a[i], a[j]}, B[2] = {b[i], b[j]}, C[2] = {c[i], c[j]};
   const Staged r = staged_raw<3, kO2>({A, B, C}, 2, kOrient2d);
-  count(Pred::Orient2dProjected, r.exact);
+  count(Pred::Orient2dProjected, r.exact, r.dd);
   return r.sign;
 }
 
@@ -378,48 +427,168 @@ int incircle_projected(const double* a, const double* b, const double* c, const 
 // ---- predicates on point definitions ------------------------------------------------------
 int orient2d(const PointDef& a, const PointDef& b, const PointDef& c) {
   const Staged r = staged_def<3, kO2>({&a, &b, &c}, 2, kOrient2d);
-  count(Pred::Orient2d, r.exact);
+  count(Pred::Orient2d, r.exact, r.dd);
   return r.sign;
 }
 
 int orient3d(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
   const Staged r = staged_def<4, kO3>({&a, &b, &c, &d}, 3, kOrient3d);
-  count(Pred::Orient3d, r.exact);
+  count(Pred::Orient3d, r.exact, r.dd);
   return r.sign;
 }
 
 int incircle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
   const Staged o = staged_def<3, kO2>({&a, &b, &c}, 2, kOrient2d);
   if (o.sign == 0) {
-    count(Pred::Incircle, o.exact);
+    count(Pred::Incircle, o.exact, o.dd);
     return 0;
   }
   const Staged r = staged_def<4, kIC>({&a, &b, &c, &d}, 2, kIncircle);
-  count(Pred::Incircle, o.exact || r.exact);
+  count(Pred::Incircle, o.exact || r.exact, o.dd || r.dd);
   return r.sign * o.sign;
 }
 
 int incircle_ccw(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d) {
   const Staged r = staged_def<4, kIC>({&a, &b, &c, &d}, 2, kIncircle);
-  count(Pred::Incircle, r.exact);
+  count(Pred::Incircle, r.exact, r.dd);
   return r.sign;
 }
 
 int insphere(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e) {
   const Staged o = staged_def<4, kO3>({&a, &b, &c, &d}, 3, kOrient3d);
   if (o.sign == 0) {
-    count(Pred::Insphere, o.exact);
+    count(Pred::Insphere, o.exact, o.dd);
     return 0;
   }
   const Staged r = staged_def<5, kIS>({&a, &b, &c, &d, &e}, 3, kInsphere);
-  count(Pred::Insphere, o.exact || r.exact);
+  count(Pred::Insphere, o.exact || r.exact, o.dd || r.dd);
   return -r.sign * o.sign;
 }
 
 int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e) {
   const Staged r = staged_def<5, kIS>({&a, &b, &c, &d, &e}, 3, kInsphere);
-  count(Pred::Insphere, r.exact);
+  count(Pred::Insphere, r.exact, r.dd);
   return -r.sign;
+}
+
+// ---- predicates on filter coordinates, definitions on demand -------------------------------
+FilterCoords filter_coords(const PointDef& p, int dim) {
+  ErrF P[3];
+  load_def(p, dim, P);
+  FilterCoords f;
+  for (int i = 0; i < dim; ++i) {
+    f.v[i] = P[i].v;
+    f.e[i] = P[i].e;
+  }
+  return f;
+}
+
+namespace {
+template <int N>
+void project_fc(const FilterCoords (&in)[N], int axis, FilterCoords (&out)[N]) {
+  for (int j = 0; j < N; ++j)
+    for (int i = 0, k = 0; i < 3; ++i) {
+      if (i == axis) continue;
+      out[j].v[k] = in[j].v[i];
+      out[j].e[k] = in[j].e[i];
+      ++k;
+    }
+}
+// The projected definitions of another source (project(): the projection is exact).
+class ProjectedDefs final : public DefSource {
+ public:
+  ProjectedDefs(const DefSource& in, int axis) : in_(in), axis_(axis) {}
+  PointDef def(int j) const override { return project(in_.def(j), axis_); }
+
+ private:
+  const DefSource& in_;
+  int axis_;
+};
+}  // namespace
+
+int orient2d(const FilterCoords (&f)[3], const DefSource& defs) {
+  const Staged r = staged_fc<3>(f, 2, defs, kOrient2d);
+  count(Pred::Orient2d, r.exact, r.dd);
+  return r.sign;
+}
+
+int orient3d(const FilterCoords (&f)[4], const DefSource& defs) {
+  const Staged r = staged_fc<4>(f, 3, defs, kOrient3d);
+  count(Pred::Orient3d, r.exact, r.dd);
+  return r.sign;
+}
+
+int incircle(const FilterCoords (&f)[4], const DefSource& defs) {
+  const FilterCoords abc[3] = {f[0], f[1], f[2]};
+  const Staged o = staged_fc<3>(abc, 2, defs, kOrient2d);
+  if (o.sign == 0) {
+    count(Pred::Incircle, o.exact, o.dd);
+    return 0;
+  }
+  const Staged r = staged_fc<4>(f, 2, defs, kIncircle);
+  count(Pred::Incircle, o.exact || r.exact, o.dd || r.dd);
+  return r.sign * o.sign;
+}
+
+int incircle_ccw(const FilterCoords (&f)[4], const DefSource& defs) {
+  const Staged r = staged_fc<4>(f, 2, defs, kIncircle);
+  count(Pred::Incircle, r.exact, r.dd);
+  return r.sign;
+}
+
+int insphere(const FilterCoords (&f)[5], const DefSource& defs) {
+  const FilterCoords abcd[4] = {f[0], f[1], f[2], f[3]};
+  const Staged o = staged_fc<4>(abcd, 3, defs, kOrient3d);
+  if (o.sign == 0) {
+    count(Pred::Insphere, o.exact, o.dd);
+    return 0;
+  }
+  const Staged r = staged_fc<5>(f, 3, defs, kInsphere);
+  count(Pred::Insphere, o.exact || r.exact, o.dd || r.dd);
+  return -r.sign * o.sign;
+}
+
+int insphere_pos(const FilterCoords (&f)[5], const DefSource& defs) {
+  const Staged r = staged_fc<5>(f, 3, defs, kInsphere);
+  count(Pred::Insphere, r.exact, r.dd);
+  return -r.sign;
+}
+
+int encroaches_segment(int dim, const FilterCoords (&f)[3], const DefSource& defs) {
+  const Staged r = dim == 2 ? staged_fc<3>(f, 2, defs, kSegmentBall2) : staged_fc<3>(f, 3, defs, kSegmentBall3);
+  count(Pred::EncroachesSegment, r.exact, r.dd);
+  return -r.sign;
+}
+
+int encroaches_triangle(const FilterCoords (&f)[4], const DefSource& defs) {
+  Staged r{0, false};
+  {
+    ErrF P[4][3];
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) P[j][i] = ErrF{f[j].v[i], f[j].e[i]};
+    r.sign = -filter_sign(kTriangleBall(P));
+  }
+  if (r.sign == 0) {
+    PointDef d[4];
+    for (int j = 0; j < 4; ++j) d[j] = defs.def(j);
+    r = encroaches_triangle_after_filter({&d[0], &d[1], &d[2], &d[3]});
+  }
+  count(Pred::EncroachesTriangle, r.exact, r.dd);
+  return r.sign;
+}
+
+int orient2d_projected(const FilterCoords (&f)[3], const DefSource& defs, int axis) {
+  FilterCoords g[3];
+  project_fc(f, axis, g);
+  const Staged r = staged_fc<3>(g, 2, ProjectedDefs(defs, axis), kOrient2d);
+  count(Pred::Orient2dProjected, r.exact, r.dd);
+  return r.sign;
+}
+
+int incircle_projected(const FilterCoords (&f)[4], const DefSource& defs, int axis) {
+  FilterCoords g[4];
+  project_fc(f, axis, g);
+  return incircle(g, ProjectedDefs(defs, axis));
 }
 
 namespace {
@@ -580,6 +749,7 @@ int def_sign(const PointDef* const (&pts)[N], int dim, const F& f) {
     const int s = certified_sign(f(P));
     if (s != 0) return s;
   }
+  if (const int s = dd_sign<N>(pts, dim, f)) return s;
   BigFloat P[N][3];
   for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
   return f(P).sign();
@@ -602,20 +772,20 @@ int circumradius_below(const PointDef& a, const PointDef& b, const PointDef& c, 
 int encroaches_segment(int dim, const PointDef& a, const PointDef& b, const PointDef& p) {
   const Staged r = dim == 2 ? staged_def<3, kSB2>({&a, &b, &p}, 2, kSegmentBall2)
                             : staged_def<3, kSB3>({&a, &b, &p}, 3, kSegmentBall3);
-  count(Pred::EncroachesSegment, r.exact);
+  count(Pred::EncroachesSegment, r.exact, r.dd);
   return -r.sign;
 }
 
 int encroaches_triangle(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p) {
   const Staged r = encroaches_triangle_staged({&a, &b, &c, &p});
-  count(Pred::EncroachesTriangle, r.exact);
+  count(Pred::EncroachesTriangle, r.exact, r.dd);
   return r.sign;
 }
 
 int orient2d_projected(const PointDef& a, const PointDef& b, const PointDef& c, int axis) {
   const PointDef A = project(a, axis), B = project(b, axis), C = project(c, axis);
   const Staged r = staged_def<3, kO2>({&A, &B, &C}, 2, kOrient2d);
-  count(Pred::Orient2dProjected, r.exact);
+  count(Pred::Orient2dProjected, r.exact, r.dd);
   return r.sign;
 }
 

@@ -13,7 +13,9 @@
 //      (and, for callers that know their points' extent, the static *_static variants);
 //   2. the exact stage when the filter cannot certify the sign: first ExactCheckF (plain
 //      doubles, proven by error-free transformations to have rounded nothing: decides grid
-//      and other low-bit degeneracies cheaply), then BigFloat (bigfloat.hpp), exact always.
+//      and other low-bit degeneracies cheaply); for implicit points then the ErrF filter
+//      again in double-double precision (DdF: decides the nearly but not exactly degenerate
+//      configurations of slanted facets); then BigFloat (bigfloat.hpp), exact always.
 // Each public predicate counts its calls and its exact-stage evaluations (stats()).
 //
 // Accepted range: every coordinate and every parameter t, u, v must be finite with
@@ -110,7 +112,8 @@ class Counter {
 
 struct PredStats {
   Counter calls;
-  Counter exact;
+  Counter exact;  // calls that reached the exact stage
+  Counter dd;     // calls decided by the double-double filter (DdF), not counted as exact
 };
 // Global counters, shared by every triangulation and mesher in the process.
 extern PredStats g_pred_stats[static_cast<int>(Pred::Count)];
@@ -282,6 +285,35 @@ int orient2d_projected(const PointDef& a, const PointDef& b, const PointDef& c, 
 int incircle_projected(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, int axis);
 int incircle_ccw(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d);
 int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, const PointDef& e);
+// ---- the same predicates from precomputed filter coordinates ----
+// For point stores (core/point_store.hpp), which keep every implicit point's coordinates in the
+// dynamic ErrF filter (filters.hpp: value and error bound per coordinate, evaluated from the
+// definition exactly as the PointDef predicates evaluate it on every call; a point whose doubles
+// are exact has its doubles and error 0). The filter stage reads them; the later stages ask
+// `defs` for the point definitions (def(j) for argument j) only when the filter cannot decide.
+// Same signs as the PointDef predicates (every stage is exact or certified), counted the same way.
+struct FilterCoords {
+  double v[3] = {0, 0, 0};
+  double e[3] = {0, 0, 0};
+};
+FilterCoords filter_coords(const PointDef& p, int dim);
+class DefSource {
+ public:
+  virtual PointDef def(int j) const = 0;
+
+ protected:
+  ~DefSource() = default;
+};
+int orient2d(const FilterCoords (&f)[3], const DefSource& defs);
+int orient3d(const FilterCoords (&f)[4], const DefSource& defs);
+int incircle(const FilterCoords (&f)[4], const DefSource& defs);
+int incircle_ccw(const FilterCoords (&f)[4], const DefSource& defs);
+int insphere(const FilterCoords (&f)[5], const DefSource& defs);
+int insphere_pos(const FilterCoords (&f)[5], const DefSource& defs);
+int encroaches_segment(int dim, const FilterCoords (&f)[3], const DefSource& defs);
+int encroaches_triangle(const FilterCoords (&f)[4], const DefSource& defs);
+int orient2d_projected(const FilterCoords (&f)[3], const DefSource& defs, int axis);
+int incircle_projected(const FilterCoords (&f)[4], const DefSource& defs, int axis);
 // The mesher's bounds on a tetrahedron, decided exactly on the points' exact positions (3D):
 // radius_edge_over: +1 when circumradius R > bound * (shortest edge), 0 when equal, -1 when
 // below; a flat tetrahedron (R infinite) is +1. volume_over: +1 when |volume| > bound, 0 when

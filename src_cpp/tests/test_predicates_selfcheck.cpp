@@ -10,11 +10,13 @@
 #include <cstdlib>
 #include <random>
 #include <utility>
+#include <vector>
 
 #include "core/point_store.hpp"
 #include "predicates/angle_threshold.hpp"
 #include "predicates/bigfloat.hpp"
 #include "predicates/constructions.hpp"
+#include "predicates/point_eval.hpp"
 #include "predicates/predicates.hpp"
 
 #include "check.hpp"
@@ -345,12 +347,113 @@ static void test_angle_thresholds(std::mt19937_64& g) {
   }
 }
 
+// The double-double filter (DdF, filters.hpp) against BigFloat on nearly degenerate implicit
+// points: face points of a rounded rotated frame whose (u, v) lie on a circle (cocircular on an
+// exactly orthonormal frame; off by about an ulp on the rounded one), with an apex off the plane.
+// A certified DdF sign must equal the exact sign; and DdF must decide most of the cases that
+// ErrF leaves open (otherwise the stage is useless and this test says so). The point store's
+// FilterCoords path must give the PointDef path's signs.
+static void test_double_double(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1, 1), A(0, 6.283185307179586);
+  const int circle[12][2] = {{5, 0}, {4, 3}, {3, 4}, {0, 5}, {-3, 4}, {-4, 3}, {-5, 0}, {-4, -3}, {-3, -4}, {0, -5}, {3, -4}, {4, -3}};
+  int errf_open = 0, dd_decided = 0, dd_wrong = 0;
+  for (int it = 0; it < 400; ++it) {
+    const double a = A(g), b = A(g);
+    const double e1[3] = {std::cos(a), std::sin(a), 0.0};
+    const double e2[3] = {-std::sin(a) * std::cos(b), std::cos(a) * std::cos(b), std::sin(b)};
+    double O[3], P[3], Q[3], apex[3];
+    for (int i = 0; i < 3; ++i) {
+      O[i] = U(g);
+      P[i] = O[i] + e1[i];
+      Q[i] = O[i] + e2[i];
+      apex[i] = O[i] + 0.3 * U(g);
+    }
+    apex[2] += 0.5;
+    PointStore s(3);
+    const int o = s.add_input(O), p = s.add_input(P), q = s.add_input(Q), x = s.add_input(apex);
+    const double cu = 0.25 * U(g), cv = 0.25 * U(g);
+    int f[4];
+    for (int k = 0; k < 4; ++k) {
+      const int* c = circle[(3 * k + it) % 12];
+      f[k] = s.add_face_point(o, p, q, cu + c[0] / 16.0, cv + c[1] / 16.0);
+    }
+    const PointDef D[5] = {s.def(f[0]), s.def(f[1]), s.def(f[2]), s.def(x), s.def(f[3])};
+    ErrF Ef[5][3];
+    DdF Dd[5][3];
+    BigFloat Bf[5][3];
+    for (int j = 0; j < 5; ++j) {
+      detail::load_def(D[j], 3, Ef[j]);
+      detail::load_def(D[j], 3, Dd[j]);
+      detail::load_def(D[j], 3, Bf[j]);
+    }
+    const int fs = certified_sign(formulas::insphere_expr(Ef[0], Ef[1], Ef[2], Ef[3], Ef[4]));
+    const int ds = certified_sign(formulas::insphere_expr(Dd[0], Dd[1], Dd[2], Dd[3], Dd[4]));
+    const int xs = formulas::insphere_expr(Bf[0], Bf[1], Bf[2], Bf[3], Bf[4]).sign();
+    if (fs == 0) ++errf_open;
+    if (fs == 0 && ds != 0) ++dd_decided;
+    if (ds != 0 && ds != xs) ++dd_wrong;
+    CHECK(fs == 0 || fs == xs);
+    // The store's path and the definitions' path agree.
+    CHECK(insphere(s, f[0], f[1], f[2], x, f[3]) == insphere(D[0], D[1], D[2], D[3], D[4]));
+    CHECK(encroaches_triangle(s, f[0], f[1], f[2], f[3]) == encroaches_triangle(D[0], D[1], D[2], D[4]));
+    CHECK(orient3d(s, f[0], f[1], f[2], x) == orient3d(D[0], D[1], D[2], D[3]));
+    CHECK(orient3d(s, f[0], f[1], f[2], f[3]) == 0);
+  }
+  // Mixed store: two frames sharing an edge, segment points on their edges and elsewhere; the
+  // store's combinatorial certificates (on_one_frame_plane, on_one_segment_line) and its
+  // FilterCoords path against the PointDef predicates on random tuples.
+  {
+    PointStore s(3);
+    double X[5][3];
+    for (auto& x : X)
+      for (double& c : x) c = U(g);
+    int in[5];
+    for (int k = 0; k < 5; ++k) in[k] = s.add_input(X[k]);
+    std::vector<int> ids(in, in + 5);
+    for (int k = 0; k < 6; ++k) {
+      ids.push_back(s.add_face_point(in[0], in[1], in[2], U(g), U(g)));
+      ids.push_back(s.add_face_point(in[0], in[1], in[3], U(g), U(g)));
+      ids.push_back(s.add_segment_point(in[k % 3], in[(k + 1) % 3], 0.5 * U(g) + 0.5));
+      ids.push_back(s.add_segment_point(in[3], in[4], 0.5 * U(g) + 0.5));
+    }
+    std::uniform_int_distribution<size_t> pick(0, ids.size() - 1);
+    int zeros = 0;
+    for (int it = 0; it < 4000; ++it) {
+      const int a = ids[pick(g)], b = ids[pick(g)], c = ids[pick(g)], d = ids[pick(g)];
+      const int o3 = orient3d(s, a, b, c, d);
+      CHECK(o3 == orient3d(s.def(a), s.def(b), s.def(c), s.def(d)));
+      zeros += o3 == 0;
+      const int axis = it % 3;
+      CHECK(orient2d_projected(s, a, b, c, axis) == orient2d_projected(s.def(a), s.def(b), s.def(c), axis));
+      const int e = ids[pick(g)];
+      CHECK(insphere(s, a, b, c, d, e) == insphere(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e)));
+    }
+    CHECK(zeros > 100 && zeros < 3900);  // both kinds of answers occur
+  }
+  CHECK(dd_wrong == 0);
+  CHECK(errf_open >= 100);              // the family is what it claims: beyond ErrF
+  CHECK(dd_decided * 10 >= errf_open * 9);  // and DdF decides at least 90% of those
+  // Overflow and underflow never certify a wrong sign: huge and tiny magnitudes.
+  std::uniform_int_distribution<int> ex(-1074, 1023);
+  for (int it = 0; it < 3000; ++it) {
+    double v[4];
+    for (double& y : v) y = std::ldexp(U(g), ex(g));
+    const DdF a = dd_input(v[0]), b = dd_input(v[1]), c = dd_input(v[2]), d = dd_input(v[3]);
+    const BigFloat A0(v[0]), B0(v[1]), C0(v[2]), D0(v[3]);
+    const int ds = certified_sign((a * b - c * d) * (a + c) - b * b * d);
+    const int xs = ((A0 * B0 - C0 * D0) * (A0 + C0) - B0 * B0 * D0).sign();
+    CHECK(ds == 0 || ds == xs);
+  }
+  std::printf("double-double filter: ErrF open %d of 400, DdF decided %d of them\n", errf_open, dd_decided);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
   test_grid_degeneracies();
   test_swaps(g);
   test_implicit_points(g);
+  test_double_double(g);
   test_static_filters(g);
   test_lattice_rule(g);
   test_bounds();
