@@ -127,16 +127,6 @@ PointDef PointStore::def(int i) const {
   return PointDef{};
 }
 
-void PointStore::filter_coords(int i, FilterCoords* out) const {
-  if (is_explicit(i)) {
-    const double* x = coords(i);
-    *out = FilterCoords{{x[0], x[1], x[2]}, {0, 0, 0}};
-    return;
-  }
-  const int32_t r = ref_[static_cast<size_t>(i)];
-  *out = kind(i) == PointKind::Segment ? segs_[static_cast<size_t>(r)].fc : faces_[static_cast<size_t>(r)].fc;
-}
-
 void PointStore::truncate(int n) {
   while (size() > n) {
     const PointKind k = kind_.back();

@@ -115,6 +115,16 @@ class PointStore {
   int64_t inexact_steiner_ = 0;
 };
 
+inline void PointStore::filter_coords(int i, FilterCoords* out) const {
+  if (is_explicit(i)) {
+    const double* x = coords(i);
+    *out = FilterCoords{{x[0], x[1], x[2]}, {0, 0, 0}};
+    return;
+  }
+  const size_t r = static_cast<size_t>(ref_[static_cast<size_t>(i)]);
+  *out = kind(i) == PointKind::Segment ? segs_[r].fc : faces_[r].fc;
+}
+
 template <int N>
 bool PointStore::on_one_frame_plane(const int (&ids)[N]) const {
   const FaceRef* frame = nullptr;
