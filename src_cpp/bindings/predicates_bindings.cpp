@@ -333,8 +333,8 @@ void register_predicates(py::module_& m) {
   p.def("triangle_radius_edge_over", &py_triangle_radius_edge_over, py::arg("a"), py::arg("b"), py::arg("c"),
         py::arg("bound"), DOC_TRIANGLE_RADIUS_EDGE_OVER);
   p.def("area_over", &py_area_over, py::arg("a"), py::arg("b"), py::arg("c"), py::arg("bound"), DOC_AREA_OVER);
-  p.def("stats", &py_stats, "Per predicate: {'calls': n, 'exact': m} since the last reset_stats().");
-  p.def("reset_stats", &reset_pred_stats, "Set every predicate's call and exact-stage counters to 0.");
+  p.def("stats", &py_stats, "Per predicate: {'calls': n, 'exact': m, 'dd': k} since the last reset_stats().");
+  p.def("reset_stats", &reset_pred_stats, "Set every predicate's counters to 0.");
   p.attr("MAX_ABS") = kMaxAbs;
 
   m.def("circumcenter", &py_circumcenter, py::kw_only(), py::arg("return_error") = false);

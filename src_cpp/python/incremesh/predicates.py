@@ -38,8 +38,9 @@ values with ``|x| <= MAX_ABS = 2**100`` for coordinates and the parameters t, u,
 filters' underflow analysis is proven for that range. Anything else raises ``ValueError`` naming
 the function, the argument and the coordinate.
 
-:func:`stats` returns, per predicate, the number of calls and of exact-stage evaluations
-(counted by the library, including calls made by the meshers); :func:`reset_stats` clears them.
+:func:`stats` returns, per predicate, the number of calls, of exact-stage evaluations and of
+decisions by the double-double filter that precedes the exact stage on implicit points (counted
+by the library, including calls made by the meshers); :func:`reset_stats` clears them.
 """
 
 from __future__ import annotations
@@ -62,7 +63,7 @@ MAX_ABS: float = _p.MAX_ABS
 
 
 def stats() -> dict[str, dict[str, int]]:
-    """Per predicate: ``{"calls": n, "exact": m}`` since the last :func:`reset_stats`."""
+    """Per predicate: ``{"calls": n, "exact": m, "dd": k}`` since the last :func:`reset_stats`."""
     return _p.stats()
 
 
