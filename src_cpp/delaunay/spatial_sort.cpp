@@ -104,9 +104,25 @@ std::vector<uint64_t> hilbert_keys(const double* xyz, int n, int dim) {
   return keys;
 }
 
-// Sorts idx[begin, end) by (key, index).
+// Sorts idx[begin, end) by (key, index). When a key and an index fit in one 64-bit word
+// together (key_bits + index_bits <= 64, every point set up to about 2^26 points), the pairs
+// are packed as key << index_bits | index, whose integer order is the same lexicographic
+// order, so the result is identical and the sort moves half the bytes with one comparison.
 void sort_by_key(std::vector<int32_t>& idx, size_t begin, size_t end,
-                 const std::vector<uint64_t>& keys) {
+                 const std::vector<uint64_t>& keys, int key_bits) {
+  int index_bits = 0;
+  while (index_bits < 32 && (uint64_t{1} << index_bits) < keys.size()) ++index_bits;
+  if (key_bits + index_bits <= 64) {
+    std::vector<uint64_t> packed;
+    packed.reserve(end - begin);
+    for (size_t i = begin; i < end; ++i) {
+      packed.push_back((keys[static_cast<size_t>(idx[i])] << index_bits) | static_cast<uint32_t>(idx[i]));
+    }
+    std::sort(packed.begin(), packed.end());
+    const uint64_t index_mask = (uint64_t{1} << index_bits) - 1;
+    for (size_t i = begin; i < end; ++i) idx[i] = static_cast<int32_t>(packed[i - begin] & index_mask);
+    return;
+  }
   std::vector<std::pair<uint64_t, int32_t>> tmp;
   tmp.reserve(end - begin);
   for (size_t i = begin; i < end; ++i) tmp.emplace_back(keys[static_cast<size_t>(idx[i])], idx[i]);
@@ -125,7 +141,7 @@ std::vector<int32_t> hilbert_order(const double* xyz, int n, int dim) {
   for (int i = 0; i < n; ++i) idx[static_cast<size_t>(i)] = i;
   if (n <= 1) return idx;
   const std::vector<uint64_t> keys = hilbert_keys(xyz, n, dim);
-  sort_by_key(idx, 0, idx.size(), keys);
+  sort_by_key(idx, 0, idx.size(), keys, dim * grid_bits(n, dim));
   return idx;
 }
 
@@ -147,10 +163,10 @@ std::vector<int32_t> brio_order(const double* xyz, int n, int dim, uint64_t seed
   size_t end = idx.size();
   while (end > MIN_ROUND) {
     const size_t begin = end / 2;
-    sort_by_key(idx, begin, end, keys);
+    sort_by_key(idx, begin, end, keys, dim * grid_bits(n, dim));
     end = begin;
   }
-  sort_by_key(idx, 0, end, keys);
+  sort_by_key(idx, 0, end, keys, dim * grid_bits(n, dim));
   return idx;
 }
 
