@@ -240,6 +240,7 @@ class Triangulation3D {
   bool conflict(int32_t t, int32_t v) const;
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;
   int32_t new_slot();
+  void new_slots(int32_t* out, size_t count);
   int64_t kill_cavity();
   void pair_new_faces();
   bool pair_new_faces_dense();
@@ -299,10 +300,10 @@ class Triangulation3D {
   uint32_t edge_round_ = 0;
   // pair_new_faces_dense: per vertex + 1, (round << 8) | local number of the boundary vertex,
   // valid when round == local_round_; the local numbers of each new tetrahedron's vertices
-  // (4 per created tetrahedron); the directed-edge matrix over local numbers.
+  // (one word of 4 bytes per created tetrahedron); the directed-edge matrix over local numbers.
   std::vector<uint32_t> vertex_local_;
   uint32_t local_round_ = 0;
-  std::vector<uint8_t> local_of_;
+  std::vector<uint32_t> local_of_;
   std::vector<int32_t> edge_matrix_;
 
   Triangulation3DStats stats_;
