@@ -123,7 +123,7 @@ struct StaticGeom {
     return orient3d_static(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d));
   }
   int in_sphere(int32_t a, int32_t b, int32_t c, int32_t d, int32_t e) const {
-    return insphere_pos_static(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d), ps.coords(e));
+    return insphere_pos_static_simd(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d), ps.coords(e));
   }
   int in_circle_coplanar(int32_t a, int32_t b, int32_t c, int32_t p) const {
     return encroaches_triangle(ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(p));
@@ -628,46 +628,42 @@ bool Triangulation3D::pair_new_faces_dense() {
     local_round_ = 1;
   }
   const uint32_t stamp = local_round_ << 8;
-  uint32_t* const vl = vertex_local_.data();
-  // Per new tetrahedron, the local numbers of its four vertices packed in one word (byte pos;
-  // the new point's byte is 0 and never read), written whole so that no byte store can alias
-  // the arrays read in the loop.
-  if (local_of_.size() < nb) local_of_.resize(nb);
-  uint32_t* const loc = local_of_.data();
+  uint32_t* vl = vertex_local_.data();
+  if (local_of_.size() < 4 * nb) local_of_.resize(4 * nb);
+  uint8_t* loc = local_of_.data();
   if (edge_matrix_.empty()) edge_matrix_.resize(DENSE_MAX_VERTICES * DENSE_MAX_VERTICES);
-  int32_t* const m = edge_matrix_.data();
-  const Tet* const tets = tets_.data();
+  int32_t* m = edge_matrix_.data();
+  Tet* const tets = tets_.data();  // locals: the byte stores below may alias any member
   const int32_t* const cr = created_.data();
   const int8_t* const cf = created_f_.data();
-  const uint32_t sd = static_cast<uint32_t>(side);
   uint32_t count = 0;
   for (size_t b = 0; b < nb; ++b) {
     const int32_t n = cr[b];
     const int32_t* v = tets[n].v;
     const int f = cf[b];
-    uint32_t id[4] = {0, 0, 0, 0};
+    uint8_t* l = loc + 4 * b;
     for (const int pos : OTHER[f]) {
       uint32_t& e = vl[static_cast<size_t>(v[pos] + 1)];
       const uint32_t old = e;
       const bool fresh = (old & ~uint32_t{0xFF}) != stamp;
-      const uint32_t x = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
+      const uint32_t id = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
       count += fresh ? 1u : 0u;
-      e = stamp | x;
-      id[pos] = x;
+      e = stamp | id;
+      l[pos] = static_cast<uint8_t>(id);
     }
-    loc[b] = id[0] | (id[1] << 8) | (id[2] << 16) | (id[3] << 24);
-    const NewFace* nf = NEW_FACE[f];
-    for (int r = 0; r < 3; ++r) m[id[nf[r].j] * sd + id[nf[r].k]] = 4 * n + nf[r].i;
+    for (int r = 0; r < 3; ++r) {
+      const NewFace& nf = NEW_FACE[f][r];
+      m[l[nf.j] * side + l[nf.k]] = 4 * n + nf.i;
+    }
   }
   if (count != side) return false;
-  Tet* const wt = tets_.data();
   for (size_t b = 0; b < nb; ++b) {
-    Tet& nt = wt[cr[b]];
-    const NewFace* nf = NEW_FACE[cf[b]];
-    const uint32_t l = loc[b];
+    Tet& nt = tets[cr[b]];
+    const int f = cf[b];
+    const uint8_t* l = loc + 4 * b;
     for (int r = 0; r < 3; ++r) {
-      const uint32_t lj = (l >> (8 * nf[r].j)) & 0xFF, lk = (l >> (8 * nf[r].k)) & 0xFF;
-      nt.adj[nf[r].i] = m[lk * sd + lj];
+      const NewFace& nf = NEW_FACE[f][r];
+      nt.adj[nf.i] = m[l[nf.k] * side + l[nf.j]];
     }
   }
   return true;
@@ -781,7 +777,7 @@ void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(boundary_scratch_);
   std::vector<EdgeSlot>().swap(edge_slots_);
   std::vector<uint32_t>().swap(vertex_local_);
-  std::vector<uint32_t>().swap(local_of_);
+  std::vector<uint8_t>().swap(local_of_);
   std::vector<int32_t>().swap(edge_matrix_);
   initialized_ = false;
 }

@@ -300,10 +300,10 @@ class Triangulation3D {
   uint32_t edge_round_ = 0;
   // pair_new_faces_dense: per vertex + 1, (round << 8) | local number of the boundary vertex,
   // valid when round == local_round_; the local numbers of each new tetrahedron's vertices
-  // (one word of 4 bytes per created tetrahedron); the directed-edge matrix over local numbers.
+  // (4 per created tetrahedron); the directed-edge matrix over local numbers.
   std::vector<uint32_t> vertex_local_;
   uint32_t local_round_ = 0;
-  std::vector<uint32_t> local_of_;
+  std::vector<uint8_t> local_of_;
   std::vector<int32_t> edge_matrix_;
 
   Triangulation3DStats stats_;

@@ -53,6 +53,7 @@
 
 #include "predicates/filters.hpp"
 #include "predicates/formulas.hpp"
+#include "predicates/formulas_sse2.hpp"
 
 namespace incremesh {
 
@@ -260,6 +261,17 @@ inline int insphere_pos_static(const StaticBounds& sb, const double* a, const do
   if (std::fabs(det) > sb.insphere || sb.exact_lattice) return (det < 0) - (det > 0);
   return -detail::insphere_raw(a, b, c, d, e);
 }
+// insphere_pos_static with the determinant evaluated two lanes at a time
+// (formulas_sse2.hpp): the value is bit for bit formulas::insphere_expr's, so the sign is
+// insphere_pos_static's, with fewer instructions.
+inline int insphere_pos_static_simd(const StaticBounds& sb, const double* a, const double* b, const double* c,
+                                    const double* d, const double* e) {
+  ++pred_stats(Pred::Insphere).calls;
+  const double det = formulas::insphere_expr_sse2(a, b, c, d, e);
+  if (std::fabs(det) > sb.insphere || sb.exact_lattice) return (det < 0) - (det > 0);
+  return -detail::insphere_raw(a, b, c, d, e);
+}
+
 inline int orient2d_static(const StaticBounds& sb, const double* a, const double* b, const double* c) {
   ++pred_stats(Pred::Orient2d).calls;
   const double det = formulas::orient2d_expr(a, b, c);

@@ -115,6 +115,43 @@ static void test_static_filters(std::mt19937_64& g) {
   }
 }
 
+// formulas_sse2.hpp claims the two-lane insphere value is the scalar formula's bit for bit
+// (so it inherits its certificates): compared on small integers (many exact zeros), random
+// doubles over a wide exponent range, and near-cospherical points (tiny values, where any
+// reassociation would show), and the predicate built on it against insphere_pos_static.
+static void test_insphere_sse2(std::mt19937_64& g) {
+  std::uniform_int_distribution<int> I(-4, 4);
+  std::uniform_int_distribution<int> ex(-60, 60);
+  std::uniform_real_distribution<double> U(-1, 1);
+  auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  for (int i = 0; i < 60000; ++i) {
+    double p[5][3];
+    const int kind = i % 3;
+    const int scale = ex(g);
+    for (auto& q : p) {
+      for (double& x : q) x = kind == 0 ? I(g) : std::ldexp(U(g), scale);
+    }
+    if (kind == 2) {  // e on (nearly) the sphere through a, b, c, d: the unit sphere
+      for (auto& q : p) {
+        const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        for (double& x : q) x /= n;
+      }
+    }
+    const double s = formulas::insphere_expr_sse2(p[0], p[1], p[2], p[3], p[4]);
+    const double r = formulas::insphere_expr(p[0], p[1], p[2], p[3], p[4]);
+    CHECK(same(s, r));
+  }
+  const StaticBounds sb = static_bounds_for_extent(8.0);
+  for (int i = 0; i < 20000; ++i) {
+    double p[5][3];
+    for (auto& q : p)
+      for (double& x : q) x = I(g);
+    if (orient3d(p[0], p[1], p[2], p[3]) <= 0) continue;
+    CHECK(insphere_pos_static_simd(sb, p[0], p[1], p[2], p[3], p[4]) ==
+          insphere_pos_static(sb, p[0], p[1], p[2], p[3], p[4]));
+  }
+}
+
 // The lattice rule: on a lattice q Z^3 with extent <= kLatticeMaxSteps q the static variants
 // return the plain double sign, which must be the exact sign (zero included).
 static void test_lattice_rule(std::mt19937_64& g) {
@@ -455,6 +492,7 @@ int main() {
   test_implicit_points(g);
   test_double_double(g);
   test_static_filters(g);
+  test_insphere_sse2(g);
   test_lattice_rule(g);
   test_bounds();
   test_triangle_bounds();
