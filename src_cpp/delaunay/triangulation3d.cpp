@@ -115,15 +115,19 @@ struct RawGeom {
   }
 };
 
-// RawGeom with the static filters (set_static_filter_extent): identical signs.
+// RawGeom with the static filters (set_static_filter_extent): identical signs. Built after
+// init (the store holds points) for one search, during which the store does not grow: the
+// coordinates' base address is read once, not after every mark store of the search loop.
 struct StaticGeom {
   const PointStore& ps;
   const StaticBounds& sb;
+  const double* xyz = ps.coords(0);
+  const double* at(int32_t i) const { return xyz + 3 * static_cast<ptrdiff_t>(i); }
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
-    return orient3d_static(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d));
+    return orient3d_static(sb, at(a), at(b), at(c), at(d));
   }
   int in_sphere(int32_t a, int32_t b, int32_t c, int32_t d, int32_t e) const {
-    return insphere_pos_static_simd(sb, ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(d), ps.coords(e));
+    return insphere_pos_static_simd(sb, at(a), at(b), at(c), at(d), at(e));
   }
   int in_circle_coplanar(int32_t a, int32_t b, int32_t c, int32_t p) const {
     return encroaches_triangle(ps.coords(a), ps.coords(b), ps.coords(c), ps.coords(p));

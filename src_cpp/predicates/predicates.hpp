@@ -263,13 +263,21 @@ inline int insphere_pos_static(const StaticBounds& sb, const double* a, const do
 }
 // insphere_pos_static with the determinant evaluated two lanes at a time
 // (formulas_sse2.hpp): the value is bit for bit formulas::insphere_expr's, so the sign is
-// insphere_pos_static's, with fewer instructions.
+// insphere_pos_static's, with fewer instructions. The rare later stages stay out of line, so
+// that a caller's loop around the filter keeps its values in registers.
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline, cold))
+#endif
+inline int insphere_pos_later_stages(const double* a, const double* b, const double* c, const double* d,
+                                     const double* e) {
+  return -detail::insphere_raw(a, b, c, d, e);
+}
 inline int insphere_pos_static_simd(const StaticBounds& sb, const double* a, const double* b, const double* c,
                                     const double* d, const double* e) {
   ++pred_stats(Pred::Insphere).calls;
   const double det = formulas::insphere_expr_sse2(a, b, c, d, e);
   if (std::fabs(det) > sb.insphere || sb.exact_lattice) return (det < 0) - (det > 0);
-  return -detail::insphere_raw(a, b, c, d, e);
+  return insphere_pos_later_stages(a, b, c, d, e);
 }
 
 inline int orient2d_static(const StaticBounds& sb, const double* a, const double* b, const double* c) {
