@@ -124,7 +124,7 @@ struct StaticGeom {
   const double* xyz = ps.coords(0);
   const double* at(int32_t i) const { return xyz + 3 * static_cast<ptrdiff_t>(i); }
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
-    return orient3d_static(sb, at(a), at(b), at(c), at(d));
+    return orient3d_static_hot(sb, at(a), at(b), at(c), at(d));
   }
   int in_sphere(int32_t a, int32_t b, int32_t c, int32_t d, int32_t e) const {
     return insphere_pos_static_simd(sb, at(a), at(b), at(c), at(d), at(e));

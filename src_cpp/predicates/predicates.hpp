@@ -280,6 +280,21 @@ inline int insphere_pos_static_simd(const StaticBounds& sb, const double* a, con
   return insphere_pos_later_stages(a, b, c, d, e);
 }
 
+// orient3d_static with its later stages out of line (the same sign; for hot loops such as the
+// point-location walk, which then keep their values in registers).
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline, cold))
+#endif
+inline int orient3d_later_stages(const double* a, const double* b, const double* c, const double* d) {
+  return detail::orient3d_input(a, b, c, d);
+}
+inline int orient3d_static_hot(const StaticBounds& sb, const double* a, const double* b, const double* c,
+                               const double* d) {
+  ++pred_stats(Pred::Orient3d).calls;
+  const double det = formulas::orient3d_expr(a, b, c, d);
+  if (std::fabs(det) > sb.orient3d || sb.exact_lattice) return (det > 0) - (det < 0);
+  return orient3d_later_stages(a, b, c, d);
+}
 inline int orient2d_static(const StaticBounds& sb, const double* a, const double* b, const double* c) {
   ++pred_stats(Pred::Orient2d).calls;
   const double det = formulas::orient2d_expr(a, b, c);
