@@ -201,7 +201,9 @@ bool FacetRegion::inside_near(int32_t a, const double* b) const {
 }
 
 void FacetRegion::edge_sides(int32_t a, int32_t b, bool* left, bool* right) const {
-  std::vector<uint8_t> in_left(loops_.size(), 0), in_right(loops_.size(), 0);
+  // innermost_in for both sides in one pass over the loops (no per-call storage): the deepest
+  // loop holding the side, the first one on ties.
+  int best_l = -1, best_r = -1;
   for (size_t i = 0; i < loops_.size(); ++i) {
     const Loop& L = loops_[i];
     const size_t m = L.v.size();
@@ -222,10 +224,12 @@ void FacetRegion::edge_sides(int32_t a, int32_t b, bool* left, bool* right) cons
                                   : loop_contains_near(L, a, P(b));
       l = r = e;
     }
-    in_left[i] = l, in_right[i] = r;
+    const int d = L.depth;
+    if (l && (best_l < 0 || d > loops_[static_cast<size_t>(best_l)].depth)) best_l = static_cast<int>(i);
+    if (r && (best_r < 0 || d > loops_[static_cast<size_t>(best_r)].depth)) best_r = static_cast<int>(i);
   }
-  *left = innermost_in([&](size_t i) { return in_left[i] != 0; });
-  *right = innermost_in([&](size_t i) { return in_right[i] != 0; });
+  *left = best_l >= 0 && !loops_[static_cast<size_t>(best_l)].carved;
+  *right = best_r >= 0 && !loops_[static_cast<size_t>(best_r)].carved;
 }
 
 }  // namespace incremesh

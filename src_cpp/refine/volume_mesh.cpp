@@ -122,14 +122,21 @@ CavityStatus VolumeMesh::find(int p, int32_t hint_tet, Hits* hits) {
   }
   // Step 5 for subsegments: an edge of a cavity tetrahedron is deleted unless a tetrahedron
   // outside the cavity has it; a kept one is on the cavity's boundary (step 6: encroached?).
-  seen_subs_.clear();
+  // Each subsegment once, at its first edge in the cavity's order: a stamp per subsegment id
+  // (a list searched linearly would cost quadratically in the cavity's subsegment edges, which
+  // on a triangulated surface, where every vertex is on input edges, are most of its edges).
+  if (++sub_stamp_now_ == 0) {
+    std::fill(sub_stamp_.begin(), sub_stamp_.end(), 0u);
+    sub_stamp_now_ = 1;
+  }
+  if (sub_stamp_.size() < static_cast<size_t>(em_.size())) sub_stamp_.resize(static_cast<size_t>(em_.size()) + sub_stamp_.size() / 2 + 16, 0u);
   for (const int32_t c : cav) {
     for (int k = 0; k < 6; ++k) {
       const int a = tri_.vertex(c, EDGE_I[k]), b = tri_.vertex(c, EDGE_J[k]);
       if (a < 0 || b < 0 || !em_.on_edge(a) || !em_.on_edge(b)) continue;
       const int id = em_.find(a, b);
-      if (id < 0 || std::find(seen_subs_.begin(), seen_subs_.end(), id) != seen_subs_.end()) continue;
-      seen_subs_.push_back(id);
+      if (id < 0 || sub_stamp_[static_cast<size_t>(id)] == sub_stamp_now_) continue;
+      sub_stamp_[static_cast<size_t>(id)] = sub_stamp_now_;
       bool kept = false;
       tri_.around_edge(c, a, b, [&](int32_t t) {
         if (tri_.in_cavity(t)) return true;

@@ -113,7 +113,9 @@ class VolumeMesh {
   std::vector<int32_t> unknown_;          // tetrahedra created with an unknown label
   bool marked_ = false;
   int64_t remarks_ = 0;
-  std::vector<int32_t> seen_subs_, stack_, new_labels_;
+  std::vector<int32_t> stack_, new_labels_;
+  std::vector<uint32_t> sub_stamp_;  // find(): per subsegment id, the find() that met it last
+  uint32_t sub_stamp_now_ = 0;
   std::vector<uint64_t> pfaces_;  // the faces through the new point, as (x, y) pairs
 };
 
