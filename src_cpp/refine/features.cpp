@@ -261,17 +261,31 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
 }
 
 void Features::finish_pairs() {
-  std::sort(pending_pairs_.begin(), pending_pairs_.end());
-  pending_pairs_.erase(std::unique(pending_pairs_.begin(), pending_pairs_.end()), pending_pairs_.end());
+  // Bucketed by the first feature (a counting pass), then each short list sorted and made
+  // unique in place: the same sorted lists as sorting all pairs, without the global sort (a
+  // triangulated surface has a small-angle pair at nearly every triangle corner).
   const size_t nfeat = edges_.size() + facets_.size();
   partner_ptr_.assign(nfeat + 1, 0);
-  partners_.clear();
-  partners_.reserve(pending_pairs_.size());
-  for (const auto& pr : pending_pairs_) {
-    ++partner_ptr_[static_cast<size_t>(pr.first) + 1];
-    partners_.push_back(pr.second);
-  }
+  for (const auto& pr : pending_pairs_) ++partner_ptr_[static_cast<size_t>(pr.first) + 1];
   for (size_t a = 0; a < nfeat; ++a) partner_ptr_[a + 1] += partner_ptr_[a];
+  partners_.assign(pending_pairs_.size(), 0);
+  {
+    std::vector<int32_t> next(partner_ptr_.begin(), partner_ptr_.end() - 1);
+    for (const auto& pr : pending_pairs_) partners_[static_cast<size_t>(next[static_cast<size_t>(pr.first)]++)] = pr.second;
+  }
+  int32_t w = 0, begin = 0;
+  for (size_t a = 0; a < nfeat; ++a) {
+    const int32_t end = partner_ptr_[a + 1];
+    int32_t* const lo = partners_.data() + begin;
+    std::sort(lo, partners_.data() + end);
+    int32_t* const last = std::unique(lo, partners_.data() + end);
+    partner_ptr_[a] = w;
+    w = static_cast<int32_t>(std::copy(lo, last, partners_.data() + w) - partners_.data());
+    begin = end;
+  }
+  partner_ptr_[nfeat] = w;
+  partners_.resize(static_cast<size_t>(w));
+  partners_.shrink_to_fit();
   pending_pairs_.clear();
   pending_pairs_.shrink_to_fit();
 }

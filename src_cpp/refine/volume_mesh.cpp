@@ -247,6 +247,10 @@ void VolumeMesh::commit(Hits* hits) {
     if (!vt_.in_top(q)) continue;
     bool present = false;
     int32_t by = -1;
+    // Each link vertex of p-q is in two of the tetrahedra around it: tested once (the first
+    // encroaching one in this order is the same).
+    int32_t tested[32];
+    int ntested = 0;
     for (const int32_t n : cr) {
       bool has_q = false;
       for (int i = 0; i < 4; ++i) has_q = has_q || tri_.vertex(n, i) == q;
@@ -254,7 +258,9 @@ void VolumeMesh::commit(Hits* hits) {
       present = true;
       for (int i = 0; i < 4 && by < 0; ++i) {
         const int32_t w = tri_.vertex(n, i);
-        if (w >= 0 && w != p && w != q && encroaches_segment(ps_, p, q, w) > 0) by = w;
+        if (w < 0 || w == p || w == q || std::find(tested, tested + ntested, w) != tested + ntested) continue;
+        if (encroaches_segment(ps_, p, q, w) > 0) by = w;
+        else if (ntested < 32) tested[ntested++] = w;
       }
       if (by >= 0) break;
     }
