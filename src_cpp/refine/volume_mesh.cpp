@@ -189,8 +189,30 @@ void VolumeMesh::commit(Hits* hits) {
   const bool on_face = vt_.nfaces(p) > 0;
   const auto& subs = em_.at(p);
   if (!on_face && subs.empty()) return;
-  pfaces_.clear();
-  for (size_t i = 0; i < cr.size(); ++i) {
+  // The triangles at p of every face mesh holding p, in the order of p's faces: a face (p, x,
+  // y) of the 3D mesh is a facet iff it is one of them with a label other than "out" (the
+  // first such one is what facet_of(p, x, y) returns), so the faces through p are matched
+  // against this short list instead of being asked one by one.
+  star_tris_.clear();
+  if (on_face) {
+    std::vector<int32_t>& tris = stack_;
+    const FaceRef* r = vt_.faces(p);
+    for (int k = 0, nf = vt_.nfaces(p); k < nf; ++k) {
+      const FaceMesh& fm = *faces_[static_cast<size_t>(r[k].face)];
+      tris.clear();
+      fm.triangles_at(p, &tris);
+      for (const int32_t t : tris) {
+        int x = -1, y = -1;
+        for (int i = 0; i < 3; ++i) {
+          const int w = fm.store_of(fm.tri().vertex(t, i));
+          if (w == p) continue;
+          (x < 0 ? x : y) = w;
+        }
+        star_tris_.push_back({pair_key(x, y), r[k].face, t, x, y, fm.label(t) != LABEL_OUT, false});
+      }
+    }
+  }
+  for (size_t i = 0; i < cr.size() && on_face; ++i) {
     const int32_t n = cr[i];
     const int fp = tri_.created_face(i);
     for (int j = 0; j < 4; ++j) {
@@ -202,43 +224,30 @@ void VolumeMesh::commit(Hits* hits) {
         if (w == p) continue;
         (x < 0 ? x : y) = w;
       }
-      if (!on_face || x < 0 || y < 0) continue;
-      pfaces_.push_back(pair_key(x, y));
+      if (x < 0 || y < 0) continue;
+      const uint64_t key = pair_key(x, y);
+      StarTri* facet = nullptr;
+      for (StarTri& st : star_tris_) {
+        if (st.key != key) continue;
+        st.present = true;  // a face of the 3D mesh (step 8 below)
+        if (facet == nullptr && st.in) facet = &st;
+      }
       const int32_t m = tri_.neighbor(n, j);
-      if (m < n || !may_be_facet(p, x, y)) continue;  // each face once (both sides are new)
-      int F, s;
-      if (!facet_of(p, x, y, &F, &s)) continue;
+      if (m < n || facet == nullptr) continue;  // each face once (both sides are new)
       const int32_t apexes[2] = {tri_.vertex(n, j), tri_.vertex(m, tri_.neighbor_face(n, j))};
       for (const int32_t w : apexes)
         if (w >= 0 && encroaches_triangle(ps_, p, x, y, w) > 0) {
-          hits->push_back(facet_hit(F, s, faces_[static_cast<size_t>(F)]->tri().generation(s), w));
+          hits->push_back(facet_hit(facet->face, facet->slot,
+                                    faces_[static_cast<size_t>(facet->face)]->tri().generation(facet->slot), w));
           break;
         }
     }
   }
-  if (on_face) {
-    // Step 8 for facets: every triangle at p of every face mesh holding p whose vertices are
-    // all in the 3D mesh must be a face here.
-    std::sort(pfaces_.begin(), pfaces_.end());
-    std::vector<int32_t>& tris = stack_;
-    const FaceRef* r = vt_.faces(p);
-    for (int k = 0, nf = vt_.nfaces(p); k < nf; ++k) {
-      const FaceMesh& fm = *faces_[static_cast<size_t>(r[k].face)];
-      tris.clear();
-      fm.triangles_at(p, &tris);
-      for (const int32_t t : tris) {
-        if (fm.label(t) == LABEL_OUT) continue;
-        int x = -1, y = -1;
-        for (int i = 0; i < 3; ++i) {
-          const int w = fm.store_of(fm.tri().vertex(t, i));
-          if (w == p) continue;
-          (x < 0 ? x : y) = w;
-        }
-        if (!vt_.in_top(x) || !vt_.in_top(y)) continue;
-        if (!std::binary_search(pfaces_.begin(), pfaces_.end(), pair_key(x, y)))
-          hits->push_back(facet_hit(r[k].face, t, fm.tri().generation(t), -1));
-      }
-    }
+  // Step 8 for facets: every triangle at p of every face mesh holding p whose vertices are
+  // all in the 3D mesh must be a face here.
+  for (const StarTri& st : star_tris_) {
+    if (!st.in || !vt_.in_top(st.x) || !vt_.in_top(st.y) || st.present) continue;
+    hits->push_back(facet_hit(st.face, st.slot, faces_[static_cast<size_t>(st.face)]->tri().generation(st.slot), -1));
   }
   // Step 8 for subsegments at p, and step 7: their encroachment by the link of the edge.
   for (const int id : subs) {

@@ -116,7 +116,14 @@ class VolumeMesh {
   std::vector<int32_t> stack_, new_labels_;
   std::vector<uint32_t> sub_stamp_;  // find(): per subsegment id, the find() that met it last
   uint32_t sub_stamp_now_ = 0;
-  std::vector<uint64_t> pfaces_;  // the faces through the new point, as (x, y) pairs
+  // commit(): the triangles at the new point p of the face meshes holding it.
+  struct StarTri {
+    uint64_t key;      // the pair (x, y) of its other vertices
+    int32_t face, slot, x, y;
+    bool in;           // labelled other than "out" (a facet of the 3D mesh when present)
+    bool present;      // a face of the 3D mesh
+  };
+  std::vector<StarTri> star_tris_;
 };
 
 }  // namespace incremesh
