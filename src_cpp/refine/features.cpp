@@ -193,10 +193,13 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       if (same) cluster[static_cast<size_t>(root(g))] = root(f);
     }
   }
+  // Every facet pointed at its cluster's root directly: the test below reads one entry per
+  // facet instead of walking to the root (it runs for every edge and facet at every vertex).
+  for (size_t f = 0; f < facets_.size(); ++f) cluster[f] = root(static_cast<int32_t>(f));
   auto in_plane_combinatorially = [&](int32_t x, int32_t f) {
-    const int32_t r = root(f);
+    const int32_t r = cluster[static_cast<size_t>(f)];
     for (const int32_t g : vfacets_[static_cast<size_t>(x)])
-      if (root(g) == r) return true;
+      if (cluster[static_cast<size_t>(g)] == r) return true;
     return false;
   };
 
