@@ -25,9 +25,10 @@ VolumeMesh::VolumeMesh(const PointStore& ps, const Features& feat, VertexTable& 
 
 bool VolumeMesh::facet_of(int a, int b, int c, int* face, int* slot) const {
   const FaceRef* r = vt_.faces(a);
+  const uint32_t bc = vt_.face_mask(b) & vt_.face_mask(c);  // F's bit is set in both if b, c are on F
   for (int k = 0, n = vt_.nfaces(a); k < n; ++k) {
     const int F = r[k].face;
-    if (r[k].local < 0) continue;
+    if (r[k].local < 0 || (VertexTable::face_bit(F) & bc) == 0) continue;
     const int lb = vt_.local_in(b, F);
     if (lb < 0) continue;
     const int lc = vt_.local_in(c, F);
