@@ -314,9 +314,35 @@ int orient3d_exact(const double* a, const double* b, const double* c, const doub
 int incircle_raw_exact(const double* a, const double* b, const double* c, const double* d) {
   return exact_raw<4>({a, b, c, d}, 2, kIncircle);
 }
+// Four of the five points in a plane perpendicular to axis k (coordinate z0), the fifth, t, at
+// height h = t_k - z0: insphere_expr is the lifted 5x5 determinant det[p, |p|^2, 1] (rows a..e;
+// subtract row e and expand along the last column), invariant under translating coordinate k
+// by -z0. Column k then has the single entry h, in row t, so expanding along it gives
+//   insphere_expr = (-1)^(t + k) h incircle_expr(the four, in order, coordinate k dropped)
+// (t, k counted from 0; the minor is the 2D lifted determinant of the four, which is their
+// incircle_expr). A cheaper exact sign for the cospherical tests of facet points on
+// axis-aligned facets (degree 4 in 2D instead of degree 5 in 3D).
 int insphere_raw_exact(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  if (share_a_coordinate<5>({a, b, c, d, e})) return 0;
-  return exact_raw<5>({a, b, c, d, e}, 3, kInsphere);
+  const double* const p[5] = {a, b, c, d, e};
+  if (share_a_coordinate<5>(p)) return 0;
+  for (int k = 0; k < 3; ++k)
+    for (int t = 0; t < 5; ++t) {
+      const double* four[4];
+      for (int j = 0, n = 0; j < 5; ++j)
+        if (j != t) four[n++] = p[j];
+      const double z0 = four[0][k];
+      if (four[1][k] != z0 || four[2][k] != z0 || four[3][k] != z0) continue;
+      const int h = (p[t][k] > z0) - (p[t][k] < z0);  // nonzero: not all five share coordinate k
+      const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
+      double q[4][2];
+      for (int m = 0; m < 4; ++m) {
+        q[m][0] = four[m][i];
+        q[m][1] = four[m][j];
+      }
+      const int ic = staged_raw<4, kIC>({q[0], q[1], q[2], q[3]}, 2, kIncircle).sign;
+      return ((t + k) % 2 == 0 ? 1 : -1) * h * ic;
+    }
+  return exact_raw<5>(p, 3, kInsphere);
 }
 }  // namespace detail
 

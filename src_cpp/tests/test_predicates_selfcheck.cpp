@@ -484,6 +484,49 @@ static void test_double_double(std::mt19937_64& g) {
   std::printf("double-double filter: ErrF open %d of 400, DdF decided %d of them\n", errf_open, dd_decided);
 }
 
+// insphere_raw_exact's factorisation when four of the five points share a coordinate, against
+// the BigFloat determinant: random and cocircular (exactly zero) quadruples on axis planes, the
+// fifth point anywhere (also on the plane), every position of the odd point, every axis.
+static void test_insphere_axis_factorisation(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::uniform_int_distribution<int> I(-3, 3);
+  const int ring[8][2] = {{5, 0}, {3, 4}, {0, 5}, {-4, 3}, {-5, 0}, {-3, -4}, {0, -5}, {4, -3}};
+  int zeros = 0, nonzero = 0;
+  for (int it = 0; it < 6000; ++it) {
+    const int k = it % 3, t = (it / 3) % 5;
+    const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
+    const double z0 = (it % 7 == 0) ? 0.1 : U(g);
+    double P[5][3];
+    for (int m = 0, n = 0; m < 5; ++m) {
+      if (m == t) {
+        for (double& x : P[m]) x = U(g);
+        if (it % 11 == 0) P[m][k] = z0;  // all five on the plane
+        continue;
+      }
+      P[m][k] = z0;
+      if (it % 2 == 0) {  // cocircular: a lattice circle, shifted and scaled by powers of two
+        P[m][i] = 0.25 + ring[(n * 3 + it) % 8][0] / 8.0;
+        P[m][j] = -0.5 + ring[(n * 3 + it) % 8][1] / 8.0;
+      } else if (it % 4 == 1) {
+        P[m][i] = I(g);
+        P[m][j] = I(g);
+      } else {
+        P[m][i] = U(g);
+        P[m][j] = U(g);
+      }
+      ++n;
+    }
+    BigFloat B[5][3];
+    for (int m = 0; m < 5; ++m)
+      for (int c = 0; c < 3; ++c) B[m][c] = BigFloat(P[m][c]);
+    const int want = formulas::insphere_expr(B[0], B[1], B[2], B[3], B[4]).sign();
+    const int got = detail::insphere_raw_exact(P[0], P[1], P[2], P[3], P[4]);
+    CHECK(got == want);
+    (want == 0 ? zeros : nonzero) += 1;
+  }
+  CHECK(zeros > 1000 && nonzero > 1000);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -491,6 +534,7 @@ int main() {
   test_swaps(g);
   test_implicit_points(g);
   test_double_double(g);
+  test_insphere_axis_factorisation(g);
   test_static_filters(g);
   test_insphere_sse2(g);
   test_lattice_rule(g);
