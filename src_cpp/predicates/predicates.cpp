@@ -544,16 +544,26 @@ int orient3d(const FilterCoords (&f)[4], const DefSource& defs) {
   return r.sign;
 }
 
-int incircle(const FilterCoords (&f)[4], const DefSource& defs) {
-  const FilterCoords abc[3] = {f[0], f[1], f[2]};
-  const Staged o = staged_fc<3>(abc, 2, defs, kOrient2d);
+namespace {
+// incircle / insphere: the orientation of the first N - 1 points, then the ball determinant
+// (0 for a degenerate orientation; otherwise the determinant's sign times the orientation's).
+template <int N, class FO, class FB>
+int oriented_ball(Pred id, const FilterCoords (&f)[N], int dim, const DefSource& defs, FO orient, FB ball) {
+  FilterCoords first[N - 1];
+  for (int j = 0; j < N - 1; ++j) first[j] = f[j];
+  const Staged o = staged_fc<N - 1>(first, dim, defs, orient);
   if (o.sign == 0) {
-    count(Pred::Incircle, o.exact, o.dd);
+    count(id, o.exact, o.dd);
     return 0;
   }
-  const Staged r = staged_fc<4>(f, 2, defs, kIncircle);
-  count(Pred::Incircle, o.exact || r.exact, o.dd || r.dd);
+  const Staged r = staged_fc<N>(f, dim, defs, ball);
+  count(id, o.exact || r.exact, o.dd || r.dd);
   return r.sign * o.sign;
+}
+}  // namespace
+
+int incircle(const FilterCoords (&f)[4], const DefSource& defs) {
+  return oriented_ball<4>(Pred::Incircle, f, 2, defs, kOrient2d, kIncircle);
 }
 
 int incircle_ccw(const FilterCoords (&f)[4], const DefSource& defs) {
@@ -563,15 +573,7 @@ int incircle_ccw(const FilterCoords (&f)[4], const DefSource& defs) {
 }
 
 int insphere(const FilterCoords (&f)[5], const DefSource& defs) {
-  const FilterCoords abcd[4] = {f[0], f[1], f[2], f[3]};
-  const Staged o = staged_fc<4>(abcd, 3, defs, kOrient3d);
-  if (o.sign == 0) {
-    count(Pred::Insphere, o.exact, o.dd);
-    return 0;
-  }
-  const Staged r = staged_fc<5>(f, 3, defs, kInsphere);
-  count(Pred::Insphere, o.exact || r.exact, o.dd || r.dd);
-  return -r.sign * o.sign;
+  return -oriented_ball<5>(Pred::Insphere, f, 3, defs, kOrient3d, kInsphere);
 }
 
 int insphere_pos(const FilterCoords (&f)[5], const DefSource& defs) {
