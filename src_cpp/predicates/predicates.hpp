@@ -326,7 +326,9 @@ int insphere_pos(const PointDef& a, const PointDef& b, const PointDef& c, const 
 // definition exactly as the PointDef predicates evaluate it on every call; a point whose doubles
 // are exact has its doubles and error 0). The filter stage reads them; the later stages ask
 // `defs` for the point definitions (def(j) for argument j) only when the filter cannot decide.
-// Same signs as the PointDef predicates (every stage is exact or certified), counted the same way.
+// Same signs as the PointDef predicates (every stage is exact or certified), in the same counters
+// (the stage that decides may differ: a first-argument orientation on explicit points runs
+// ErrF here, StaticF there).
 struct FilterCoords {
   double v[3] = {0, 0, 0};
   double e[3] = {0, 0, 0};
