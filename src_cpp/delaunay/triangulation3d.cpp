@@ -479,28 +479,56 @@ CavityStatus Triangulation3D::find_cavity(int32_t v, int32_t hint, int32_t* dupl
 
 // The tent: boundary face (t, f) of the cavity becomes the tetrahedron t with vertex f
 // replaced by the new point (same orientation, see the header). Its face f keeps t's
-// neighbour; its three other faces hold the new point and are paired by pair_new_faces.
+// neighbour; its three other faces hold the new point and are paired among the new tetrahedra.
 // New tetrahedra take slots freed by earlier insertions, never the cavity's own, so the
 // cavity can be read while the tent is built and InsertResult's lists are disjoint.
-void Triangulation3D::commit(InsertResult* out) {
-  const int32_t v = cavity_vertex_;
-  if (v < 0) {
-    if (out != nullptr) out->status = InsertStatus::NotInitialized;
-    return;
-  }
+//
+// Pairing the new faces. The cavity boundary is a triangulated sphere (open balls, see the
+// header), so each of its edges lies in exactly two boundary triangles, once in each direction.
+// With the boundary triangle of face f listed as (x0, x1, x2) = the vertices at positions
+// FACE_VERTEX[f] = (p0, p1, p2), the new face opposite p0 is (p, x1, x2) and its neighbour is the
+// new tetrahedron over the other triangle of the edge (x1, x2), which holds it as x2 -> x1 (and
+// likewise for p1 with (x2, x0) and p2 with (x0, x1); the table EDGE_AFTER gives the same
+// directed edges). In the common case (dense): the boundary's vertices get local numbers
+// 0..V-1 in order of appearance, numbered in the same pass that builds the tent (a per-vertex
+// stamp, so nothing is cleared between insertions), and the new face opposite p0 is written at
+// row x2, column x1 of a 64 x 64 matrix over local numbers; a second pass reads its partner at
+// row x1, column x2. A triangulated sphere with F triangles has exactly V = F / 2 + 2
+// vertices, so whether V fits is known before the first number is given. When it does not
+// (large cavities, mostly near the hull), or if the count of numbers given does not match (a
+// boundary that were not a sphere), the faces are paired through the hash table instead
+// (pair_new_faces_hashed; the numbers are masked so that no write leaves the matrix
+// meanwhile).
+namespace {
+constexpr uint32_t DENSE_MAX_VERTICES = 64;  // the matrix side; local numbers are 6 bits
+constexpr uint32_t DENSE_SHIFT = 6;
+}  // namespace
+
+template <bool Dense>
+uint32_t Triangulation3D::build_tent(int32_t v, int64_t* ghosts_created, int32_t* last_finite) {
   const size_t nb = boundary_.size();
-  created_.resize(nb);
-  created_f_.resize(nb);
-  int64_t ghosts_created = 0;
-  int32_t last_finite = NO_TET;
-  // The slots first (taking one may grow the arrays), then the records through local pointers
-  // (the byte-sized mark stores may alias anything: members would be reloaded after each).
-  new_slots(created_.data(), nb);
+  // Locals: the byte-sized mark stores may alias anything (members would be reloaded after each).
   Tet* const tets = tets_.data();
   uint8_t* const marks = tet_mark_.data();
   const int32_t* const bnd = boundary_.data();
   const int32_t* const cr = created_.data();
   int8_t* const cf = created_f_.data();
+  uint32_t* const vl = vertex_local_.data();
+  uint64_t* const keys = dense_keys_.data();
+  int32_t* const m = edge_matrix_.data();
+  const uint32_t stamp = local_round_ << 8;
+  uint32_t count = 0;
+  int64_t ghosts = 0;
+  int32_t finite = *last_finite;
+  auto number = [&](int32_t w) -> uint32_t {  // w's local number (a new one if w is new)
+    uint32_t& e = vl[static_cast<size_t>(static_cast<int64_t>(w) + 1)];
+    const uint32_t old = e;
+    const bool fresh = (old & ~uint32_t{0xFF}) != stamp;
+    const uint32_t id = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
+    count += fresh ? 1u : 0u;
+    e = stamp | id;
+    return id;
+  };
   for (size_t b = 0; b < nb; ++b) {
     const int32_t packed = bnd[b];
     const int32_t t = packed >> 2;
@@ -514,14 +542,77 @@ void Triangulation3D::commit(InsertResult* out) {
     for (int i = 0; i < 4; ++i) nt.v[i] = ct.v[i];
     nt.v[f] = v;
     if (nt.v[3] == INFINITE_VERTEX) {
-      ++ghosts_created;
+      ++ghosts;
     } else {
-      last_finite = n;
+      finite = n;
     }
     nt.adj[f] = outside;
     tets[outside >> 2].adj[outside & 3] = 4 * n + f;
+    if (Dense) {
+      const int8_t* fv = FACE_VERTEX[f];
+      const uint32_t p0 = static_cast<uint32_t>(fv[0]), p1 = static_cast<uint32_t>(fv[1]),
+                     p2 = static_cast<uint32_t>(fv[2]);
+      const uint32_t l0 = number(ct.v[p0]), l1 = number(ct.v[p1]), l2 = number(ct.v[p2]);
+      m[(l2 << DENSE_SHIFT) | l1] = 4 * n + static_cast<int32_t>(p0);
+      m[(l0 << DENSE_SHIFT) | l2] = 4 * n + static_cast<int32_t>(p1);
+      m[(l1 << DENSE_SHIFT) | l0] = 4 * n + static_cast<int32_t>(p2);
+      // For the second pass: the three cells to read (12 bits each) and the faces they go to.
+      keys[b] = static_cast<uint64_t>((l1 << DENSE_SHIFT) | l2) |
+                (static_cast<uint64_t>((l2 << DENSE_SHIFT) | l0) << 16) |
+                (static_cast<uint64_t>((l0 << DENSE_SHIFT) | l1) << 32) |
+                (static_cast<uint64_t>(p0 | (p1 << 2) | (p2 << 4)) << 48);
+    }
   }
-  pair_new_faces();
+  *ghosts_created = ghosts;
+  *last_finite = finite;
+  return count;
+}
+
+void Triangulation3D::commit(InsertResult* out) {
+  const int32_t v = cavity_vertex_;
+  if (v < 0) {
+    if (out != nullptr) out->status = InsertStatus::NotInitialized;
+    return;
+  }
+  const size_t nb = boundary_.size();
+  created_.resize(nb);
+  created_f_.resize(nb);
+  int64_t ghosts_created = 0;
+  int32_t last_finite = NO_TET;
+  // The slots first (taking one may grow the arrays), then the records.
+  new_slots(created_.data(), nb);
+  const size_t side = nb / 2 + 2;
+  const bool dense = (nb & 1) == 0 && side <= DENSE_MAX_VERTICES;
+  if (dense) {
+    // Vertex w (INFINITE_VERTEX included) has its stamp at w + 1: (round << 8) | local number.
+    const size_t need = static_cast<size_t>(ps_.size()) + 1;
+    if (vertex_local_.size() < need) vertex_local_.resize(need, 0);
+    if (++local_round_ == (uint32_t{1} << 24)) {  // wrap-around: forget every old stamp
+      std::fill(vertex_local_.begin(), vertex_local_.end(), 0u);
+      local_round_ = 1;
+    }
+    if (dense_keys_.size() < nb) dense_keys_.resize(2 * nb);
+    if (edge_matrix_.empty()) edge_matrix_.resize(DENSE_MAX_VERTICES * DENSE_MAX_VERTICES);
+    const uint32_t count = build_tent<true>(v, &ghosts_created, &last_finite);
+    if (count == side) {
+      Tet* const tets = tets_.data();
+      const int32_t* const cr = created_.data();
+      const uint64_t* const keys = dense_keys_.data();
+      const int32_t* const m = edge_matrix_.data();
+      for (size_t b = 0; b < nb; ++b) {
+        const uint64_t k = keys[b];
+        int32_t* adj = tets[cr[b]].adj;
+        adj[(k >> 48) & 3] = m[k & 0xFFF];
+        adj[(k >> 50) & 3] = m[(k >> 16) & 0xFFF];
+        adj[(k >> 52) & 3] = m[(k >> 32) & 0xFFF];
+      }
+    } else {
+      pair_new_faces_hashed();
+    }
+  } else {
+    build_tent<false>(v, &ghosts_created, &last_finite);
+    pair_new_faces_hashed();
+  }
   const int64_t ghosts_removed = kill_cavity();
   num_ghosts_ += ghosts_created - ghosts_removed;
   ++num_vertices_;
@@ -554,17 +645,15 @@ void Triangulation3D::commit(InsertResult* out) {
   cavity_vertex_ = -1;
 }
 
-// Pairs the faces through the new point p. The cavity boundary is a triangulated sphere
-// (open balls, see the header), so each of its edges lies in exactly two boundary triangles,
-// once as x -> y and once as y -> x (EDGE_AFTER): the new face of one tent tetrahedron over the
-// directed edge (x, y) is the new face of the other over (y, x). A small open-addressing table
+// Pairs the new faces (see commit) when the dense matrix does not apply: the new face of one
+// tent tetrahedron over the directed edge (x, y) (EDGE_AFTER) is the new face of the other over
+// (y, x). A small open-addressing table
 // keyed by the directed edge (vertex ids) holds each new face; a second pass looks each reverse
 // edge up. The table stays in the first-level cache and is never cleared (entries carry the
 // round that wrote them); it is sized for a load of at most 3/16, so probe sequences are short
 // and their branches predictable, and nothing per vertex is touched (no global array).
-void Triangulation3D::pair_new_faces() {
+void Triangulation3D::pair_new_faces_hashed() {
   const size_t nb = created_.size();
-  if (pair_new_faces_dense()) return;
   size_t size = 512;
   while (size < 16 * nb) size *= 2;
   if (edge_slots_.size() < size) {
@@ -608,69 +697,6 @@ void Triangulation3D::pair_new_faces() {
       nt.adj[nf.i] = table[h].face;
     }
   }
-}
-
-// The common case of pair_new_faces, without hashing: the cavity boundary's vertices get local
-// numbers 0..V-1 in order of appearance (a per-vertex stamp, so nothing is cleared between
-// insertions), and the new face over the directed edge (x, y) is written at row x, column y of
-// a V x V matrix; its partner is then read at row y, column x. A triangulated sphere with F
-// triangles has exactly V = F / 2 + 2 vertices, so the matrix's side is known before the first
-// number is given. When it exceeds DENSE_MAX_VERTICES (large cavities, mostly near the hull),
-// or if the count of numbers given does not match (a boundary that were not a sphere), this
-// returns false and the caller pairs through the hash table instead (the numbers are masked so
-// that no write leaves the matrix meanwhile).
-bool Triangulation3D::pair_new_faces_dense() {
-  constexpr uint32_t DENSE_MAX_VERTICES = 64;
-  const size_t nb = created_.size();
-  const size_t side = nb / 2 + 2;
-  if ((nb & 1) != 0 || side > DENSE_MAX_VERTICES) return false;
-  // Vertex w (INFINITE_VERTEX included) has its stamp at w + 1: (round << 8) | local number.
-  const size_t need = static_cast<size_t>(ps_.size()) + 1;
-  if (vertex_local_.size() < need) vertex_local_.resize(need, 0);
-  if (++local_round_ == (uint32_t{1} << 24)) {  // wrap-around: forget every old stamp
-    std::fill(vertex_local_.begin(), vertex_local_.end(), 0u);
-    local_round_ = 1;
-  }
-  const uint32_t stamp = local_round_ << 8;
-  uint32_t* vl = vertex_local_.data();
-  if (local_of_.size() < 4 * nb) local_of_.resize(4 * nb);
-  uint8_t* loc = local_of_.data();
-  if (edge_matrix_.empty()) edge_matrix_.resize(DENSE_MAX_VERTICES * DENSE_MAX_VERTICES);
-  int32_t* m = edge_matrix_.data();
-  Tet* const tets = tets_.data();  // locals: the byte stores below may alias any member
-  const int32_t* const cr = created_.data();
-  const int8_t* const cf = created_f_.data();
-  uint32_t count = 0;
-  for (size_t b = 0; b < nb; ++b) {
-    const int32_t n = cr[b];
-    const int32_t* v = tets[n].v;
-    const int f = cf[b];
-    uint8_t* l = loc + 4 * b;
-    for (const int pos : OTHER[f]) {
-      uint32_t& e = vl[static_cast<size_t>(v[pos] + 1)];
-      const uint32_t old = e;
-      const bool fresh = (old & ~uint32_t{0xFF}) != stamp;
-      const uint32_t id = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
-      count += fresh ? 1u : 0u;
-      e = stamp | id;
-      l[pos] = static_cast<uint8_t>(id);
-    }
-    for (int r = 0; r < 3; ++r) {
-      const NewFace& nf = NEW_FACE[f][r];
-      m[l[nf.j] * side + l[nf.k]] = 4 * n + nf.i;
-    }
-  }
-  if (count != side) return false;
-  for (size_t b = 0; b < nb; ++b) {
-    Tet& nt = tets[cr[b]];
-    const int f = cf[b];
-    const uint8_t* l = loc + 4 * b;
-    for (int r = 0; r < 3; ++r) {
-      const NewFace& nf = NEW_FACE[f][r];
-      nt.adj[nf.i] = m[l[nf.k] * side + l[nf.j]];
-    }
-  }
-  return true;
 }
 
 InsertStatus Triangulation3D::insert(int32_t v, InsertResult* out, int32_t hint) {
@@ -781,7 +807,7 @@ void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(boundary_scratch_);
   std::vector<EdgeSlot>().swap(edge_slots_);
   std::vector<uint32_t>().swap(vertex_local_);
-  std::vector<uint8_t>().swap(local_of_);
+  std::vector<uint64_t>().swap(dense_keys_);
   std::vector<int32_t>().swap(edge_matrix_);
   initialized_ = false;
 }

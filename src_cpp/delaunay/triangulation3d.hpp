@@ -242,8 +242,9 @@ class Triangulation3D {
   int32_t new_slot();
   void new_slots(int32_t* out, size_t count);
   int64_t kill_cavity();
-  void pair_new_faces();
-  bool pair_new_faces_dense();
+  template <bool Dense>
+  uint32_t build_tent(int32_t v, int64_t* ghosts_created, int32_t* last_finite);
+  void pair_new_faces_hashed();
   int32_t locate_by_scan(int32_t v);
   void clear_marks();
 
@@ -290,7 +291,7 @@ class Triangulation3D {
   // The last commit: the new tetrahedra and the position of the new vertex in each.
   std::vector<int32_t> created_;
   std::vector<int8_t> created_f_;
-  // pair_new_faces: directed edge (x, y) -> packed new face, valid when round == edge_round_.
+  // pair_new_faces_hashed: directed edge (x, y) -> packed new face, valid when round == edge_round_.
   struct EdgeSlot {
     uint64_t key = 0;
     int32_t face = -1;
@@ -298,12 +299,13 @@ class Triangulation3D {
   };
   std::vector<EdgeSlot> edge_slots_;
   uint32_t edge_round_ = 0;
-  // pair_new_faces_dense: per vertex + 1, (round << 8) | local number of the boundary vertex,
-  // valid when round == local_round_; the local numbers of each new tetrahedron's vertices
-  // (4 per created tetrahedron); the directed-edge matrix over local numbers.
+  // The dense pairing (commit): per vertex + 1, (round << 8) | local number of the boundary
+  // vertex, valid when round == local_round_; per new tetrahedron, the three matrix cells its new
+  // faces' partners are read from and the faces they go to; the directed-edge matrix over local
+  // numbers (64 x 64).
   std::vector<uint32_t> vertex_local_;
   uint32_t local_round_ = 0;
-  std::vector<uint8_t> local_of_;
+  std::vector<uint64_t> dense_keys_;
   std::vector<int32_t> edge_matrix_;
 
   Triangulation3DStats stats_;
