@@ -194,7 +194,15 @@ void Triangulation3D::new_slots(int32_t* out, size_t count) {
   for (size_t i = 0; i < reused; ++i) out[i] = top[-1 - static_cast<std::ptrdiff_t>(i)];
   free_slots_.resize(free_slots_.size() - reused);
   num_alive_ += static_cast<int64_t>(reused);
-  for (size_t i = reused; i < count; ++i) out[i] = new_slot();
+  const size_t fresh = count - reused;
+  if (fresh == 0) return;
+  // The dead stack is empty now: the rest are fresh slots at the end, in order.
+  const size_t first = tets_.size();
+  tets_.resize(first + fresh, Tet{{DEAD, DEAD, DEAD, DEAD}, {-1, -1, -1, -1}});
+  if (track_generations_) tet_gen_.resize(first + fresh, 0);
+  tet_mark_.resize(first + fresh, 0);
+  num_alive_ += static_cast<int64_t>(fresh);
+  for (size_t i = 0; i < fresh; ++i) out[reused + i] = static_cast<int32_t>(first + i);
 }
 
 // Kills the cavity's slots (in cavity order, so the last one is reused first) and returns how
@@ -408,21 +416,27 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
   size_t queue_room = stack_.size(), bnd_room = boundary_scratch_.size();
   marks[t0] = in_cavity;
   prefetch_neighbours(t0);
-  for (size_t q = 0;; ++q) {
-    int32_t t;
-    const int8_t* faces;
-    int nfaces;
-    if (q == 0) {
-      t = t0;
-      faces = ALL_FACES;
-      nfaces = 4;
-    } else {
-      if (q > nq) break;
-      const int32_t packed = queue[q - 1];
-      t = packed >> 2;
-      faces = OTHER[packed & 3];
-      nfaces = 3;
+  // Looks at the neighbour across face f of cavity tetrahedron t (adj = t's neighbours).
+  auto visit = [&](int32_t t, const int32_t* adj, int f) {
+    const int32_t n = adj[f] >> 2;
+    uint8_t& mark = marks[n];
+    if (mark == in_cavity) return;
+    if (mark != tested_out) {
+      const int32_t* nv = tets[n].v;
+      const bool in = nv[3] != INFINITE_VERTEX ? g.in_sphere(nv[0], nv[1], nv[2], nv[3], v) > 0
+                                                : conflict_with(g, n, v);
+      if (in) {
+        mark = in_cavity;
+        queue[nq++] = adj[f];  // 4n + (the face of n that faces t)
+        prefetch_neighbours(n);
+        return;
+      }
+      mark = tested_out;
     }
+    bnd[nbd++] = 4 * t + f;
+  };
+  // Room for the at most 4 entries one tetrahedron adds to the queue and to the boundary.
+  auto make_room = [&]() {
     if (nq + 4 > queue_room) {
       stack_.resize(2 * nq + 64);
       queue = stack_.data();
@@ -433,26 +447,23 @@ CavityStatus Triangulation3D::find_cavity_with(const Geom& g, int32_t v, int32_t
       bnd = boundary_scratch_.data();
       bnd_room = boundary_scratch_.size();
     }
+  };
+  make_room();
+  {
+    const int32_t* adj = tets[t0].adj;
+    for (int f = 0; f < 4; ++f) visit(t0, adj, f);
+  }
+  // Then the queue's tetrahedra, each through its three faces other than the one it was
+  // reached by.
+  for (size_t q = 0; q < nq; ++q) {
+    make_room();
+    const int32_t packed = queue[q];
+    const int32_t t = packed >> 2;
+    const int8_t* faces = OTHER[packed & 3];
     const int32_t* adj = tets[t].adj;
-    for (int r = 0; r < nfaces; ++r) {
-      const int f = faces[r];
-      const int32_t n = adj[f] >> 2;
-      uint8_t& mark = marks[n];
-      if (mark == in_cavity) continue;
-      if (mark != tested_out) {
-        const int32_t* nv = tets[n].v;
-        const bool in = nv[3] != INFINITE_VERTEX ? g.in_sphere(nv[0], nv[1], nv[2], nv[3], v) > 0
-                                                  : conflict_with(g, n, v);
-        if (in) {
-          mark = in_cavity;
-          queue[nq++] = adj[f];  // 4n + (the face of n that faces t)
-          prefetch_neighbours(n);
-          continue;
-        }
-        mark = tested_out;
-      }
-      bnd[nbd++] = 4 * t + f;
-    }
+    visit(t, adj, faces[0]);
+    visit(t, adj, faces[1]);
+    visit(t, adj, faces[2]);
   }
   // The cavity in search order: t0, then the queue's tetrahedra.
   cavity_.resize(nq + 1);
