@@ -14,6 +14,30 @@ namespace incremesh {
 
 namespace {
 
+// The bits of x (x < 2^21 for dim 3) moved apart: bit b goes to bit dim * b.
+template <int dim>
+uint64_t spread_bits(uint32_t x32);
+template <>
+inline uint64_t spread_bits<3>(uint32_t x32) {
+  uint64_t x = x32 & 0x1FFFFFu;
+  x = (x | (x << 32)) & 0x001F00000000FFFFULL;
+  x = (x | (x << 16)) & 0x001F0000FF0000FFULL;
+  x = (x | (x << 8)) & 0x100F00F00F00F00FULL;
+  x = (x | (x << 4)) & 0x10C30C30C30C30C3ULL;
+  x = (x | (x << 2)) & 0x1249249249249249ULL;
+  return x;
+}
+template <>
+inline uint64_t spread_bits<2>(uint32_t x32) {
+  uint64_t x = x32;
+  x = (x | (x << 16)) & 0x0000FFFF0000FFFFULL;
+  x = (x | (x << 8)) & 0x00FF00FF00FF00FFULL;
+  x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  x = (x | (x << 2)) & 0x3333333333333333ULL;
+  x = (x | (x << 1)) & 0x5555555555555555ULL;
+  return x;
+}
+
 // hilbert_index for a dimension fixed at compile time (its loops unrolled); the same bits.
 template <int dim>
 uint64_t hilbert_index_of(const uint32_t* q, int bits) {
@@ -31,16 +55,24 @@ uint64_t hilbert_index_of(const uint32_t* q, int bits) {
       x[k] ^= swap;
     }
   }
+  // Only the low `bits` bits of each axis count (the steps above never move higher bits down).
+  const uint32_t all = bits >= 32 ? ~uint32_t{0} : (uint32_t{1} << bits) - 1;
+  for (int k = 0; k < dim; ++k) x[k] &= all;
   // Gray encoding of the transposed index.
   for (int k = 1; k < dim; ++k) x[k] ^= x[k - 1];
-  uint32_t flip = 0;
-  for (int b = bits - 1; b > 0; --b) flip ^= (0u - ((x[dim - 1] >> b) & 1u)) & ((uint32_t{1} << b) - 1);
+  // flip = the XOR over the set bits b >= 1 of x[dim - 1] of the mask of the b bits below b:
+  // bit i of flip is the parity of the bits above i, a suffix XOR of x[dim - 1] >> 1.
+  uint32_t flip = x[dim - 1] >> 1;
+  flip ^= flip >> 1;
+  flip ^= flip >> 2;
+  flip ^= flip >> 4;
+  flip ^= flip >> 8;
+  flip ^= flip >> 16;
   for (int k = 0; k < dim; ++k) x[k] ^= flip;
-  // Interleave: the most significant bit of the index is the top bit of axis 0.
+  // Interleave: bit b of axis k becomes bit dim * b + (dim - 1 - k) of the index (the most
+  // significant bit of the index is the top bit of axis 0).
   uint64_t h = 0;
-  for (int b = bits - 1; b >= 0; --b) {
-    for (int k = 0; k < dim; ++k) h = (h << 1) | ((x[k] >> b) & 1u);
-  }
+  for (int k = 0; k < dim; ++k) h |= spread_bits<dim>(x[k]) << (dim - 1 - k);
   return h;
 }
 

@@ -515,8 +515,7 @@ constexpr uint32_t DENSE_MAX_VERTICES = 64;  // the matrix side; local numbers a
 constexpr uint32_t DENSE_SHIFT = 6;
 }  // namespace
 
-template <bool Dense>
-uint32_t Triangulation3D::build_tent(int32_t v, int64_t* ghosts_created, int32_t* last_finite) {
+void Triangulation3D::build_tent(int32_t v, int64_t* ghosts_created, int32_t* last_finite) {
   const size_t nb = boundary_.size();
   // Locals: the byte-sized mark stores may alias anything (members would be reloaded after each).
   Tet* const tets = tets_.data();
@@ -524,22 +523,8 @@ uint32_t Triangulation3D::build_tent(int32_t v, int64_t* ghosts_created, int32_t
   const int32_t* const bnd = boundary_.data();
   const int32_t* const cr = created_.data();
   int8_t* const cf = created_f_.data();
-  uint32_t* const vl = vertex_local_.data();
-  uint64_t* const keys = dense_keys_.data();
-  int32_t* const m = edge_matrix_.data();
-  const uint32_t stamp = local_round_ << 8;
-  uint32_t count = 0;
   int64_t ghosts = 0;
-  int32_t finite = *last_finite;
-  auto number = [&](int32_t w) -> uint32_t {  // w's local number (a new one if w is new)
-    uint32_t& e = vl[static_cast<size_t>(static_cast<int64_t>(w) + 1)];
-    const uint32_t old = e;
-    const bool fresh = (old & ~uint32_t{0xFF}) != stamp;
-    const uint32_t id = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
-    count += fresh ? 1u : 0u;
-    e = stamp | id;
-    return id;
-  };
+  int32_t finite = NO_TET;
   for (size_t b = 0; b < nb; ++b) {
     const int32_t packed = bnd[b];
     const int32_t t = packed >> 2;
@@ -559,23 +544,47 @@ uint32_t Triangulation3D::build_tent(int32_t v, int64_t* ghosts_created, int32_t
     }
     nt.adj[f] = outside;
     tets[outside >> 2].adj[outside & 3] = 4 * n + f;
-    if (Dense) {
-      const int8_t* fv = FACE_VERTEX[f];
-      const uint32_t p0 = static_cast<uint32_t>(fv[0]), p1 = static_cast<uint32_t>(fv[1]),
-                     p2 = static_cast<uint32_t>(fv[2]);
-      const uint32_t l0 = number(ct.v[p0]), l1 = number(ct.v[p1]), l2 = number(ct.v[p2]);
-      m[(l2 << DENSE_SHIFT) | l1] = 4 * n + static_cast<int32_t>(p0);
-      m[(l0 << DENSE_SHIFT) | l2] = 4 * n + static_cast<int32_t>(p1);
-      m[(l1 << DENSE_SHIFT) | l0] = 4 * n + static_cast<int32_t>(p2);
-      // For the second pass: the three cells to read (12 bits each) and the faces they go to.
-      keys[b] = static_cast<uint64_t>((l1 << DENSE_SHIFT) | l2) |
-                (static_cast<uint64_t>((l2 << DENSE_SHIFT) | l0) << 16) |
-                (static_cast<uint64_t>((l0 << DENSE_SHIFT) | l1) << 32) |
-                (static_cast<uint64_t>(p0 | (p1 << 2) | (p2 << 4)) << 48);
-    }
   }
   *ghosts_created = ghosts;
   *last_finite = finite;
+}
+
+// The dense pairing's first pass (see above): numbers the boundary vertices, writes each new
+// face at its directed edge's cell and notes the cells its partners will be read from. Returns
+// how many local numbers were given.
+uint32_t Triangulation3D::number_new_faces() {
+  const size_t nb = created_.size();
+  const Tet* const tets = tets_.data();
+  const int32_t* const cr = created_.data();
+  const int8_t* const cf = created_f_.data();
+  uint32_t* const vl = vertex_local_.data();
+  DenseKey* const keys = dense_keys_.data();
+  int32_t* const m = edge_matrix_.data();
+  const uint32_t stamp = local_round_ << 8;
+  uint32_t count = 0;
+  auto number = [&](int32_t w) -> uint32_t {  // w's local number (a new one if w is new)
+    uint32_t& e = vl[static_cast<size_t>(static_cast<int64_t>(w) + 1)];
+    const uint32_t old = e;
+    const bool fresh = (old & ~uint32_t{0xFF}) != stamp;
+    const uint32_t id = (fresh ? count : old) & (DENSE_MAX_VERTICES - 1);
+    count += fresh ? 1u : 0u;
+    e = stamp | id;
+    return id;
+  };
+  for (size_t b = 0; b < nb; ++b) {
+    const int32_t n = cr[b];
+    const int32_t* nv = tets[n].v;
+    const int8_t* fv = FACE_VERTEX[cf[b]];
+    const int p0 = fv[0], p1 = fv[1], p2 = fv[2];
+    const uint32_t l0 = number(nv[p0]), l1 = number(nv[p1]), l2 = number(nv[p2]);
+    m[(l2 << DENSE_SHIFT) | l1] = 4 * n + p0;
+    m[(l0 << DENSE_SHIFT) | l2] = 4 * n + p1;
+    m[(l1 << DENSE_SHIFT) | l0] = 4 * n + p2;
+    DenseKey& k = keys[b];
+    k.cell[0] = static_cast<uint16_t>((l1 << DENSE_SHIFT) | l2);
+    k.cell[1] = static_cast<uint16_t>((l2 << DENSE_SHIFT) | l0);
+    k.cell[2] = static_cast<uint16_t>((l0 << DENSE_SHIFT) | l1);
+  }
   return count;
 }
 
@@ -592,9 +601,10 @@ void Triangulation3D::commit(InsertResult* out) {
   int32_t last_finite = NO_TET;
   // The slots first (taking one may grow the arrays), then the records.
   new_slots(created_.data(), nb);
+  build_tent(v, &ghosts_created, &last_finite);
   const size_t side = nb / 2 + 2;
-  const bool dense = (nb & 1) == 0 && side <= DENSE_MAX_VERTICES;
-  if (dense) {
+  bool paired = false;
+  if ((nb & 1) == 0 && side <= DENSE_MAX_VERTICES) {
     // Vertex w (INFINITE_VERTEX included) has its stamp at w + 1: (round << 8) | local number.
     const size_t need = static_cast<size_t>(ps_.size()) + 1;
     if (vertex_local_.size() < need) vertex_local_.resize(need, 0);
@@ -604,26 +614,24 @@ void Triangulation3D::commit(InsertResult* out) {
     }
     if (dense_keys_.size() < nb) dense_keys_.resize(2 * nb);
     if (edge_matrix_.empty()) edge_matrix_.resize(DENSE_MAX_VERTICES * DENSE_MAX_VERTICES);
-    const uint32_t count = build_tent<true>(v, &ghosts_created, &last_finite);
-    if (count == side) {
+    if (number_new_faces() == side) {
       Tet* const tets = tets_.data();
       const int32_t* const cr = created_.data();
-      const uint64_t* const keys = dense_keys_.data();
+      const int8_t* const cf = created_f_.data();
+      const DenseKey* const keys = dense_keys_.data();
       const int32_t* const m = edge_matrix_.data();
       for (size_t b = 0; b < nb; ++b) {
-        const uint64_t k = keys[b];
+        const DenseKey& k = keys[b];
+        const int8_t* fv = FACE_VERTEX[cf[b]];
         int32_t* adj = tets[cr[b]].adj;
-        adj[(k >> 48) & 3] = m[k & 0xFFF];
-        adj[(k >> 50) & 3] = m[(k >> 16) & 0xFFF];
-        adj[(k >> 52) & 3] = m[(k >> 32) & 0xFFF];
+        adj[fv[0]] = m[k.cell[0]];
+        adj[fv[1]] = m[k.cell[1]];
+        adj[fv[2]] = m[k.cell[2]];
       }
-    } else {
-      pair_new_faces_hashed();
+      paired = true;
     }
-  } else {
-    build_tent<false>(v, &ghosts_created, &last_finite);
-    pair_new_faces_hashed();
   }
+  if (!paired) pair_new_faces_hashed();
   const int64_t ghosts_removed = kill_cavity();
   num_ghosts_ += ghosts_created - ghosts_removed;
   ++num_vertices_;
@@ -818,7 +826,7 @@ void Triangulation3D::release_topology() {
   std::vector<int32_t>().swap(boundary_scratch_);
   std::vector<EdgeSlot>().swap(edge_slots_);
   std::vector<uint32_t>().swap(vertex_local_);
-  std::vector<uint64_t>().swap(dense_keys_);
+  std::vector<DenseKey>().swap(dense_keys_);
   std::vector<int32_t>().swap(edge_matrix_);
   initialized_ = false;
 }

@@ -242,8 +242,8 @@ class Triangulation3D {
   int32_t new_slot();
   void new_slots(int32_t* out, size_t count);
   int64_t kill_cavity();
-  template <bool Dense>
-  uint32_t build_tent(int32_t v, int64_t* ghosts_created, int32_t* last_finite);
+  void build_tent(int32_t v, int64_t* ghosts_created, int32_t* last_finite);
+  uint32_t number_new_faces();
   void pair_new_faces_hashed();
   int32_t locate_by_scan(int32_t v);
   void clear_marks();
@@ -305,7 +305,10 @@ class Triangulation3D {
   // numbers (64 x 64).
   std::vector<uint32_t> vertex_local_;
   uint32_t local_round_ = 0;
-  std::vector<uint64_t> dense_keys_;
+  struct DenseKey {
+    uint16_t cell[3];
+  };
+  std::vector<DenseKey> dense_keys_;
   std::vector<int32_t> edge_matrix_;
 
   Triangulation3DStats stats_;
