@@ -501,14 +501,14 @@ CavityStatus Triangulation3D::find_cavity(int32_t v, int32_t hint, int32_t* dupl
 // new tetrahedron over the other triangle of the edge (x1, x2), which holds it as x2 -> x1 (and
 // likewise for p1 with (x2, x0) and p2 with (x0, x1); the table EDGE_AFTER gives the same
 // directed edges). In the common case (dense): the boundary's vertices get local numbers
-// 0..V-1 in order of appearance, numbered in the same pass that builds the tent (a per-vertex
-// stamp, so nothing is cleared between insertions), and the new face opposite p0 is written at
-// row x2, column x1 of a 64 x 64 matrix over local numbers; a second pass reads its partner at
-// row x1, column x2. A triangulated sphere with F triangles has exactly V = F / 2 + 2
-// vertices, so whether V fits is known before the first number is given. When it does not
-// (large cavities, mostly near the hull), or if the count of numbers given does not match (a
-// boundary that were not a sphere), the faces are paired through the hash table instead
-// (pair_new_faces_hashed; the numbers are masked so that no write leaves the matrix
+// 0..V-1 in order of appearance, in a pass over the new tetrahedra after the one that builds
+// the tent (a per-vertex stamp, so nothing is cleared between insertions), and the new face
+// opposite p0 is written at row x2, column x1 of a 64 x 64 matrix over local numbers; a second
+// pass reads its partner at row x1, column x2. A triangulated sphere with F triangles has
+// exactly V = F / 2 + 2 vertices, so whether V fits is known before the first number is given.
+// When it does not (large cavities, mostly near the hull), or if the count of numbers given does
+// not match (a boundary that were not a sphere), the faces are paired through the hash table
+// instead (pair_new_faces_hashed; the numbers are masked so that no write leaves the matrix
 // meanwhile).
 namespace {
 constexpr uint32_t DENSE_MAX_VERTICES = 64;  // the matrix side; local numbers are 6 bits

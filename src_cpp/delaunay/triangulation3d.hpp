@@ -291,7 +291,8 @@ class Triangulation3D {
   // The last commit: the new tetrahedra and the position of the new vertex in each.
   std::vector<int32_t> created_;
   std::vector<int8_t> created_f_;
-  // pair_new_faces_hashed: directed edge (x, y) -> packed new face, valid when round == edge_round_.
+  // pair_new_faces_hashed: directed edge (x, y) -> packed new face, valid when
+  // round == edge_round_.
   struct EdgeSlot {
     uint64_t key = 0;
     int32_t face = -1;
@@ -300,9 +301,9 @@ class Triangulation3D {
   std::vector<EdgeSlot> edge_slots_;
   uint32_t edge_round_ = 0;
   // The dense pairing (commit): per vertex + 1, (round << 8) | local number of the boundary
-  // vertex, valid when round == local_round_; per new tetrahedron, the three matrix cells its new
-  // faces' partners are read from and the faces they go to; the directed-edge matrix over local
-  // numbers (64 x 64).
+  // vertex, valid when round == local_round_; per new tetrahedron, the three matrix cells the
+  // partners of its new faces opposite FACE_VERTEX[f][0..2] are read from; the directed-edge
+  // matrix over local numbers (64 x 64).
   std::vector<uint32_t> vertex_local_;
   uint32_t local_round_ = 0;
   struct DenseKey {
