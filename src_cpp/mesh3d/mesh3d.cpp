@@ -180,27 +180,25 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   Plc plc = in.plc;
   plc.dim = 3;
   PlcRelations rel;
-  out->error = analyze_plc(plc, &rel);
+  // The facet regions, built once for the checks, the angles and the sides below (then freed).
+  auto regions = std::make_unique<FacetRegions>(plc);
+  out->error = analyze_plc(plc, &rel, PlcCheckOptions(), regions.get());
   if (out->error.status != PlcStatus::Ok) return out->error.status;
-  out->angles = classify_angles(plc, rel);
+  out->angles = classify_angles(plc, rel, regions.get());
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
   // The sides of each edge its facets' regions lie on (dihedral angles, refine/features.hpp),
   // decided before the coordinates move to the engine.
   std::vector<std::vector<uint8_t>> sides(rel.edges.size());
-  {
-    std::vector<std::unique_ptr<FacetRegion>> regions(plc.facets.size());
-    for (size_t e = 0; e < rel.edges.size(); ++e) {
-      const PlcEdge& E = rel.edges[e];
-      if (E.facets.size() < 2) continue;
-      for (const int32_t f : E.facets) {
-        auto& R = regions[static_cast<size_t>(f)];
-        if (!R) R = std::make_unique<FacetRegion>(plc, f);
-        bool left = false, right = false;
-        R->edge_sides(E.a, E.b, &left, &right);
-        sides[e].push_back(static_cast<uint8_t>((left ? 1 : 0) | (right ? 2 : 0)));
-      }
+  for (size_t e = 0; e < rel.edges.size(); ++e) {
+    const PlcEdge& E = rel.edges[e];
+    if (E.facets.size() < 2) continue;
+    for (const int32_t f : E.facets) {
+      bool left = false, right = false;
+      (*regions)(f).edge_sides(E.a, E.b, &left, &right);
+      sides[e].push_back(static_cast<uint8_t>((left ? 1 : 0) | (right ? 2 : 0)));
     }
   }
+  regions.reset();
   // The engine takes the checked input over: the coordinates, polygons, holes and edge-facet
   // lists move (write_output() reads only rel.edges[e].segment from here on).
   EngineInput ein;

@@ -77,7 +77,9 @@ struct Wedges {
 
 class AngleClassifier {
  public:
-  AngleClassifier(const Plc& plc, const PlcRelations& rel) : plc_(plc), rel_(rel), regions_(plc.facets.size()) {
+  AngleClassifier(const Plc& plc, const PlcRelations& rel, FacetRegions* regions) : plc_(plc), rel_(rel) {
+    if (!regions) own_regions_ = std::make_unique<FacetRegions>(plc);
+    regions_ = regions ? regions : own_regions_.get();
     frames_.reserve(plc.facets.size());
     for (const PlcFacet& F : plc.facets) frames_.push_back(facet_frame(plc, F));
   }
@@ -101,11 +103,7 @@ class AngleClassifier {
  private:
   const double* P(int32_t v) const { return plc_.point(v); }
   int dim() const { return plc_.dim; }
-  const FacetRegion& region(int32_t f) {
-    auto& r = regions_[static_cast<size_t>(f)];
-    if (!r) r = std::make_unique<FacetRegion>(plc_, f);
-    return *r;
-  }
+  const FacetRegion& region(int32_t f) { return (*regions_)(f); }
   static bool contains(const std::vector<int32_t>& sorted, int32_t x) {
     return std::binary_search(sorted.begin(), sorted.end(), x);
   }
@@ -356,15 +354,16 @@ class AngleClassifier {
 
   const Plc& plc_;
   const PlcRelations& rel_;
-  std::vector<std::unique_ptr<FacetRegion>> regions_;
+  std::unique_ptr<FacetRegions> own_regions_;  // when the caller keeps none
+  FacetRegions* regions_;
   std::vector<Frame> frames_;
   std::vector<int32_t> nb_;  // wedges()' scratch
 };
 
 }  // namespace
 
-PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel) {
-  AngleClassifier c(plc, rel);
+PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel, FacetRegions* regions) {
+  AngleClassifier c(plc, rel, regions);
   return c.run();
 }
 

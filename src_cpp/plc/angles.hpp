@@ -52,7 +52,8 @@ struct PlcAngles {
   bool meets_hypotheses = true;  // all four
 };
 
-// `plc` and `rel` as analyze_plc leaves them on success (a valid PLC).
-PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel);
+// `plc` and `rel` as analyze_plc leaves them on success (a valid PLC); `regions` (optional,
+// made for this `plc`): facet regions to use and keep (plc/facet_region.hpp).
+PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel, FacetRegions* regions = nullptr);
 
 }  // namespace incremesh

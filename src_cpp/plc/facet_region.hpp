@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "plc/plc.hpp"
@@ -82,6 +83,26 @@ class FacetRegion {
   std::vector<Loop> loops_;
   std::vector<std::pair<int32_t, int32_t>> chords_;  // 2-vertex polygons
   std::vector<int32_t> points_;                  // 1-vertex polygons
+};
+
+// The regions of a PLC's facets, each built on its first use and then kept. The intersection
+// check (intersections.cpp), the angle classification (angles.cpp) and the 3D mesher's front
+// door (mesh3d/mesh3d.cpp) ask about the same facets of one PLC; sharing one FacetRegions
+// builds each region once. `plc` must have passed analyze_plc's stages 1-3 before the first
+// region is asked for, and must outlive this object.
+class FacetRegions {
+ public:
+  explicit FacetRegions(const Plc& plc) : plc_(&plc), regions_(plc.facets.size()) {}
+  const FacetRegion& operator()(int32_t f) {
+    auto& r = regions_[static_cast<size_t>(f)];
+    if (!r) r = std::make_unique<FacetRegion>(*plc_, f);
+    return *r;
+  }
+  const Plc& plc() const { return *plc_; }
+
+ private:
+  const Plc* plc_;
+  std::vector<std::unique_ptr<FacetRegion>> regions_;
 };
 
 }  // namespace incremesh

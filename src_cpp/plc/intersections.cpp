@@ -98,8 +98,10 @@ namespace {
 
 class IntersectionCheck {
  public:
-  IntersectionCheck(const Plc& plc, const PlcRelations& rel, double time_limit)
-      : plc_(plc), rel_(rel), dim_(plc.dim), n_(plc.n_vertices()), regions_(plc.facets.size()) {
+  IntersectionCheck(const Plc& plc, const PlcRelations& rel, double time_limit, FacetRegions* regions)
+      : plc_(plc), rel_(rel), dim_(plc.dim), n_(plc.n_vertices()) {
+    if (!regions) own_regions_ = std::make_unique<FacetRegions>(plc);
+    regions_ = regions ? regions : own_regions_.get();
     if (time_limit > 0) {
       has_deadline_ = true;
       deadline_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -143,11 +145,7 @@ class IntersectionCheck {
     const double* p[1] = {P(v)};
     return Box3::of_points(p, 1, dim_);
   }
-  const FacetRegion& region(int32_t f) {
-    auto& r = regions_[static_cast<size_t>(f)];
-    if (!r) r = std::make_unique<FacetRegion>(plc_, f);
-    return *r;
-  }
+  const FacetRegion& region(int32_t f) { return (*regions_)(f); }
   int side_of_plane(int32_t f, int32_t v) const {
     const int32_t* fr = plc_.facets[static_cast<size_t>(f)].frame;
     return orient3d(P(fr[0]), P(fr[1]), P(fr[2]), P(v));
@@ -375,7 +373,8 @@ class IntersectionCheck {
   const int dim_;
   const int32_t n_;
   std::unique_ptr<BoxTree> etree_, ftree_;
-  std::vector<std::unique_ptr<FacetRegion>> regions_;
+  std::unique_ptr<FacetRegions> own_regions_;  // when the caller keeps none
+  FacetRegions* regions_;
   bool has_deadline_ = false;
   std::chrono::steady_clock::time_point deadline_;
   double time_limit_ = 0;
@@ -384,8 +383,8 @@ class IntersectionCheck {
 
 }  // namespace
 
-PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit) {
-  IntersectionCheck check(plc, rel, time_limit);
+PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit, FacetRegions* regions) {
+  IntersectionCheck check(plc, rel, time_limit, regions);
   return check.run();
 }
 

@@ -155,9 +155,30 @@ PlcResult check_duplicates(const Plc& plc, const std::vector<std::vector<int32_t
     }
   }
   {
-    std::vector<int32_t> order(plc.facets.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int x, int y) { return vsets[x] != vsets[y] ? vsets[x] < vsets[y] : x < y; });
+    // Facets in the order of their vertex sets (lexicographic, then by index). The sort key
+    // holds each set's first three vertices, padded with -1 (below every vertex id, so a
+    // shorter set that is a prefix of a longer one comes first, as in the lexicographic
+    // order); only sets whose first three agree are compared in full. The same order as
+    // sorting the sets themselves, without reading them for most comparisons.
+    struct Key {
+      int32_t v[3];
+      int32_t facet;
+    };
+    std::vector<Key> keys(plc.facets.size());
+    for (size_t f = 0; f < keys.size(); ++f) {
+      for (size_t i = 0; i < 3; ++i) keys[f].v[i] = i < vsets[f].size() ? vsets[f][i] : -1;
+      keys[f].facet = static_cast<int32_t>(f);
+    }
+    std::sort(keys.begin(), keys.end(), [&](const Key& x, const Key& y) {
+      for (int i = 0; i < 3; ++i)
+        if (x.v[i] != y.v[i]) return x.v[i] < y.v[i];
+      const auto& a = vsets[static_cast<size_t>(x.facet)];
+      const auto& b = vsets[static_cast<size_t>(y.facet)];
+      if ((a.size() > 3 || b.size() > 3) && a != b) return a < b;
+      return x.facet < y.facet;
+    });
+    std::vector<int32_t> order(keys.size());
+    for (size_t k = 0; k < keys.size(); ++k) order[k] = keys[k].facet;
     for (size_t k = 1; k < order.size(); ++k)
       if (vsets[order[k - 1]] == vsets[order[k]]) {
         std::string list;
@@ -303,7 +324,7 @@ void build_relations(const Plc& plc, PlcRelations* rel) {
 
 }  // namespace
 
-PlcResult analyze_plc(Plc& plc, PlcRelations* rel, const PlcCheckOptions& opt) {
+PlcResult analyze_plc(Plc& plc, PlcRelations* rel, const PlcCheckOptions& opt, FacetRegions* regions) {
   const int dim = plc.dim;
   if (dim != 2 && dim != 3) return fail(PlcStatus::BadIndex, "the dimension must be 2 or 3, not " + str(dim));
   if (dim == 2 && !plc.facets.empty())
@@ -325,7 +346,7 @@ PlcResult analyze_plc(Plc& plc, PlcRelations* rel, const PlcCheckOptions& opt) {
   PlcRelations local;
   PlcRelations* out = rel ? rel : &local;
   build_relations(plc, out);
-  if (opt.intersections) return check_intersections(plc, *out, opt.time_limit);
+  if (opt.intersections) return check_intersections(plc, *out, opt.time_limit, regions);
   return PlcResult{};
 }
 

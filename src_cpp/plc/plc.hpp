@@ -114,11 +114,16 @@ struct PlcCheckOptions {
   double time_limit = -1;     // seconds for stage 4; <= 0: none
 };
 
+class FacetRegions;  // plc/facet_region.hpp
+
 // Checks `plc` exactly, fills the facets' frames and axes and `rel`. Stops at the first problem.
-PlcResult analyze_plc(Plc& plc, PlcRelations* rel, const PlcCheckOptions& opt);
+// `regions` (optional, made for this `plc`): the facet regions stage 4 builds are kept there
+// for the caller's later queries (classify_angles, the mesher).
+PlcResult analyze_plc(Plc& plc, PlcRelations* rel, const PlcCheckOptions& opt, FacetRegions* regions = nullptr);
 inline PlcResult analyze_plc(Plc& plc, PlcRelations* rel) { return analyze_plc(plc, rel, PlcCheckOptions()); }
 
 // Stage 4 alone, on a PLC that passed stages 1-3 (frames and axes filled) with its relations.
-PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit = -1);
+PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit = -1,
+                              FacetRegions* regions = nullptr);
 
 }  // namespace incremesh
