@@ -77,20 +77,18 @@ int32_t BoxTree::build(void* items_ptr, int32_t begin, int32_t end) {
 
 void BoxTree::query(const Box3& q, std::vector<int32_t>* out) const {
   if (nodes_.empty()) return;
-  // Depth first, the right child first; a child is tested before it is pushed (the order of
-  // the reported ids is the same as testing it after the pop).
-  if (!nodes_[0].box.overlaps(q)) return;
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes_[static_cast<size_t>(stack[--top])];
+    if (!n.box.overlaps(q)) continue;
     if (n.left < 0) {
       for (int32_t i = n.begin; i < n.end; ++i)
         if (leaf_boxes_[static_cast<size_t>(i)].overlaps(q)) out->push_back(order_[static_cast<size_t>(i)]);
     } else {
-      if (nodes_[static_cast<size_t>(n.left)].box.overlaps(q)) stack[top++] = n.left;
-      if (nodes_[static_cast<size_t>(n.right)].box.overlaps(q)) stack[top++] = n.right;
+      stack[top++] = n.left;
+      stack[top++] = n.right;
     }
   }
 }
