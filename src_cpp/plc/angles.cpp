@@ -69,6 +69,7 @@ struct Sector {
   V3 r0, r1;
   double a0 = 0, span = 0;
   int32_t y0 = -1, y1 = -1;  // the far ends of the facet edges along r0 and r1
+  size_t k0 = 0, k1 = 0;     // at_vertices(): those edges' positions among the vertex's edges
 };
 struct Wedges {
   bool full = false;
@@ -104,9 +105,6 @@ class AngleClassifier {
   const double* P(int32_t v) const { return plc_.point(v); }
   int dim() const { return plc_.dim; }
   const FacetRegion& region(int32_t f) { return (*regions_)(f); }
-  static bool contains(const std::vector<int32_t>& sorted, int32_t x) {
-    return std::binary_search(sorted.begin(), sorted.end(), x);
-  }
   int32_t other_end(int32_t e, int32_t x) const {
     const PlcEdge& E = rel_.edges[static_cast<size_t>(e)];
     return E.a == x ? E.b : E.a;
@@ -212,6 +210,7 @@ class AngleClassifier {
     std::vector<uint8_t> have;
     std::vector<V3> dir;
     std::vector<double> pair;
+    std::vector<uint8_t> lists;
     for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
       const auto& fs = rel_.vertex_facets[static_cast<size_t>(x)];
       const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
@@ -229,6 +228,17 @@ class AngleClassifier {
           if (other_end(es[k], x) == y) return k;
         return ne;
       };
+      for (size_t i = 0; i < fs.size(); ++i)
+        for (Sector& s : W[i].in) s.k0 = edge_towards(s.y0), s.k1 = edge_towards(s.y1);
+      // lists[i * ne + k]: facet fs[i] lists edge es[k] (fs is sorted; an edge's facets are
+      // facets through x). The pair tests below read this table instead of searching the
+      // edges' facet lists.
+      lists.assign(fs.size() * ne, 0);
+      for (size_t k = 0; k < ne; ++k)
+        for (const int32_t f : rel_.edges[static_cast<size_t>(es[k])].facets) {
+          const auto it = std::lower_bound(fs.begin(), fs.end(), f);
+          if (it != fs.end() && *it == f) lists[static_cast<size_t>(it - fs.begin()) * ne + k] = 1;
+        }
       // The angle between the directions of edges k and j (angle_deg(dir[k], dir[j])), once.
       pair.assign(ne * ne, NAN);
       auto edge_angle = [&](size_t k, size_t j) {
@@ -239,7 +249,7 @@ class AngleClassifier {
       auto ray_at = [&](size_t i, size_t k) {
         if (!have[i * ne + k]) {
           ray[i * ne + k] = ray_angle(W[i], frames_[static_cast<size_t>(fs[i])], dir[k], [&](const Sector& s) {
-            const size_t k0 = edge_towards(s.y0), k1 = edge_towards(s.y1);
+            const size_t k0 = s.k0, k1 = s.k1;
             return std::min(k0 < ne ? edge_angle(k, k0) : angle_deg(dir[k], s.r0),
                             k1 < ne ? edge_angle(k, k1) : angle_deg(dir[k], s.r1));
           });
@@ -249,19 +259,15 @@ class AngleClassifier {
       };
       for (size_t i = 0; i < fs.size(); ++i) {
         for (size_t k = 0; k < ne; ++k) {
-          const int32_t e = es[k];
-          if (contains(rel_.edges[static_cast<size_t>(e)].facets, fs[i])) continue;
-          keep_min(sf, ray_at(i, k), x, e, fs[i]);
+          if (lists[i * ne + k]) continue;
+          keep_min(sf, ray_at(i, k), x, es[k], fs[i]);
         }
       }
 
       for (size_t i = 0; i < fs.size(); ++i)
         for (size_t j = i + 1; j < fs.size(); ++j) {
           bool share_edge = false;
-          for (int32_t e : es) {
-            const auto& ef = rel_.edges[static_cast<size_t>(e)].facets;
-            if (contains(ef, fs[i]) && contains(ef, fs[j])) share_edge = true;
-          }
+          for (size_t k = 0; k < ne && !share_edge; ++k) share_edge = lists[i * ne + k] && lists[j * ne + k];
           if (share_edge) continue;
           double best = NAN;
           auto take = [&](double a) {
@@ -270,7 +276,7 @@ class AngleClassifier {
           for (int side = 0; side < 2; ++side) {
             const size_t p = side ? j : i, q = side ? i : j;
             for (const Sector& s : W[p].in) {
-              const size_t k0 = edge_towards(s.y0), k1 = edge_towards(s.y1);
+              const size_t k0 = s.k0, k1 = s.k1;
               const Frame& fq = frames_[static_cast<size_t>(fs[q])];
               const double a0 = k0 < ne ? ray_at(q, k0) : ray_angle(W[q], fq, s.r0);
               const double a1 = k1 < ne ? ray_at(q, k1) : ray_angle(W[q], fq, s.r1);
