@@ -87,10 +87,11 @@ class AngleClassifier {
 
   PlcAngles run() {
     PlcAngles out;
-    segment_segment(&out.segment_segment);
     if (plc_.dim == 3 && !plc_.facets.empty()) {
-      at_vertices(&out.segment_facet, &out.facet_facet);
+      at_vertices(&out.segment_segment, &out.segment_facet, &out.facet_facet);
       dihedral(&out.dihedral);
+    } else {
+      segment_segment(&out.segment_segment);
     }
     auto ok = [](const PlcAngle& a, double bound) { return std::isnan(a.degrees) || a.degrees > bound; };
     out.segment_segment_ok = segment_segment_exact();
@@ -111,15 +112,28 @@ class AngleClassifier {
   }
   V3 direction(int32_t x, int32_t y) const { return unit(sub(P(y), P(x), dim())); }
 
+  // The unit directions of the edges at x (dir[k] for es[k]) and the angles between every two
+  // of them (pair[k * ne + j], symmetric: angle_deg(a, b) and angle_deg(b, a) are the same
+  // double, as the cross product's components only change sign and the dot product adds the
+  // same products in the same order), the smallest one kept in *ss.
+  void edge_pairs(int32_t x, std::vector<V3>* dir, std::vector<double>* pair, PlcAngle* ss) const {
+    const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+    const size_t ne = es.size();
+    dir->clear();
+    for (int32_t e : es) dir->push_back(direction(x, other_end(e, x)));
+    pair->assign(ne * ne, 0.0);  // the diagonal: angle_deg(d, d) is 0
+    for (size_t i = 0; i < ne; ++i)
+      for (size_t j = i + 1; j < ne; ++j) {
+        const double a = angle_deg((*dir)[i], (*dir)[j]);
+        (*pair)[i * ne + j] = (*pair)[j * ne + i] = a;
+        keep_min(ss, a, x, es[i], es[j]);
+      }
+  }
+
   void segment_segment(PlcAngle* best) {
-    std::vector<V3> d;
-    for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
-      const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
-      d.clear();
-      for (int32_t e : es) d.push_back(direction(x, other_end(e, x)));
-      for (size_t i = 0; i < es.size(); ++i)
-        for (size_t j = i + 1; j < es.size(); ++j) keep_min(best, angle_deg(d[i], d[j]), x, es[i], es[j]);
-    }
+    std::vector<V3> dir;
+    std::vector<double> pair;
+    for (int32_t x = 0; x < plc_.n_vertices(); ++x) edge_pairs(x, &dir, &pair, best);
   }
 
   // The sectors of facet f around its vertex x, into *out (its storage reused).
@@ -202,7 +216,9 @@ class AngleClassifier {
     return best;
   }
 
-  void at_vertices(PlcAngle* sf, PlcAngle* ff) {
+  // The segment-segment angles (as segment_segment()), segment-facet and facet-facet angles,
+  // vertex by vertex.
+  void at_vertices(PlcAngle* ss, PlcAngle* sf, PlcAngle* ff) {
     std::vector<Wedges> W;
     // ray_angle of facet i (of fs) and the direction of edge k (of es), computed once per
     // vertex: the facet-facet rays below are facet edges at x, the same directions.
@@ -214,12 +230,11 @@ class AngleClassifier {
     for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
       const auto& fs = rel_.vertex_facets[static_cast<size_t>(x)];
       const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+      edge_pairs(x, &dir, &pair, ss);
       if (fs.empty()) continue;
       if (W.size() < fs.size()) W.resize(fs.size());  // W[i] for i < fs.size(): reused storage
       for (size_t i = 0; i < fs.size(); ++i) wedges(fs[i], x, &W[i]);
       const size_t ne = es.size();
-      dir.clear();
-      for (int32_t e : es) dir.push_back(direction(x, other_end(e, x)));
       ray.assign(fs.size() * ne, 0.0);
       have.assign(fs.size() * ne, 0);
       // The edge (index into es) of a ray from x towards vertex y.
@@ -239,13 +254,8 @@ class AngleClassifier {
           const auto it = std::lower_bound(fs.begin(), fs.end(), f);
           if (it != fs.end() && *it == f) lists[static_cast<size_t>(it - fs.begin()) * ne + k] = 1;
         }
-      // The angle between the directions of edges k and j (angle_deg(dir[k], dir[j])), once.
-      pair.assign(ne * ne, NAN);
-      auto edge_angle = [&](size_t k, size_t j) {
-        double& a = pair[k * ne + j];
-        if (std::isnan(a)) a = angle_deg(dir[k], dir[j]);  // never NaN for unit directions
-        return a;
-      };
+      // The angle between the directions of edges k and j (angle_deg(dir[k], dir[j])).
+      auto edge_angle = [&](size_t k, size_t j) { return pair[k * ne + j]; };
       auto ray_at = [&](size_t i, size_t k) {
         if (!have[i * ne + k]) {
           ray[i * ne + k] = ray_angle(W[i], frames_[static_cast<size_t>(fs[i])], dir[k], [&](const Sector& s) {
