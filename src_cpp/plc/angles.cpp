@@ -68,6 +68,7 @@ Frame facet_frame(const Plc& plc, const PlcFacet& F) {
 struct Sector {
   V3 r0, r1;
   double a0 = 0, span = 0;
+  double c0[2] = {0, 0}, c1[2] = {0, 0};  // r0 and r1 in the frame: (r . u, r . w)
   int32_t y0 = -1, y1 = -1;  // the far ends of the facet edges along r0 and r1
   size_t k0 = 0, k1 = 0;     // at_vertices(): those edges' positions among the vertex's edges
 };
@@ -187,11 +188,34 @@ class AngleClassifier {
       s.y1 = nb[(i + 1) % k];
       s.r0 = direction(x, s.y0);
       s.r1 = direction(x, s.y1);
-      s.a0 = std::atan2(dot(s.r0, fr.w), dot(s.r0, fr.u));
-      const double a1 = std::atan2(dot(s.r1, fr.w), dot(s.r1, fr.u));
+      s.c0[0] = dot(s.r0, fr.u), s.c0[1] = dot(s.r0, fr.w);
+      s.c1[0] = dot(s.r1, fr.u), s.c1[1] = dot(s.r1, fr.w);
+      s.a0 = std::atan2(s.c0[1], s.c0[0]);
+      const double a1 = std::atan2(s.c1[1], s.c1[0]);
       s.span = k == 1 ? 2 * kPi : std::fmod(a1 - s.a0 + 4 * kPi, 2 * kPi);
       W.in.push_back(s);
     }
+  }
+
+  // The outcome of ray_angle()'s sector test, fmod(atan2(dw, du) - a0 + 4 pi, 2 pi) <= span
+  // with (du, dw) != 0, when it is clear from two cross products: 1 (in), 0 (out), or -1 (not
+  // clear: ray_angle() evaluates the test). With delta the counterclockwise angle from r0 to
+  // (du, dw) and sigma the one from r0 to r1, X0 = r0 x d is |r0||d| sin(delta) and X1 = d x r1
+  // is |d||r1| sin(sigma - delta). A sector of span < pi holds d iff X0 > 0 and X1 > 0, one of
+  // span > pi iff X0 > 0 or X1 > 0 (its complement, from r1 to r0, is the convex one). The
+  // answer is given only when |sin(delta)| and |sin(sigma - delta)| exceed 1e-6 and the span
+  // is 1e-6 away from 0, pi and 2 pi: the signs of X0 and X1 are then right (their rounding
+  // errors are below 1e-15 |r||d|), and delta and sigma are more than 1e-6 from every
+  // boundary of the atan2/fmod test, whose rounding errors are about 1e-14 (a few ulps of
+  // 4 pi), so that test has the same outcome. The measure is unchanged, bit for bit.
+  static int in_sector_clear(const Sector& s, double du, double dw) {
+    constexpr double m2 = 1e-12;  // (1e-6)^2
+    if (!(s.span > 1e-6 && s.span < 2 * kPi - 1e-6 && std::fabs(s.span - kPi) > 1e-6)) return -1;
+    const double x0 = s.c0[0] * dw - s.c0[1] * du, x1 = du * s.c1[1] - dw * s.c1[0];
+    const double dd = du * du + dw * dw;
+    const double n0 = (s.c0[0] * s.c0[0] + s.c0[1] * s.c0[1]) * dd, n1 = (s.c1[0] * s.c1[0] + s.c1[1] * s.c1[1]) * dd;
+    if (!(x0 * x0 > m2 * n0 && x1 * x1 > m2 * n1)) return -1;
+    return s.span < kPi ? (x0 > 0 && x1 > 0) : (x0 > 0 || x1 > 0);
   }
 
   // The smallest angle (degrees) between the unit ray d from x and a ray from x into the
@@ -204,12 +228,19 @@ class AngleClassifier {
   template <class ToRays>
   double ray_angle(const Wedges& W, const Frame& fr, const V3& d, ToRays&& to_rays) const {
     const double dn = dot(d, fr.n), du = dot(d, fr.u), dw = dot(d, fr.w);
-    const double planar = std::hypot(du, dw);
-    if (W.full) return atan2_deg(std::fabs(dn), planar);
+    if (W.full) return atan2_deg(std::fabs(dn), std::hypot(du, dw));
     double best = NAN;
-    const double th = std::atan2(dw, du);
+    double th = 0;
+    bool have_th = false;
     for (const Sector& s : W.in) {
-      if (planar > 0 && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span) return atan2_deg(std::fabs(dn), planar);
+      // d's projection (du, dw) in the sector: the test of angles below, the one whose outcome
+      // defines the measure, unless in_sector_clear() already knows its outcome.
+      int in = in_sector_clear(s, du, dw);
+      if (in < 0) {
+        if (!have_th) th = std::atan2(dw, du), have_th = true;
+        in = (du != 0 || dw != 0) && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span;  // planar > 0
+      }
+      if (in) return atan2_deg(std::fabs(dn), std::hypot(du, dw));
       const double a = to_rays(s);
       if (std::isnan(best) || a < best) best = a;
     }

@@ -64,6 +64,19 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   partner_ptr_.assign(edges_.size() + facets_.size() + 1, 0);
   partners_.clear();
   pending_pairs_.clear();
+  {
+    // Room for each vertex's edges and facets first (a count of its edge ends and polygon
+    // corners): one allocation per list instead of its growth.
+    std::vector<int32_t> ne(nv, 0), nf(nv, 0);
+    for (const InputEdge& E : edges_) ++ne[static_cast<size_t>(E.v0)], ++ne[static_cast<size_t>(E.v1)];
+    for (const InputFacet& F : facets_)
+      for (const auto& poly : F.polygons)
+        for (const int32_t v : poly) ++nf[static_cast<size_t>(v)];
+    for (size_t v = 0; v < nv; ++v) {
+      vedges_[v].reserve(static_cast<size_t>(ne[v]));
+      vfacets_[v].reserve(static_cast<size_t>(nf[v]));
+    }
+  }
   for (size_t e = 0; e < edges_.size(); ++e) {
     vedges_[static_cast<size_t>(edges_[e].v0)].push_back(static_cast<int32_t>(e));
     vedges_[static_cast<size_t>(edges_[e].v1)].push_back(static_cast<int32_t>(e));
