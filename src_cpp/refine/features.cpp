@@ -19,33 +19,6 @@ void cross3(const double* a, const double* b, double* out) {
   out[2] = a[0] * b[1] - a[1] * b[0];
 }
 double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm3(const double* a) { return std::sqrt(dot3(a, a)); }
-
-// Angle in degrees between directions u and v (unsigned, in [0, 180]).
-double angle_deg(const double* u, const double* v) {
-  const double nu = norm3(u), nv = norm3(v);
-  if (!(nu > 0) || !(nv > 0)) return 180.0;
-  const double c = std::max(-1.0, std::min(1.0, dot3(u, v) / (nu * nv)));
-  return std::acos(c) * 180.0 / M_PI;
-}
-
-// The angle in degrees between s1 (n1 x d) and s2 (n2 x d) (a measure; the decision is
-// AngleThreshold::compare_dihedral's), n_i = (p_i - o_i) x (q_i - o_i), d = b - a.
-double dihedral_deg(const double* o1, const double* p1, const double* q1, int s1, const double* o2,
-                    const double* p2, const double* q2, int s2, const double* a, const double* b) {
-  double u[3], w[3], n1[3], n2[3], d[3], m1[3], m2[3];
-  sub3(b, a, d);
-  sub3(p1, o1, u);
-  sub3(q1, o1, w);
-  cross3(u, w, n1);
-  sub3(p2, o2, u);
-  sub3(q2, o2, w);
-  cross3(u, w, n2);
-  cross3(n1, d, m1);
-  cross3(n2, d, m2);
-  for (int k = 0; k < 3; ++k) m1[k] *= s1, m2[k] *= s2;
-  return angle_deg(m1, m2);
-}
 
 }  // namespace
 
@@ -124,8 +97,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       }
     }
   }
-  // Facet planes: projection axis and sign (exact), unit normals (doubles, for angles).
-  std::vector<double> normal(3 * facets_.size(), 0.0);
+  // Facet planes: projection axis and sign (exact).
   for (size_t f = 0; f < facets_.size(); ++f) {
     InputFacet& F = facets_[f];
     double u[3], w[3], n[3];
@@ -142,8 +114,6 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         break;
       }
     }
-    const double nn = norm3(n);
-    for (int i = 0; i < 3; ++i) normal[3 * f + i] = nn > 0 ? n[i] / nn : 0.0;
   }
 
   // Edge-edge pairs at a shared input vertex.
@@ -155,12 +125,6 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         const InputEdge& b = edges_[static_cast<size_t>(l[j])];
         const int xa = a.v0 == static_cast<int32_t>(z) ? a.v1 : a.v0;
         const int xb = b.v0 == static_cast<int32_t>(z) ? b.v1 : b.v0;
-        double da[3] = {0, 0, 0}, db[3] = {0, 0, 0};
-        for (int k = 0; k < dim; ++k) {
-          da[k] = P(xa)[k] - P(static_cast<int>(z))[k];
-          db[k] = P(xb)[k] - P(static_cast<int>(z))[k];
-        }
-        min_edge_edge = std::min(min_edge_edge, angle_deg(da, db));  // a measure (statistics)
         if (thr.compare_at(dim, P(static_cast<int>(z)), P(xa), P(xb)) < 0) {
           add_pair(l[i], l[j]);
           acute_[z] = 1;
@@ -228,10 +192,6 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         // decided exactly.
         if (in_plane_combinatorially(x, f)) continue;
         if (orient3d(ps, F.frame[0], F.frame[1], F.frame[2], x) == 0) continue;
-        double d[3];
-        sub3(P(x), P(static_cast<int>(z)), d);
-        const double s = std::fabs(dot3(d, &normal[3 * static_cast<size_t>(f)])) / norm3(d);
-        min_edge_facet = std::min(min_edge_facet, std::asin(std::min(1.0, s)) * 180.0 / M_PI);
         if (thr.compare_to_plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(static_cast<int>(z)), P(x)) < 0) {
           add_pair(e, facet_feature(f));
           acute_[z] = 1;
@@ -256,20 +216,16 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         const int sa = orient2d_projected(ps, A.frame[0], A.frame[1], A.frame[2], A.region_axis);
         const int sb = orient2d_projected(ps, B.frame[0], B.frame[1], B.frame[2], B.region_axis);
         bool small = false;
-        double ang = 180.0;
-        for (int ka = 0; ka < 2; ++ka) {
+        for (int ka = 0; ka < 2 && !small; ++ka) {
           if (!(E.sides[i] & (1 << ka))) continue;
           const int da = (ka == 0 ? 1 : -1) * sa;
-          for (int kb = 0; kb < 2; ++kb) {
+          for (int kb = 0; kb < 2 && !small; ++kb) {
             if (!(E.sides[j] & (1 << kb))) continue;
             const int db = (kb == 0 ? 1 : -1) * sb;
-            ang = std::min(ang, dihedral_deg(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), da,
-                                             P(B.frame[0]), P(B.frame[1]), P(B.frame[2]), db, P(E.v0), P(E.v1)));
-            small = small || thr.compare_dihedral(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), da, P(B.frame[0]),
-                                                  P(B.frame[1]), P(B.frame[2]), db, P(E.v0), P(E.v1)) < 0;
+            small = thr.compare_dihedral(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), da, P(B.frame[0]), P(B.frame[1]),
+                                         P(B.frame[2]), db, P(E.v0), P(E.v1)) < 0;
           }
         }
-        min_dihedral = std::min(min_dihedral, ang);  // a measure (statistics)
         if (small) add_pair(facet_feature(E.facets[i]), facet_feature(E.facets[j]));
       }
   }

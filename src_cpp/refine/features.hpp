@@ -124,9 +124,6 @@ class Features {
   bool excused_encroachment(const VertexTable& vt, int face, int v) const;
   bool excused_segment_encroachment(const VertexTable& vt, int edge, int v) const;
 
-  // Angle statistics for reports (degrees; 180 when there is no such pair).
-  double min_edge_edge = 180, min_edge_facet = 180, min_dihedral = 180;
-
  private:
   bool excused_by_feature(const VertexTable& vt, int32_t F, int v) const;
   void add_pair(int32_t a, int32_t b) {
