@@ -665,6 +665,10 @@ Attempt Engine::rm_tet(const CellJob& job) {
   }
   if (bad == 1 && shortest_edge_excused_tet(t)) {
     ++st_.excused_cells;
+    if (region_max_size(vol_->label(t)) <= 0) {
+      if (tet_excused_.size() <= static_cast<size_t>(t)) tet_excused_.resize(static_cast<size_t>(T.num_slots()), 0);
+      tet_excused_[static_cast<size_t>(t)] = job.gen + 1;
+    }
     return Attempt::Excused;
   }
   if (over_budget()) return Attempt::Budget;
@@ -900,6 +904,11 @@ int Engine::unrefined_reason_top(int t) const {
     why = &face_stuck_reason_[0];
     gen = top_face_->tri().generation(t);
   } else {
+    // Excused by rm_tet in this generation, and no size bound on its region then or now:
+    // bad_tet and shortest_edge_excused_tet would say the same again (see tet_excused_).
+    if (static_cast<size_t>(t) < tet_excused_.size() && tet_excused_[static_cast<size_t>(t)] == vol_->tri().generation(t) + 1 &&
+        region_max_size(vol_->label(t)) <= 0)
+      return 1;
     bad = bad_tet(t, &key, true);
     if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
     stuck = &tet_stuck_;
@@ -1045,6 +1054,7 @@ void Engine::release_for_output() {
   queue_.release();
   std::vector<uint32_t>().swap(tet_stuck_);
   std::vector<int8_t>().swap(tet_stuck_reason_);
+  std::vector<uint32_t>().swap(tet_excused_);
   std::vector<std::vector<uint32_t>>().swap(face_stuck_);
   std::vector<std::vector<int8_t>>().swap(face_stuck_reason_);
   std::vector<std::unique_ptr<FaceMesh>>().swap(faces_);  // they refer to ps_, vt_, em_: first

@@ -207,6 +207,11 @@ class Engine {
   std::vector<std::vector<int8_t>> face_stuck_reason_;  // ... and why (Unrefined codes)
   std::vector<uint32_t> tet_stuck_;
   std::vector<int8_t> tet_stuck_reason_;
+  // generation + 1 of a tetrahedron rm_tet found skinny and excused by the small-angle rule
+  // (features.hpp) with no size bound on its region: while it lives with that generation the
+  // verdict stands (the same exact tests on the same vertices), and the listing
+  // (unrefined_reason_top) reads it instead of deciding it again.
+  std::vector<uint32_t> tet_excused_;
 
   int64_t steiner_ = 0, ops_ = 0;
   bool stopped_ = false;
