@@ -305,6 +305,19 @@ void build_relations(const Plc& plc, PlcRelations* rel) {
   rel->vertex_edges.assign(static_cast<size_t>(n), {});
   rel->vertex_facets.assign(static_cast<size_t>(n), {});
   rel->containing_dim.assign(static_cast<size_t>(n), 0);  // input vertices are 0-dimensional polytopes
+  {
+    // Room for each vertex's lists first (its edge ends, its polygon corners): one allocation
+    // per list instead of its growth.
+    std::vector<int32_t> ne(static_cast<size_t>(n), 0), nf(static_cast<size_t>(n), 0);
+    for (const PlcEdge& e : merged) ++ne[static_cast<size_t>(e.a)], ++ne[static_cast<size_t>(e.b)];
+    for (const PlcFacet& F : plc.facets)
+      for (const auto& poly : F.polygons)
+        for (const int32_t v : poly) ++nf[static_cast<size_t>(v)];
+    for (size_t v = 0; v < static_cast<size_t>(n); ++v) {
+      rel->vertex_edges[v].reserve(static_cast<size_t>(ne[v]));
+      rel->vertex_facets[v].reserve(static_cast<size_t>(nf[v]));
+    }
+  }
   for (size_t e = 0; e < merged.size(); ++e) {
     rel->vertex_edges[static_cast<size_t>(merged[e].a)].push_back(static_cast<int32_t>(e));
     rel->vertex_edges[static_cast<size_t>(merged[e].b)].push_back(static_cast<int32_t>(e));
