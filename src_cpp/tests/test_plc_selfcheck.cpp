@@ -4,7 +4,8 @@
 // against harness.validate); this one checks the intersection predicates on cases whose
 // answer is known by construction — exact degeneracies on dyadic grids, the same cases one
 // ulp away, every failure status of analyze_plc with its features — and the facet region's
-// queries on a facet with a carved loop, and the Theorem 5.2 angles of a cube.
+// queries on a facet with a carved loop, the Theorem 5.2 angles of a cube, and that facet
+// regions shared between the checks and the angles (FacetRegions) change no answer.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -277,11 +278,52 @@ static void test_angles() {
   CHECK(b.dihedral.degrees < 90 && !b.dihedral_ok);
 }
 
+static bool same_angle(const PlcAngle& x, const PlcAngle& y) {
+  const bool deg = std::isnan(x.degrees) ? std::isnan(y.degrees) : x.degrees == y.degrees;
+  return deg && x.at == y.at && x.a == y.a && x.b == y.b;
+}
+
+// One FacetRegions shared by analyze_plc and classify_angles (as mesh3d does) gives the same
+// answers, bit for bit, as each building its own regions; a region is built once.
+static void test_shared_regions() {
+  Plc t;
+  t.dim = 3;
+  t.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.0625, 0.0625, 8, 0.25, 0.25, -1};
+  for (auto tri : {std::vector<int32_t>{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 1, 4}, {1, 2, 4}, {2, 0, 4}}) {
+    PlcFacet F;
+    F.polygons = {tri};
+    t.facets.push_back(F);
+  }
+  for (const Plc& base : {cube(), t}) {
+    Plc own = base, shared = base;
+    PlcRelations r_own, r_shared;
+    FacetRegions regions(shared);
+    const PlcResult a = analyze_plc(own, &r_own);
+    const PlcResult b = analyze_plc(shared, &r_shared, PlcCheckOptions(), &regions);
+    CHECK(a.status == b.status && a.message == b.message);
+    if (a.status != PlcStatus::Ok) continue;
+    const PlcAngles x = classify_angles(own, r_own), y = classify_angles(shared, r_shared, &regions);
+    CHECK(same_angle(x.segment_segment, y.segment_segment) && same_angle(x.segment_facet, y.segment_facet));
+    CHECK(same_angle(x.facet_facet, y.facet_facet) && same_angle(x.dihedral, y.dihedral));
+    CHECK(x.meets_hypotheses == y.meets_hypotheses && x.dihedral_ok == y.dihedral_ok);
+    CHECK(&regions(0) == &regions(0) && regions(0).facet() == 0);
+  }
+  // A rejected input is rejected the same way with shared regions (a vertex inside a facet).
+  Plc bad = cube();
+  bad.xyz.insert(bad.xyz.end(), {0.5, 0.5, 0});
+  PlcRelations r1, r2;
+  Plc b1 = bad, b2 = bad;
+  FacetRegions regions(b2);
+  const PlcResult e1 = analyze_plc(b1, &r1), e2 = analyze_plc(b2, &r2, PlcCheckOptions(), &regions);
+  CHECK(e1.status == PlcStatus::VertexInFacet && e1.status == e2.status && e1.message == e2.message);
+}
+
 int main() {
   test_pair_predicates();
   test_facet_region();
   test_statuses();
   test_angles();
+  test_shared_regions();
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return EXIT_FAILURE;
