@@ -6,7 +6,8 @@ volume bound). Each (engine, case) runs in its own child process, so that its pe
 (``ru_maxrss``) is its own; the parent prints one table with, per case, time (wall and CPU of
 the meshing call only), vertices, tetrahedra, worst radius-edge ratio, smallest dihedral angle
 and the memory the call needed (peak RSS minus RSS before the call), and the ratios ours /
-TetGen. TetGen runs through ``meshpy.tet`` with the same switches (``-pq2.0a<V>``, numbers in
+TetGen; for incremesh also the sha256 of every output array (the same digest before and after
+a change means the same mesh, bit for bit). TetGen runs through ``meshpy.tet`` with the same switches (``-pq2.0a<V>``, numbers in
 fixed notation). CGAL Mesh_3 (polyhedral domain without feature protection: it approximates
 the boundary, so only its throughput is comparable) runs on the cube with cell_radius_edge_ratio
 2 and a cell size giving a comparable number of tetrahedra; reported as tets per second.
@@ -19,6 +20,7 @@ Run on a quiet machine; the CPU column is less sensitive to other load.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import resource
 import subprocess
@@ -78,6 +80,25 @@ def _quality(V: np.ndarray, C: np.ndarray) -> tuple[float, float]:
     return float(np.max(R / lmin)), float(np.min(ang))
 
 
+def _mesh_sha256(res: Any) -> str:
+    """sha256 over every array of an incremesh result (by field name: name, dtype, shape, bytes).
+
+    Two runs give the same digest iff they produced the same mesh bit for bit; a change that
+    is meant to keep the mesh (a speed-up) is checked by comparing it before and after."""
+    h = hashlib.sha256()
+    for name in sorted(n for n in dir(res) if not n.startswith("_")):
+        v = getattr(res, name)
+        if callable(v) or isinstance(v, (str, bytes, bool, int, float, dict)) or v is None:
+            continue
+        arr = np.asarray(v)
+        if arr.dtype == object or arr.ndim == 0:
+            continue
+        arr = np.ascontiguousarray(arr)
+        h.update(f"{name}:{arr.dtype.str}:{arr.shape}".encode())
+        h.update(arr.tobytes())
+    return h.hexdigest()
+
+
 def child(engine: str, case: str) -> dict[str, Any]:
     plc, vol = _load(case)
     base = _rss_mb()
@@ -91,7 +112,9 @@ def child(engine: str, case: str) -> dict[str, Any]:
         res = incremesh.mesh3d(plc, **kw)
         dt, dc = time.perf_counter() - t0, time.process_time() - c0
         V, C = np.asarray(res.vertices), np.asarray(res.tetrahedra)
-        extra = {"complete": bool(res.complete), "stop_reason": res.stop_reason}
+        extra = {
+            "complete": bool(res.complete), "stop_reason": res.stop_reason, "mesh_sha256": _mesh_sha256(res),
+        }
     elif engine == "tetgen":
         from meshpy import tet
 
@@ -166,6 +189,8 @@ def main() -> None:
                 ),
                 flush=True,
             )
+            if "mesh_sha256" in r:
+                print(f"{'':>12} {'':>10} sha256 of the output arrays {r['mesh_sha256']}", flush=True)
     print("\nratios ours / TetGen (same run):")
     by = {(r["case"], r["engine"]): r for r in rows if "error" not in r}
     for case in a.cases.split(","):
