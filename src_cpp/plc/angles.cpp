@@ -68,7 +68,9 @@ Frame facet_frame(const Plc& plc, const PlcFacet& F) {
 struct Sector {
   V3 r0, r1;
   double a0 = 0, span = 0;
+  double c0[2] = {0, 0}, c1[2] = {0, 0};  // r0 and r1 in the frame: (r . u, r . w)
   int32_t y0 = -1, y1 = -1;  // the far ends of the facet edges along r0 and r1
+  size_t k0 = 0, k1 = 0;     // at_vertices(): those edges' positions among the vertex's edges
 };
 struct Wedges {
   bool full = false;
@@ -77,17 +79,20 @@ struct Wedges {
 
 class AngleClassifier {
  public:
-  AngleClassifier(const Plc& plc, const PlcRelations& rel) : plc_(plc), rel_(rel), regions_(plc.facets.size()) {
+  AngleClassifier(const Plc& plc, const PlcRelations& rel, FacetRegions* regions) : plc_(plc), rel_(rel) {
+    if (!regions) own_regions_ = std::make_unique<FacetRegions>(plc);
+    regions_ = regions ? regions : own_regions_.get();
     frames_.reserve(plc.facets.size());
     for (const PlcFacet& F : plc.facets) frames_.push_back(facet_frame(plc, F));
   }
 
   PlcAngles run() {
     PlcAngles out;
-    segment_segment(&out.segment_segment);
     if (plc_.dim == 3 && !plc_.facets.empty()) {
-      at_vertices(&out.segment_facet, &out.facet_facet);
+      at_vertices(&out.segment_segment, &out.segment_facet, &out.facet_facet);
       dihedral(&out.dihedral);
+    } else {
+      segment_segment(&out.segment_segment);
     }
     auto ok = [](const PlcAngle& a, double bound) { return std::isnan(a.degrees) || a.degrees > bound; };
     out.segment_segment_ok = segment_segment_exact();
@@ -101,29 +106,35 @@ class AngleClassifier {
  private:
   const double* P(int32_t v) const { return plc_.point(v); }
   int dim() const { return plc_.dim; }
-  const FacetRegion& region(int32_t f) {
-    auto& r = regions_[static_cast<size_t>(f)];
-    if (!r) r = std::make_unique<FacetRegion>(plc_, f);
-    return *r;
-  }
-  static bool contains(const std::vector<int32_t>& sorted, int32_t x) {
-    return std::binary_search(sorted.begin(), sorted.end(), x);
-  }
+  const FacetRegion& region(int32_t f) { return (*regions_)(f); }
   int32_t other_end(int32_t e, int32_t x) const {
     const PlcEdge& E = rel_.edges[static_cast<size_t>(e)];
     return E.a == x ? E.b : E.a;
   }
   V3 direction(int32_t x, int32_t y) const { return unit(sub(P(y), P(x), dim())); }
 
+  // The unit directions of the edges at x (dir[k] for es[k]) and the angles between every two
+  // of them (pair[k * ne + j], symmetric: angle_deg(a, b) and angle_deg(b, a) are the same
+  // double, as the cross product's components only change sign and the dot product adds the
+  // same products in the same order), the smallest one kept in *ss.
+  void edge_pairs(int32_t x, std::vector<V3>* dir, std::vector<double>* pair, PlcAngle* ss) const {
+    const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+    const size_t ne = es.size();
+    dir->clear();
+    for (int32_t e : es) dir->push_back(direction(x, other_end(e, x)));
+    pair->assign(ne * ne, 0.0);  // the diagonal: angle_deg(d, d) is 0
+    for (size_t i = 0; i < ne; ++i)
+      for (size_t j = i + 1; j < ne; ++j) {
+        const double a = angle_deg((*dir)[i], (*dir)[j]);
+        (*pair)[i * ne + j] = (*pair)[j * ne + i] = a;
+        keep_min(ss, a, x, es[i], es[j]);
+      }
+  }
+
   void segment_segment(PlcAngle* best) {
-    std::vector<V3> d;
-    for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
-      const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
-      d.clear();
-      for (int32_t e : es) d.push_back(direction(x, other_end(e, x)));
-      for (size_t i = 0; i < es.size(); ++i)
-        for (size_t j = i + 1; j < es.size(); ++j) keep_min(best, angle_deg(d[i], d[j]), x, es[i], es[j]);
-    }
+    std::vector<V3> dir;
+    std::vector<double> pair;
+    for (int32_t x = 0; x < plc_.n_vertices(); ++x) edge_pairs(x, &dir, &pair, best);
   }
 
   // The sectors of facet f around its vertex x, into *out (its storage reused).
@@ -177,11 +188,34 @@ class AngleClassifier {
       s.y1 = nb[(i + 1) % k];
       s.r0 = direction(x, s.y0);
       s.r1 = direction(x, s.y1);
-      s.a0 = std::atan2(dot(s.r0, fr.w), dot(s.r0, fr.u));
-      const double a1 = std::atan2(dot(s.r1, fr.w), dot(s.r1, fr.u));
+      s.c0[0] = dot(s.r0, fr.u), s.c0[1] = dot(s.r0, fr.w);
+      s.c1[0] = dot(s.r1, fr.u), s.c1[1] = dot(s.r1, fr.w);
+      s.a0 = std::atan2(s.c0[1], s.c0[0]);
+      const double a1 = std::atan2(s.c1[1], s.c1[0]);
       s.span = k == 1 ? 2 * kPi : std::fmod(a1 - s.a0 + 4 * kPi, 2 * kPi);
       W.in.push_back(s);
     }
+  }
+
+  // The outcome of ray_angle()'s sector test, fmod(atan2(dw, du) - a0 + 4 pi, 2 pi) <= span
+  // with (du, dw) != 0, when it is clear from two cross products: 1 (in), 0 (out), or -1 (not
+  // clear: ray_angle() evaluates the test). With delta the counterclockwise angle from r0 to
+  // (du, dw) and sigma the one from r0 to r1, X0 = r0 x d is |r0||d| sin(delta) and X1 = d x r1
+  // is |d||r1| sin(sigma - delta). A sector of span < pi holds d iff X0 > 0 and X1 > 0, one of
+  // span > pi iff X0 > 0 or X1 > 0 (its complement, from r1 to r0, is the convex one). The
+  // answer is given only when |sin(delta)| and |sin(sigma - delta)| exceed 1e-6 and the span
+  // is 1e-6 away from 0, pi and 2 pi: the signs of X0 and X1 are then right (their rounding
+  // errors are below 1e-15 |r||d|), and delta and sigma are more than 1e-6 from every
+  // boundary of the atan2/fmod test, whose rounding errors are about 1e-14 (a few ulps of
+  // 4 pi), so that test has the same outcome. The measure is unchanged, bit for bit.
+  static int in_sector_clear(const Sector& s, double du, double dw) {
+    constexpr double m2 = 1e-12;  // (1e-6)^2
+    if (!(s.span > 1e-6 && s.span < 2 * kPi - 1e-6 && std::fabs(s.span - kPi) > 1e-6)) return -1;
+    const double x0 = s.c0[0] * dw - s.c0[1] * du, x1 = du * s.c1[1] - dw * s.c1[0];
+    const double dd = du * du + dw * dw;
+    const double n0 = (s.c0[0] * s.c0[0] + s.c0[1] * s.c0[1]) * dd, n1 = (s.c1[0] * s.c1[0] + s.c1[1] * s.c1[1]) * dd;
+    if (!(x0 * x0 > m2 * n0 && x1 * x1 > m2 * n1)) return -1;
+    return s.span < kPi ? (x0 > 0 && x1 > 0) : (x0 > 0 || x1 > 0);
   }
 
   // The smallest angle (degrees) between the unit ray d from x and a ray from x into the
@@ -194,19 +228,28 @@ class AngleClassifier {
   template <class ToRays>
   double ray_angle(const Wedges& W, const Frame& fr, const V3& d, ToRays&& to_rays) const {
     const double dn = dot(d, fr.n), du = dot(d, fr.u), dw = dot(d, fr.w);
-    const double planar = std::hypot(du, dw);
-    if (W.full) return atan2_deg(std::fabs(dn), planar);
+    if (W.full) return atan2_deg(std::fabs(dn), std::hypot(du, dw));
     double best = NAN;
-    const double th = std::atan2(dw, du);
+    double th = 0;
+    bool have_th = false;
     for (const Sector& s : W.in) {
-      if (planar > 0 && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span) return atan2_deg(std::fabs(dn), planar);
+      // d's projection (du, dw) in the sector: the test of angles below, the one whose outcome
+      // defines the measure, unless in_sector_clear() already knows its outcome.
+      int in = in_sector_clear(s, du, dw);
+      if (in < 0) {
+        if (!have_th) th = std::atan2(dw, du), have_th = true;
+        in = (du != 0 || dw != 0) && std::fmod(th - s.a0 + 4 * kPi, 2 * kPi) <= s.span;  // planar > 0
+      }
+      if (in) return atan2_deg(std::fabs(dn), std::hypot(du, dw));
       const double a = to_rays(s);
       if (std::isnan(best) || a < best) best = a;
     }
     return best;
   }
 
-  void at_vertices(PlcAngle* sf, PlcAngle* ff) {
+  // The segment-segment angles (as segment_segment()), segment-facet and facet-facet angles,
+  // vertex by vertex.
+  void at_vertices(PlcAngle* ss, PlcAngle* sf, PlcAngle* ff) {
     std::vector<Wedges> W;
     // ray_angle of facet i (of fs) and the direction of edge k (of es), computed once per
     // vertex: the facet-facet rays below are facet edges at x, the same directions.
@@ -214,15 +257,15 @@ class AngleClassifier {
     std::vector<uint8_t> have;
     std::vector<V3> dir;
     std::vector<double> pair;
+    std::vector<uint8_t> lists;
     for (int32_t x = 0; x < plc_.n_vertices(); ++x) {
       const auto& fs = rel_.vertex_facets[static_cast<size_t>(x)];
       const auto& es = rel_.vertex_edges[static_cast<size_t>(x)];
+      edge_pairs(x, &dir, &pair, ss);
       if (fs.empty()) continue;
       if (W.size() < fs.size()) W.resize(fs.size());  // W[i] for i < fs.size(): reused storage
       for (size_t i = 0; i < fs.size(); ++i) wedges(fs[i], x, &W[i]);
       const size_t ne = es.size();
-      dir.clear();
-      for (int32_t e : es) dir.push_back(direction(x, other_end(e, x)));
       ray.assign(fs.size() * ne, 0.0);
       have.assign(fs.size() * ne, 0);
       // The edge (index into es) of a ray from x towards vertex y.
@@ -231,17 +274,23 @@ class AngleClassifier {
           if (other_end(es[k], x) == y) return k;
         return ne;
       };
-      // The angle between the directions of edges k and j (angle_deg(dir[k], dir[j])), once.
-      pair.assign(ne * ne, NAN);
-      auto edge_angle = [&](size_t k, size_t j) {
-        double& a = pair[k * ne + j];
-        if (std::isnan(a)) a = angle_deg(dir[k], dir[j]);  // never NaN for unit directions
-        return a;
-      };
+      for (size_t i = 0; i < fs.size(); ++i)
+        for (Sector& s : W[i].in) s.k0 = edge_towards(s.y0), s.k1 = edge_towards(s.y1);
+      // lists[i * ne + k]: facet fs[i] lists edge es[k] (fs is sorted; an edge's facets are
+      // facets through x). The pair tests below read this table instead of searching the
+      // edges' facet lists.
+      lists.assign(fs.size() * ne, 0);
+      for (size_t k = 0; k < ne; ++k)
+        for (const int32_t f : rel_.edges[static_cast<size_t>(es[k])].facets) {
+          const auto it = std::lower_bound(fs.begin(), fs.end(), f);
+          if (it != fs.end() && *it == f) lists[static_cast<size_t>(it - fs.begin()) * ne + k] = 1;
+        }
+      // The angle between the directions of edges k and j (angle_deg(dir[k], dir[j])).
+      auto edge_angle = [&](size_t k, size_t j) { return pair[k * ne + j]; };
       auto ray_at = [&](size_t i, size_t k) {
         if (!have[i * ne + k]) {
           ray[i * ne + k] = ray_angle(W[i], frames_[static_cast<size_t>(fs[i])], dir[k], [&](const Sector& s) {
-            const size_t k0 = edge_towards(s.y0), k1 = edge_towards(s.y1);
+            const size_t k0 = s.k0, k1 = s.k1;
             return std::min(k0 < ne ? edge_angle(k, k0) : angle_deg(dir[k], s.r0),
                             k1 < ne ? edge_angle(k, k1) : angle_deg(dir[k], s.r1));
           });
@@ -251,19 +300,15 @@ class AngleClassifier {
       };
       for (size_t i = 0; i < fs.size(); ++i) {
         for (size_t k = 0; k < ne; ++k) {
-          const int32_t e = es[k];
-          if (contains(rel_.edges[static_cast<size_t>(e)].facets, fs[i])) continue;
-          keep_min(sf, ray_at(i, k), x, e, fs[i]);
+          if (lists[i * ne + k]) continue;
+          keep_min(sf, ray_at(i, k), x, es[k], fs[i]);
         }
       }
 
       for (size_t i = 0; i < fs.size(); ++i)
         for (size_t j = i + 1; j < fs.size(); ++j) {
           bool share_edge = false;
-          for (int32_t e : es) {
-            const auto& ef = rel_.edges[static_cast<size_t>(e)].facets;
-            if (contains(ef, fs[i]) && contains(ef, fs[j])) share_edge = true;
-          }
+          for (size_t k = 0; k < ne && !share_edge; ++k) share_edge = lists[i * ne + k] && lists[j * ne + k];
           if (share_edge) continue;
           double best = NAN;
           auto take = [&](double a) {
@@ -272,7 +317,7 @@ class AngleClassifier {
           for (int side = 0; side < 2; ++side) {
             const size_t p = side ? j : i, q = side ? i : j;
             for (const Sector& s : W[p].in) {
-              const size_t k0 = edge_towards(s.y0), k1 = edge_towards(s.y1);
+              const size_t k0 = s.k0, k1 = s.k1;
               const Frame& fq = frames_[static_cast<size_t>(fs[q])];
               const double a0 = k0 < ne ? ray_at(q, k0) : ray_angle(W[q], fq, s.r0);
               const double a1 = k1 < ne ? ray_at(q, k1) : ray_angle(W[q], fq, s.r1);
@@ -356,15 +401,16 @@ class AngleClassifier {
 
   const Plc& plc_;
   const PlcRelations& rel_;
-  std::vector<std::unique_ptr<FacetRegion>> regions_;
+  std::unique_ptr<FacetRegions> own_regions_;  // when the caller keeps none
+  FacetRegions* regions_;
   std::vector<Frame> frames_;
   std::vector<int32_t> nb_;  // wedges()' scratch
 };
 
 }  // namespace
 
-PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel) {
-  AngleClassifier c(plc, rel);
+PlcAngles classify_angles(const Plc& plc, const PlcRelations& rel, FacetRegions* regions) {
+  AngleClassifier c(plc, rel, regions);
   return c.run();
 }
 
