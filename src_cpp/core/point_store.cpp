@@ -127,6 +127,75 @@ PointDef PointStore::def(int i) const {
   return PointDef{};
 }
 
+PointDef PointStore::frame_coords(const FaceRef& f, int i) const {
+  if (kind(i) == PointKind::Face) {
+    const FaceRef& g = face_ref(i);
+    const double st[3] = {g.u, g.v, 0};
+    return PointDef::input(st, 3);
+  }
+  if (kind(i) == PointKind::Segment) {
+    const SegmentRef& g = segment_ref(i);
+    const PointDef a = frame_coords(f, g.a), b = frame_coords(f, g.b);
+    return PointDef::segment(a.x, b.x, g.t, 3);
+  }
+  const double st[3] = {i == f.p ? 1.0 : 0.0, i == f.q && i != f.p ? 1.0 : 0.0, 0};  // o, p or q
+  return PointDef::input(st, 3);
+}
+
+bool PointStore::on_one_frame_plane_but_one(const int (&ids)[5], int* tau, int (&opq)[3], PointDef (&st)[4]) const {
+  // The frame of the first face point holds all but at most one of the points, or else that
+  // face point is the one off the plane and the others must share the next face point's frame.
+  int first = 0;
+  while (first < 5 && kind(ids[first]) != PointKind::Face) ++first;
+  if (first == 5) return false;
+  const FaceRef* f = &face_ref(ids[first]);
+  int off = -1, n_off = 0;
+  for (int j = 0; j < 5; ++j)
+    if (!on_frame(*f, ids[j])) {
+      off = j;
+      ++n_off;
+    }
+  if (n_off > 1) {
+    int next = first + 1;
+    while (next < 5 && kind(ids[next]) != PointKind::Face) ++next;
+    if (next == 5) return false;
+    f = &face_ref(ids[next]);
+    for (int j = 0; j < 5; ++j)
+      if (j != first && !on_frame(*f, ids[j])) return false;
+    off = first;
+    n_off = 1;
+  }
+  if (n_off == 0) {
+    *tau = -1;
+    return true;
+  }
+  *tau = off;
+  opq[0] = f->o;
+  opq[1] = f->p;
+  opq[2] = f->q;
+  for (int j = 0, k = 0; j < 5; ++j)
+    if (j != off) st[k++] = frame_coords(*f, ids[j]);
+  return true;
+}
+
+int insphere_pos_implicit(const PointStore& s, const int (&ids)[5]) {
+  FilterCoords fc[5];
+  load_filter_coords(s, ids, fc);
+  if (const int r = insphere_pos_filter(fc)) {
+    ++pred_stats(Pred::Insphere).calls;
+    return r;
+  }
+  int tau = 0, opq[3];
+  PointDef st[4];
+  if (!s.on_one_frame_plane_but_one(ids, &tau, opq, st)) return insphere_pos_after_filter(StoreDefs(s, ids));
+  if (tau < 0) {
+    ++pred_stats(Pred::Insphere).calls;  // five points of one plane: the lifted determinant vanishes
+    return 0;
+  }
+  return on_store<4>(s, {opq[0], opq[1], opq[2], ids[tau]},
+                     [&](auto& f, const DefSource& g) { return insphere_pos_on_frame(f, g, st, tau); });
+}
+
 void PointStore::truncate(int n) {
   while (size() > n) {
     const PointKind k = kind_.back();

@@ -81,6 +81,10 @@ class PointStore {
   bool on_one_frame_plane(const int (&ids)[N]) const;
   template <int N>
   bool on_one_segment_line(const int (&ids)[N]) const;
+  // Four of the five points on one face frame's plane by the same certificate: false when not
+  // known; otherwise *tau is the index of the fifth (-1 when all five are on the plane), opq the
+  // frame's vertices and st the four's frame coordinates (insphere_pos_on_frame, predicates.hpp).
+  bool on_one_frame_plane_but_one(const int (&ids)[5], int* tau, int (&opq)[3], PointDef (&st)[4]) const;
 
   // Remove the most recently added points down to size n (abandoned Provisional insertions).
   void truncate(int n);
@@ -104,6 +108,12 @@ class PointStore {
     FilterCoords fc;
   };
   void push_steiner_exactness(bool exact);
+  const FaceRef& face_ref(int i) const { return faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])]; }
+  const SegmentRef& segment_ref(int i) const { return segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])]; }
+  // Whether point i lies on frame f's plane by its definition (see on_one_frame_plane).
+  bool on_frame(const FaceRef& f, int i) const;
+  // The frame coordinates (s, t, 0) of a point on frame f's plane (on_frame(f, i)).
+  PointDef frame_coords(const FaceRef& f, int i) const;
   int dim_;
   SlotArray<double> xyz_;  // 3 doubles per point (z = 0 in 2D); grows without copies
   std::vector<PointKind> kind_;
@@ -125,34 +135,35 @@ inline void PointStore::filter_coords(int i, FilterCoords* out) const {
   *out = kind(i) == PointKind::Segment ? segs_[r].fc : faces_[r].fc;
 }
 
+inline bool PointStore::on_frame(const FaceRef& f, int i) const {
+  switch (kind(i)) {
+    case PointKind::Face: {
+      if (explicit_[static_cast<size_t>(i)] == 2) return false;  // rounded: off its plane
+      const FaceRef& g = face_ref(i);
+      return g.o == f.o && g.p == f.p && g.q == f.q;
+    }
+    case PointKind::Segment: {
+      if (explicit_[static_cast<size_t>(i)] == 2) return false;
+      const SegmentRef& g = segment_ref(i);
+      return (g.a == f.o || g.a == f.p || g.a == f.q) && (g.b == f.o || g.b == f.p || g.b == f.q);
+    }
+    case PointKind::Input: return i == f.o || i == f.p || i == f.q;
+    case PointKind::Volume: return false;
+  }
+  return false;
+}
+
 template <int N>
 bool PointStore::on_one_frame_plane(const int (&ids)[N]) const {
   const FaceRef* frame = nullptr;
   for (const int i : ids)
     if (kind(i) == PointKind::Face) {
-      frame = &faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
+      frame = &face_ref(i);
       break;
     }
   if (!frame) return false;
-  const auto in_frame = [frame](int v) { return v == frame->o || v == frame->p || v == frame->q; };
-  for (const int i : ids) {
-    switch (kind(i)) {
-      case PointKind::Face: {
-        const FaceRef& f = faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
-        if (f.o != frame->o || f.p != frame->p || f.q != frame->q) return false;
-        break;
-      }
-      case PointKind::Segment: {
-        const SegmentRef& g = segs_[static_cast<size_t>(ref_[static_cast<size_t>(i)])];
-        if (!in_frame(g.a) || !in_frame(g.b)) return false;
-        break;
-      }
-      case PointKind::Input:
-        if (!in_frame(i)) return false;
-        break;
-      case PointKind::Volume: return false;
-    }
-  }
+  for (const int i : ids)
+    if (!on_frame(*frame, i)) return false;
   return true;
 }
 
@@ -237,10 +248,12 @@ inline int insphere(const PointStore& s, int a, int b, int c, int d, int e) {
     return insphere(s.coords(a), s.coords(b), s.coords(c), s.coords(d), s.coords(e));
   return on_store<5>(s, {a, b, c, d, e}, [](auto& f, const DefSource& g) { return insphere(f, g); });
 }
+// Some point implicit; four on one frame's plane are decided by insphere_pos_on_frame.
+int insphere_pos_implicit(const PointStore& s, const int (&ids)[5]);
 inline int insphere_pos(const PointStore& s, int a, int b, int c, int d, int e) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(c) && s.is_explicit(d) && s.is_explicit(e))
     return insphere_pos(s.coords(a), s.coords(b), s.coords(c), s.coords(d), s.coords(e));
-  return on_store<5>(s, {a, b, c, d, e}, [](auto& f, const DefSource& g) { return insphere_pos(f, g); });
+  return insphere_pos_implicit(s, {a, b, c, d, e});
 }
 inline int encroaches_segment(const PointStore& s, int a, int b, int p) {
   if (s.is_explicit(a) && s.is_explicit(b) && s.is_explicit(p))

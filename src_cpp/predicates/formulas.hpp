@@ -11,6 +11,7 @@
 //   orient2d_expr   = det[b - a; c - a]                      (> 0: a, b, c counterclockwise)
 //   orient3d_expr   = det[b - a; c - a; d - a]               (rows)
 //   incircle_expr   = det[a-d, |a-d|^2; b-d, ..; c-d, ..]    (> 0: d inside when a, b, c ccw)
+//   incircle_metric_expr  the same in plane coordinates with the plane's metric (below)
 //   insphere_expr   = det[a-e, |a-e|^2; ...; d-e, ..]        (< 0: e inside when orient3d > 0)
 //   segment_ball_expr  = (p - a).(p - b)                     (< 0: p inside the diametral ball)
 //   triangle_ball_expr = |p'|^2 |n|^2 - p'.(|b'|^2 (c' x n) + |c'|^2 (n x b')),
@@ -72,6 +73,22 @@ constexpr auto insphere_expr(const T* a, const T* b, const T* c, const T* d, con
   const auto dlift = dex * dex + dey * dey + dez * dez;
   // Laplace expansion along the lifted column: det = -alift bcd + blift cda - clift dab + dlift abc.
   return (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+}
+
+// incircle_expr of four points of a plane o + s e1 + t e2 given by their plane coordinates
+// (s, t) (the first two of each), with the plane's own metric: the lift of a difference
+// (ds, dt) is |ds e1 + dt e2|^2 = ds (g11 ds + g12 dt) + dt (g12 ds + g22 dt), g the Gram
+// matrix of e1, e2. Its sign is the in-plane incircle test of the four points of 3D space.
+template <class T, class G>
+constexpr auto incircle_metric_expr(const T* a, const T* b, const T* c, const T* d, const G& g11, const G& g12,
+                                    const G& g22) {
+  const auto adx = a[0] - d[0], ady = a[1] - d[1];
+  const auto bdx = b[0] - d[0], bdy = b[1] - d[1];
+  const auto cdx = c[0] - d[0], cdy = c[1] - d[1];
+  const auto alift = adx * (g11 * adx + g12 * ady) + ady * (g12 * adx + g22 * ady);
+  const auto blift = bdx * (g11 * bdx + g12 * bdy) + bdy * (g12 * bdx + g22 * bdy);
+  const auto clift = cdx * (g11 * cdx + g12 * cdy) + cdy * (g12 * cdx + g22 * cdy);
+  return alift * (bdx * cdy - cdx * bdy) + (blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady));
 }
 
 template <class T>

@@ -176,14 +176,14 @@ Staged staged_def(const PointDef* const (&pts)[N], int dim, F f) {
 // The same from precomputed ErrF coordinates (FilterCoords, predicates.hpp): the definitions
 // are fetched only when the filter fails.
 template <int N, class F>
-Staged staged_fc(const FilterCoords (&fc)[N], int dim, const DefSource& src, F f) {
-  {
-    ErrF P[N][3];
-    for (int j = 0; j < N; ++j)
-      for (int i = 0; i < dim; ++i) P[j][i] = ErrF{fc[j].v[i], fc[j].e[i]};
-    const int s = filter_sign(f(P));
-    if (s != 0) return {s, false};
-  }
+int filter_fc(const FilterCoords (&fc)[N], int dim, F f) {
+  ErrF P[N][3];
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < dim; ++i) P[j][i] = ErrF{fc[j].v[i], fc[j].e[i]};
+  return filter_sign(f(P));
+}
+template <int N, class F>
+Staged exact_from_source(const DefSource& src, int dim, F f) {
   PointDef d[N];
   const PointDef* pts[N];
   for (int j = 0; j < N; ++j) {
@@ -191,6 +191,11 @@ Staged staged_fc(const FilterCoords (&fc)[N], int dim, const DefSource& src, F f
     pts[j] = &d[j];
   }
   return exact_def<N>(pts, dim, f);
+}
+template <int N, class F>
+Staged staged_fc(const FilterCoords (&fc)[N], int dim, const DefSource& src, F f) {
+  if (const int s = filter_fc<N>(fc, dim, f)) return {s, false};
+  return exact_from_source<N>(src, dim, f);
 }
 
 constexpr auto kOrient2d = detail::kOrient2dF;
@@ -580,6 +585,53 @@ int insphere_pos(const FilterCoords (&f)[5], const DefSource& defs) {
   const Staged r = staged_fc<5>(f, 3, defs, kInsphere);
   count(Pred::Insphere, r.exact, r.dd);
   return -r.sign;
+}
+
+int insphere_pos_filter(const FilterCoords (&f)[5]) { return -filter_fc<5>(f, 3, kInsphere); }
+
+int insphere_pos_after_filter(const DefSource& defs) {
+  const Staged r = exact_from_source<5>(defs, 3, kInsphere);
+  count(Pred::Insphere, r.exact, r.dd);
+  return -r.sign;
+}
+
+// Four points on a frame's plane. With e1 = p - o, e2 = q - o, n = e1 x e2 and M = [e1 e2 n]
+// (columns), write every point as y = o + M (s, t, w). insphere_expr(a..e) is the lifted 5x5
+// determinant det[y, |y|^2, 1] (rows a..e; subtracting row e and expanding along the last
+// column gives the 4x4 form of formulas.hpp), which column operations keep equal when every y
+// is replaced by y - o = M (s, t, w). Its first three columns are then the rows (s, t, w) times
+// M^T, a factor det M = n . n, and the lift is |M (s, t, w)|^2 = Q(s, t) + w^2 (n . n) (n is
+// orthogonal to e1, e2), Q the Gram form of e1, e2. The four points of the plane have w = 0,
+// so the w column has the single entry w_x in row tau; expanding along it (column 3 of 5),
+//   insphere_expr = (-1)^tau (n . n) w_x det4[s, t, Q(s, t), 1]   (rows: the four, in order),
+// with (n . n) w_x = n . (x - o) = det[e1; e2; x - o] = orient3d_expr(o, p, q, x), and det4 =
+// incircle_metric_expr of the four (subtract the last row: Q of a difference, the bilinear
+// rest being a combination of the s, t columns). A degenerate frame (n = 0) makes both sides 0.
+namespace {
+constexpr auto kFrameIncircle = [](const auto& P) {
+  // P[0..3]: the four points' frame coordinates; P[4], P[5], P[6]: o, p, q.
+  const auto e1x = P[5][0] - P[4][0], e1y = P[5][1] - P[4][1], e1z = P[5][2] - P[4][2];
+  const auto e2x = P[6][0] - P[4][0], e2y = P[6][1] - P[4][1], e2z = P[6][2] - P[4][2];
+  const auto g11 = e1x * e1x + (e1y * e1y + e1z * e1z);
+  const auto g12 = e1x * e2x + (e1y * e2y + e1z * e2z);
+  const auto g22 = e2x * e2x + (e2y * e2y + e2z * e2z);
+  return formulas::incircle_metric_expr(P[0], P[1], P[2], P[3], g11, g12, g22);
+};
+constexpr int kFI = depth_of<7>(kFrameIncircle);
+}  // namespace
+
+int insphere_pos_on_frame(const FilterCoords (&fx)[4], const DefSource& xdefs, const PointDef (&st)[4], int tau) {
+  const Staged o = staged_fc<4>(fx, 3, xdefs, kOrient3d);
+  if (o.sign == 0) {
+    count(Pred::Insphere, o.exact, o.dd);
+    return 0;
+  }
+  const PointDef frame[3] = {PointDef::input(fx[0].v, 3), PointDef::input(fx[1].v, 3), PointDef::input(fx[2].v, 3)};
+  const Staged r = staged_def<7, kFI>({&st[0], &st[1], &st[2], &st[3], &frame[0], &frame[1], &frame[2]}, 3,
+                                      kFrameIncircle);
+  count(Pred::Insphere, o.exact || r.exact, o.dd || r.dd);
+  const int parity = tau % 2 == 0 ? 1 : -1;
+  return -parity * o.sign * r.sign;
 }
 
 int encroaches_segment(int dim, const FilterCoords (&f)[3], const DefSource& defs) {

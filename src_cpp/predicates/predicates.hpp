@@ -351,6 +351,21 @@ int encroaches_segment(int dim, const FilterCoords (&f)[3], const DefSource& def
 int encroaches_triangle(const FilterCoords (&f)[4], const DefSource& defs);
 int orient2d_projected(const FilterCoords (&f)[3], const DefSource& defs, int axis);
 int incircle_projected(const FilterCoords (&f)[4], const DefSource& defs, int axis);
+// insphere_pos when four of the five points lie on the plane of three input points o, p, q (a
+// face frame) by their definitions, the fifth, x, being argument tau (0..4) of a..e. fx: the
+// filter coordinates of o, p, q, x, with xdefs their definitions (same order); st: the other
+// four in order, as points (s, t, 0) of the frame's coordinates o + s (p - o) + t (q - o)
+// (Input, or Segment between two of (0, 0, 0), (1, 0, 0), (0, 1, 0)). Decided as
+//   insphere_expr(a..e) = (-1)^tau orient3d_expr(o, p, q, x) incircle_metric_expr(st; Gram(p - o, q - o))
+// (derivation at the definition): a 3D orientation and a 2D incircle whose leaves are exact
+// doubles for face points, instead of the degree-5 determinant on face point definitions. The
+// same sign as insphere_pos on the five points, counted as one insphere call.
+int insphere_pos_on_frame(const FilterCoords (&fx)[4], const DefSource& xdefs, const PointDef (&st)[4], int tau);
+// insphere_pos(f, defs) in two steps, for callers with a cheaper path between them (the point
+// store's insphere_pos_on_frame): the ErrF filter alone, the certified sign or 0 when it cannot
+// decide (not counted), then the later stages (after a 0 from the filter; counted as one call).
+int insphere_pos_filter(const FilterCoords (&f)[5]);
+int insphere_pos_after_filter(const DefSource& defs);
 // The mesher's bounds on a tetrahedron, decided exactly on the points' exact positions (3D):
 // radius_edge_over: +1 when circumradius R > bound * (shortest edge), 0 when equal, -1 when
 // below; a flat tetrahedron (R infinite) is +1. volume_over: +1 when |volume| > bound, 0 when

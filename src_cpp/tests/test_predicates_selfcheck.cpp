@@ -527,6 +527,75 @@ static void test_insphere_axis_factorisation(std::mt19937_64& g) {
   CHECK(zeros > 1000 && nonzero > 1000);
 }
 
+// The point store's insphere_pos when four of the five points lie on one face frame's plane by
+// their definitions (insphere_pos_on_frame: an orientation times an in-plane incircle) against
+// the PointDef predicate (its own stages down to BigFloat). Frames: random slanted ones, and a
+// slanted orthogonal one with equal sides, (2, 3, 6) / 16 and (3, -6, 2) / 16, on which the
+// corners of any axis-parallel rectangle of frame coordinates are exactly cocircular (exact
+// zeros from implicit face points), and that frame moved by 2^-40 (nearly cocircular: beyond
+// the ErrF filter of the five points). The four: face points (rectangle corners or random), frame
+// vertices, segment points between frame vertices; the fifth: an input off the plane, a face
+// point of another frame, a volume point or a point of the plane too; in every position.
+static void test_insphere_frame_factorisation(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1, 1), H(0.05, 0.45);
+  int zeros = 0, nonzero = 0, split = 0, near = 0;
+  for (int round = 0; round < 60; ++round) {
+    PointStore s(3);
+    double O[3] = {0.5, -0.25, 0.125}, P[3], Q[3];
+    const double e1[3] = {2 / 16.0, 3 / 16.0, 6 / 16.0}, e2[3] = {3 / 16.0, -6 / 16.0, 2 / 16.0};
+    const int kind = round % 3;  // 0 the orthogonal frame, 1 the same nearly (q moved by 2^-40), 2 random
+    for (int k = 0; k < 3; ++k) {
+      if (kind == 2) O[k] = U(g);
+      P[k] = kind < 2 ? O[k] + e1[k] : U(g);
+      Q[k] = kind < 2 ? O[k] + e2[k] : U(g);
+    }
+    if (kind == 1) Q[round % 3] += 0x1p-40;
+    const int o = s.add_input(O), p = s.add_input(P), q = s.add_input(Q);
+    double X[3], Y[3], Z[3];
+    for (int k = 0; k < 3; ++k) {
+      X[k] = U(g);
+      Y[k] = U(g);
+      Z[k] = U(g);
+    }
+    const int x = s.add_input(X), y = s.add_input(Y), z = s.add_input(Z);
+    const double ua = H(g), ub = H(g), va = H(g), vb = H(g);
+    const int rect[4] = {s.add_face_point(o, p, q, ua, va), s.add_face_point(o, p, q, ub, va),
+                         s.add_face_point(o, p, q, ub, vb), s.add_face_point(o, p, q, ua, vb)};
+    std::vector<int> plane = {o, p, q, rect[0], rect[1], rect[2], rect[3]};
+    for (int k = 0; k < 4; ++k) {
+      plane.push_back(s.add_face_point(o, p, q, H(g), H(g)));
+      plane.push_back(s.add_segment_point(k % 2 ? o : p, q, 0.5 * H(g) + 0.25));
+      plane.push_back(s.add_segment_point(o, p, 0.5 * H(g) + 0.25));
+    }
+    const double W[3] = {U(g), U(g), U(g)};
+    const std::vector<int> off = {x, s.add_face_point(x, y, z, H(g), H(g)), s.add_volume_point(W),
+                                  s.add_segment_point(x, y, 0.5)};
+    std::uniform_int_distribution<size_t> pick_plane(0, plane.size() - 1), pick_off(0, off.size() - 1);
+    for (int it = 0; it < 100; ++it) {
+      const int tau = it % 5;
+      int four[4];
+      for (int m = 0; m < 4; ++m) four[m] = it % 3 == 0 ? rect[(m + it / 5) % 4] : plane[pick_plane(g)];
+      const int fifth = it % 17 == 0 ? plane[pick_plane(g)] : off[pick_off(g)];
+      int ids[5];
+      for (int m = 0, n = 0; m < 5; ++m) ids[m] = m == tau ? fifth : four[n++];
+      int t = 0, opq[3];
+      PointDef st[4];
+      if (s.on_one_frame_plane_but_one(ids, &t, opq, st)) ++split;
+      const int got = insphere_pos(s, ids[0], ids[1], ids[2], ids[3], ids[4]);
+      const int want = insphere_pos(s.def(ids[0]), s.def(ids[1]), s.def(ids[2]), s.def(ids[3]), s.def(ids[4]));
+      CHECK(got == want);
+      (want == 0 ? zeros : nonzero) += 1;
+      FilterCoords fc[5];
+      load_filter_coords(s, ids, fc);
+      if (want != 0 && insphere_pos_filter(fc) == 0) ++near;
+    }
+  }
+  CHECK(split >= 5000);  // every tuple has four points of the frame's plane
+  CHECK(zeros > 500 && nonzero > 2000 && near > 300);
+  std::printf("insphere on a frame's plane: %d split, %d zero, %d nonzero (%d beyond the five-point filter)\n", split,
+              zeros, nonzero, near);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -535,6 +604,7 @@ int main() {
   test_implicit_points(g);
   test_double_double(g);
   test_insphere_axis_factorisation(g);
+  test_insphere_frame_factorisation(g);
   test_static_filters(g);
   test_insphere_sse2(g);
   test_lattice_rule(g);
