@@ -145,7 +145,7 @@ constexpr T radius_edge_terms(const T* a, const T* b, const T* c, const T* d, co
   const T v2 = v[0] * v[0] + (v[1] * v[1] + v[2] * v[2]);
   const T w2 = w[0] * w[0] + (w[1] * w[1] + w[2] * w[2]);
   const T det = u[0] * vw[0] + (u[1] * vw[1] + u[2] * vw[2]);
-  T N[3];
+  T N[3] = {};
   for (int k = 0; k < 3; ++k) N[k] = u2 * vw[k] + (v2 * wu[k] + w2 * uv[k]);
   const T NN = N[0] * N[0] + (N[1] * N[1] + N[2] * N[2]);
   const T D2 = det * det;

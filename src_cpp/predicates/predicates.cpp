@@ -789,13 +789,97 @@ int volume_over(const PointDef& a, const PointDef& b, const PointDef& c, const P
   return volume_over_impl(DefLoader{pts, 3}, bound);
 }
 
+namespace {
+// A static first stage for the bounds on explicit points (their doubles are exact). StaticF
+// (filters.hpp) on the differences to the first point as leaves (one rounding each; the first
+// point becomes the origin, so the formulas' own subtractions of it are exact, counted anyway)
+// and the bound as a constant leaf (permanent |B|, no rounding); k, the formula's depth, from
+// the same template in Depth. |fl(E) - E| <= (k + 1) u P as in filters.hpp, plus underflow:
+// the formulas here have degree up to 8 in the differences and 2 in B, beyond StaticF's generic
+// argument (degree <= 6), so the stage runs only for differences <= 2^100 and B <= 2^20 and
+// adds its own term. A product that underflows errs by at most 2^-1075 beyond u |v| (sums
+// whose result is subnormal are exact); on the way to the root the error is multiplied by the
+// product of the sibling factors, each at most its permanent, together at most the root's
+// permanent at every difference 2^101 and B = 2^20: below 2^860 for both formulas (radius-edge:
+// 4 B^2 det^2 l^2 <= 2^2 2^40 (6 2^303)^2 12 2^202 < 2^859, |N|^2 <= 3 (18 2^404)^2 < 2^818;
+// volume: (6 2^303)^2 + (6 2^20)^2 < 2^612). With fewer than 2^9 product nodes, all of them
+// together stay below 2^-1075 2^860 2^9 = 2^-206 < kBoundsUnderflow.
+constexpr double kBoundsUnderflow = 0x1p-200;
+
+struct StaticPoints {
+  StaticF P[4][3];
+  bool ok = true;
+};
+StaticPoints static_points(const double* const (&pts)[4]) {
+  StaticPoints sp;
+  for (int k = 0; k < 3; ++k) sp.P[0][k] = StaticF{0.0, 0.0};
+  for (int j = 1; j < 4; ++j)
+    for (int k = 0; k < 3; ++k) {
+      const double d = pts[j][k] - pts[0][k];
+      sp.P[j][k] = StaticF{d, std::fabs(d)};
+      sp.ok = sp.ok && std::fabs(d) <= 0x1p100;
+    }
+  return sp;
+}
+int static_bound_sign(const StaticF& r, int k) {
+  const double bound = r.p * (static_cast<double>(k + 3) * kUnitRoundoff) + kBoundsUnderflow;
+  if (std::fabs(r.v) > bound) return (r.v > 0) - (r.v < 0);
+  return 0;
+}
+constexpr int kRadiusEdgeDepth = [] {
+  Depth P[4][3] = {{{0}, {0}, {0}}, {{1}, {1}, {1}}, {{1}, {1}, {1}}, {{1}, {1}, {1}}};
+  Depth S[6] = {};
+  const Depth D2 = formulas::radius_edge_terms(P[0], P[1], P[2], P[3], Depth{0}, S);
+  int k = D2.k;
+  for (const Depth& t : S) k = k > t.k ? k : t.k;
+  return k;
+}();
+constexpr int kVolumeDepth = [] {
+  Depth P[4][3] = {{{0}, {0}, {0}}, {{1}, {1}, {1}}, {{1}, {1}, {1}}, {{1}, {1}, {1}}};
+  return formulas::volume_bound_expr(P[0], P[1], P[2], P[3], Depth{0}).k;
+}();
+
+int radius_edge_static(const double* const (&pts)[4], double bound) {
+  if (!(bound <= 0x1p20)) return 0;
+  const StaticPoints sp = static_points(pts);
+  if (!sp.ok) return 0;
+  StaticF S[6];
+  const StaticF D2 = formulas::radius_edge_terms(sp.P[0], sp.P[1], sp.P[2], sp.P[3], StaticF{bound, bound}, S);
+  // filter_terms_sign's rule on the certified signs
+  if (static_bound_sign(D2, kRadiusEdgeDepth) <= 0) return 0;
+  int negative = 0;
+  for (const StaticF& t : S) {
+    const int k = static_bound_sign(t, kRadiusEdgeDepth);
+    if (k > 0) return 1;
+    negative += k < 0;
+  }
+  return negative == 6 ? -1 : 0;
+}
+
+int volume_static(const double* const (&pts)[4], double bound) {
+  if (!(bound <= 0x1p20)) return 0;
+  const StaticPoints sp = static_points(pts);
+  if (!sp.ok) return 0;
+  return -static_bound_sign(formulas::volume_bound_expr(sp.P[0], sp.P[1], sp.P[2], sp.P[3], StaticF{bound, bound}),
+                            kVolumeDepth);
+}
+}  // namespace
+
 int radius_edge_over(const double* a, const double* b, const double* c, const double* d, double bound) {
   const double* pts[4] = {a, b, c, d};
+  if (const int s = radius_edge_static(pts, bound)) {
+    count(Pred::RadiusEdgeOver, false);
+    return s;
+  }
   return radius_edge_over_impl(XyzLoader{pts, 3}, bound);
 }
 
 int volume_over(const double* a, const double* b, const double* c, const double* d, double bound) {
   const double* pts[4] = {a, b, c, d};
+  if (const int s = volume_static(pts, bound)) {
+    count(Pred::VolumeOver, false);
+    return s;
+  }
   return volume_over_impl(XyzLoader{pts, 3}, bound);
 }
 

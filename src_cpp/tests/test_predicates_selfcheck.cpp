@@ -596,6 +596,59 @@ static void test_insphere_frame_factorisation(std::mt19937_64& g) {
               zeros, nonzero, near);
 }
 
+// The static first stage of radius_edge_over / volume_over on explicit points (doubles) against
+// the staged path on the same points as definitions (ErrF, then BigFloat): random tetrahedra at
+// unit, tiny (2^-300) and large (2^80) scales, bounds at their exact tie and a few ulps off.
+static void test_static_bounds(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double scales[3] = {1.0, 0x1p-300, 0x1p80};
+  int ties = 0, calls = 0;
+  for (int it = 0; it < 3000; ++it) {
+    double X[4][3];
+    for (auto& x : X)
+      for (double& c : x) c = U(g) * scales[it % 3];
+    // exact ties: radius-edge ratio 1 (the first), volume 1 (the second), scaled
+    const double tie_re[4][3] = {{-1, -1, 0}, {-1, 0, -1}, {-1, 0, 1}, {0, -1, -1}};
+    const double tie_v[4][3] = {{0, 0, 0}, {3, 0, 0}, {0, 2, 0}, {0, 0, 1}};
+    if (it % 7 == 0 || it % 7 == 1)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 3; ++k) X[j][k] = scales[it % 3] * (it % 7 == 0 ? tie_re : tie_v)[j][k];
+    PointDef P[4];
+    for (int j = 0; j < 4; ++j) P[j] = PointDef::input(X[j], 3);
+    double S[6];
+    const double D2 = formulas::radius_edge_terms(X[0], X[1], X[2], X[3], 0.0, S);
+    double l2 = HUGE_VAL;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        double q = 0;
+        for (int k = 0; k < 3; ++k) q += (X[a][k] - X[b][k]) * (X[a][k] - X[b][k]);
+        l2 = std::min(l2, q);
+      }
+    const double ratio = std::sqrt(S[0] / (4 * D2 * l2));
+    const double vol = std::fabs(formulas::orient3d_expr(X[0], X[1], X[2], X[3])) / 6;
+    for (int j = -5; j <= 5; ++j) {
+      // a few ulps from the tie, or 0.5x, 0.9x, 1.1x, 2x of it
+      const double f = j == -5 ? 0.5 : j == -4 ? 0.9 : j == 4 ? 1.1 : j == 5 ? 2.0 : 1 + j * 0x1p-52;
+      const double B = it % 7 == 0 ? f : ratio * f;
+      if (std::isfinite(B) && B > 0) {
+        const int want = radius_edge_over(P[0], P[1], P[2], P[3], B);
+        CHECK(radius_edge_over(X[0], X[1], X[2], X[3], B) == want);
+        ties += want == 0;
+        ++calls;
+      }
+      const double s3 = scales[it % 3] * scales[it % 3] * scales[it % 3];
+      const double V = (it % 7 == 1 ? s3 : vol) * f;
+      if (std::isfinite(V) && V > 0) {
+        const int want = volume_over(P[0], P[1], P[2], P[3], V);
+        CHECK(volume_over(X[0], X[1], X[2], X[3], V) == want);
+        ties += want == 0;
+      }
+    }
+  }
+  CHECK(ties > 800);
+  std::printf("static bounds: %d radius-edge pairs, %d ties in all\n", calls, ties);
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -609,6 +662,7 @@ int main() {
   test_insphere_sse2(g);
   test_lattice_rule(g);
   test_bounds();
+  test_static_bounds(g);
   test_triangle_bounds();
   test_terminator_lengths();
   test_angle_thresholds(g);
