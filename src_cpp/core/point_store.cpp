@@ -181,6 +181,10 @@ bool PointStore::on_one_frame_plane_but_one(const int (&ids)[5], int* tau, int (
 int insphere_pos_implicit(const PointStore& s, const int (&ids)[5]) {
   FilterCoords fc[5];
   load_filter_coords(s, ids, fc);
+  if (const int r = insphere_pos_semi_static(fc)) {
+    ++pred_stats(Pred::Insphere).calls;
+    return r;
+  }
   if (const int r = insphere_pos_filter(fc)) {
     ++pred_stats(Pred::Insphere).calls;
     return r;

@@ -589,6 +589,36 @@ int insphere_pos(const FilterCoords (&f)[5], const DefSource& defs) {
 
 int insphere_pos_filter(const FilterCoords (&f)[5]) { return -filter_fc<5>(f, 3, kInsphere); }
 
+// The semi-static stage. Leaves: the computed differences d_i = fl(v_p - v_e) of the values
+// (p = a..d, e the fifth point, as in insphere_expr); the exact differences D_i of the points
+// satisfy |D_i - d_i| <= e_p + e_e + u |d_i| <= eta = 2 E + u M, with E the largest coordinate
+// error and M the largest |d_i|. With P the formula's permanent as a polynomial in the leaves
+// (non-negative coefficients, homogeneous of degree 5, P(t, ..., t) <= 72 t^5: the static
+// bounds above),
+//   |fl(insphere_expr(d)) - insphere_expr(D)| <= gamma_k P(|d|) + (P(|d| + eta) - P(|d|))
+//                                             <= 72 ((k + 1) u M^5 + 5 eta (M + eta)^4),
+// the first term the rounding of the evaluation on the leaves (filters.hpp, k = the formula's
+// depth), the second the leaves' errors (a polynomial with non-negative coefficients grows most
+// at the largest arguments, and (M + eta)^5 - M^5 <= 5 eta (M + eta)^4). The bound is computed
+// from non-negative terms in a dozen rounded operations (the factor 1 + 2^-40 covers them), and
+// with M <= 2^100 the underflow term of StaticF applies unchanged (same tree, leaves as small).
+// The value is formulas_sse2's two-lane evaluation, bit for bit the scalar one.
+int insphere_pos_semi_static(const FilterCoords (&f)[5]) {
+  double M = 0, E = 0;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 3; ++i) M = std::max(M, std::fabs(f[j].v[i] - f[4].v[i]));
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 3; ++i) E = std::max(E, f[j].e[i]);
+  if (!(M <= 0x1p100)) return 0;
+  const double eta = 2 * E + kUnitRoundoff * M;
+  const double Me = M + eta, M2 = M * M, Me2 = Me * Me;
+  const double bound =
+      72 * ((kIS + 1) * kUnitRoundoff * (M2 * M2 * M) + 5 * eta * (Me2 * Me2)) * (1.0 + 0x1p-40) + kUnderflowBound;
+  const double det = formulas::insphere_expr_sse2(f[0].v, f[1].v, f[2].v, f[3].v, f[4].v);
+  if (std::fabs(det) > bound) return (det < 0) - (det > 0);
+  return 0;
+}
+
 int insphere_pos_after_filter(const DefSource& defs) {
   const Staged r = exact_from_source<5>(defs, 3, kInsphere);
   count(Pred::Insphere, r.exact, r.dd);

@@ -365,6 +365,10 @@ int insphere_pos_on_frame(const FilterCoords (&fx)[4], const DefSource& xdefs, c
 // store's insphere_pos_on_frame): the ErrF filter alone, the certified sign or 0 when it cannot
 // decide (not counted), then the later stages (after a 0 from the filter; counted as one call).
 int insphere_pos_filter(const FilterCoords (&f)[5]);
+// A cheaper first stage for the same (not counted): the plain double determinant of the filter
+// coordinates' values with a bound from their largest difference and largest error (derivation
+// at the definition); the certified sign, or 0.
+int insphere_pos_semi_static(const FilterCoords (&f)[5]);
 int insphere_pos_after_filter(const DefSource& defs);
 // The mesher's bounds on a tetrahedron, decided exactly on the points' exact positions (3D):
 // radius_edge_over: +1 when circumradius R > bound * (shortest edge), 0 when equal, -1 when

@@ -464,6 +464,12 @@ static void test_double_double(std::mt19937_64& g) {
       CHECK(orient2d_projected(s, a, b, c, axis) == orient2d_projected(s.def(a), s.def(b), s.def(c), axis));
       const int e = ids[pick(g)];
       CHECK(insphere(s, a, b, c, d, e) == insphere(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e)));
+      const int pos = insphere_pos(s.def(a), s.def(b), s.def(c), s.def(d), s.def(e));
+      CHECK(insphere_pos(s, a, b, c, d, e) == pos);
+      FilterCoords fc[5];
+      load_filter_coords(s, {a, b, c, d, e}, fc);
+      const int semi = insphere_pos_semi_static(fc);
+      CHECK(semi == 0 || semi == pos);
     }
     CHECK(zeros > 100 && zeros < 3900);  // both kinds of answers occur
   }
@@ -538,7 +544,7 @@ static void test_insphere_axis_factorisation(std::mt19937_64& g) {
 // point of another frame, a volume point or a point of the plane too; in every position.
 static void test_insphere_frame_factorisation(std::mt19937_64& g) {
   std::uniform_real_distribution<double> U(-1, 1), H(0.05, 0.45);
-  int zeros = 0, nonzero = 0, split = 0, near = 0;
+  int zeros = 0, nonzero = 0, split = 0, near = 0, semi_decided = 0;
   for (int round = 0; round < 60; ++round) {
     PointStore s(3);
     double O[3] = {0.5, -0.25, 0.125}, P[3], Q[3];
@@ -588,12 +594,17 @@ static void test_insphere_frame_factorisation(std::mt19937_64& g) {
       FilterCoords fc[5];
       load_filter_coords(s, ids, fc);
       if (want != 0 && insphere_pos_filter(fc) == 0) ++near;
+      // the semi-static stage: a sign only when it is the exact one
+      const int semi = insphere_pos_semi_static(fc);
+      CHECK(semi == 0 || semi == want);
+      semi_decided += semi != 0;
     }
   }
   CHECK(split >= 5000);  // every tuple has four points of the frame's plane
   CHECK(zeros > 500 && nonzero > 2000 && near > 300);
-  std::printf("insphere on a frame's plane: %d split, %d zero, %d nonzero (%d beyond the five-point filter)\n", split,
-              zeros, nonzero, near);
+  CHECK(semi_decided > 2000);
+  std::printf("insphere on a frame's plane: %d split, %d zero, %d nonzero (%d beyond the five-point filter, %d decided "
+              "by the semi-static stage)\n", split, zeros, nonzero, near, semi_decided);
 }
 
 // The static first stage of radius_edge_over / volume_over on explicit points (doubles) against
