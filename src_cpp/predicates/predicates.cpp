@@ -670,7 +670,34 @@ int encroaches_segment(int dim, const FilterCoords (&f)[3], const DefSource& def
   return -r.sign;
 }
 
+// The semi-static stage of encroaches_triangle on filter coordinates, as insphere_pos_semi_static:
+// leaves b - a, c - a, p - a (|D - d| <= eta = 2 E + u M); triangle_ball_expr is homogeneous of
+// degree 6 with permanent P(t, ..., t) = 108 t^6 (|p'|^2 |n|^2: 3 t^2 12 t^4; p'.w: 3 t 24 t^5), so
+//   |fl(value) - exact| <= 108 ((k + 1) u M^6 + 6 eta (M + eta)^5)   (k = its depth),
+// inflated by 1 + 2^-40 for the bound's own roundings, plus StaticF's underflow term (degree 6,
+// leaves <= 2^100). A certified nonzero value also certifies a proper triangle (the polynomial
+// vanishes on collinear a, b, c: see triangle_ball_exact_sign).
+int encroaches_triangle_semi_static(const FilterCoords (&f)[4]) {
+  double M = 0, E = 0;
+  for (int j = 1; j < 4; ++j)
+    for (int i = 0; i < 3; ++i) M = std::max(M, std::fabs(f[j].v[i] - f[0].v[i]));
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 3; ++i) E = std::max(E, f[j].e[i]);
+  if (!(M <= 0x1p100)) return 0;
+  const double eta = 2 * E + kUnitRoundoff * M;
+  const double Me = M + eta, M3 = M * M * M, Me2 = Me * Me;
+  const double bound =
+      108 * ((kTB + 1) * kUnitRoundoff * (M3 * M3) + 6 * eta * (Me2 * Me2 * Me)) * (1.0 + 0x1p-40) + kUnderflowBound;
+  const double v = formulas::triangle_ball_expr(f[0].v, f[1].v, f[2].v, f[3].v);
+  if (std::fabs(v) > bound) return (v < 0) - (v > 0);
+  return 0;
+}
+
 int encroaches_triangle(const FilterCoords (&f)[4], const DefSource& defs) {
+  if (const int s = encroaches_triangle_semi_static(f)) {
+    count(Pred::EncroachesTriangle, false);
+    return s;
+  }
   Staged r{0, false};
   {
     ErrF P[4][3];

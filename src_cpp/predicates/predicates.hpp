@@ -369,6 +369,8 @@ int insphere_pos_filter(const FilterCoords (&f)[5]);
 // coordinates' values with a bound from their largest difference and largest error (derivation
 // at the definition); the certified sign, or 0.
 int insphere_pos_semi_static(const FilterCoords (&f)[5]);
+// The same kind of first stage inside encroaches_triangle (exposed for its tests).
+int encroaches_triangle_semi_static(const FilterCoords (&f)[4]);
 int insphere_pos_after_filter(const DefSource& defs);
 // The mesher's bounds on a tetrahedron, decided exactly on the points' exact positions (3D):
 // radius_edge_over: +1 when circumradius R > bound * (shortest edge), 0 when equal, -1 when

@@ -393,7 +393,7 @@ static void test_angle_thresholds(std::mt19937_64& g) {
 static void test_double_double(std::mt19937_64& g) {
   std::uniform_real_distribution<double> U(-1, 1), A(0, 6.283185307179586);
   const int circle[12][2] = {{5, 0}, {4, 3}, {3, 4}, {0, 5}, {-3, 4}, {-4, 3}, {-5, 0}, {-4, -3}, {-3, -4}, {0, -5}, {3, -4}, {4, -3}};
-  int errf_open = 0, dd_decided = 0, dd_wrong = 0;
+  int errf_open = 0, dd_decided = 0, dd_wrong = 0, tri_semi = 0;
   for (int it = 0; it < 400; ++it) {
     const double a = A(g), b = A(g);
     const double e1[3] = {std::cos(a), std::sin(a), 0.0};
@@ -432,7 +432,13 @@ static void test_double_double(std::mt19937_64& g) {
     CHECK(fs == 0 || fs == xs);
     // The store's path and the definitions' path agree.
     CHECK(insphere(s, f[0], f[1], f[2], x, f[3]) == insphere(D[0], D[1], D[2], D[3], D[4]));
-    CHECK(encroaches_triangle(s, f[0], f[1], f[2], f[3]) == encroaches_triangle(D[0], D[1], D[2], D[4]));
+    const int enc = encroaches_triangle(D[0], D[1], D[2], D[4]);
+    CHECK(encroaches_triangle(s, f[0], f[1], f[2], f[3]) == enc);
+    FilterCoords tf[4];
+    load_filter_coords(s, {f[0], f[1], f[2], f[3]}, tf);
+    const int tsemi = encroaches_triangle_semi_static(tf);
+    CHECK(tsemi == 0 || tsemi == enc);
+    tri_semi += tsemi != 0;
     CHECK(orient3d(s, f[0], f[1], f[2], x) == orient3d(D[0], D[1], D[2], D[3]));
     CHECK(orient3d(s, f[0], f[1], f[2], f[3]) == 0);
   }
@@ -470,8 +476,16 @@ static void test_double_double(std::mt19937_64& g) {
       load_filter_coords(s, {a, b, c, d, e}, fc);
       const int semi = insphere_pos_semi_static(fc);
       CHECK(semi == 0 || semi == pos);
+      const int enc = encroaches_triangle(s.def(a), s.def(b), s.def(c), s.def(d));
+      CHECK(encroaches_triangle(s, a, b, c, d) == enc);
+      FilterCoords tf[4];
+      load_filter_coords(s, {a, b, c, d}, tf);
+      const int tsemi = encroaches_triangle_semi_static(tf);
+      CHECK(tsemi == 0 || tsemi == enc);
+      tri_semi += tsemi != 0;
     }
     CHECK(zeros > 100 && zeros < 3900);  // both kinds of answers occur
+    CHECK(tri_semi > 1000);              // the semi-static stage of encroaches_triangle decides
   }
   CHECK(dd_wrong == 0);
   CHECK(errf_open >= 100);              // the family is what it claims: beyond ErrF
