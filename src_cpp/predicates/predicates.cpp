@@ -603,14 +603,26 @@ int insphere_pos_filter(const FilterCoords (&f)[5]) { return -filter_fc<5>(f, 3,
 // from non-negative terms in a dozen rounded operations (the factor 1 + 2^-40 covers them), and
 // with M <= 2^100 the underflow term of StaticF applies unchanged (same tree, leaves as small).
 // The value is formulas_sse2's two-lane evaluation, bit for bit the scalar one.
-int insphere_pos_semi_static(const FilterCoords (&f)[5]) {
-  double M = 0, E = 0;
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 3; ++i) M = std::max(M, std::fabs(f[j].v[i] - f[4].v[i]));
-  for (int j = 0; j < 5; ++j)
+namespace {
+// The semi-static stages' leaves: M, the largest |fl(v_j - v_ref)| over the other points, and
+// eta = 2 E + u M, E the largest coordinate error of all of them. false when M > 2^100 or NaN.
+template <int N>
+bool semi_static_leaves(const FilterCoords (&f)[N], int ref, double* M, double* eta) {
+  double m = 0, E = 0;
+  for (int j = 0; j < N; ++j) {
     for (int i = 0; i < 3; ++i) E = std::max(E, f[j].e[i]);
-  if (!(M <= 0x1p100)) return 0;
-  const double eta = 2 * E + kUnitRoundoff * M;
+    if (j == ref) continue;
+    for (int i = 0; i < 3; ++i) m = std::max(m, std::fabs(f[j].v[i] - f[ref].v[i]));
+  }
+  *M = m;
+  *eta = 2 * E + kUnitRoundoff * m;
+  return m <= 0x1p100;
+}
+}  // namespace
+
+int insphere_pos_semi_static(const FilterCoords (&f)[5]) {
+  double M, eta;
+  if (!semi_static_leaves(f, 4, &M, &eta)) return 0;
   const double Me = M + eta, M2 = M * M, Me2 = Me * Me;
   const double bound =
       72 * ((kIS + 1) * kUnitRoundoff * (M2 * M2 * M) + 5 * eta * (Me2 * Me2)) * (1.0 + 0x1p-40) + kUnderflowBound;
@@ -678,13 +690,8 @@ int encroaches_segment(int dim, const FilterCoords (&f)[3], const DefSource& def
 // leaves <= 2^100). A certified nonzero value also certifies a proper triangle (the polynomial
 // vanishes on collinear a, b, c: see triangle_ball_exact_sign).
 int encroaches_triangle_semi_static(const FilterCoords (&f)[4]) {
-  double M = 0, E = 0;
-  for (int j = 1; j < 4; ++j)
-    for (int i = 0; i < 3; ++i) M = std::max(M, std::fabs(f[j].v[i] - f[0].v[i]));
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 3; ++i) E = std::max(E, f[j].e[i]);
-  if (!(M <= 0x1p100)) return 0;
-  const double eta = 2 * E + kUnitRoundoff * M;
+  double M, eta;
+  if (!semi_static_leaves(f, 0, &M, &eta)) return 0;
   const double Me = M + eta, M3 = M * M * M, Me2 = Me * Me;
   const double bound =
       108 * ((kTB + 1) * kUnitRoundoff * (M3 * M3) + 6 * eta * (Me2 * Me2 * Me)) * (1.0 + 0x1p-40) + kUnderflowBound;
