@@ -199,6 +199,8 @@ class StoreDefs final : public DefSource {
  public:
   StoreDefs(const PointStore& s, const int* ids) : s_(s), ids_(ids) {}
   PointDef def(int j) const override { return s_.def(ids_[j]); }
+  // def() gives explicit points as Input (PointStore::def), so the others are inexact.
+  bool implicit_points_inexact() const override { return true; }
 
  private:
   const PointStore& s_;

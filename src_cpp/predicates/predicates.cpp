@@ -141,8 +141,11 @@ int dd_sign(const PointDef* const (&pts)[N], int dim, F f) {
 // The exact stages on point definitions, once a filter has failed: ExactCheckF (exact when
 // nothing rounds), DdF (a filter, so a sign it certifies does not count as exact), BigFloat.
 template <int N, class F>
-Staged exact_def(const PointDef* const (&pts)[N], int dim, F f) {
-  {
+Staged exact_def(const PointDef* const (&pts)[N], int dim, F f, bool implicit_inexact = false) {
+  bool check = true;  // a known-inexact implicit point makes the exactness check fail anyway
+  if (implicit_inexact)
+    for (int j = 0; j < N; ++j) check = check && pts[j]->kind == PointKind::Input;
+  if (check) {
     ExactCheckF P[N][3] = {};
     for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
     const int s = certified_sign(f(P));
@@ -190,7 +193,7 @@ Staged exact_from_source(const DefSource& src, int dim, F f) {
     d[j] = src.def(j);
     pts[j] = &d[j];
   }
-  return exact_def<N>(pts, dim, f);
+  return exact_def<N>(pts, dim, f, src.implicit_points_inexact());
 }
 template <int N, class F>
 Staged staged_fc(const FilterCoords (&fc)[N], int dim, const DefSource& src, F f) {

@@ -337,6 +337,12 @@ FilterCoords filter_coords(const PointDef& p, int dim);
 class DefSource {
  public:
   virtual PointDef def(int j) const = 0;
+  // true when no definition of a kind other than Input that def() returns evaluates exactly in
+  // doubles (the point store's implicit points, in the store's dimension: an exactly
+  // representable one is given as Input). The exact stages then skip the check that nothing
+  // rounded, which could not succeed; skipping a stage never changes a sign (each is exact or
+  // certified), only which stage decides.
+  virtual bool implicit_points_inexact() const { return false; }
 
  protected:
   ~DefSource() = default;
