@@ -10,12 +10,16 @@
 // Evaluation is staged (Geogram/Shewchuk style, our own code):
 //   1. a floating-point filter with a proven error bound (filters.hpp): the semi-static
 //      StaticF filter when all arguments are input points, the dynamic ErrF filter otherwise
-//      (and, for callers that know their points' extent, the static *_static variants);
+//      (and, for callers that know their points' extent, the static *_static variants; the
+//      point store's insphere_pos and encroaches_triangle on implicit points, and the bound
+//      decisions on explicit points, first try a cheaper semi-static bound: predicates.cpp);
 //   2. the exact stage when the filter cannot certify the sign: first ExactCheckF (plain
 //      doubles, proven by error-free transformations to have rounded nothing: decides grid
 //      and other low-bit degeneracies cheaply); for implicit points then the ErrF filter
 //      again in double-double precision (DdF: decides the nearly but not exactly degenerate
-//      configurations of slanted facets); then BigFloat (bigfloat.hpp), exact always.
+//      configurations of slanted facets); then BigFloat (bigfloat.hpp), exact always. The
+//      point store decides an insphere test with four points on one frame's plane as an
+//      orientation times an in-plane incircle instead (insphere_pos_on_frame).
 // Each public predicate counts its calls and its exact-stage evaluations (stats()).
 //
 // Accepted range: every coordinate and every parameter t, u, v must be finite with
