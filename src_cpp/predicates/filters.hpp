@@ -191,12 +191,12 @@ struct ExactCheckF {
 };
 
 inline ExactCheckF xf_input(double x) { return {x, true}; }
-inline bool two_sum_exact(double a, double b, double s) {
+[[gnu::always_inline]] inline bool two_sum_exact(double a, double b, double s) {
   const double bv = s - a;
   const double av = s - bv;
   return ((a - av) + (b - bv)) == 0.0;
 }
-inline bool two_product_exact(double a, double b, double p) {
+[[gnu::always_inline]] inline bool two_product_exact(double a, double b, double p) {
   if (!(std::fabs(a) <= 0x1p995) || !(std::fabs(b) <= 0x1p995)) return false;
   if (p == 0.0) return a == 0.0 || b == 0.0;
   if (!(std::fabs(p) >= 0x1p-969)) return false;
@@ -206,15 +206,15 @@ inline bool two_product_exact(double a, double b, double p) {
   const double err = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
   return err == 0.0;
 }
-inline ExactCheckF operator+(const ExactCheckF& a, const ExactCheckF& b) {
+[[gnu::always_inline]] inline ExactCheckF operator+(const ExactCheckF& a, const ExactCheckF& b) {
   const double s = a.v + b.v;
   return {s, a.exact && b.exact && std::isfinite(s) && two_sum_exact(a.v, b.v, s)};
 }
-inline ExactCheckF operator-(const ExactCheckF& a, const ExactCheckF& b) {
+[[gnu::always_inline]] inline ExactCheckF operator-(const ExactCheckF& a, const ExactCheckF& b) {
   const double s = a.v - b.v;
   return {s, a.exact && b.exact && std::isfinite(s) && two_sum_exact(a.v, -b.v, s)};
 }
-inline ExactCheckF operator*(const ExactCheckF& a, const ExactCheckF& b) {
+[[gnu::always_inline]] inline ExactCheckF operator*(const ExactCheckF& a, const ExactCheckF& b) {
   const double p = a.v * b.v;
   return {p, a.exact && b.exact && two_product_exact(a.v, b.v, p)};
 }

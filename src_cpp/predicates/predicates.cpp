@@ -101,15 +101,27 @@ struct Staged {
   bool dd = false;  // whether the double-double filter decided
 };
 
-// The exact stages for input points: ExactCheckF (exact when nothing rounds), then BigFloat.
+// The stages for input points after a failed static filter: ExactCheckF (exact when nothing
+// rounds: decides the zeros of grid and dyadic inputs), DdF (a filter: decides the nonzero
+// signs the static bound was too coarse for; *dd is set when it did), then BigFloat (the
+// zeros of rounded coordinates).
 template <int N, class F>
-int exact_raw(const double* const (&pts)[N], int dim, F f) {
+int exact_raw(const double* const (&pts)[N], int dim, F f, bool* dd = nullptr) {
   {
     ExactCheckF P[N][3] = {};
     for (int j = 0; j < N; ++j)
       for (int i = 0; i < dim; ++i) P[j][i] = xf_input(pts[j][i]);
     const int s = certified_sign(f(P));
     if (s != kUndecided) return s;
+  }
+  {
+    DdF P[N][3] = {};
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < dim; ++i) P[j][i] = dd_input(pts[j][i]);
+    if (const int s = certified_sign(f(P))) {
+      if (dd) *dd = true;
+      return s;
+    }
   }
   BigFloat P[N][3];
   for (int j = 0; j < N; ++j)
@@ -127,7 +139,9 @@ Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
     const int s = certified_sign(f(P), K);
     if (s != 0) return {s, false};
   }
-  return {exact_raw<N>(pts, dim, f), true};
+  bool dd = false;
+  const int s = exact_raw<N>(pts, dim, f, &dd);
+  return {s, !dd, dd};
 }
 
 // The double-double filter (DdF, filters.hpp) on point definitions: the certified sign, or 0.
@@ -262,45 +276,74 @@ Staged encroaches_triangle_after_filter(const PointDef* const (&pts)[4]) {
   return {triangle_ball_exact_sign(P), true};
 }
 
+// Input points: the static filter, the axis-plane reduction, ExactCheckF, DdF, BigFloat.
+Staged encroaches_triangle_raw(const double* const (&x)[4]) {
+  {
+    SFIn P[4][3];
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) P[j][i] = sf_input(x[j][i]);
+    const int s = certified_sign(kTriangleBall(P), kTB);
+    if (s != 0) return {-s, false};
+  }
+  // Four points in a plane perpendicular to an axis: dropping that coordinate preserves
+  // distances, so the ball test is exactly the projected incircle (a lower degree).
+  for (int k = 0; k < 3; ++k) {
+    if (x[1][k] != x[0][k] || x[2][k] != x[0][k] || x[3][k] != x[0][k]) continue;
+    const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
+    const double A[2] = {x[0][i], x[0][j]}, B[2] = {x[1][i], x[1][j]};
+    const double C[2] = {x[2][i], x[2][j]}, D[2] = {x[3][i], x[3][j]};
+    const Staged o = staged_raw<3, kO2>({A, B, C}, 2, kOrient2d);
+    if (o.sign == 0) return {0, o.exact};
+    const Staged r = staged_raw<4, kIC>({A, B, C, D}, 2, kIncircle);
+    return {r.sign * o.sign, true};
+  }
+  // An exact value of the polynomial is the answer even for collinear a, b, c (it vanishes
+  // there, as triangle_ball_exact_sign returns), so the exactness check needs no normal.
+  {
+    ExactCheckF P[4][3];
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) P[j][i] = xf_input(x[j][i]);
+    const int s = certified_sign(kTriangleBall(P));
+    if (s != kUndecided) return {-s, true};
+  }
+  {
+    DdF P[4][3];
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 3; ++i) P[j][i] = dd_input(x[j][i]);
+    if (const int d = certified_sign(kTriangleBall(P))) return {-d, false, true};
+  }
+  BigFloat P[4][3];
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 3; ++i) P[j][i] = BigFloat(x[j][i]);
+  return {triangle_ball_exact_sign(P), true};
+}
+
 Staged encroaches_triangle_staged(const PointDef* const (&pts)[4]) {
   bool all_input = true;
   for (const PointDef* p : pts) all_input = all_input && p->kind == PointKind::Input;
-  if (all_input) {
-    SFIn P[4][3];
-    for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 3; ++i) P[j][i] = sf_input(pts[j]->x[i]);
-    const int s = certified_sign(kTriangleBall(P), kTB);
-    if (s != 0) return {-s, false};
-    // Four points in a plane perpendicular to an axis: dropping that coordinate preserves
-    // distances, so the ball test is exactly the projected incircle (a lower degree).
-    for (int k = 0; k < 3; ++k) {
-      if (pts[1]->x[k] != pts[0]->x[k] || pts[2]->x[k] != pts[0]->x[k] || pts[3]->x[k] != pts[0]->x[k]) continue;
-      const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
-      const double A[2] = {pts[0]->x[i], pts[0]->x[j]}, B[2] = {pts[1]->x[i], pts[1]->x[j]};
-      const double C[2] = {pts[2]->x[i], pts[2]->x[j]}, D[2] = {pts[3]->x[i], pts[3]->x[j]};
-      const Staged o = staged_raw<3, kO2>({A, B, C}, 2, kOrient2d);
-      if (o.sign == 0) return {0, o.exact};
-      const Staged r = staged_raw<4, kIC>({A, B, C, D}, 2, kIncircle);
-      return {r.sign * o.sign, true};
-    }
-  } else {
-    ErrF P[4][3];
-    for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
-    const int s = filter_sign(kTriangleBall(P));
-    if (s != 0) return {-s, false};
-    return encroaches_triangle_after_filter(pts);
-  }
-  BigFloat P[4][3];
+  if (all_input) return encroaches_triangle_raw({pts[0]->x, pts[1]->x, pts[2]->x, pts[3]->x});
+  ErrF P[4][3];
   for (int j = 0; j < 4; ++j) load_def(*pts[j], 3, P[j]);
-  return {triangle_ball_exact_sign(P), true};
+  const int s = filter_sign(kTriangleBall(P));
+  if (s != 0) return {-s, false};
+  return encroaches_triangle_after_filter(pts);
 }
 
 }  // namespace
 
 // ---- exact stages for the inlined raw fast paths ---------------------------------------
 namespace detail {
+// Each entry point counts its call as exact, or as decided by DdF (predicates.hpp, PredStats).
+int counted(Pred id, int sign, bool dd) {
+  PredStats& s = pred_stats(id);
+  if (dd) ++s.dd;
+  else ++s.exact;
+  return sign;
+}
 int orient2d_exact(const double* a, const double* b, const double* c) {
-  return exact_raw<3>({a, b, c}, 2, kOrient2d);
+  bool dd = false;
+  const int s = exact_raw<3>({a, b, c}, 2, kOrient2d, &dd);
+  return counted(Pred::Orient2d, s, dd);
 }
 // Points with one coordinate equal in all of them lie in a plane perpendicular to that axis:
 // the determinants of orient3d and insphere then have a zero column, so they vanish exactly.
@@ -316,11 +359,15 @@ bool share_a_coordinate(const double* const (&pts)[N]) {
 }
 
 int orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
-  if (share_a_coordinate<4>({a, b, c, d})) return 0;
-  return exact_raw<4>({a, b, c, d}, 3, kOrient3d);
+  if (share_a_coordinate<4>({a, b, c, d})) return counted(Pred::Orient3d, 0, false);
+  bool dd = false;
+  const int s = exact_raw<4>({a, b, c, d}, 3, kOrient3d, &dd);
+  return counted(Pred::Orient3d, s, dd);
 }
 int incircle_raw_exact(const double* a, const double* b, const double* c, const double* d) {
-  return exact_raw<4>({a, b, c, d}, 2, kIncircle);
+  bool dd = false;
+  const int s = exact_raw<4>({a, b, c, d}, 2, kIncircle, &dd);
+  return counted(Pred::Incircle, s, dd);
 }
 // Four of the five points in a plane perpendicular to axis k (coordinate z0), the fifth, t, at
 // height h = t_k - z0: insphere_expr is the lifted 5x5 determinant det[p, |p|^2, 1] (rows a..e;
@@ -332,7 +379,7 @@ int incircle_raw_exact(const double* a, const double* b, const double* c, const 
 // axis-aligned facets (degree 4 in 2D instead of degree 5 in 3D).
 int insphere_raw_exact(const double* a, const double* b, const double* c, const double* d, const double* e) {
   const double* const p[5] = {a, b, c, d, e};
-  if (share_a_coordinate<5>(p)) return 0;
+  if (share_a_coordinate<5>(p)) return counted(Pred::Insphere, 0, false);
   for (int k = 0; k < 3; ++k)
     for (int t = 0; t < 5; ++t) {
       const double* four[4];
@@ -347,10 +394,12 @@ int insphere_raw_exact(const double* a, const double* b, const double* c, const 
         q[m][0] = four[m][i];
         q[m][1] = four[m][j];
       }
-      const int ic = staged_raw<4, kIC>({q[0], q[1], q[2], q[3]}, 2, kIncircle).sign;
-      return ((t + k) % 2 == 0 ? 1 : -1) * h * ic;
+      const Staged ic = staged_raw<4, kIC>({q[0], q[1], q[2], q[3]}, 2, kIncircle);
+      return counted(Pred::Insphere, ((t + k) % 2 == 0 ? 1 : -1) * h * ic.sign, ic.dd);
     }
-  return exact_raw<5>(p, 3, kInsphere);
+  bool dd = false;
+  const int s = exact_raw<5>(p, 3, kInsphere, &dd);
+  return counted(Pred::Insphere, s, dd);
 }
 }  // namespace detail
 
@@ -437,9 +486,7 @@ int encroaches_segment(int dim, const double* a, const double* b, const double* 
 }
 
 int encroaches_triangle(const double* a, const double* b, const double* c, const double* p) {
-  const PointDef A = PointDef::input(a, 3), B = PointDef::input(b, 3), C = PointDef::input(c, 3),
-                 Q = PointDef::input(p, 3);
-  const Staged r = encroaches_triangle_staged({&A, &B, &C, &Q});
+  const Staged r = encroaches_triangle_raw({a, b, c, p});
   count(Pred::EncroachesTriangle, r.exact, r.dd);
   return r.sign;
 }

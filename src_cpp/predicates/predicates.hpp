@@ -15,9 +15,11 @@
 //      decisions on explicit points, first try a cheaper semi-static bound: predicates.cpp);
 //   2. the exact stage when the filter cannot certify the sign: first ExactCheckF (plain
 //      doubles, proven by error-free transformations to have rounded nothing: decides grid
-//      and other low-bit degeneracies cheaply); for implicit points then the ErrF filter
-//      again in double-double precision (DdF: decides the nearly but not exactly degenerate
-//      configurations of slanted facets); then BigFloat (bigfloat.hpp), exact always. The
+//      and other low-bit degeneracies cheaply); then the ErrF filter again in double-double
+//      precision (DdF: decides the nearly but not exactly degenerate configurations, of
+//      slanted facets' implicit points and of rounded explicit points alike; counted as dd,
+//      not as exact); then BigFloat (bigfloat.hpp), exact always: in practice the exact
+//      zeros of rounded coordinates. The
 //      point store decides an insphere test with four points on one frame's plane as an
 //      orientation times an in-plane incircle instead (insphere_pos_on_frame).
 // Each public predicate counts its calls and its exact-stage evaluations (stats()).
@@ -125,7 +127,8 @@ extern PredStats g_pred_stats[static_cast<int>(Pred::Count)];
 inline PredStats& pred_stats(Pred p) { return g_pred_stats[static_cast<int>(p)]; }
 void reset_pred_stats();
 
-// ---- exact-stage entry points for raw input points (out of line; counted by the callers) ----
+// ---- exact-stage entry points for raw input points (out of line; each counts its call as
+// exact, or as decided by DdF) ----
 namespace detail {
 constexpr auto kOrient2dF = [](const auto& P) { return formulas::orient2d_expr(P[0], P[1], P[2]); };
 constexpr auto kOrient3dF = [](const auto& P) { return formulas::orient3d_expr(P[0], P[1], P[2], P[3]); };
@@ -147,7 +150,6 @@ inline int orient2d_input(const double* a, const double* b, const double* c) {
   const SFIn C[2] = {sf_input(c[0]), sf_input(c[1])};
   const int s = certified_sign(formulas::orient2d_expr(A, B, C), kOrient2dDepth);
   if (s != 0) return s;
-  ++pred_stats(Pred::Orient2d).exact;
   return orient2d_exact(a, b, c);
 }
 inline int orient3d_input(const double* a, const double* b, const double* c, const double* d) {
@@ -157,7 +159,6 @@ inline int orient3d_input(const double* a, const double* b, const double* c, con
   const SFIn D[3] = {sf_input(d[0]), sf_input(d[1]), sf_input(d[2])};
   const int s = certified_sign(formulas::orient3d_expr(A, B, C, D), kOrient3dDepth);
   if (s != 0) return s;
-  ++pred_stats(Pred::Orient3d).exact;
   return orient3d_exact(a, b, c, d);
 }
 // Sign of incircle_expr (d inside iff > 0 for ccw a, b, c).
@@ -168,7 +169,6 @@ inline int incircle_raw(const double* a, const double* b, const double* c, const
   const SFIn D[2] = {sf_input(d[0]), sf_input(d[1])};
   const int s = certified_sign(formulas::incircle_expr(A, B, C, D), kIncircleDepth);
   if (s != 0) return s;
-  ++pred_stats(Pred::Incircle).exact;
   return incircle_raw_exact(a, b, c, d);
 }
 // Sign of insphere_expr (e inside iff < 0 for positively oriented a, b, c, d).
@@ -180,7 +180,6 @@ inline int insphere_raw(const double* a, const double* b, const double* c, const
   const SFIn E[3] = {sf_input(e[0]), sf_input(e[1]), sf_input(e[2])};
   const int s = certified_sign(formulas::insphere_expr(A, B, C, D, E), kInsphereDepth);
   if (s != 0) return s;
-  ++pred_stats(Pred::Insphere).exact;
   return insphere_raw_exact(a, b, c, d, e);
 }
 }  // namespace detail

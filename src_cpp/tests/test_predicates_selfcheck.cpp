@@ -674,6 +674,136 @@ static void test_static_bounds(std::mt19937_64& g) {
   std::printf("static bounds: %d radius-edge pairs, %d ties in all\n", calls, ties);
 }
 
+// The stages after the static filter on explicit points (doubles): ExactCheckF, DdF, BigFloat,
+// for orient2d, orient3d, incircle, insphere and the triangle's ball, against the BigFloat sign
+// of the same formula. Tuples nearly degenerate by rounding (a point on a line, a plane, a
+// circle or a sphere through the others, rounded to doubles, some moved by an ulp): most are
+// nonzero beyond the static filter and must be decided by DdF (counted in the predicate's
+// statistics); exactly degenerate ones (small integers, dyadic circle points) must come out 0.
+static void test_raw_stages(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::uniform_int_distribution<int> ulps(-1, 1);
+  auto bump = [&](double x) {
+    const int k = ulps(g);
+    return k == 0 ? x : std::nextafter(x, k > 0 ? 2.0 : -2.0);
+  };
+  auto bf_sign = [](auto f, const double* const (&x)[5], int n, int dim) {
+    BigFloat P[5][3];
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < dim; ++i) P[j][i] = BigFloat(x[j][i]);
+    return f(P).sign();
+  };
+  const auto o2 = [](const auto& P) { return formulas::orient2d_expr(P[0], P[1], P[2]); };
+  const auto o3 = [](const auto& P) { return formulas::orient3d_expr(P[0], P[1], P[2], P[3]); };
+  const auto ic = [](const auto& P) { return formulas::incircle_expr(P[0], P[1], P[2], P[3]); };
+  const auto is = [](const auto& P) { return formulas::insphere_expr(P[0], P[1], P[2], P[3], P[4]); };
+  const auto tb = [](const auto& P) { return formulas::triangle_ball_expr(P[0], P[1], P[2], P[3]); };
+  const Pred ids[5] = {Pred::Orient2d, Pred::Orient3d, Pred::Incircle, Pred::Insphere, Pred::EncroachesTriangle};
+  reset_pred_stats();
+  int nonzero[5] = {}, zero[5] = {};
+  const int n = 300;
+  for (int it = 0; it < n; ++it) {
+    double a[3], b[3], c[3], d[3], e[3];
+    for (int i = 0; i < 3; ++i) {
+      a[i] = U(g);
+      b[i] = U(g);
+      c[i] = U(g);
+    }
+    // orient2d: c on the line ab, rounded
+    {
+      const double t = U(g);
+      const double p[2] = {bump(a[0] + t * (b[0] - a[0])), bump(a[1] + t * (b[1] - a[1]))};
+      const double* const x[5] = {a, b, p, p, p};
+      const int want = bf_sign(o2, x, 3, 2);
+      CHECK(orient2d(a, b, p) == want);
+      ++(want ? nonzero : zero)[0];
+    }
+    // orient3d: d in the plane abc, rounded
+    {
+      const double s = U(g), t = U(g);
+      for (int i = 0; i < 3; ++i) d[i] = bump(a[i] + s * (b[i] - a[i]) + t * (c[i] - a[i]));
+      const double* const x[5] = {a, b, c, d, d};
+      const int want = bf_sign(o3, x, 4, 3);
+      CHECK(orient3d(a, b, c, d) == want);
+      ++(want ? nonzero : zero)[1];
+    }
+    // incircle and insphere: points on the unit circle / sphere about a random centre, rounded
+    {
+      double q[4][2];
+      for (auto& r : q) {
+        const double ang = 3.0 * U(g);
+        r[0] = bump(a[0] + std::cos(ang));
+        r[1] = bump(a[1] + std::sin(ang));
+      }
+      const double* const x[5] = {q[0], q[1], q[2], q[3], q[3]};
+      const int want = bf_sign(ic, x, 4, 2);
+      CHECK(detail::incircle_raw(q[0], q[1], q[2], q[3]) == want);
+      ++(want ? nonzero : zero)[2];
+      double sp[5][3];
+      for (auto& r : sp) {
+        double v[3], len = 0;
+        for (double& w : v) {
+          w = U(g);
+          len += w * w;
+        }
+        len = std::sqrt(len);
+        for (int i = 0; i < 3; ++i) r[i] = bump(b[i] + v[i] / len);
+      }
+      const double* const y[5] = {sp[0], sp[1], sp[2], sp[3], sp[4]};
+      const int want5 = bf_sign(is, y, 5, 3);
+      CHECK(detail::insphere_raw(sp[0], sp[1], sp[2], sp[3], sp[4]) == want5);
+      ++(want5 ? nonzero : zero)[3];
+    }
+    // the triangle's ball: p on the sphere about abc's circumcentre through a, rounded
+    {
+      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      const double nrm[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+      const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+      const double nn = nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2];
+      double X[3], R2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const double w = uu * (v[j] * nrm[k] - v[k] * nrm[j]) + vv * (nrm[j] * u[k] - nrm[k] * u[j]);
+        X[i] = w / (2 * nn);
+        R2 += X[i] * X[i];
+      }
+      double dir[3], len = 0;
+      for (double& w : dir) {
+        w = U(g);
+        len += w * w;
+      }
+      const double scale = std::sqrt(R2 / len);
+      double p[3];
+      for (int i = 0; i < 3; ++i) p[i] = bump(a[i] + X[i] + dir[i] * scale);
+      const double* const x[5] = {a, b, c, p, p};
+      const int want = -bf_sign(tb, x, 4, 3);
+      CHECK(encroaches_triangle(a, b, c, p) == want);
+      ++(want ? nonzero : zero)[4];
+    }
+  }
+  // Exact zeros the ExactCheckF stage decides: integer points on a line, a plane, the circle
+  // of radius 5, the sphere of radius 3 (2^2 + 2^2 + 1^2 = 9), a point on a triangle's ball.
+  {
+    const double a[3] = {0, 0, 0}, b[3] = {3, 1, 7}, c[3] = {6, 2, 14}, d[3] = {9, 4, 21};
+    CHECK(orient2d(a, b, c) == 0);
+    CHECK(orient3d(a, b, c, d) == 0);
+    const double q[4][2] = {{5, 0}, {3, 4}, {-4, 3}, {0, -5}};
+    CHECK(detail::incircle_raw(q[0], q[1], q[2], q[3]) == 0);
+    const double s[5][3] = {{2, 2, 1}, {-2, 2, 1}, {2, -2, 1}, {1, 2, -2}, {-2, -1, 2}};
+    CHECK(detail::insphere_raw(s[0], s[1], s[2], s[3], s[4]) == 0);
+    const double t0[3] = {-3, 0, 0}, t1[3] = {3, 0, 0}, t2[3] = {0, 3, 0}, tp[3] = {1, 2, 2};
+    CHECK(encroaches_triangle(t0, t1, t2, tp) == 0);
+    const double tq[3] = {1, 2, 1.75};
+    CHECK(encroaches_triangle(t0, t1, t2, tq) == 1);
+  }
+  for (int k = 0; k < 5; ++k) {
+    const PredStats& st = pred_stats(ids[k]);
+    std::printf("raw stages %d: %d nonzero, %d zero; %llu exact, %llu by DdF\n", k, nonzero[k], zero[k],
+                static_cast<unsigned long long>(st.exact), static_cast<unsigned long long>(st.dd));
+    CHECK(st.dd >= static_cast<uint64_t>(n / 4));  // the DdF stage does decide most of these
+  }
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -688,6 +818,7 @@ int main() {
   test_lattice_rule(g);
   test_bounds();
   test_static_bounds(g);
+  test_raw_stages(g);
   test_triangle_bounds();
   test_terminator_lengths();
   test_angle_thresholds(g);
