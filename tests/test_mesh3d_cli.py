@@ -118,8 +118,19 @@ def test_pyramid_mesh_from_the_written_files_passes_the_exact_checks(
     assert _problems(m, plc) == []
     assert _marker_problems(m, plc) == []
     assert max(_volume(m, t) for t in m.cells) <= Fraction(1, 1000)
-    # the rounded coordinates alone put facet points off the slanted facets: the exact
-    # definitions in the .vtu are what make the mesh conform, and the check sees the difference
+
+
+def test_written_exact_definitions_are_what_make_slanted_facets_conform(tmp_path: Path) -> None:
+    """The octahedron's facets are slanted (normals (+-1, +-1, +-1)): its facet and segment
+    points are implicit, and their rounded coordinates leave the facets' planes. The mesh
+    read with the exact definitions of the .vtu conforms; the rounded .node alone does not,
+    and the check says so. (On the pyramid above, whose slanted facets are symmetric about
+    axis planes, the rounded points may happen to stay on their planes.)"""
+    src = _copy("fam3d_octahedron.poly", tmp_path)
+    assert main([str(src), "-pq2.0a0.01", "-Q"]) == 0
+    base = tmp_path / "fam3d_octahedron.1"
+    plc = read(src)
+    assert _problems(_written(base), plc) == []
     assert any("conformity" in p for p in _problems(_written(base, exact=False), plc))
 
 

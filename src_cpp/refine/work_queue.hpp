@@ -15,7 +15,11 @@
 // next() returns a job of the lowest non-empty level: simplices of lower dimension first (the
 // third rule of Definition 4.1). "Worst first" is a bucket queue, like Triangle's queue of bad
 // triangles: buckets by powers of two of key / bound (key: the squared radius-edge ratio),
-// FIFO inside a bucket, O(1) push and pop. Jobs that must be done for conformity (a facet
+// O(1) push and pop. Inside a bucket level 2 is FIFO and level 3 LIFO: the tetrahedra queued
+// last were made by the last insertion, so refining them next keeps the work where the
+// caches are warm (any order inside a level is consistent with Definition 4.1; measured
+// against FIFO: 4% less time on the cube at max volume 1e-6 and 13% on the rotated cube at
+// 1e-5, with 0.3% to 1.3% more vertices). Jobs that must be done for conformity (a facet
 // missing from the 3D mesh or encroached) go into the top bucket.
 //
 // Jobs name a simplex by (slot, generation): a job whose simplex has since died is stale and
@@ -26,6 +30,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <type_traits>
 #include <vector>
 
 namespace incremesh {
@@ -65,6 +70,8 @@ struct BucketQueue {
 template <class Item>
 class Buckets : public BucketQueue {
  public:
+  // Level 3 hands out the last queued job of the top bucket first (see the header).
+  static constexpr bool kLifo = std::is_same_v<Item, TetJob>;
 
   // bound2: the squared radius-edge bound the keys are measured against.
   void set_bound(double bound2) { bound2_ = bound2 > 0 ? bound2 : 1.0; }
@@ -85,8 +92,9 @@ class Buckets : public BucketQueue {
   CellJob pop() {
     while (b_[top_].empty()) --top_;
     std::deque<Item>& b = b_[top_];
-    const CellJob q = unpack(b.front());
-    b.pop_front();
+    const CellJob q = unpack(kLifo ? b.back() : b.front());
+    if (kLifo) b.pop_back();
+    else b.pop_front();
     --size_;
     return q;
   }
@@ -111,7 +119,7 @@ class Buckets : public BucketQueue {
     return q;
   }
 
-  // FIFO buckets as deques: their storage follows the jobs waiting (a refinement queues and
+  // Buckets as deques: their storage follows the jobs waiting (a refinement queues and
   // drops millions of them; measured on the cube at max volume 1e-6, up to 1.2 million at once),
   // where vectors would keep their largest capacity for the whole run.
   std::deque<Item> b_[NB];
