@@ -887,7 +887,48 @@ void Engine::push_tet(int32_t t) {
   j.mesh = 0;
   j.slot = t;
   j.gen = vol_->tri().generation(t);
+  j.where = tet_where(t);
   queue_.push_cell(3, j);
+}
+
+namespace {
+// The 21 low bits of x spread to every third bit (bit i to bit 3i).
+inline uint64_t spread3(uint32_t x) {
+  uint64_t v = x & 0x1FFFFFu;
+  v = (v | v << 32) & 0x001F00000000FFFFull;
+  v = (v | v << 16) & 0x001F0000FF0000FFull;
+  v = (v | v << 8) & 0x100F00F00F00F00Full;
+  v = (v | v << 4) & 0x10C30C30C30C30C3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+}  // namespace
+
+// The Morton (Z-order) index of tetrahedron t's centroid on a 2^21 grid over the input's
+// bounding box: the order of jobs inside a level-3 bucket (work_queue.hpp). An ordering
+// heuristic only (no geometric decision is taken from it); cheaper than a Hilbert index, and
+// as good for keeping consecutive insertions close.
+uint64_t Engine::tet_where(int32_t t) {
+  if (!(where_scale_ >= 0)) {
+    double hi[3];
+    for (int k = 0; k < 3; ++k) where_lo_[k] = hi[k] = nin_ > 0 ? ps_.coords(0)[k] : 0.0;
+    for (int v = 1; v < nin_; ++v)
+      for (int k = 0; k < 3; ++k) {
+        where_lo_[k] = std::min(where_lo_[k], ps_.coords(v)[k]);
+        hi[k] = std::max(hi[k], ps_.coords(v)[k]);
+      }
+    const double extent = std::max({hi[0] - where_lo_[0], hi[1] - where_lo_[1], hi[2] - where_lo_[2]});
+    where_scale_ = extent > 0 && std::isfinite(extent) ? 0x1p21 / extent : 0.0;
+  }
+  const Triangulation3D& T = vol_->tri();
+  uint32_t q[3];
+  for (int k = 0; k < 3; ++k) {
+    double c = 0;
+    for (int i = 0; i < 4; ++i) c += ps_.coords(T.vertex(t, i))[k];
+    const double x = (0.25 * c - where_lo_[k]) * where_scale_;
+    q[k] = x >= 0 ? (x < 0x1p21 ? static_cast<uint32_t>(x) : (1u << 21) - 1) : 0;  // NaN: 0
+  }
+  return spread3(q[0]) | spread3(q[1]) << 1 | spread3(q[2]) << 2;
 }
 
 int Engine::unrefined_reason_top(int t) const {

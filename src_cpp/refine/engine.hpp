@@ -164,6 +164,7 @@ class Engine {
   bool left_complete_ = false;
   void push_triangle(int face, int t);
   void push_tet(int32_t t);
+  uint64_t tet_where(int32_t t);
   double region_max_size(int label) const;
   bool shortest_edge_excused(const int32_t* v, int n) const;
   bool shortest_edge_excused_tri(const FaceMesh& fm, int t) const;
@@ -198,6 +199,9 @@ class Engine {
   std::vector<InputFacet> pending_facets_;
   std::vector<double> hole_xyz_;
   int nin_ = 0;
+  // tet_where's grid: the input's lower corner and cells per unit (negative: not yet set)
+  double where_lo_[3] = {0, 0, 0};
+  double where_scale_ = -1;
   double B2_top_ = 2.0, B2_face_ = 0;
   bool quality_top_ = true, quality_face_ = false, refining_ = false;
 

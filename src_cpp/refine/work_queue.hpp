@@ -15,12 +15,17 @@
 // next() returns a job of the lowest non-empty level: simplices of lower dimension first (the
 // third rule of Definition 4.1). "Worst first" is a bucket queue, like Triangle's queue of bad
 // triangles: buckets by powers of two of key / bound (key: the squared radius-edge ratio),
-// O(1) push and pop. Inside a bucket level 2 is FIFO and level 3 LIFO: the tetrahedra queued
-// last were made by the last insertion, so refining them next keeps the work where the
-// caches are warm (any order inside a level is consistent with Definition 4.1; measured
-// against FIFO: 4% less time on the cube at max volume 1e-6 and 13% on the rotated cube at
-// 1e-5, with 0.3% to 1.3% more vertices). Jobs that must be done for conformity (a facet
-// missing from the 3D mesh or encroached) go into the top bucket.
+// O(1) push and pop. Inside a bucket level 2 is FIFO. Level 3 is ordered for locality (any
+// order inside a level is consistent with Definition 4.1): LIFO, since the tetrahedra queued
+// last were made by the last insertion and are still in the caches, and a bucket most of
+// whose jobs arrived since it was last sorted is sorted along a Z-order curve of the cells'
+// centroids before it is taken from, so that the refinement sweeps the domain instead of
+// jumping across it (a bucket of a size-driven refinement holds cells from everywhere).
+// Measured (CPU time, the cube at radius-edge 2): LIFO 0.96x of FIFO at max volume 1e-6; the
+// sorting then 0.76x of LIFO alone at 1e-6 and 0.67x at 1e-7 (18 M tetrahedra); vertex counts
+// within 1.3% of FIFO's.
+// Jobs that must be done for conformity (a facet missing from the 3D mesh or encroached) go
+// into the top bucket.
 //
 // Jobs name a simplex by (slot, generation): a job whose simplex has since died is stale and
 // is dropped when taken (the erase-counter idea of CGAL's Mesh_3).
@@ -50,11 +55,13 @@ struct CellJob {
   int32_t mesh = 0;    // the polytope: face mesh index at level 2, 0 at level 3
   int32_t slot = -1;   // the simplex's slot in that mesh
   uint32_t gen = 0;    // its generation when queued
+  uint64_t where = 0;  // level 3: the Morton index of the cell's centroid (the order in a bucket)
 };
 
-// One queued tetrahedron: level 3 has a single polytope (the volume, mesh 0), so 16 bytes.
+// One queued tetrahedron: level 3 has a single polytope (the volume, mesh 0), and once its
+// bucket is chosen the key is not needed again, so 16 bytes.
 struct TetJob {
-  double key = 0;
+  uint64_t where = 0;
   int32_t slot = -1;
   uint32_t gen = 0;
 };
@@ -86,12 +93,21 @@ class Buckets : public BucketQueue {
     b_[k].push_back(pack(q));
     if (k > top_) top_ = k;
     ++size_;
+    if (kLifo) ++unsorted_[k];
   }
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
   CellJob pop() {
     while (b_[top_].empty()) --top_;
     std::deque<Item>& b = b_[top_];
+    if (kLifo && unsorted_[top_] > kSortMin && 2 * unsorted_[top_] > b.size()) {
+      // Most of the bucket arrived in push order: sort it along the Z-order curve, so that
+      // the refinement sweeps the domain instead of jumping (deterministic: slot breaks ties).
+      std::sort(b.begin(), b.end(), [](const Item& x, const Item& y) {
+        return sort_key(x) != sort_key(y) ? sort_key(x) > sort_key(y) : x.slot > y.slot;
+      });
+      unsorted_[top_] = 0;
+    }
     const CellJob q = unpack(kLifo ? b.back() : b.front());
     if (kLifo) b.pop_back();
     else b.pop_front();
@@ -100,10 +116,13 @@ class Buckets : public BucketQueue {
   }
 
  private:
+  static constexpr size_t kSortMin = 64;
+  static uint64_t sort_key(const CellJob& q) { return q.where; }
+  static uint64_t sort_key(const TetJob& t) { return t.where; }
   static CellJob pack(const CellJob& q, CellJob*) { return q; }
   static TetJob pack(const CellJob& q, TetJob*) {
     TetJob t;
-    t.key = q.key;
+    t.where = q.where;
     t.slot = q.slot;
     t.gen = q.gen;
     return t;
@@ -112,7 +131,8 @@ class Buckets : public BucketQueue {
   static CellJob unpack(const CellJob& q) { return q; }
   static CellJob unpack(const TetJob& t) {
     CellJob q;
-    q.key = t.key;
+    q.key = 0;  // (level 3 does not use it after the push)
+    q.where = t.where;
     q.mesh = 0;
     q.slot = t.slot;
     q.gen = t.gen;
@@ -123,6 +143,7 @@ class Buckets : public BucketQueue {
   // drops millions of them; measured on the cube at max volume 1e-6, up to 1.2 million at once),
   // where vectors would keep their largest capacity for the whole run.
   std::deque<Item> b_[NB];
+  size_t unsorted_[NB] = {};  // level 3: jobs pushed into each bucket since its last sort
   int top_ = 0;
   size_t size_ = 0;
   double bound2_ = 1.0;

@@ -3,13 +3,17 @@
 // (refine/pair_table.hpp) against std::map under a long deterministic sequence of inserts,
 // overwrites and erases (backward-shift deletion must keep every probe chain intact, also
 // through the table's growth), and the face signatures of the vertex table
-// (refine/vertex_table.hpp): vertices sharing a face always share a signature bit.
+// (refine/vertex_table.hpp): vertices sharing a face always share a signature bit; and the
+// order of the work queue (refine/work_queue.hpp): levels, worst bucket first, FIFO at level
+// 2, and at level 3 a bucket sorted by the cells' Z-order index, then LIFO for later jobs.
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <utility>
 #include <vector>
 
 #include "refine/pair_table.hpp"
+#include "refine/work_queue.hpp"
 #include "refine/vertex_table.hpp"
 
 #include "check.hpp"
@@ -78,11 +82,69 @@ void test_face_signatures() {
   CHECK(vt.size() == 250);
 }
 
+void test_work_queue_order() {
+  WorkQueue q;
+  q.set_bounds(4.0, 4.0);
+  // Level 3, one bucket: 300 jobs with scattered Z-order indices come out by increasing index.
+  uint64_t x = 88172645463325252ull;
+  std::vector<uint64_t> where;
+  for (int i = 0; i < 300; ++i) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    CellJob j;
+    j.key = 5.0;  // over the bound 4, within a factor 2: one bucket
+    j.slot = i;
+    j.where = x >> 8;
+    where.push_back(j.where);
+    q.push_cell(3, j);
+  }
+  // a worse job (another bucket) and a level-2 pair pushed later come first
+  CellJob worse;
+  worse.key = 1000.0;
+  worse.slot = 1000;
+  q.push_cell(3, worse);
+  for (int i = 0; i < 2; ++i) {
+    CellJob t;
+    t.key = 5.0;
+    t.mesh = 7;
+    t.slot = 2000 + i;
+    q.push_cell(2, t);
+  }
+  CHECK(q.lowest() == 2);
+  CHECK(q.pop_cell(2).slot == 2000);  // FIFO at level 2
+  CHECK(q.pop_cell(2).slot == 2001);
+  CHECK(q.lowest() == 3);
+  CHECK(q.pop_cell(3).slot == 1000);  // the worse bucket first
+  std::vector<uint64_t> sorted = where;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < 150; ++i) {
+    const CellJob j = q.pop_cell(3);
+    CHECK(j.where == sorted[static_cast<size_t>(i)]);
+    CHECK(j.key == 0);  // level 3 keeps no key once the bucket is chosen
+  }
+  // A few jobs pushed now (fewer than the sort threshold) come out last-in first-out, before
+  // the rest of the sorted bucket.
+  for (int i = 0; i < 3; ++i) {
+    CellJob j;
+    j.key = 5.0;
+    j.slot = 3000 + i;
+    j.where = 0;
+    q.push_cell(3, j);
+  }
+  CHECK(q.pop_cell(3).slot == 3002);
+  CHECK(q.pop_cell(3).slot == 3001);
+  CHECK(q.pop_cell(3).slot == 3000);
+  for (int i = 150; i < 300; ++i) CHECK(q.pop_cell(3).where == sorted[static_cast<size_t>(i)]);
+  CHECK(q.lowest() == 0);
+}
+
 }  // namespace
 
 int main() {
   test_pair_table_against_map();
   test_face_signatures();
+  test_work_queue_order();
   if (failures == 0) std::printf("test_refine_tables_selfcheck: ok\n");
   return failures != 0;
 }
