@@ -703,7 +703,9 @@ Attempt Engine::rm_tet(const CellJob& job) {
       mark_stuck(2);
       return Attempt::Unrepresentable;
     }
-    queue_.push_cell(3, job);  // after the lower simplices
+    // After the lower simplices; the job comes back without its key (work_queue.hpp keeps
+    // none at level 3), so into bucket 0: after every worse cell too.
+    queue_.push_cell(3, job);
     return Attempt::Deferred;
   }
   truncate_store(p);

@@ -59,7 +59,7 @@ struct CellJob {
 };
 
 // One queued tetrahedron: level 3 has a single polytope (the volume, mesh 0), and once its
-// bucket is chosen the key is not needed again, so 16 bytes.
+// bucket is chosen the key is not kept, so 16 bytes.
 struct TetJob {
   uint64_t where = 0;
   int32_t slot = -1;
@@ -131,7 +131,7 @@ class Buckets : public BucketQueue {
   static CellJob unpack(const CellJob& q) { return q; }
   static CellJob unpack(const TetJob& t) {
     CellJob q;
-    q.key = 0;  // (level 3 does not use it after the push)
+    q.key = 0;  // not kept: a level-3 job pushed again (Engine::rm_tet's deferral) goes to bucket 0
     q.where = t.where;
     q.mesh = 0;
     q.slot = t.slot;
