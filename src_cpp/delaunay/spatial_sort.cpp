@@ -19,13 +19,7 @@ template <int dim>
 uint64_t spread_bits(uint32_t x32);
 template <>
 inline uint64_t spread_bits<3>(uint32_t x32) {
-  uint64_t x = x32 & 0x1FFFFFu;
-  x = (x | (x << 32)) & 0x001F00000000FFFFULL;
-  x = (x | (x << 16)) & 0x001F0000FF0000FFULL;
-  x = (x | (x << 8)) & 0x100F00F00F00F00FULL;
-  x = (x | (x << 4)) & 0x10C30C30C30C30C3ULL;
-  x = (x | (x << 2)) & 0x1249249249249249ULL;
-  return x;
+  return spread_bits3(x32);
 }
 template <>
 inline uint64_t spread_bits<2>(uint32_t x32) {

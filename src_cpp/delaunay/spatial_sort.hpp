@@ -25,6 +25,21 @@ namespace incremesh {
 // dim in {2, 3}, dim*bits <= 64. Consecutive indices are neighbouring grid cells.
 uint64_t hilbert_index(const uint32_t* q, int dim, int bits);
 
+// The 21 low bits of x moved apart: bit b goes to bit 3 b.
+inline uint64_t spread_bits3(uint32_t x32) {
+  uint64_t x = x32 & 0x1FFFFFu;
+  x = (x | (x << 32)) & 0x001F00000000FFFFULL;
+  x = (x | (x << 16)) & 0x001F0000FF0000FFULL;
+  x = (x | (x << 8)) & 0x100F00F00F00F00FULL;
+  x = (x | (x << 4)) & 0x10C30C30C30C30C3ULL;
+  x = (x | (x << 2)) & 0x1249249249249249ULL;
+  return x;
+}
+// Morton (Z-order) index of a point with integer coordinates q[0..2], each < 2^21.
+inline uint64_t morton_index3(const uint32_t* q) {
+  return spread_bits3(q[0]) | spread_bits3(q[1]) << 1 | spread_bits3(q[2]) << 2;
+}
+
 // Indices 0..n-1 sorted along a Hilbert curve over a grid on the bounding box of the points
 // (about 512 cells per point; xyz holds n points of dim coordinates, row-major). Ties (points
 // in one cell) are broken by index.

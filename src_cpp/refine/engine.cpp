@@ -893,23 +893,11 @@ void Engine::push_tet(int32_t t) {
   queue_.push_cell(3, j);
 }
 
-namespace {
-// The 21 low bits of x spread to every third bit (bit i to bit 3i).
-inline uint64_t spread3(uint32_t x) {
-  uint64_t v = x & 0x1FFFFFu;
-  v = (v | v << 32) & 0x001F00000000FFFFull;
-  v = (v | v << 16) & 0x001F0000FF0000FFull;
-  v = (v | v << 8) & 0x100F00F00F00F00Full;
-  v = (v | v << 4) & 0x10C30C30C30C30C3ull;
-  v = (v | v << 2) & 0x1249249249249249ull;
-  return v;
-}
-}  // namespace
-
 // The Morton (Z-order) index of tetrahedron t's centroid on a 2^21 grid over the input's
 // bounding box: the order of jobs inside a level-3 bucket (work_queue.hpp). An ordering
-// heuristic only (no geometric decision is taken from it); cheaper than a Hilbert index, and
-// as good for keeping consecutive insertions close.
+// heuristic only (no geometric decision is taken from it). Hilbert indices cost 24.6 M
+// instructions on the cube at max volume 1e-4 (a tenth of the run) and sped the refinement up
+// no more (at 1e-6: 0.75x against Morton's 0.76x).
 uint64_t Engine::tet_where(int32_t t) {
   if (!(where_scale_ >= 0)) {
     double hi[3];
@@ -930,7 +918,7 @@ uint64_t Engine::tet_where(int32_t t) {
     const double x = (0.25 * c - where_lo_[k]) * where_scale_;
     q[k] = x >= 0 ? (x < 0x1p21 ? static_cast<uint32_t>(x) : (1u << 21) - 1) : 0;  // NaN: 0
   }
-  return spread3(q[0]) | spread3(q[1]) << 1 | spread3(q[2]) << 2;
+  return morton_index3(q);
 }
 
 int Engine::unrefined_reason_top(int t) const {
