@@ -137,7 +137,8 @@ def mesh_problems(
     results = run_all(m, plc, bounds=bounds, skip=SKIP)
     out = [f"{r.name}: {r.message}" for r in results if r.applicable and not r.passed]
     ag = next(r for r in results if r.name == "agreement")
-    if not ag.applicable or ag.metrics.get("facets_compared") != len(plc.facets):
+    compared = ag.metrics.get("facets_compared", -1) + ag.metrics.get("exterior_facets", 0)
+    if not ag.applicable or compared != len(plc.facets):
         out.append(f"agreement not checked on every facet: {ag.message}")
     ctx = CheckContext(m, plc)
     if volume is not None:  # else only where the validity check defines the domain's volume

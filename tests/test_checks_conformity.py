@@ -183,3 +183,34 @@ def test_engine_face_labels_are_verified() -> None:
     m.info["vertex_facet"] = [0] * 8  # the cube's corners are not all on facet 0
     r = check_conformity(m, p)
     assert len(r.witness["wrong_labels"]["vertex_facet"]) == 4
+
+
+def _flapped_cube(apex: list) -> tuple[Mesh, PLC]:
+    """The unit cube with a flap hinged on its edge x = y = 0 (vertices 0 and 1: the ids are
+    4x + 2y + z), and the cube's six-tetrahedron mesh with the flap's apex as an unused vertex
+    (the library keeps every input vertex, TetGen too)."""
+    p = cube_plc()
+    p.vertices = np.vstack([p.vertices, [apex]])
+    p.facets.append(Facet([np.array([0, 1, 8])]))
+    m = cube_grid(1)
+    return Mesh(np.vstack([m.vertices, [apex]]), m.cells, dim=3), p
+
+
+def test_a_flap_outside_the_domain_must_not_be_meshed() -> None:
+    m, p = _flapped_cube([0.5, -0.75, -0.75])
+    r = check_conformity(m, p)
+    assert r.passed, r.message
+    assert r.metrics["exterior_facets"] == 1 and r.metrics["exterior_edges"] == 2
+    # a tetrahedron on the flap (outside the cube): the flap is not a facet of the domain
+    bad = Mesh(np.vstack([m.vertices, [[-0.5, -1.0, 0.5]]]),
+               np.vstack([m.cells, [[0, 1, 8, 9]]]), dim=3)
+    r = check_conformity(bad, p)
+    assert not r.passed and r.witness["facets"][0]["facet"] == 6
+
+
+def test_a_flap_inside_the_domain_must_be_meshed() -> None:
+    m, p = _flapped_cube([0.5, 0.25, 0.5])
+    r = check_conformity(m, p)
+    assert not r.passed and r.metrics["exterior_facets"] == 0
+    assert [w["facet"] for w in r.witness["facets"]] == [6]
+    assert len(r.witness["edges"]) == 2  # the flap's two free edges are not covered either

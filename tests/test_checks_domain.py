@@ -4,6 +4,7 @@ volumes of nested surfaces with hole points; undefined volumes reported, bad hol
 
 from __future__ import annotations
 
+import itertools
 from fractions import Fraction
 
 import numpy as np
@@ -65,10 +66,20 @@ def test_cube_volume_and_undefined_volumes() -> None:
     p.facets = p.facets[:5]
     vol, why = CheckContext(cube_grid(1), p).geom.volume()
     assert vol is None and "lies on 1 facet" in why
+    # an internal facet (the diagonal plane x = y) whose edges 0-3 and 4-7 are diagonals of
+    # the bottom and top faces, split along them: every edge lies on 2 or 3 facets, none
+    # dangles, and the divergence theorem does not apply
     q = cube_plc()
-    q.facets.append(Facet([np.array([0, 3, 7, 4])]))  # an internal facet (diagonal plane)
+    q.facets[0:2] = [Facet([np.array(t)]) for t in ([0, 1, 3], [0, 3, 2], [4, 5, 7], [4, 7, 6])]
+    q.facets.append(Facet([np.array([0, 3, 7, 4])]))
     vol, why = CheckContext(cube_grid(1), q).geom.volume()
-    assert vol is None and "facet boundaries" in why
+    assert vol is None and "lies on 3 facet boundaries" in why
+    # unsplit, the diagonal facet dangles (its diagonals are on no other facet's boundary): set
+    # aside, and classified inside
+    r = cube_plc()
+    r.facets.append(Facet([np.array([0, 3, 7, 4])]))
+    g = CheckContext(cube_grid(1), r).geom
+    assert g.volume() == (Fraction(1), "") and g.exterior_facets == frozenset()
 
 
 def _nested(holes: list) -> PLC:
@@ -127,3 +138,70 @@ def test_grid_pslg_with_holed_cells(k: int, holed: set) -> None:
     part = Mesh(full.vertices, full.cells[keep])
     assert check_validity(part, plc, strict_manifold=False).passed == bool(keep)
     assert check_validity(full, plc).passed == (not holed)
+
+
+def _flap(apex: list, hinge: tuple[int, int] = (0, 1), size: float = 4.0,
+          holes: list | None = None, base: PLC | None = None) -> PLC:
+    p = base if base is not None else cube_plc(size=size)
+    p.vertices = np.vstack([p.vertices, np.asarray([apex], float)])
+    p.facets = p.facets + [Facet([np.array([hinge[0], hinge[1], len(p.vertices) - 1])])]
+    if holes is not None:
+        p.holes = np.asarray(holes, float).reshape(-1, 3)
+    return p
+
+
+def test_dangling_facets_are_set_aside_and_classified() -> None:
+    # cube_plc's vertex ids are 4x + 2y + z (harness.checks.samples): the hinge is x = y = 0
+    out = CheckContext(cube_grid(1), _flap([2, -3, -3])).geom
+    assert out.volume() == (Fraction(64), "") and out.exterior_facets == {6}
+    inside = CheckContext(cube_grid(1), _flap([2, 2, 2])).geom
+    assert inside.volume() == (Fraction(64), "") and inside.exterior_facets == frozenset()
+    # a flap inside a volume hole: the hole on both sides
+    hole = _flap([1.5, 1.5, 1.5], hinge=(8, 9), base=_nested([[1.5, 1.8, 2]]))
+    g = CheckContext(cube_grid(1), hole).geom
+    assert g.volume() == (Fraction(62), "") and g.exterior_facets == {12}
+    # ... and in the shell around the (kept) inner box: inside the domain
+    shell = _flap([1.5, 0.5, 0.5], hinge=(8, 9), base=_nested([[1.5, 1.8, 2]]))
+    g = CheckContext(cube_grid(1), shell).geom
+    assert g.volume() == (Fraction(62), "") and g.exterior_facets == frozenset()
+
+
+def test_a_flap_on_a_flap_dangles_too_and_open_surfaces_stay_undefined() -> None:
+    p = _flap([2, -3, -3])
+    p.vertices = np.vstack([p.vertices, [[6, -3, -3]]])
+    p.facets.append(Facet([np.array([1, 8, 9])]))  # hinged on the first flap's free edge
+    g = CheckContext(cube_grid(1), p).geom
+    assert g.volume()[0] == 64 and g.exterior_facets == {6, 7}
+    q = cube_plc()
+    q.facets = q.facets[:5]
+    g = CheckContext(cube_grid(1), q).geom
+    assert g.volume()[0] is None and g.exterior_facets == frozenset()
+
+
+def test_open_point_of_a_holed_facet_is_in_its_open_region() -> None:
+    p = cube_plc(size=4.0)
+    win = np.array([[1, 1, 0], [3, 1, 0], [3, 3, 0], [1, 3, 0]], float)
+    p.vertices = np.vstack([p.vertices, win])
+    p.facets[4] = Facet([np.array([0, 2, 6, 4]), np.arange(8, 12)], holes=np.array([[2, 2, 0.0]]))
+    g = CheckContext(cube_grid(1), p).geom
+    for f in g.facets:
+        q, s = g._open_point(f)
+        assert f.contains(q, s, closed=False)[0]
+        assert not f.region.on_edges(q[:, f.keep], s)[0]
+
+
+@pytest.mark.parametrize("s", [1, 2, 7])
+def test_point_in_surface_takes_points_over_any_denominator(s: int) -> None:
+    g = CheckContext(cube_grid(1), cube_plc(size=2.0)).geom
+    assert g.volume()[0] == 8
+    D = g.pts.denom  # frame units: an input coordinate x is x * D
+
+    def inside(c: tuple[int, int, int]) -> bool:  # the point c / s
+        p = np.asarray([[ci * D for ci in c]], dtype=object)
+        return g._innermost_component(p, s, exclude=-1) >= 0
+
+    # near the faces and corners (a ray hit computed at the wrong distance leaves its face)
+    for c in itertools.product([1, s, 2 * s - 1], repeat=3):
+        assert inside(c), c
+    for c in ((2 * s + 1, s, s), (s, -1, s), (s, s, 2 * s + 1), (-1, -1, -1)):
+        assert not inside(c), c

@@ -65,6 +65,7 @@ FIELDS = [
     "stop_reason",
     "unrefined",
     "unrefined_reason",
+    "exterior_facets",
     "stats",
     "hypotheses",
 ]
@@ -80,6 +81,7 @@ INT_FIELDS = {
     "triangle_marker": 0,
     "facet_triangles": 3,
     "facet_triangle_facet": 0,
+    "exterior_facets": 0,
     "edges": 2,
     "edge_segment": 0,
     "subsegments": 2,
@@ -124,7 +126,7 @@ def test_result_fields_dtypes_and_shapes() -> None:
     assert len(r.triangles) == len(r.triangle_facet) == len(r.triangle_marker)
     assert len(r.facet_triangles) == len(r.facet_triangle_facet)
     assert len(r.subsegments) == len(r.subsegment_edge) and len(r.edges) == len(r.edge_segment)
-    assert len(r.unrefined) == len(r.unrefined_reason)
+    assert len(r.unrefined) == len(r.unrefined_reason) and len(r.exterior_facets) == 0
     assert isinstance(r.complete, bool) and isinstance(r.stop_reason, str) and r.stop_reason
     assert isinstance(r.stats, dict) and "seconds" in r.stats and "self_check" in r.stats
     # input vertices keep their ids and exact coordinates, as the documented provenance says
@@ -133,6 +135,29 @@ def test_result_fields_dtypes_and_shapes() -> None:
     assert np.array_equal(r.vertices[:k], plc.vertices) and np.all(r.vertex_kind[:k] == 0)
     # the input edges: every facet polygon edge once, sorted (a < b)
     assert sorted(map(tuple, r.edges.tolist())) == sorted(map(tuple, plc.all_edges().tolist()))
+
+
+def test_a_facet_outside_the_domain_is_listed_and_not_meshed() -> None:
+    # A cube with a flap hinged on one edge (corpus/regressions/dangling_flap_*.poly): pointing
+    # outwards it has the exterior on both sides, is carved away with it and is listed in
+    # exterior_facets, with no triangle, no face mesh and no piece of its free edges reported;
+    # pointing inwards it is an internal facet and is meshed on both sides.
+    def flap(apex: list) -> PLC:
+        p = unit_cube()
+        return PLC(dim=3, vertices=np.vstack([p.vertices, [apex]]),
+                   facets=p.facets + [Facet([np.array([0, 1, 8])])])
+
+    for apex, outside in (([-0.75, 0.5, -0.75], True), ([0.25, 0.5, 0.5], False)):
+        plc = flap(apex)
+        assert np.array_equal(plc.vertices[[0, 1]], [[0, 0, 0], [0, 1, 0]])  # the hinge
+        r = incremesh.mesh3d(plc, max_radius_edge=2.0)
+        assert r.complete
+        assert r.exterior_facets.tolist() == ([6] if outside else [])
+        assert (6 in r.triangle_facet) != outside and (6 in r.facet_triangle_facet) != outside
+        free = [k for k, (a, b) in enumerate(r.edges.tolist()) if 8 in (a, b)]
+        assert len(free) == 2
+        assert bool(np.isin(r.subsegment_edge, free).any()) != outside
+        assert len(r.tetrahedra) > 0
 
 
 def test_result_arrays_keep_their_storage_alive() -> None:

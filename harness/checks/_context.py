@@ -263,12 +263,47 @@ class CheckContext:
             cur, tcur = best, tbest
         return chain, ""
 
+    @property
+    def exterior_facets(self) -> frozenset[int]:
+        """Input facets the exact domain proves outside it (``PLCGeometry.exterior_facets``):
+        a conforming mesh has no triangle on them."""
+        if self.plc is None or self.dim != 3:
+            return frozenset()
+        return self.geom.exterior_facets
+
+    @property
+    def exterior_edges(self) -> frozenset[int]:
+        """Input edges (rows of ``plc.all_edges()``) outside the domain: polygon edges of
+        exterior facets only, not input segments and not on any other facet."""
+        if "exterior_edges" not in self.cache:
+            out: frozenset[int] = frozenset()
+            ext = self.exterior_facets
+            if ext:
+                needed = {(min(int(a), int(b)), max(int(a), int(b)))
+                          for a, b in np.asarray(self.plc.segments).reshape(-1, 2).tolist()}
+                for fi, f in enumerate(self.plc.facets):
+                    if fi in ext:
+                        continue
+                    for poly in f.polygons:
+                        poly = [int(x) for x in np.asarray(poly).ravel()]
+                        pairs = [(poly[0], poly[1])] if len(poly) == 2 else \
+                            [(poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))]
+                        needed |= {(min(a, b), max(a, b)) for a, b in pairs}
+                out = frozenset(k for k, (a, b) in enumerate(self.geom.edges.tolist())
+                                if (min(a, b), max(a, b)) not in needed)
+            self.cache["exterior_edges"] = out
+        return self.cache["exterior_edges"]
+
     def segment_covers(self) -> dict[int, tuple[int, int, list[int], str]]:
-        """For each input edge k of ``plc.all_edges()``: (plc a, plc b, mesh chain, reason)."""
+        """For each input edge k of ``plc.all_edges()`` but the exterior ones
+        (:attr:`exterior_edges`): (plc a, plc b, mesh chain, reason)."""
         if self._segment_cover is None:
             out: dict[int, tuple[int, int, list[int], str]] = {}
             pm = self.plc_to_mesh
+            skip = self.exterior_edges
             for k, (i, j) in enumerate(self.geom.edges):
+                if k in skip:
+                    continue
                 i, j = int(i), int(j)
                 a, b = int(pm[i]), int(pm[j])
                 if a < 0 or b < 0:

@@ -12,6 +12,13 @@ orientable surface without internal facets; otherwise the volume is reported as 
 each connected surface encloses the volume of its cone sums; surfaces nest, and a hole point
 removes the part of the innermost surface containing it. Point-in-surface uses exact ray
 casting along fixed integer directions, retried when the ray meets an edge or lies in a plane.
+
+Dangling facets (a facet with an edge on no other facet's boundary, found repeatedly: removing
+one may leave another dangling) bound no volume: they are set aside before the divergence
+theorem, and each is then classified by a point of its open region: inside the domain (an
+internal facet, which a conforming mesh must contain) or outside it (the exterior or a volume
+hole on both sides: TetGen and incremesh remove it with the cells around it),
+:attr:`PLCGeometry.exterior_facets`.
 """
 
 from __future__ import annotations
@@ -242,10 +249,22 @@ class PLCGeometry:
         if not facets:
             return None, "the PLC has no facets"
         chains = [f.chain3d() for f in facets]
+        dangling = self._dangling(chains)
         by_edge: dict[tuple[int, int], list[tuple[int, int]]] = defaultdict(list)
         for fi, ch in enumerate(chains):
+            if fi in dangling:
+                continue
             for e, c in ch.items():
                 by_edge[e].append((fi, c))
+        if dangling and not by_edge:
+            count: dict[tuple[int, int], int] = defaultdict(int)
+            for ch in chains:
+                for e in ch:
+                    count[e] += 1
+            e = min(e for e, c in count.items() if c == 1)
+            return None, (f"edge {e} lies on 1 facet boundary (an open surface): set aside "
+                          "with the facets it leaves dangling, no facet is left to enclose a "
+                          "volume")
         for e, lst in by_edge.items():
             if len(lst) != 2 or any(abs(c) != 1 for _, c in lst):
                 return None, (
@@ -256,7 +275,7 @@ class PLCGeometry:
         comp = [-1] * len(facets)
         comps: list[list[int]] = []
         for start in range(len(facets)):
-            if orient[start] or not chains[start]:
+            if orient[start] or not chains[start] or start in dangling:
                 continue
             orient[start] = 1
             comp[start] = len(comps)
@@ -317,12 +336,85 @@ class PLCGeometry:
                 holed.add(c)
         self.parent = parent
         self.holed = holed
+        exterior = set()
+        for fi in sorted(dangling):
+            p, sc = self._open_point(facets[fi])
+            try:
+                c = self._innermost_component(p, sc, exclude=-1)
+            except _OnSurface:
+                raise DomainError(f"dangling facet {fi} meets another facet inside its "
+                                  "region") from None
+            if c < 0 or c in holed:
+                exterior.add(fi)
+        self.dangling = dangling
+        self.exterior = exterior
         total6 = 0
         for k in range(len(comps)):
             if k in holed:
                 continue
             total6 += vol6[k] - sum(vol6[j] for j in range(len(comps)) if parent[j] == k)
         return Fraction(total6, 6 * self.D**3), ""
+
+    @property
+    def exterior_facets(self) -> frozenset[int]:
+        """The facets the exact domain proves outside it (dangling facets with the exterior or
+        a volume hole on both sides); empty when the volume is not defined (nothing proven)."""
+        if self.dim != 3 or self.volume()[0] is None:
+            return frozenset()
+        return frozenset(self.exterior)
+
+    @staticmethod
+    def _dangling(chains: list[dict[tuple[int, int], int]]) -> set[int]:
+        """Facets with a boundary edge on no other remaining facet's boundary, repeatedly."""
+        users: dict[tuple[int, int], set[int]] = defaultdict(set)
+        for fi, ch in enumerate(chains):
+            for e in ch:
+                users[e].add(fi)
+        out: set[int] = set()
+        todo = [fi for fi, ch in enumerate(chains) if any(len(users[e]) == 1 for e in ch)]
+        while todo:
+            fi = todo.pop()
+            if fi in out:
+                continue
+            out.add(fi)
+            for e in chains[fi]:
+                users[e].discard(fi)
+                if len(users[e]) == 1:
+                    (gj,) = users[e]
+                    if gj not in out:
+                        todo.append(gj)
+        return out
+
+    def _open_point(self, f: FacetGeom) -> tuple[np.ndarray, int]:
+        """A point p/s (exact integers, (1, 3) object array) of the facet's open region: from
+        the midpoint of a boundary edge towards a vertex on the region's side, halving the step
+        until the exact region test says it is inside (near the midpoint of a boundary edge the
+        region is a half-disc: no other edge passes through it in a valid PLC)."""
+        P = self.pts.ints
+        keep = list(f.keep)
+        for (u, v), c in sorted(f.chain3d().items()):
+            if c == 0:
+                continue
+            a, b = (u, v) if c > 0 else (v, u)  # the region lies to the left of a -> b
+            pa, pb = [int(x) for x in P[a]], [int(x) for x in P[b]]
+            m2 = [x + y for x, y in zip(pa, pb)]  # 2 * midpoint
+            for w in sorted({int(x) for x in f.verts}):
+                pw = [int(x) for x in P[w]]
+                # w strictly left of a -> b in the projection (the chain is counterclockwise)
+                ax, ay = pa[keep[0]], pa[keep[1]]
+                cr = ((pb[keep[0]] - ax) * (pw[keep[1]] - ay)
+                      - (pb[keep[1]] - ay) * (pw[keep[0]] - ax))
+                if cr <= 0:
+                    continue
+                for k in range(1, 200):
+                    # p = m + 2^-k (w - m), as numerators over s = 2^(k+1)
+                    s = 1 << (k + 1)
+                    x = [mi * ((1 << k) - 1) + 2 * wi for mi, wi in zip(m2, pw)]
+                    q = np.asarray([x], dtype=object)
+                    if f.contains(q, s, closed=False)[0]:
+                        return q, s
+                break
+        raise DomainError(f"facet {f.index}: no point of its open region found")
 
     def _innermost_component(self, p: np.ndarray, s: int, exclude: int) -> int:
         best, best_v = -1, None
@@ -362,7 +454,7 @@ class PLCGeometry:
                     continue  # t < 0: behind the point
                 if td < 0:
                     tn, td = -tn, -td
-                x = [pi * td + tn * ri * s for pi, ri in zip(P, r)]  # exact point, scale s*td
+                x = [pi * td + tn * ri for pi, ri in zip(P, r)]  # exact point, scale s*td
                 sc = s * td
                 q = np.asarray([[x[k] for k in f.keep]], dtype=object)
                 if f.region.on_edges(q, sc)[0]:

@@ -75,7 +75,10 @@ def _part_a(ctx: CheckContext, own: dict[int, np.ndarray], on: dict[int, Any] | 
     nfacets = len(ctx.plc.facets) if ctx.plc is not None else None
     if on is not None:  # a facet the engine meshed as empty must still be compared
         own = {**{fi: np.zeros((0, 3), np.int64) for fi in on}, **own}
+    exterior = ctx.exterior_facets if on is not None else frozenset()
     for fid in sorted(own):
+        if fid in exterior:
+            continue  # outside the domain: no 3D triangles to agree with (conformity: none)
         mine = _as_set(own[fid])
         if (own[fid] >= ctx.n).any() or (own[fid] < 0).any():
             bad.append({"facet": int(fid), "reason": "face mesh refers to a vertex out of range"})
@@ -266,6 +269,7 @@ def check_agreement(
         else:
             bad, compared = _part_a(ctx, own, on, max_witnesses)
             metrics.update({"facets_compared": compared, "facets_disagreeing": len(bad),
+                            "exterior_facets": len(ctx.exterior_facets) if on is not None else 0,
                             "against": "plc" if on is not None else "mesh.faces"})
             if bad:
                 problems.append(f"{len(bad)} facets' own meshes differ from the 3D mesh")
@@ -278,10 +282,13 @@ def check_agreement(
         used[ctx.cells.ravel()] = True
         bad_b = []
         for f in ctx.geom.facets:
+            if f.index in ctx.exterior_facets:
+                continue  # no triangle of the mesh on it (the conformity check's)
             p = _part_b_facet(ctx, f, on[f.index]["triangles"], used, max_witnesses)
             if p is not None:
                 bad_b.append(p)
-        metrics.update({"facets_delaunay_checked": len(ctx.geom.facets),
+        metrics.update({"facets_delaunay_checked": len(ctx.geom.facets)
+                        - len(ctx.exterior_facets),
                         "facets_not_delaunay_triangulations": len(bad_b)})
         if bad_b:
             problems.append(f"{len(bad_b)} facets' triangles in the 3D mesh are not a Delaunay "

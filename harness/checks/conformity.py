@@ -210,8 +210,10 @@ def check_conformity(
         bad_facets = []
         total = 0
         topo = ctx.topology
+        exterior = ctx.exterior_facets
         for fi, info in ft.items():
-            want = geom.facets[fi].area2_projected()
+            # an exterior facet has the exterior on both sides: no triangle of the mesh on it
+            want = 0 if fi in exterior else geom.facets[fi].area2_projected()
             got = info["area2"]
             total += len(info["triangles"])
             if got != want:
@@ -229,6 +231,8 @@ def check_conformity(
                     "covered_fraction": ratio, "free_edges_inside_facet": free[:10],
                 })
         metrics["facets"] = len(ft)
+        metrics["exterior_facets"] = len(exterior)
+        metrics["exterior_edges"] = len(ctx.exterior_edges)
         metrics["facet_triangles"] = total
         metrics["facets_not_covered"] = len(bad_facets)
         if bad_facets:

@@ -156,7 +156,10 @@ def _dihedral3d(e: list[np.ndarray]) -> np.ndarray:
         for j in range(i + 1, 4):
             k, l = [x for x in range(4) if x not in (i, j)]
             a, b = normals[k], normals[l]
-            cosang = (a * b).sum(1) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
+            # a face flat in doubles has no normal: its angles are NaN (statistics only; the
+            # histograms drop them), not a warning
+            with np.errstate(invalid="ignore", divide="ignore"):
+                cosang = (a * b).sum(1) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
             out.append(180.0 - np.degrees(np.arccos(np.clip(cosang, -1, 1))))
     return np.stack(out, axis=1)
 

@@ -13,13 +13,12 @@ doubles. Both adapters share the exact positions and the report of completion, u
 from __future__ import annotations
 
 import time
-from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
 from harness.compare.base import Bounds, Engine, EngineUnavailable
-from harness.mesh import Mesh
+from harness.mesh import ExactDefinitions, Mesh
 from harness.plc import PLC
 
 # Our meshers get this share of the harness's budget as their own time limit, so that they stop
@@ -44,14 +43,14 @@ def _first_attr(obj: Any, *names: str) -> Any:
     return None
 
 
-def _exact_positions(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] | None:
+def _exact_positions(plc: PLC, res: Any, n: int) -> ExactDefinitions | None:
     """Exact vertex positions from the result's exact definitions, when it reports them.
 
     A segment point is exactly ``a + s (b - a)`` with ``(a, b) = vertex_segment_ab`` (input
     vertex ids) and ``s = vertex_segment_s``; a facet point (3D) exactly ``o + u (p - o) +
     v (q - o)`` with ``(o, p, q) = vertex_face_frame`` and ``(u, v) = vertex_face_uv``; any
     other vertex is exactly its doubles (input vertices are, and volume or interior Steiner
-    points are free points).
+    points are free points). Kept as definitions, made Fractions when a check first reads them.
     """
     seg = _first_attr(res, "vertex_segment")
     ab = _first_attr(res, "vertex_segment_ab")
@@ -77,20 +76,7 @@ def _exact_positions(plc: PLC, res: Any, n: int) -> list[tuple[Fraction, ...]] |
         uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
         if not (len(face) == len(frame) == len(uv) == n):
             return None
-    P = [tuple(Fraction(float(x)) for x in p) for p in plc.vertices]
-    out: list[tuple[Fraction, ...]] = []
-    for i in range(n):
-        if seg[i] >= 0:
-            a, b = P[int(ab[i, 0])], P[int(ab[i, 1])]
-            si = Fraction(float(s[i]))
-            out.append(tuple(a[k] + si * (b[k] - a[k]) for k in range(dim)))
-        elif face is not None and face[i] >= 0:
-            o, p, q = (P[int(j)] for j in frame[i])
-            u, v = Fraction(float(uv[i, 0])), Fraction(float(uv[i, 1]))
-            out.append(tuple(o[k] + u * (p[k] - o[k]) + v * (q[k] - o[k]) for k in range(dim)))
-        else:
-            out.append(tuple(Fraction(float(x)) for x in verts[i]))
-    return out
+    return ExactDefinitions(plc.vertices, verts, seg, ab, s, face, frame, uv)
 
 
 def _result_info(

@@ -127,6 +127,7 @@ py::dict stats_dict(const Mesh3DStats& t) {
   s["acute_vertices"] = t.acute_vertices;
   s["final_relabels"] = t.final_relabels;
   s["terminator_rechecks"] = t.terminator_rechecks;
+  s["misplaced_centres"] = t.misplaced_centres;
   s["predicate_calls"] = t.predicate_calls;
   s["predicate_exact"] = t.predicate_exact;
   s["inexact_steiner"] = t.inexact_steiner;
@@ -225,6 +226,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   d["triangle_marker"] = arr1<int32_t, int64_t>(out.triangle_marker);
   d["facet_triangles"] = arr2<int32_t, int64_t>(out.facet_triangles, 3);
   d["facet_triangle_facet"] = arr1<int32_t, int64_t>(out.facet_triangle_facet);
+  d["exterior_facets"] = arr1<int32_t, int64_t>(out.exterior_facets);
   d["edges"] = arr2<int32_t, int64_t>(out.edges, 2);
   d["edge_segment"] = arr1<int32_t, int64_t>(out.edge_segment);
   d["subsegments"] = arr2<int32_t, int64_t>(out.subsegments, 2);

@@ -71,23 +71,42 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   }
   const auto& edges = eng.features().edges();
   // Facets: each face mesh's "in" triangles, and those of them that are faces of the 3D mesh
-  // next to the domain (every one of them, when the run completed).
+  // next to the domain (every one of them, when the run completed). A facet none of whose
+  // triangles is next to the domain lies outside it, with the exterior (or a volume hole) on
+  // both sides: a dangling facet that the carving (Section 6) removed with the cells around
+  // it. Its own mesh is not part of the result; the facet is listed in exterior_facets.
+  const auto next_to_domain = [&](int32_t t3, int32_t n3) {
+    return (T.is_finite(t3) && vm.label(t3) >= 0) || (T.is_finite(n3) && vm.label(n3) >= 0);
+  };
+  std::vector<int32_t> tris;
+  std::vector<uint8_t> kept;
   for (int f = 0; f < eng.num_faces(); ++f) {
     const FaceMesh& fm = eng.face(f);
     const Triangulation2D& F = fm.tri();
     if (!fm.initialized()) continue;
+    tris.clear();
+    kept.clear();
+    bool any_inside = false, any_outside = false;
     for (int t = 0; t < F.num_slots(); ++t) {
       if (!F.is_alive(t) || F.is_ghost(t) || fm.label(t) < 0) continue;
       const int a = fm.store_of(F.vertex(t, 0)), b = fm.store_of(F.vertex(t, 1)), c = fm.store_of(F.vertex(t, 2));
       const int32_t tri[3] = {newid[static_cast<size_t>(a)], newid[static_cast<size_t>(b)], newid[static_cast<size_t>(c)]};
-      out->facet_triangles.insert(out->facet_triangles.end(), tri, tri + 3);
-      out->facet_triangle_facet.push_back(f);
+      tris.insert(tris.end(), tri, tri + 3);
       const int32_t packed = T.find_face(a, b, c);
-      if (packed < 0) continue;
-      const int32_t t3 = packed >> 2, n3 = T.neighbor(t3, packed & 3);
-      const bool inside = (T.is_finite(t3) && vm.label(t3) >= 0) || (T.is_finite(n3) && vm.label(n3) >= 0);
-      if (!inside) continue;
-      out->triangles.insert(out->triangles.end(), tri, tri + 3);
+      const bool inside = packed >= 0 && next_to_domain(packed >> 2, T.neighbor(packed >> 2, packed & 3));
+      kept.push_back(inside ? 1 : 0);
+      any_inside |= inside;
+      any_outside |= packed >= 0 && !inside;
+    }
+    if (!any_inside && any_outside) {
+      out->exterior_facets.push_back(f);
+      continue;
+    }
+    for (size_t i = 0; i < kept.size(); ++i) {
+      out->facet_triangles.insert(out->facet_triangles.end(), &tris[3 * i], &tris[3 * i] + 3);
+      out->facet_triangle_facet.push_back(f);
+      if (!kept[i]) continue;
+      out->triangles.insert(out->triangles.end(), &tris[3 * i], &tris[3 * i] + 3);
       out->triangle_facet.push_back(f);
       out->triangle_marker.push_back(eng.features().facets()[static_cast<size_t>(f)].marker);
     }
@@ -97,11 +116,25 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
     out->edges.push_back(edges[e].v1);
     out->edge_segment.push_back(rel.edges[e].segment);
   }
+  // The pieces of the input edges, except those that are edges of the 3D mesh with no cell of
+  // the domain around them (the pieces of an input edge outside the domain: of an exterior
+  // facet, or a free segment outside the volume). A piece that is not an edge of the 3D mesh
+  // (an incomplete run's encroached subsegment) is reported as it is.
   const EdgeMeshes& em = eng.edge_meshes();
   for (int id = 0; id < em.size(); ++id) {
     if (!em.alive(id)) continue;
-    const int a = newid[static_cast<size_t>(em.sub(id).a)], b = newid[static_cast<size_t>(em.sub(id).b)];
+    const int sa = em.sub(id).a, sb = em.sub(id).b;
+    const int a = newid[static_cast<size_t>(sa)], b = newid[static_cast<size_t>(sb)];
     if (a < 0 || b < 0) continue;
+    const int32_t t0 = T.find_edge(sa, sb);
+    if (t0 != Triangulation3D::NO_TET) {
+      bool inside = false;
+      T.around_edge(t0, sa, sb, [&](int32_t t) {
+        inside = T.is_finite(t) && vm.label(t) >= 0;
+        return !inside;
+      });
+      if (!inside) continue;
+    }
     out->subsegments.push_back(a);
     out->subsegments.push_back(b);
     out->subsegment_edge.push_back(em.sub(id).edge);
@@ -267,6 +300,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   st.inexact_steiner = inexact_steiner;
   st.final_relabels = es.final_relabels;
   st.terminator_rechecks = es.terminator_rechecks;
+  st.misplaced_centres = es.misplaced_centres;
   st.predicate_calls = predicate_total(false) - calls0;
   st.predicate_exact = predicate_total(true) - exact0;
   st.seconds_conforming = es.seconds_conforming;

@@ -77,6 +77,7 @@ struct Mesh3DStats {
   int64_t acute_vertices = 0;     // input vertices where such edges (or an edge and a facet) meet
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator rule, examined again at the end
+  int64_t misplaced_centres = 0;    // circumcentres whose doubles fell outside their sphere: recomputed exactly
   uint64_t predicate_calls = 0, predicate_exact = 0;
   // Segment and facet points whose doubles are not their exact position (implicit ones; with
   // rounded_points, the ones rounded).
@@ -110,6 +111,7 @@ struct Mesh3DOutput {
   std::vector<int32_t> triangle_marker; // that facet's marker
   std::vector<int32_t> facet_triangles;       // 3 per "in" triangle of a facet's own 2D mesh
   std::vector<int32_t> facet_triangle_facet;  // its facet
+  std::vector<int32_t> exterior_facets;       // facets outside the domain (no triangle above)
   std::vector<int32_t> edges;           // 2 per input edge (segments and facet polygon edges)
   std::vector<int32_t> edge_segment;    // input segment index of each edge, or -1
   std::vector<int32_t> subsegments;     // 2 per piece of an input edge (output vertex ids)

@@ -133,6 +133,47 @@ bool circumcenter_3d(const PointDef& a, const PointDef& b, const PointDef& c, co
   return ok && std::isfinite(e);
 }
 
+bool circumcenter_3d_exact(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d,
+                           double* out) {
+  BigFloat P[4][3];
+  load_def(a, 3, P[0]);
+  load_def(b, 3, P[1]);
+  load_def(c, 3, P[2]);
+  load_def(d, 3, P[3]);
+  // Scaled by 2^k (exact) so that the differences are near 1: their products of degree 4
+  // neither underflow nor overflow when converted to doubles.
+  double spread = 0.0;
+  for (int j = 1; j < 4; ++j)
+    for (int i = 0; i < 3; ++i) spread = std::fmax(spread, std::fabs((P[j][i] - P[0][i]).to_double()));
+  if (!(spread > 0.0) || !std::isfinite(spread)) return false;
+  const int k = std::clamp(-std::ilogb(spread), -900, 900);
+  const BigFloat scale(std::ldexp(1.0, k));
+  BigFloat v[3][3];
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) v[j][i] = (P[j + 1][i] - P[0][i]) * scale;
+  auto cross = [](const BigFloat* u, const BigFloat* w, BigFloat* r) {
+    r[0] = u[1] * w[2] - u[2] * w[1];
+    r[1] = u[2] * w[0] - u[0] * w[2];
+    r[2] = u[0] * w[1] - u[1] * w[0];
+  };
+  BigFloat cd[3], db[3], bc[3];
+  cross(v[1], v[2], cd);
+  cross(v[2], v[0], db);
+  cross(v[0], v[1], bc);
+  BigFloat sq[3];
+  for (int j = 0; j < 3; ++j) sq[j] = v[j][0] * v[j][0] + v[j][1] * v[j][1] + v[j][2] * v[j][2];
+  const BigFloat det = v[0][0] * cd[0] + v[0][1] * cd[1] + v[0][2] * cd[2];
+  if (det.is_zero()) return false;
+  const double den = 2.0 * det.to_double();
+  for (int i = 0; i < 3; ++i) {
+    const BigFloat num = sq[0] * cd[i] + sq[1] * db[i] + sq[2] * bc[i];
+    // the offset from a, scaled back by 2^-k; a's own coordinate added in doubles
+    out[i] = P[0][i].to_double() + std::ldexp(num.to_double() / den, -k);
+    if (!std::isfinite(out[i])) return false;
+  }
+  return true;
+}
+
 bool facet_circumcenter(const PointDef& a, const PointDef& b, const PointDef& c, const double* o, const double* p,
                         const double* q, double* u, double* v, double* err) {
   ErrF A[3], B[3], C[3], X[3];

@@ -23,6 +23,14 @@ double segment_midpoint_param(double t0, double t1, double* err);
 bool circumcenter_2d(const PointDef& a, const PointDef& b, const PointDef& c, double* out, double* err);
 bool circumcenter_3d(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d, double* out,
                      double* err);
+// The circumcentre of the tetrahedron abcd from its exact points: the numerators and the
+// determinant are exact (BigFloat), then each coordinate is their quotient in doubles, so out
+// is within a few units in the last place of the exact circumcentre however flat the
+// tetrahedron. For the rare sliver whose circumcentre in doubles (tet_measure, circumcenter_3d)
+// lands outside its circumsphere. False for an exactly flat tetrahedron or a centre beyond
+// doubles.
+bool circumcenter_3d_exact(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& d,
+                           double* out);
 // Circumcentre of the triangle abc (3D points on the plane of o, p, q) as o + u (p-o) + v (q-o).
 // *err bounds the distance between that face point and the exact circumcentre.
 bool facet_circumcenter(const PointDef& a, const PointDef& b, const PointDef& c, const double* o, const double* p,

@@ -229,6 +229,10 @@ Engine::Added Engine::add_point(M& mesh, int p, Mode mode, int hint) {
     ++st_.duplicates;
     return Added::Duplicate;
   }
+  if (mode == Mode::Provisional && provisional_cell_ >= 0 && !mesh.tri().in_cavity(provisional_cell_)) {
+    mesh.abandon();
+    return Added::Misplaced;
+  }
   if (mode == Mode::Provisional && !hits_.empty()) {
     mesh.abandon();
     return Added::Rejected;  // hits_ tells the caller what to do first
@@ -675,15 +679,38 @@ Attempt Engine::rm_tet(const CellJob& job) {
   double cc[3];
   tet_measure(ps_.coords(T.vertex(t, 0)), ps_.coords(T.vertex(t, 1)), ps_.coords(T.vertex(t, 2)),
               ps_.coords(T.vertex(t, 3)), cc);
-  if (!in_range(cc, 3)) {
+  // The circumcentre in doubles; for a sliver whose circumcentre is ill-conditioned (its
+  // rounded value outside the circumsphere, so t not in the point's cavity: Misplaced), once
+  // more from the exact points (circumcenter_3d_exact). Only if that one misses t too, or is
+  // beyond doubles, the cell is left for precision.
+  bool exact_cc = false;
+  auto exact_centre = [&]() {
+    exact_cc = true;
+    const PointDef P[4] = {ps_.def(T.vertex(t, 0)), ps_.def(T.vertex(t, 1)), ps_.def(T.vertex(t, 2)), ps_.def(T.vertex(t, 3))};
+    return circumcenter_3d_exact(P[0], P[1], P[2], P[3], cc) && in_range(cc, 3);
+  };
+  if (!in_range(cc, 3) && !exact_centre()) {
     mark_stuck(2);
     return Attempt::Unrepresentable;
   }
-  const int p = ps_.add_volume_point(cc);
-  sync_face_store();
-  vt_.add(p, VertexRole::Volume, nullptr, 0);
-  ++st_.provisional_attempts[3];
-  const Added r = add_point(*vol_, p, Mode::Provisional, t);
+  int p;
+  Added r;
+  for (;;) {
+    p = ps_.add_volume_point(cc);
+    sync_face_store();
+    vt_.add(p, VertexRole::Volume, nullptr, 0);
+    ++st_.provisional_attempts[3];
+    provisional_cell_ = t;
+    r = add_point(*vol_, p, Mode::Provisional, t);
+    provisional_cell_ = -1;
+    if (r != Added::Misplaced) break;
+    truncate_store(p);
+    ++st_.misplaced_centres;
+    if (exact_cc || !exact_centre()) {
+      mark_stuck(2);
+      return Attempt::Unrepresentable;
+    }
+  }
   if (r == Added::Inserted) {
     ++steiner_;
     ++st_.vertices[3];
@@ -941,7 +968,10 @@ int Engine::unrefined_reason_top(int t) const {
         region_max_size(vol_->label(t)) <= 0)
       return 1;
     bad = bad_tet(t, &key, true);
-    if (bad == 1 && shortest_edge_excused_tet(t)) return 1;
+    // A stopped run lists a cell over a bound that was not tried as left by the budget (3,
+    // below) without first asking whether a small angle would excuse it: the excuse's search
+    // costs more than the cell's bound, and the run is incomplete either way.
+    if (bad == 1 && !stopped_ && shortest_edge_excused_tet(t)) return 1;
     stuck = &tet_stuck_;
     why = &tet_stuck_reason_;
     gen = vol_->tri().generation(t);

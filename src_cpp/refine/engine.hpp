@@ -85,6 +85,7 @@ struct EngineStats {
   int64_t provisional_rejections[4] = {0, 0, 0, 0};
   int64_t excused_cells = 0, excused_encroachments = 0;
   int64_t queue_stale = 0, remarks = 0, duplicates = 0;
+  int64_t misplaced_centres = 0;  // circumcentres in doubles outside their sphere (rm-tet)
   int64_t missing_pieces = 0;  // subsegments and facets not in the top mesh at the end
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator, examined again at the end
@@ -131,11 +132,16 @@ class Engine {
 
  private:
   enum class Mode { Force, Provisional };
-  enum class Added { Inserted, Rejected, Duplicate, Waiting };
+  // Misplaced: a Provisional point whose cavity does not hold the cell it was made for
+  // (provisional_cell_): its circumcentre, rounded, fell outside its circumsphere.
+  enum class Added { Inserted, Rejected, Duplicate, Waiting, Misplaced };
 
   // add-point (Figures 2 and 6) for any mesh M (FaceMesh or VolumeMesh).
   template <class M>
   Added add_point(M& mesh, int p, Mode mode, int hint);
+  // The cell whose refinement point add_point is inserting (rm-tet), or -1: a point whose
+  // cavity misses it is Misplaced, not inserted.
+  int32_t provisional_cell_ = -1;
   template <class M>
   void after_commit(M& mesh);
   void insert_everywhere(int p, int hint_vertex);

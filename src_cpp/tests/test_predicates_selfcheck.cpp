@@ -5,6 +5,7 @@
 // flips under swaps, BigFloat identities across the whole exponent range, implicit points
 // exactly on their features, and static filters agreeing with the staged predicates.
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -804,6 +805,54 @@ static void test_raw_stages(std::mt19937_64& g) {
   }
 }
 
+// circumcenter_3d_exact: within a few ulps of the exact circumcentre, so strictly inside the
+// circumsphere, however flat the tetrahedron. The sliver is from cgal__u_arch.off (corpus/real):
+// two input vertices of an edge and two points of a vertical segment passing near it (here
+// rounded to doubles); in the mesher, its circumcentre (about 2.4e13 away) came out of
+// tet_measure's doubles 5% off and outside the sphere, so the cell was not in the point's
+// cavity. Random tetrahedra: the exact centre is within circumcenter_3d's error bound of the
+// double one.
+static void test_exact_circumcentre(std::mt19937_64& g) {
+  const double S[4][3] = {{4.7230192444645205, 46.296783307818401, 1},
+                          {5.4477491192943104, 47.22543881992749, 1},
+                          {5.1920401985552438, 46.897778119041426, 1.3528334205887707},
+                          {5.1920401985552447, 46.897778119041426, 0.35283342058877076}};
+  PointDef P[4];
+  for (int j = 0; j < 4; ++j) P[j] = PointDef::input(S[j], 3);
+  double cc[3];
+  CHECK(circumcenter_3d_exact(P[0], P[1], P[2], P[3], cc));
+  const int o = orient3d(S[0], S[1], S[2], S[3]);
+  CHECK(o != 0);
+  CHECK(insphere(S[0], S[1], S[2], S[3], cc) == 1);
+  CHECK(std::fabs(cc[0]) > 1e13 && std::fabs(cc[0]) < 1e14);
+  // the four distances agree to double precision (relative)
+  auto dist2 = [&](const double* X) {
+    long double s = 0;
+    for (int i = 0; i < 3; ++i) s += (static_cast<long double>(X[i]) - cc[i]) * (static_cast<long double>(X[i]) - cc[i]);
+    return s;
+  };
+  for (int j = 1; j < 4; ++j) CHECK(std::fabs(dist2(S[j]) / dist2(S[0]) - 1) < 1e-12);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int n = 0; n < 200; ++n) {
+    double X[4][3];
+    const double scale = std::ldexp(1.0, static_cast<int>(g() % 200) - 100);
+    for (auto& x : X)
+      for (double& c : x) c = U(g) * scale;
+    PointDef Q[4];
+    for (int j = 0; j < 4; ++j) Q[j] = PointDef::input(X[j], 3);
+    double a[3], b[3], err = 0;
+    if (!circumcenter_3d(Q[0], Q[1], Q[2], Q[3], a, &err)) continue;
+    CHECK(circumcenter_3d_exact(Q[0], Q[1], Q[2], Q[3], b));
+    const double d = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    CHECK(d <= err + 4 * DBL_EPSILON * std::hypot(b[0], b[1], b[2]));
+  }
+  // an exactly flat tetrahedron has no centre
+  const double F[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  PointDef Z[4];
+  for (int j = 0; j < 4; ++j) Z[j] = PointDef::input(F[j], 3);
+  CHECK(!circumcenter_3d_exact(Z[0], Z[1], Z[2], Z[3], cc));
+}
+
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
@@ -822,6 +871,7 @@ int main() {
   test_triangle_bounds();
   test_terminator_lengths();
   test_angle_thresholds(g);
+  test_exact_circumcentre(g);
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;

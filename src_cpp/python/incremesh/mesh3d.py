@@ -13,7 +13,10 @@ What a complete result promises (``complete`` True):
   holes removed (Section 6);
 - conformity: every input facet is a union of output triangles (``triangles``) and every input
   edge a union of output edges (``subsegments``), with every Steiner point exactly on its
-  feature, as its provenance says (below);
+  feature, as its provenance says (below); except the facets that lie outside the domain
+  (``exterior_facets``: a dangling facet, one edge of which is on no other facet, with the
+  exterior or a volume hole on both sides; TetGen removes them the same way) and the input
+  edges on such facets only;
 - the tetrahedralization is Delaunay with open balls (no vertex strictly inside any
   tetrahedron's circumsphere), decided exactly on the exact positions;
 - every tetrahedron is within ``max_radius_edge`` and its volume bound, except those listed in
@@ -96,6 +99,8 @@ class Mesh3DResult:
     stop_reason: str  # "complete", "max_steiner" or "time_limit"
     unrefined: npt.NDArray[np.int64]  # tetrahedra left over a bound ...
     unrefined_reason: npt.NDArray[np.int8]  # ... and why (UNREFINED_REASONS)
+    # input facets outside the domain, not meshed (the promise's exception, above)
+    exterior_facets: npt.NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
     stats: dict[str, Any] = field(default_factory=dict)
     # Theorem 5.2's classification of the input (incremesh.plc.PLCAngles): the smallest
     # segment-segment, segment-facet, facet-facet and dihedral angles with the features making
@@ -377,7 +382,11 @@ def mesh3d(
     - ``max_steiner`` [``-S<n>``]: budget on Steiner points of every kind (default 10**7).
     - ``time_limit`` (no TetGen switch): seconds of wall time; ``None``: none.
       Running out of a budget returns the mesh so far with ``complete=False`` and the budget in
-      ``stop_reason``; it never raises and never hangs.
+      ``stop_reason``; it never raises and never hangs. The time limit stops the refinement;
+      finishing the partial mesh (its domain marked, its cells over a bound listed with reason
+      ``budget``, the arrays written) comes on top, in time proportional to its size (a tenth
+      of the limit or less; corpus/real/trimesh__7_8ths_cube.stl returned after 10.6 s with a
+      limit of 10 s and after 21.9 s with 20 s).
     - ``small_angle`` (no TetGen switch): input angles (between segments, segment and facet,
       facets) below this many degrees, in [0, 90], are protected: elements whose refinement a
       small input angle forces are left and reported in ``unrefined`` (default 60).
@@ -458,7 +467,7 @@ def mesh3d(
         # the hull's triangles were the engine's facets, not the input's: not reported as such
         for k in ("triangles", "facet_triangles"):
             d[k] = np.zeros((0, 3), dtype=np.int64)
-        for k in ("triangle_facet", "triangle_marker", "facet_triangle_facet"):
+        for k in ("triangle_facet", "triangle_marker", "facet_triangle_facet", "exterior_facets"):
             d[k] = np.zeros(0, dtype=np.int64)
         # ... and their edges are not input edges: keep the input segments only
         keep = d["edge_segment"] >= 0
