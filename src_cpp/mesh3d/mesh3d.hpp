@@ -77,7 +77,7 @@ struct Mesh3DStats {
   int64_t acute_vertices = 0;     // input vertices where such edges (or an edge and a facet) meet
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator rule, examined again at the end
-  int64_t misplaced_centres = 0;    // circumcentres whose doubles fell outside their sphere: recomputed exactly
+  int64_t misplaced_centres = 0;    // circumcentres whose doubles fell outside their sphere or on a vertex: recomputed exactly
   uint64_t predicate_calls = 0, predicate_exact = 0;
   // Segment and facet points whose doubles are not their exact position (implicit ones; with
   // rounded_points, the ones rounded).

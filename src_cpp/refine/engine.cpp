@@ -680,9 +680,10 @@ Attempt Engine::rm_tet(const CellJob& job) {
   tet_measure(ps_.coords(T.vertex(t, 0)), ps_.coords(T.vertex(t, 1)), ps_.coords(T.vertex(t, 2)),
               ps_.coords(T.vertex(t, 3)), cc);
   // The circumcentre in doubles; for a sliver whose circumcentre is ill-conditioned (its
-  // rounded value outside the circumsphere, so t not in the point's cavity: Misplaced), once
-  // more from the exact points (circumcenter_3d_exact). Only if that one misses t too, or is
-  // beyond doubles, the cell is left for precision.
+  // rounded value outside the circumsphere, so t not in the point's cavity: Misplaced; or on
+  // an existing vertex, which a circumcentre inside the open ball of a Delaunay cell cannot
+  // be: Duplicate), once more from the exact points (circumcenter_3d_exact). Only if that one
+  // fails too, or is beyond doubles, the cell is left for precision.
   bool exact_cc = false;
   auto exact_centre = [&]() {
     exact_cc = true;
@@ -703,7 +704,7 @@ Attempt Engine::rm_tet(const CellJob& job) {
     provisional_cell_ = t;
     r = add_point(*vol_, p, Mode::Provisional, t);
     provisional_cell_ = -1;
-    if (r != Added::Misplaced) break;
+    if (r != Added::Misplaced && !(r == Added::Duplicate && !exact_cc)) break;
     truncate_store(p);
     ++st_.misplaced_centres;
     if (exact_cc || !exact_centre()) {

@@ -85,7 +85,7 @@ struct EngineStats {
   int64_t provisional_rejections[4] = {0, 0, 0, 0};
   int64_t excused_cells = 0, excused_encroachments = 0;
   int64_t queue_stale = 0, remarks = 0, duplicates = 0;
-  int64_t misplaced_centres = 0;  // circumcentres in doubles outside their sphere (rm-tet)
+  int64_t misplaced_centres = 0;  // circumcentres in doubles outside their sphere or on a vertex (rm-tet)
   int64_t missing_pieces = 0;  // subsegments and facets not in the top mesh at the end
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator, examined again at the end
