@@ -3,6 +3,7 @@
 // the engine's meshes are read back into Mesh3DOutput.
 #include "mesh3d/mesh3d.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 
@@ -119,14 +120,23 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   // The pieces of the input edges, except those that are edges of the 3D mesh with no cell of
   // the domain around them (the pieces of an input edge outside the domain: of an exterior
   // facet, or a free segment outside the volume). A piece that is not an edge of the 3D mesh
-  // (an incomplete run's encroached subsegment) is reported as it is.
+  // (an incomplete run's encroached subsegment) is reported as it is. Only the edges that can
+  // be outside are looked at: free segments, and edges all of whose facets are exterior (an
+  // edge on a facet next to the domain is in its closure).
+  std::vector<uint8_t> may_be_outside(edges.size(), 0);
+  for (size_t e = 0; e < edges.size(); ++e) {
+    bool all_out = true;
+    for (const int32_t f : edges[e].facets)
+      all_out = all_out && std::binary_search(out->exterior_facets.begin(), out->exterior_facets.end(), f);
+    may_be_outside[e] = all_out ? 1 : 0;
+  }
   const EdgeMeshes& em = eng.edge_meshes();
   for (int id = 0; id < em.size(); ++id) {
     if (!em.alive(id)) continue;
     const int sa = em.sub(id).a, sb = em.sub(id).b;
     const int a = newid[static_cast<size_t>(sa)], b = newid[static_cast<size_t>(sb)];
     if (a < 0 || b < 0) continue;
-    const int32_t t0 = T.find_edge(sa, sb);
+    const int32_t t0 = may_be_outside[static_cast<size_t>(em.sub(id).edge)] ? T.find_edge(sa, sb) : Triangulation3D::NO_TET;
     if (t0 != Triangulation3D::NO_TET) {
       bool inside = false;
       T.around_edge(t0, sa, sb, [&](int32_t t) {

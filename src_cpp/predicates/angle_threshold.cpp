@@ -60,17 +60,19 @@ Iv cos_enclosure(const Iv& x) {
   return iv_add(sum, {-r, r});
 }
 
+// Inlined: each comparison's filter stage is a few dozen ErrF operations, which calls to
+// these helpers (returning the two-double ErrF through memory) made several times dearer.
 template <class T>
-void diff(int dim, const double* a, const double* b, T* out) {
+[[gnu::always_inline]] inline void diff(int dim, const double* a, const double* b, T* out) {
   const T* tag = nullptr;
   for (int k = 0; k < 3; ++k) out[k] = k < dim ? num(a[k], tag) - num(b[k], tag) : num(0.0, tag);
 }
 template <class T>
-T dot(const T* a, const T* b) {
+[[gnu::always_inline]] inline T dot(const T* a, const T* b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 template <class T>
-void cross(const T* a, const T* b, T* out) {
+[[gnu::always_inline]] inline void cross(const T* a, const T* b, T* out) {
   out[0] = a[1] * b[2] - a[2] * b[1];
   out[1] = a[2] * b[0] - a[0] * b[2];
   out[2] = a[0] * b[1] - a[1] * b[0];
