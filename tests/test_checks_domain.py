@@ -106,12 +106,17 @@ def test_hole_point_on_a_facet_is_reported() -> None:
     assert vol is None and "hole point 0" in why
 
 
-def test_facet_with_hole_area() -> None:
+def _windowed_cube() -> PLC:
+    """The cube [0, 4]^3 whose facet z = 0 has a square window [1, 3]^2 (inner loop, hole point)."""
     p = cube_plc(size=4.0)
     win = np.array([[1, 1, 0], [3, 1, 0], [3, 3, 0], [1, 3, 0]], float)
     p.vertices = np.vstack([p.vertices, win])
     p.facets[4] = Facet([np.array([0, 2, 6, 4]), np.arange(8, 12)], holes=np.array([[2, 2, 0.0]]))
-    g = CheckContext(cube_grid(1), p).geom
+    return p
+
+
+def test_facet_with_hole_area() -> None:
+    g = CheckContext(cube_grid(1), _windowed_cube()).geom
     proj, factor = g.facet_area(4)
     assert proj == 12 and factor == 1
     # the window's hole makes the surface open: no volume
@@ -179,11 +184,7 @@ def test_a_flap_on_a_flap_dangles_too_and_open_surfaces_stay_undefined() -> None
 
 
 def test_open_point_of_a_holed_facet_is_in_its_open_region() -> None:
-    p = cube_plc(size=4.0)
-    win = np.array([[1, 1, 0], [3, 1, 0], [3, 3, 0], [1, 3, 0]], float)
-    p.vertices = np.vstack([p.vertices, win])
-    p.facets[4] = Facet([np.array([0, 2, 6, 4]), np.arange(8, 12)], holes=np.array([[2, 2, 0.0]]))
-    g = CheckContext(cube_grid(1), p).geom
+    g = CheckContext(cube_grid(1), _windowed_cube()).geom
     for f in g.facets:
         q, s = g._open_point(f)
         assert f.contains(q, s, closed=False)[0]
