@@ -293,3 +293,22 @@ def test_help_lists_the_3d_switches_beside_the_2d_ones(capsys: pytest.CaptureFix
                 "--verbose", "--merge-coplanar"):  # fmt: skip
         assert opt in text, opt
     assert "3 (3D)" in text
+
+
+def test_a_facet_outside_the_domain_is_named_in_a_warning(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """corpus/regressions/dangling_flap_exterior.poly: its 7th facet, a flap outside the cube,
+    is removed with the exterior; the run says which (1-based, -z: 0-based) and still exits 0.
+    Its inward twin gets no warning."""
+    regressions = ROOT / "corpus" / "regressions"
+    src = tmp_path / "flap.poly"
+    shutil.copyfile(regressions / "dangling_flap_exterior.poly", src)
+    assert main([str(src), "-pq2.0", "-Q"]) == 0
+    err = capsys.readouterr().err
+    assert "1 facets lie outside the domain" in err and err.rstrip().endswith(": 7")
+    assert main([str(src), "-pq2.0z", "-Q"]) == 0
+    assert capsys.readouterr().err.rstrip().endswith(": 6")
+    shutil.copyfile(regressions / "dangling_flap_interior.poly", src)
+    assert main([str(src), "-pq2.0", "-Q"]) == 0
+    assert "outside the domain" not in capsys.readouterr().err

@@ -756,6 +756,14 @@ def mesh_3d_command(plc: Any, input_path: Path, ns: argparse.Namespace, groups: 
             f"{worst:.4g}{left}, {'complete' if r.complete else 'INCOMPLETE'}, {seconds:.3f} s; "
             f"wrote {_wrote(paths)}"
         )
+    if len(r.exterior_facets):
+        ext = ", ".join(str(int(f) + (0 if sw.zero_based else 1)) for f in r.exterior_facets[:10])
+        more = ", ..." if len(r.exterior_facets) > 10 else ""
+        print(
+            f"incremesh: warning: {len(r.exterior_facets)} facets lie outside the domain (the "
+            f"exterior or a hole on both sides) and were removed with it: {ext}{more}",
+            file=sys.stderr,
+        )
     if sw.verbose:
         _print_verbose_3d(r, ratios)
     if _self_check_failed(r, sw):
