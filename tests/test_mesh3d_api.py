@@ -818,3 +818,19 @@ def test_a_point_set_is_meshed_in_its_convex_hull() -> None:
     vol = np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a)) / 6
     assert (vol > 0).all() and vol.max() <= 0.01 * (1 + 1e-9)
     assert abs(vol.sum() - hull_volume) <= 1e-12 * hull_volume
+
+
+def test_a_run_stopped_before_its_domain_is_marked_lists_no_exterior_facet() -> None:
+    # Schonhardt's twisted prism (corpus/real/cgal__schonhardt.off) needs Steiner points before
+    # its facets are in the 3D mesh: stopped at 0 to 2, the volume is never marked, no cell is
+    # in the domain, and no facet may be called exterior; every facet keeps its own mesh and
+    # every input edge its pieces.
+    from harness.io import read
+
+    plc = read(Path(__file__).resolve().parent.parent / "corpus" / "real" / "cgal__schonhardt.off")
+    for budget in (0, 1, 2):
+        r = incremesh.mesh3d(plc, max_steiner=budget)
+        assert not r.complete and len(r.tetrahedra) == 0
+        assert r.exterior_facets.tolist() == []
+        assert sorted(set(r.facet_triangle_facet.tolist())) == list(range(len(plc.facets)))
+        assert sorted(set(r.subsegment_edge.tolist())) == list(range(len(r.edges)))

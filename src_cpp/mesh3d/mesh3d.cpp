@@ -75,7 +75,8 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   // next to the domain (every one of them, when the run completed). A facet none of whose
   // triangles is next to the domain lies outside it, with the exterior (or a volume hole) on
   // both sides: a dangling facet that the carving (Section 6) removed with the cells around
-  // it. Its own mesh is not part of the result; the facet is listed in exterior_facets.
+  // it. Its own mesh is not part of the result; the facet is listed in exterior_facets. (Only
+  // once the volume is marked: a run stopped before that has no domain cells at all.)
   const auto next_to_domain = [&](int32_t t3, int32_t n3) {
     return (T.is_finite(t3) && vm.label(t3) >= 0) || (T.is_finite(n3) && vm.label(n3) >= 0);
   };
@@ -99,7 +100,7 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
       any_inside |= inside;
       any_outside |= packed >= 0 && !inside;
     }
-    if (!any_inside && any_outside) {
+    if (vm.marked() && !any_inside && any_outside) {
       out->exterior_facets.push_back(f);
       continue;
     }
@@ -122,9 +123,9 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   // facet, or a free segment outside the volume). A piece that is not an edge of the 3D mesh
   // (an incomplete run's encroached subsegment) is reported as it is. Only the edges that can
   // be outside are looked at: free segments, and edges all of whose facets are exterior (an
-  // edge on a facet next to the domain is in its closure).
+  // edge on a facet next to the domain is in its closure); none before the volume is marked.
   std::vector<uint8_t> may_be_outside(edges.size(), 0);
-  for (size_t e = 0; e < edges.size(); ++e) {
+  for (size_t e = 0; e < edges.size() && vm.marked(); ++e) {
     bool all_out = true;
     for (const int32_t f : edges[e].facets)
       all_out = all_out && std::binary_search(out->exterior_facets.begin(), out->exterior_facets.end(), f);
