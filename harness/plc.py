@@ -31,6 +31,18 @@ class Facet:
     holes: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # (h, 3) points in the plane
     marker: int = 0
 
+    def edges(self) -> list[tuple[int, int]]:
+        """The edges of the facet's polygons as (min, max) vertex-id pairs (a 2-vertex polygon
+        is one edge, a loop of k >= 3 vertices k edges; repeats kept)."""
+        out: list[tuple[int, int]] = []
+        for poly in self.polygons:
+            p = [int(v) for v in np.asarray(poly, dtype=np.int64).ravel()]
+            if len(p) == 2:
+                out.append((min(p), max(p)))
+            elif len(p) >= 3:
+                out += [(min(a, b), max(a, b)) for a, b in zip(p, p[1:] + p[:1])]
+        return out
+
 
 @dataclass
 class Region:
@@ -69,19 +81,10 @@ class PLC:
 
     def facet_edges(self) -> np.ndarray:
         """All edges of all facet polygons (3D) as a sorted, de-duplicated (e, 2) array."""
-        edges: list[tuple[int, int]] = []
-        for f in self.facets:
-            for poly in f.polygons:
-                poly = np.asarray(poly, dtype=np.int64)
-                if len(poly) == 2:
-                    edges.append((int(poly[0]), int(poly[1])))
-                elif len(poly) >= 3:
-                    for i in range(len(poly)):
-                        edges.append((int(poly[i]), int(poly[(i + 1) % len(poly)])))
+        edges = [e for f in self.facets for e in f.edges()]
         if not edges:
             return np.zeros((0, 2), dtype=np.int64)
-        arr = np.sort(np.asarray(edges, dtype=np.int64), axis=1)
-        return np.unique(arr, axis=0)
+        return np.unique(np.asarray(edges, dtype=np.int64), axis=0)
 
     def all_edges(self) -> np.ndarray:
         """Input segments plus facet edges, sorted and de-duplicated."""

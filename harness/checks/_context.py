@@ -282,13 +282,8 @@ class CheckContext:
                 needed = {(min(int(a), int(b)), max(int(a), int(b)))
                           for a, b in np.asarray(self.plc.segments).reshape(-1, 2).tolist()}
                 for fi, f in enumerate(self.plc.facets):
-                    if fi in ext:
-                        continue
-                    for poly in f.polygons:
-                        poly = [int(x) for x in np.asarray(poly).ravel()]
-                        pairs = [(poly[0], poly[1])] if len(poly) == 2 else \
-                            [(poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))]
-                        needed |= {(min(a, b), max(a, b)) for a, b in pairs}
+                    if fi not in ext:
+                        needed.update(f.edges())
                 out = frozenset(k for k, (a, b) in enumerate(self.geom.edges.tolist())
                                 if (min(a, b), max(a, b)) not in needed)
             self.cache["exterior_edges"] = out
