@@ -30,6 +30,9 @@ file(GLOB_RECURSE INCREMESH_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src_cpp/plc/*.cpp)
 add_library(incremesh_core STATIC ${INCREMESH_CORE_SOURCES})
 target_include_directories(incremesh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src_cpp)
+# std::thread (the 3D mesher's second thread, Mesh3DOptions::threads).
+find_package(Threads REQUIRED)
+target_link_libraries(incremesh_core PUBLIC Threads::Threads)
 
 if(MSVC)
   target_compile_options(incremesh_core PUBLIC /fp:precise /W3)

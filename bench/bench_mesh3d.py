@@ -13,7 +13,8 @@ the boundary, so only its throughput is comparable) runs on the cube with cell_r
 2 and a cell size giving a comparable number of tetrahedra; reported as tets per second.
 
 Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flange,fandisk]
-                                    [--engines incremesh,tetgen,cgal] [--json OUT]
+                                    [--engines incremesh,incremesh2,tetgen,cgal] [--json OUT]
+(``incremesh2``: ours with ``threads=2``; the ratios are given for each of ours.)
 Run on a quiet machine; the CPU column is less sensitive to other load.
 """
 
@@ -38,6 +39,11 @@ CORPUS_CASES = {
     "fandisk": ROOT / "corpus" / "real" / "cgal__fandisk.off",
     "u_arch": ROOT / "corpus" / "real" / "cgal__u_arch.off",
 }
+
+
+# Our engines: incremesh.mesh3d with one thread, and with two (the input checks on the second
+# thread; the same mesh, so the same digest).
+OURS = {"incremesh": 1, "incremesh2": 2}
 
 
 def _rss_mb() -> float:
@@ -102,10 +108,10 @@ def _mesh_sha256(res: Any) -> str:
 def child(engine: str, case: str) -> dict[str, Any]:
     plc, vol = _load(case)
     base = _rss_mb()
-    if engine == "incremesh":
+    if engine in OURS:
         import incremesh
 
-        kw: dict[str, Any] = {"max_radius_edge": 2.0}
+        kw: dict[str, Any] = {"max_radius_edge": 2.0, "threads": OURS[engine]}
         if vol is not None:
             kw["max_volume"] = vol
         t0, c0 = time.perf_counter(), time.process_time()
@@ -194,21 +200,23 @@ def main() -> None:
     print("\nratios ours / TetGen (same run):")
     by = {(r["case"], r["engine"]): r for r in rows if "error" not in r}
     for case in a.cases.split(","):
-        o, t = by.get((case, "incremesh")), by.get((case, "tetgen"))
-        if o and t:
-            print(
-                f"{case:>12}  time {o['time_s'] / t['time_s']:.2f}x  cpu {o['cpu_s'] / t['cpu_s']:.2f}x  "
-                f"vertices {o['vertices'] / t['vertices']:.2f}x  tets {o['tets'] / t['tets']:.2f}x  "
-                f"memory {o['mem_mb'] / max(t['mem_mb'], 1e-9):.2f}x"
-            )
-        g = by.get((case, "cgal"))
-        if o and g:
-            for clock in ("time_s", "cpu_s"):  # wall, and CPU (less sensitive to other load)
-                ours, theirs = o["tets"] / o[clock], g["tets"] / g[clock]
+        for eng, threads in OURS.items():
+            o, t = by.get((case, eng)), by.get((case, "tetgen"))
+            label = f"{case:>12}  {threads} thread{'s' if threads > 1 else ' '}"
+            if o and t:
                 print(
-                    f"{case:>12}  throughput ({'wall' if clock == 'time_s' else 'cpu'}) ours "
-                    f"{ours:,.0f} tets/s, CGAL Mesh_3 {theirs:,.0f} tets/s: {ours / theirs:.2f}x"
+                    f"{label}  time {o['time_s'] / t['time_s']:.2f}x  cpu {o['cpu_s'] / t['cpu_s']:.2f}x  "
+                    f"vertices {o['vertices'] / t['vertices']:.2f}x  tets {o['tets'] / t['tets']:.2f}x  "
+                    f"memory {o['mem_mb'] / max(t['mem_mb'], 1e-9):.2f}x"
                 )
+            g = by.get((case, "cgal"))
+            if o and g:
+                for clock in ("time_s", "cpu_s"):  # wall, and CPU (less sensitive to other load)
+                    ours, theirs = o["tets"] / o[clock], g["tets"] / g[clock]
+                    print(
+                        f"{label}  throughput ({'wall' if clock == 'time_s' else 'cpu'}) ours "
+                        f"{ours:,.0f} tets/s, CGAL Mesh_3 {theirs:,.0f} tets/s: {ours / theirs:.2f}x"
+                    )
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=1))
 

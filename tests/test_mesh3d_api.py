@@ -282,7 +282,9 @@ def test_defaults_are_the_engines() -> None:
         "small_angle",
         "self_check",
         "verbose",
+        "threads",
     }
+    assert sig.parameters["threads"].default == d["threads"] == 1
     doc = incremesh.mesh3d.__doc__ or ""
     for switch in ("``-q``", "``-a<volume>``", "``-A``", "``-S<n>``", "``-C``", "``-V``"):
         assert switch in doc, switch
@@ -487,6 +489,11 @@ BAD_OPTIONS = [
     ("small_angle", None),
     ("verbose", -1),
     ("verbose", "yes"),
+    ("threads", 0),
+    ("threads", -2),
+    ("threads", 1.5),
+    ("threads", True),
+    ("threads", None),
 ]
 
 

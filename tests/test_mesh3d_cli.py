@@ -167,7 +167,7 @@ def test_regions_attributes_and_regional_volumes(tmp_path: Path) -> None:
 
 def test_switches_and_long_options_write_the_same_bytes_in_a_subprocess(tmp_path: Path) -> None:
     """The installed command as a separate process, with switches, against the in-process
-    command with long options: the same four files, byte for byte."""
+    command with long options (and two threads): the same four files, byte for byte."""
     src = _copy("fam3d_cube.poly", tmp_path)
     before = src.read_bytes()
     proc = subprocess.run(
@@ -178,7 +178,8 @@ def test_switches_and_long_options_write_the_same_bytes_in_a_subprocess(tmp_path
     assert "complete" in proc.stdout and "self-check: ok" in proc.stdout
     assert src.read_bytes() == before
     assert main([str(src), "--plc", "--max-radius-edge", "1.5", "--max-volume", "1e-2",
-                 "--zero-based", "--self-check", "--quiet", "-o", str(tmp_path / "long")]) == 0  # fmt: skip
+                 "--zero-based", "--self-check", "--quiet", "--threads", "2",
+                 "-o", str(tmp_path / "long")]) == 0  # fmt: skip
     for s in SUFFIXES:
         assert _out(tmp_path / "fam3d_cube.1", s).read_bytes() == _out(tmp_path / "long", s).read_bytes()
     assert (tmp_path / "long.ele").read_text().splitlines()[1].split()[0] == "0"  # z
@@ -224,6 +225,7 @@ def test_a_non_planar_facet_exits_1_with_its_named_error(
         (["-pq", "--min-angle", "30"], "--min-angle applies to 2D inputs"),
         (["-pq0.5"], "ValueError: mesh3d: max_radius_edge (-q) must be >= 1"),
         (["-pa-1"], "unsupported switch '-'"),
+        (["-pq", "--threads", "0"], "ValueError: mesh3d: threads must be an integer >= 1"),
     ],
 )
 def test_bad_switches_and_options_exit_1(

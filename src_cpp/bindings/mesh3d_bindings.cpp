@@ -143,7 +143,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
                    const py::object& facet_hole_ptr, const py::object& facet_markers, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_facet_radius_edge,
                    double max_volume, int64_t max_steiner, double time_limit, double small_angle, bool self_check,
-                   int verbose, bool rounded_points) {
+                   int verbose, int threads, bool rounded_points) {
   Arr V = float_rows(vertices, 3, "vertices");
   IArr S = IArr::ensure(segments);
   if (!S || S.ndim() != 2 || S.shape(1) != 2) {
@@ -196,6 +196,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   opt.small_angle_deg = small_angle;
   opt.self_check = self_check;
   opt.verbose = verbose;
+  opt.threads = threads;
   opt.rounded_points = rounded_points;
 
   const PlcResult seeds = check_seeds(in);
@@ -254,6 +255,7 @@ py::dict py_mesh3d_defaults() {
   d["small_angle"] = o.small_angle_deg;
   d["self_check"] = o.self_check;
   d["verbose"] = o.verbose;
+  d["threads"] = o.threads;
   return d;
 }
 
@@ -262,7 +264,8 @@ void register_mesh3d(py::module_& m) {
         py::arg("poly_ptr"), py::arg("facet_ptr"), py::arg("facet_holes"), py::arg("facet_hole_ptr"),
         py::arg("facet_markers"), py::arg("holes"), py::arg("regions"), py::arg("max_radius_edge"),
         py::arg("max_facet_radius_edge"), py::arg("max_volume"), py::arg("max_steiner"), py::arg("time_limit"),
-        py::arg("small_angle"), py::arg("self_check"), py::arg("verbose"), py::arg("rounded_points") = false,
+        py::arg("small_angle"), py::arg("self_check"), py::arg("verbose"), py::arg("threads") = 1,
+        py::arg("rounded_points") = false,
         "Internal: the 3D mesher; use incremesh.mesh3d. rounded_points is benchmark only: every Steiner point "
         "rounded to doubles and taken as exact; the mesh is not exactly conforming.");
   m.def("mesh3d_defaults", &py_mesh3d_defaults, "Internal: the C++ defaults of the 3D mesher's options.");

@@ -114,6 +114,9 @@ class Triangulation3D {
   // point; on a fine enough lattice the predicates are then decided by the plain double
   // evaluation alone (the lattice rule of predicates.hpp, again the same signs).
   void set_static_filter_extent(double max_coordinate_difference, double lattice_quantum = 0.0);
+  // Withdraws that promise (before a point beyond the extent, or off the lattice, comes): the
+  // input-point predicates go back to the staged filters.
+  void clear_static_filter() { static_bounds_ = StaticBounds(); }
 
   // Starts with the single tetrahedron a, b, c, d (any orientation). Returns false if the
   // four points are coplanar (nothing is changed then).

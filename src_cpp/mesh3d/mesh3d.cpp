@@ -5,13 +5,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <memory>
+#include <system_error>
+#include <thread>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
+#include "plc/angles.hpp"
 #include "plc/facet_region.hpp"
+#include "plc/intersections.hpp"
 #include "refine/engine.hpp"
 
 namespace incremesh {
@@ -216,6 +221,31 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   out->tets = SharedArray<int64_t>(std::move(owner), data, static_cast<size_t>(4 * rows));
 }
 
+// The input's stage 4 (intersections) and its angle classification, on their own facet
+// regions: what the second thread does (mesh3d below).
+struct InputCheck {
+  PlcResult result;
+  PlcAngles angles;
+  std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
+  void operator()(const Plc& plc, const PlcRelations& rel) {
+    try {
+      FacetRegions regions(plc);
+      result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
+      if (result.status == PlcStatus::Ok) angles = classify_angles(plc, rel, &regions);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+};
+
+// Joins a thread however the scope is left.
+struct Joined {
+  std::thread t;
+  ~Joined() {
+    if (t.joinable()) t.join();
+  }
+};
+
 }  // namespace
 
 PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* out) {
@@ -224,12 +254,31 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   Plc plc = in.plc;
   plc.dim = 3;
   PlcRelations rel;
-  // The facet regions, built once for the checks, the angles and the sides below (then freed).
+  // With two threads, stage 4 of the checks (the improper intersections, by far the costliest)
+  // and the angle classification run on the second thread while this one builds the engine
+  // and its features (Engine::prepare). Both sides are pure functions of the input checked by
+  // stages 1-3, which the engine's set-up needs (plc/facet_region.hpp); the engine runs only
+  // once stage 4 has passed, and a failing stage 4 returns the error one thread returns. The
+  // second thread reads `plc` and `rel`, so the engine gets copies of what it would take over.
+  const bool two = opt.threads >= 2;
+  PlcCheckOptions checks;
+  checks.intersections = !two;
+  // The facet regions of this thread: built once for the checks, the angles and the sides
+  // below (then freed).
   auto regions = std::make_unique<FacetRegions>(plc);
-  out->error = analyze_plc(plc, &rel, PlcCheckOptions(), regions.get());
+  out->error = analyze_plc(plc, &rel, checks, regions.get());
   if (out->error.status != PlcStatus::Ok) return out->error.status;
-  out->angles = classify_angles(plc, rel, regions.get());
-  const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
+  InputCheck check;
+  Joined second;
+  if (two) {
+    try {
+      second.t = std::thread([&] { check(plc, rel); });
+    } catch (const std::system_error&) {
+      check(plc, rel);  // no thread to be had: the same work on this one
+    }
+  } else {
+    check.angles = classify_angles(plc, rel, regions.get());
+  }
   // The sides of each edge its facets' regions lie on (dihedral angles, refine/features.hpp),
   // decided before the coordinates move to the engine.
   std::vector<std::vector<uint8_t>> sides(rel.edges.size());
@@ -244,20 +293,21 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   }
   regions.reset();
   // The engine takes the checked input over: the coordinates, polygons, holes and edge-facet
-  // lists move (write_output() reads only rel.edges[e].segment from here on).
+  // lists move (write_output() reads only rel.edges[e].segment from here on); with a second
+  // thread still reading them, they are copied.
   EngineInput ein;
   ein.dim = 3;
-  ein.xyz = std::move(plc.xyz);
+  ein.xyz = two ? plc.xyz : std::move(plc.xyz);
   ein.edges.reserve(rel.edges.size());
   for (size_t e = 0; e < rel.edges.size(); ++e) {
     PlcEdge& E = rel.edges[e];
-    ein.edges.push_back({E.a, E.b, std::move(E.facets), std::move(sides[e])});
+    ein.edges.push_back({E.a, E.b, two ? E.facets : std::move(E.facets), std::move(sides[e])});
   }
   ein.facets.reserve(plc.facets.size());
   for (PlcFacet& F : plc.facets) {
     InputFacet f;
-    f.polygons = std::move(F.polygons);
-    f.holes = std::move(F.holes);
+    f.polygons = two ? F.polygons : std::move(F.polygons);
+    f.holes = two ? F.holes : std::move(F.holes);
     for (int i = 0; i < 3; ++i) f.frame[i] = F.frame[i];
     f.region_axis = F.axis;
     f.marker = F.marker;
@@ -285,6 +335,18 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.verbose = opt.verbose;
   eo.rounded_points = opt.rounded_points;
   Engine eng(std::move(ein), eo);
+  eng.prepare();
+  if (second.t.joinable()) second.t.join();
+
+  if (check.error) std::rethrow_exception(check.error);
+  if (two && check.result.status != PlcStatus::Ok) {
+    out->error = check.result;
+    return out->error.status;
+  }
+  out->angles = check.angles;
+  // The predicate calls of the meshing proper (the input checks and the features' set-up not
+  // counted: with two threads they overlap).
+  const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
   eng.run();
   // (the edge meshes and the store are gone after write_output)
   const int64_t unsplittable = eng.edge_meshes().unsplittable_count();

@@ -48,6 +48,10 @@ struct Mesh3DOptions {
   double small_angle_deg = 60.0;        // input angles below this are protected
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
+  // Threads (>= 1). With 2 or more, the input's intersection check and angle classification
+  // run on a second thread while this one sets the engine up; the output is the same, bit for
+  // bit, whatever the number (only the input checks use the second thread today).
+  int threads = 1;
   // Benchmark only, no user option: every Steiner point rounded to its doubles and taken as
   // exact (PointStore::set_rounded_points) by the 3D mesh and the engine's decisions, to
   // measure what exact Steiner points cost; the facets' own 2D meshes keep exact points (they
@@ -78,6 +82,8 @@ struct Mesh3DStats {
   int64_t final_relabels = 0;  // tetrahedra whose in/out label the final marking corrected
   int64_t terminator_rechecks = 0;  // cells left by the terminator rule, examined again at the end
   int64_t misplaced_centres = 0;    // circumcentres whose doubles fell outside their sphere or on a vertex: recomputed exactly
+  // Predicate calls of the meshing (Engine::run: the input checks and the features' set-up are
+  // not counted) and those that reached the exact stage.
   uint64_t predicate_calls = 0, predicate_exact = 0;
   // Segment and facet points whose doubles are not their exact position (implicit ones; with
   // rounded_points, the ones rounded).

@@ -34,9 +34,15 @@ Engine::Engine(EngineInput in, EngineOptions opt) : dim_(in.dim), opt_(opt), ps_
 // ---------------------------------------------------------------------------------------------
 // set-up and the driver
 
-void Engine::run() {
+void Engine::prepare() {
+  if (prepared_) return;
+  prepared_ = true;
   t0_ = last_progress_ = std::chrono::steady_clock::now();
   feat_.build(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg);
+}
+
+void Engine::run() {
+  prepare();
   for (int v = 0; v < nin_; ++v) {
     const auto& fs = dim_ == 3 ? feat_.vertex_facets(v) : std::vector<int32_t>();
     vt_.add(v, VertexRole::Input, fs.data(), static_cast<int>(fs.size()));
@@ -187,10 +193,28 @@ void Engine::insert_inputs() {
   for (int v = 0; v < nin_; ++v)
     for (int k = 0; k < dim_; ++k) xyz[static_cast<size_t>(v) * static_cast<size_t>(dim_) + static_cast<size_t>(k)] = ps_.coords(v)[k];
   const std::vector<int32_t> order = brio_order(xyz.data(), nin_, dim_, 0);
+  if (dim_ == 3 && ps_.size() > 0) {
+    // While only input points are in the volume mesh (its cavities are largest then: every
+    // point lies on the surface), its predicates may use the static filters: the promise
+    // covers every point in the store now (the inputs and the hole and region seeds that
+    // point location may see) and is withdrawn before the first Steiner point.
+    const int n = ps_.size();
+    double side = 0;
+    for (int k = 0; k < 3; ++k) {
+      double lo = ps_.coords(0)[k], hi = lo;
+      for (int v = 1; v < n; ++v) {
+        lo = std::min(lo, ps_.coords(v)[k]);
+        hi = std::max(hi, ps_.coords(v)[k]);
+      }
+      side = std::max(side, hi - lo);
+    }
+    vol_->tri().set_static_filter_extent(std::nextafter(side, HUGE_VAL), common_power_of_two(ps_.coords(0), 3 * n));
+  }
   for (const int32_t v : order) {
-    if ((++ops_ & 255) == 0 && over_budget()) return;
+    if ((++ops_ & 255) == 0 && over_budget()) break;
     insert_everywhere(v, -1);
   }
+  if (dim_ == 3) vol_->tri().clear_static_filter();
 }
 
 // Section 6: the point goes into the meshes of every polytope holding it, by increasing

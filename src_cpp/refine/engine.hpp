@@ -97,6 +97,10 @@ class Engine {
   Engine(EngineInput in, EngineOptions opt);
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
+  // The set-up that needs only the input: the features and their protection (Section 5's
+  // small angles, refine/features.hpp). run() does it first unless prepare() was called; the
+  // 3D front door calls it while a second thread still checks the input (mesh3d/mesh3d.cpp).
+  void prepare();
   void run();
 
   // --- results ------------------------------------------------------------------------------
@@ -224,6 +228,7 @@ class Engine {
   std::vector<uint32_t> tet_excused_;
 
   int64_t steiner_ = 0, ops_ = 0;
+  bool prepared_ = false;
   bool stopped_ = false;
   std::string stop_reason_, self_check_;
   std::chrono::steady_clock::time_point t0_, last_progress_;

@@ -87,7 +87,8 @@ may be left out; numbers may have exponents (a1e-6). Any other switch is an erro
   V          verbose: progress lines on stderr while meshing, statistics after  --verbose
   Long options only: --time-limit SECONDS, --small-angle DEGREES (input angles below it are
   protected; default 60), --max-facet-radius-edge RATIO (the facets' own 2D meshes; default
-  1.5; 'none': facets are refined only as conformity and the tetrahedra require).
+  1.5; 'none': facets are refined only as conformity and the tetrahedra require), --threads N
+  (default 1; with 2 the input's checks run beside the set-up; the output is the same).
 
 Reading (any input): --merge-duplicates welds vertices with exactly equal coordinates;
 --merge-coplanar merges exactly coplanar adjacent triangles of a surface (.off, .stl, .obj,
@@ -149,7 +150,7 @@ def _ratio_or_none(text: str) -> float | None:
 _DIMENSION_OF: dict[str, int] = {
     "min_angle": 2, "max_area": 2, "convex_hull": 2, "no_poly": 2,
     "plc": 3, "max_radius_edge": 3, "max_volume": 3, "region_volumes": 3,
-    "region_attributes": 3, "small_angle": 3, "max_facet_radius_edge": 3,
+    "region_attributes": 3, "small_angle": 3, "max_facet_radius_edge": 3, "threads": 3,
 }  # fmt: skip
 
 
@@ -230,6 +231,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=_UNSET,
         metavar="RATIO",
         help="bound of the facets' own 2D meshes (default 1.5; 'none': conformity only)",
+    )
+    three.add_argument(
+        "--threads",
+        type=int,
+        metavar="N",
+        help="threads (default 1; 2: the input checks beside the set-up; same output)",
     )
     return ap
 
@@ -728,6 +735,8 @@ def mesh_3d_command(plc: Any, input_path: Path, ns: argparse.Namespace, groups: 
         options["small_angle"] = ns.small_angle
     if ns.max_facet_radius_edge is not _UNSET:
         options["max_facet_radius_edge"] = ns.max_facet_radius_edge
+    if ns.threads is not None:
+        options["threads"] = ns.threads
     vertices = np.asarray(plc.vertices, dtype=np.float64)
     if sw.plc:
         given: dict[str, Any] = {

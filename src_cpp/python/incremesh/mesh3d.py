@@ -346,6 +346,7 @@ def mesh3d(
     small_angle: float = DEFAULTS["small_angle"],
     self_check: bool = False,
     verbose: bool | int = False,
+    threads: int = DEFAULTS["threads"],
     _rounded_points: bool = False,
 ) -> Mesh3DResult:
     """Quality conforming Delaunay tetrahedralization of a 3D piecewise linear complex.
@@ -393,6 +394,10 @@ def mesh3d(
     - ``self_check`` [``-C``]: run the engine's exact self-checks at the end (validity,
       conformity, local Delaunay, each facet mesh = the 3D mesh on it): ``stats["self_check"]``.
     - ``verbose`` [``-V``]: a progress line on stderr every few seconds.
+    - ``threads`` (no TetGen switch): threads to use, default 1. With 2 or more, the input's
+      intersection check and angle classification run on a second thread while the first
+      sets the refinement up (more than 2 use 2 today). The result is the same, bit for bit,
+      whatever the number.
     - ``_rounded_points``: benchmark only, not a user option (bench/bench_exact_points.py):
       every Steiner point is rounded to its doubles and taken as exact by the 3D mesh and the
       refinement decisions (the facets' own 2D meshes keep exact points: they need exactly
@@ -438,6 +443,8 @@ def mesh3d(
         raise ValueError(f"mesh3d: max_steiner (-S) must be an integer >= 0, got {max_steiner!r}")
     if not isinstance(verbose, (bool, numbers.Integral)) or verbose < 0:
         raise ValueError(f"mesh3d: verbose (-V) must be a bool or an integer >= 0, got {verbose!r}")
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 1:
+        raise ValueError(f"mesh3d: threads must be an integer >= 1, got {threads!r}")
     angle = _number("small_angle", small_angle)
     if not 0 <= angle <= 90:
         raise ValueError(f"mesh3d: small_angle must be in [0, 90] degrees, got {small_angle!r}")
@@ -452,6 +459,7 @@ def mesh3d(
         small_angle=angle,
         self_check=bool(self_check),
         verbose=int(verbose),
+        threads=min(int(threads), 2**31 - 1),
         rounded_points=bool(_rounded_points),
         **arrays,
     )

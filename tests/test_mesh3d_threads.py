@@ -1,0 +1,85 @@
+"""``incremesh.mesh3d(..., threads=2)``: the input's intersection check and angle
+classification run on a second thread while the first sets the refinement up
+(src_cpp/mesh3d/mesh3d.cpp). The promise is that the number of threads changes nothing: the
+same result, every array and statistic bit for bit, and on a bad input the same named error
+with the same message."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from pathlib import Path
+
+import incremesh
+import numpy as np
+import pytest
+from incremesh.plc import PLCError
+
+import harness.io as hio
+
+CORPUS = Path(__file__).resolve().parent.parent / "corpus"
+
+# (file under corpus/, mesh3d options): a real surface (the largest that runs fast), a cube
+# with a size bound, a facet with a hole and a flap outside the domain.
+MESHED = [
+    ("real/cgal__fandisk.off", {}),
+    ("families/fam3d_cube.poly", {"max_volume": 1e-3}),
+    ("regressions/dangling_flap_exterior.poly", {}),
+    ("regressions/dangling_flap_in_hole.poly", {}),
+    ("regressions/plcval_inner_loop_filled.poly", {}),
+]
+# Inputs refused by the intersection check (the second thread's) and by an earlier stage (the
+# first thread's).
+REFUSED = [
+    "real/trimesh__soup.stl",
+    "regressions/plcval_inner_loop_repeated.poly",
+    "real/cgal__mpi.off",
+]
+
+
+def _digest(res: incremesh.Mesh3DResult) -> str:
+    """Every field of the result; the statistics without their timings."""
+    h = hashlib.sha256()
+    for f in dataclasses.fields(res):
+        x = getattr(res, f.name)
+        h.update(f.name.encode())
+        if isinstance(x, np.ndarray):
+            h.update(str(x.dtype).encode() + repr(x.shape).encode())
+            h.update(np.ascontiguousarray(x).tobytes())
+        elif isinstance(x, dict):
+            h.update(repr(sorted((k, v) for k, v in x.items() if not k.startswith("seconds"))).encode())
+        else:
+            h.update(repr(x).encode())
+    return h.hexdigest()
+
+
+@pytest.mark.parametrize("name,opts", MESHED, ids=[m[0] for m in MESHED])
+def test_two_threads_give_the_same_result(name: str, opts: dict) -> None:
+    plc = hio.read(CORPUS / name)
+    one = incremesh.mesh3d(plc, **opts)
+    assert one.complete and len(one.tetrahedra) > 0
+    d1 = _digest(one)
+    for threads in (2, 3):
+        assert _digest(incremesh.mesh3d(plc, threads=threads, **opts)) == d1, threads
+
+
+def test_the_digest_sees_a_changed_result() -> None:
+    """The comparison above can fail: one changed entry changes the digest."""
+    res = incremesh.mesh3d(hio.read(CORPUS / "families/fam3d_cube.poly"), max_volume=1e-3)
+    d = _digest(res)
+    res.tetrahedra[0, [0, 1]] = res.tetrahedra[0, [1, 0]]
+    assert _digest(res) != d
+    res.tetrahedra[0, [0, 1]] = res.tetrahedra[0, [1, 0]]
+    res.stats["predicate_calls"] += 1
+    assert _digest(res) != d
+
+
+@pytest.mark.parametrize("name", REFUSED)
+def test_two_threads_raise_the_same_named_error(name: str) -> None:
+    plc = hio.read(CORPUS / name)
+    errors = []
+    for threads in (1, 2):
+        with pytest.raises(PLCError) as info:
+            incremesh.mesh3d(plc, threads=threads)
+        errors.append((type(info.value), str(info.value)))
+    assert errors[0] == errors[1]
