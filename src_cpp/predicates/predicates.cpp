@@ -1042,6 +1042,26 @@ int longer_than(int dim, const PointDef& c, const PointDef& d, double kc, const 
   });
 }
 
+int shortest_edge_filtered(int dim, const FilterCoords* fc, int n) {
+  ErrF len[6];
+  int ne = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      ErrF s{0.0, 0.0};
+      for (int k = 0; k < dim; ++k) {
+        const ErrF d = ErrF{fc[i].v[k], fc[i].e[k]} - ErrF{fc[j].v[k], fc[j].e[k]};
+        s = s + d * d;
+      }
+      len[ne++] = s;
+    }
+  int m = 0;
+  for (int k = 1; k < ne; ++k)
+    if (len[k].v < len[m].v) m = k;
+  for (int k = 0; k < ne; ++k)
+    if (k != m && certified_sign(len[k] - len[m]) <= 0) return -1;
+  return m;
+}
+
 int circumradius_below(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p, const PointDef& q) {
   return def_sign<5>({&a, &b, &c, &p, &q}, 3,
                      [&](auto& P) { return formulas::circumradius_length_diff(P[0], P[1], P[2], P[3], P[4]); });

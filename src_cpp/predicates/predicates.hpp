@@ -404,5 +404,11 @@ int area_over(const double* a, const double* b, const double* c, double bound);
 // triangle's circumradius is infinite: -1).
 int longer_than(int dim, const PointDef& c, const PointDef& d, double kc, const PointDef& a, const PointDef& b, double ka);
 int circumradius_below(const PointDef& a, const PointDef& b, const PointDef& c, const PointDef& p, const PointDef& q);
+// The strictly shortest edge of the simplex of n points (3 or 4; dim coordinates), decided by
+// the ErrF filter alone on the points' filter coordinates (PointStore::filter_coords): the
+// index k of the edge (i, j) in the order (0, 1), (0, 2), ..., (n - 2, n - 1) when it is
+// certified shorter than every other edge, -1 when the filter cannot tell (some other edge
+// as short or nearly so: ask longer_than). Never wrong when it answers.
+int shortest_edge_filtered(int dim, const FilterCoords* fc, int n);
 
 }  // namespace incremesh

@@ -891,6 +891,16 @@ int Engine::bad_tet(int32_t t, double* key, bool exact) const {
 // one of the shortest edges does.
 bool Engine::shortest_edge_excused(const int32_t* v, int n) const {
   if (!feat_.any_small()) return false;
+  {
+    // Most cells have one edge clearly the shortest: the filter on the stored filter
+    // coordinates says which, without the exact length comparisons below.
+    FilterCoords fc[4];
+    for (int i = 0; i < n; ++i) ps_.filter_coords(v[i], &fc[i]);
+    const int k = shortest_edge_filtered(dim_, fc, n);
+    for (int i = 0, c = 0; k >= 0 && i < n; ++i)
+      for (int j = i + 1; j < n; ++j, ++c)
+        if (c == k) return feat_.excused_edge(vt_, v[i], v[j]);
+  }
   PointDef P[4];
   for (int i = 0; i < n; ++i) P[i] = ps_.def(v[i]);
   int best[6][2];

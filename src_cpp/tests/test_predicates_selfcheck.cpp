@@ -337,6 +337,59 @@ static void test_terminator_lengths() {
                            PointDef::input(q, 3)) == -1);
 }
 
+// shortest_edge_filtered: when it names an edge, longer_than says that edge is strictly the
+// shortest; exact ties (and near ones) are left to longer_than; implicit points (segment
+// points, with error bounds in their filter coordinates) are covered.
+static void test_shortest_edge_filter(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double tie[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {3, 3, 3}};  // |01| = |02|
+  FilterCoords tf[4];
+  for (int i = 0; i < 4; ++i) tf[i] = filter_coords(PointDef::input(tie[i], 3), 3);
+  CHECK(shortest_edge_filtered(3, tf, 4) == -1);
+  CHECK(shortest_edge_filtered(2, tf, 3) == -1);
+  tf[2].v[1] = std::nextafter(1.0, 2.0);  // now |01| is strictly shortest, by one ulp: exact only
+  CHECK(shortest_edge_filtered(3, tf, 4) == -1);
+  tf[2].v[1] = 1.5;
+  CHECK(shortest_edge_filtered(3, tf, 4) == 0);
+  CHECK(shortest_edge_filtered(2, tf, 3) == 0);
+  int named = 0, checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int n = 3 + trial % 2, dim = trial % 3 == 0 ? 2 : 3;
+    PointDef P[4];
+    for (int i = 0; i < n; ++i) {
+      double x[3] = {U(g), U(g), dim == 3 ? U(g) : 0.0};
+      if (trial % 5 == 1 && i == 2) {  // |02| = |01| up to rounding (and a tiny shift or not)
+        const double* o = P[0].x;
+        const double* q = P[1].x;
+        x[0] = o[0] + (q[1] - o[1]);
+        x[1] = o[1] + (q[0] - o[0]) + (trial % 2 ? 1e-13 * U(g) : 0.0);
+        x[2] = q[2];
+      }
+      if (trial % 7 == 2 && i == n - 1) {  // an implicit segment point
+        const double a[3] = {U(g), U(g), dim == 3 ? U(g) : 0.0}, b[3] = {U(g), U(g), dim == 3 ? U(g) : 0.0};
+        P[i] = PointDef::segment(a, b, 0.3 + 0.1 * U(g), dim);
+      } else {
+        P[i] = PointDef::input(x, dim);
+      }
+    }
+    FilterCoords fc[4];
+    for (int i = 0; i < n; ++i) fc[i] = filter_coords(P[i], dim);
+    const int k = shortest_edge_filtered(dim, fc, n);
+    if (k < 0) continue;
+    ++named;
+    int pi[6], pj[6], ne = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) pi[ne] = i, pj[ne] = j, ++ne;
+    for (int e = 0; e < ne; ++e) {
+      if (e == k) continue;
+      ++checked;
+      CHECK(longer_than(dim, P[pi[e]], P[pj[e]], 1.0, P[pi[k]], P[pj[k]], 1.0) > 0);
+    }
+  }
+  CHECK(named > 15000 && named < 20000);
+  std::printf("shortest-edge filter: %d of 20000 simplices decided, %d comparisons confirmed\n", named, checked);
+}
+
 // Angles against thresholds (angle_threshold.hpp): exact at ties of rational cos^2, and the
 // enclosure of an irrational threshold's cos^2 consistent with the doubles away from ties.
 static void test_angle_thresholds(std::mt19937_64& g) {
@@ -870,6 +923,7 @@ int main() {
   test_raw_stages(g);
   test_triangle_bounds();
   test_terminator_lengths();
+  test_shortest_edge_filter(g);
   test_angle_thresholds(g);
   test_exact_circumcentre(g);
   if (failures) {
