@@ -197,7 +197,7 @@ def main() -> None:
             )
             if "mesh_sha256" in r:
                 print(f"{'':>12} {'':>10} sha256 of the output arrays {r['mesh_sha256']}", flush=True)
-    print("\nratios ours / TetGen (same run):")
+    print("\nratios (same run): ours / TetGen, and throughput against CGAL Mesh_3:")
     by = {(r["case"], r["engine"]): r for r in rows if "error" not in r}
     for case in a.cases.split(","):
         for eng, threads in OURS.items():

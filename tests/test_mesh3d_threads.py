@@ -1,5 +1,5 @@
-"""``incremesh.mesh3d(..., threads=2)``: the input's intersection check and angle
-classification run on a second thread while the first sets the refinement up
+"""``incremesh.mesh3d(..., threads=2)``: the input's intersection check runs on a second
+thread while the first classifies the angles and sets the refinement up
 (src_cpp/mesh3d/mesh3d.cpp). The promise is that the number of threads changes nothing: the
 same result, every array and statistic bit for bit, and on a bad input the same named error
 with the same message."""
@@ -83,3 +83,23 @@ def test_two_threads_raise_the_same_named_error(name: str) -> None:
             incremesh.mesh3d(plc, threads=threads)
         errors.append((type(info.value), str(info.value)))
     assert errors[0] == errors[1]
+
+
+def test_process_counters_resume_after_two_threads() -> None:
+    """The process-wide predicate counters pause while the two threads run (they would pass
+    their cache lines back and forth) and count again afterwards, on a good input and after a
+    refused one; the result's own count of the meshing is the same as with one thread."""
+    from incremesh import predicates as P
+
+    cube = hio.read(CORPUS / "families/fam3d_cube.poly")
+    soup = hio.read(CORPUS / "real/trimesh__soup.stl")
+    one = incremesh.mesh3d(cube, max_volume=1e-3)
+    for plc in (cube, soup):
+        try:
+            two = incremesh.mesh3d(plc, max_volume=1e-3, threads=2)
+            assert two.stats["predicate_calls"] == one.stats["predicate_calls"] > 0
+        except PLCError:
+            assert plc is soup
+        P.reset_stats()
+        P.orient2d([0.0, 0.0], [1.0, 0.0], [0.0, 1.0])
+        assert P.stats()["orient2d"]["calls"] == 1

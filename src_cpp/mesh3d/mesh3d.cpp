@@ -221,29 +221,31 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   out->tets = SharedArray<int64_t>(std::move(owner), data, static_cast<size_t>(4 * rows));
 }
 
-// The input's stage 4 (intersections) and its angle classification, on their own facet
-// regions: what the second thread does (mesh3d below).
+// The input's stage 4 (intersections) on its own facet regions: what the second thread does
+// (mesh3d below).
 struct InputCheck {
   PlcResult result;
-  PlcAngles angles;
   std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
   void operator()(const Plc& plc, const PlcRelations& rel) {
     try {
       FacetRegions regions(plc);
       result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
-      if (result.status == PlcStatus::Ok) angles = classify_angles(plc, rel, &regions);
     } catch (...) {
       error = std::current_exception();
     }
   }
 };
 
-// Joins a thread however the scope is left.
-struct Joined {
+// The second thread, joined (and the predicate statistics resumed) however the scope is left.
+struct Second {
   std::thread t;
-  ~Joined() {
+  bool paused = false;
+  void join() {
     if (t.joinable()) t.join();
+    if (paused) pause_pred_stats(false);
+    paused = false;
   }
+  ~Second() { join(); }
 };
 
 }  // namespace
@@ -255,11 +257,12 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   plc.dim = 3;
   PlcRelations rel;
   // With two threads, stage 4 of the checks (the improper intersections, by far the costliest)
-  // and the angle classification run on the second thread while this one builds the engine
-  // and its features (Engine::prepare). Both sides are pure functions of the input checked by
-  // stages 1-3, which the engine's set-up needs (plc/facet_region.hpp); the engine runs only
-  // once stage 4 has passed, and a failing stage 4 returns the error one thread returns. The
-  // second thread reads `plc` and `rel`, so the engine gets copies of what it would take over.
+  // runs on the second thread while this one classifies the angles and builds the engine and
+  // its features (Engine::prepare). Both sides are pure functions of the input checked by
+  // stages 1-3, all that the angles and the engine's set-up need (plc/facet_region.hpp); the
+  // engine runs only once stage 4 has passed, and a failing stage 4 returns the error one
+  // thread returns. The second thread reads `plc` and `rel`, so the engine gets copies of what
+  // it would take over.
   const bool two = opt.threads >= 2;
   PlcCheckOptions checks;
   checks.intersections = !two;
@@ -269,16 +272,18 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   out->error = analyze_plc(plc, &rel, checks, regions.get());
   if (out->error.status != PlcStatus::Ok) return out->error.status;
   InputCheck check;
-  Joined second;
+  Second second;
   if (two) {
+    // (the predicate statistics of the process do not count the two threads' calls)
+    pause_pred_stats(true);
+    second.paused = true;
     try {
       second.t = std::thread([&] { check(plc, rel); });
     } catch (const std::system_error&) {
       check(plc, rel);  // no thread to be had: the same work on this one
     }
-  } else {
-    check.angles = classify_angles(plc, rel, regions.get());
   }
+  const PlcAngles angles = classify_angles(plc, rel, regions.get());
   // The sides of each edge its facets' regions lie on (dihedral angles, refine/features.hpp),
   // decided before the coordinates move to the engine.
   std::vector<std::vector<uint8_t>> sides(rel.edges.size());
@@ -336,14 +341,14 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.rounded_points = opt.rounded_points;
   Engine eng(std::move(ein), eo);
   eng.prepare();
-  if (second.t.joinable()) second.t.join();
+  second.join();
 
   if (check.error) std::rethrow_exception(check.error);
   if (two && check.result.status != PlcStatus::Ok) {
     out->error = check.result;
     return out->error.status;
   }
-  out->angles = check.angles;
+  out->angles = angles;
   // The predicate calls of the meshing proper (the input checks and the features' set-up not
   // counted: with two threads they overlap).
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);

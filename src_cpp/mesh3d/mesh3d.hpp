@@ -48,9 +48,9 @@ struct Mesh3DOptions {
   double small_angle_deg = 60.0;        // input angles below this are protected
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
-  // Threads (>= 1). With 2 or more, the input's intersection check and angle classification
-  // run on a second thread while this one sets the engine up; the output is the same, bit for
-  // bit, whatever the number (only the input checks use the second thread today).
+  // Threads (>= 1). With 2 or more, the input's intersection check runs on a second thread
+  // while the first classifies the angles and sets the engine up; the output is the same, bit
+  // for bit, whatever the number (only the input check uses the second thread today).
   int threads = 1;
   // Benchmark only, no user option: every Steiner point rounded to its doubles and taken as
   // exact (PointStore::set_rounded_points) by the 3D mesh and the engine's decisions, to

@@ -20,6 +20,9 @@
 namespace incremesh {
 
 PredStats g_pred_stats[static_cast<int>(Pred::Count)];
+bool g_pred_stats_paused = false;
+
+void pause_pred_stats(bool paused) { g_pred_stats_paused = paused; }
 
 void reset_pred_stats() {
   for (auto& s : g_pred_stats) {
