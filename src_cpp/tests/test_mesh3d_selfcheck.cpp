@@ -167,6 +167,37 @@ void test_budget() {
   CHECK(out.stop_reason == "max_steiner");
 }
 
+// threads = 2 (the intersection check on a second thread): the same output as one thread, and
+// the same error for an input with crossing facets. Run under ThreadSanitizer too.
+void test_two_threads() {
+  Builder b;
+  b.box(0, 0, 0, 1, 1, 1);
+  b.box(2, 0, 0, 3, 1, 1);
+  Mesh3DOptions opt;
+  opt.max_volume = 1e-3;
+  Mesh3DOutput one = run(b.in, opt, "two boxes, 1 thread");
+  opt.threads = 2;
+  Mesh3DOutput two = run(b.in, opt, "two boxes, 2 threads");
+  CHECK(one.complete && two.complete);
+  CHECK(one.xyz == two.xyz);
+  CHECK(one.tets.size() == two.tets.size());
+  bool same = one.tets.size() == two.tets.size();
+  for (size_t i = 0; same && i < one.tets.size(); ++i) same = one.tets[i] == two.tets[i];
+  CHECK(same);
+  CHECK(one.triangles == two.triangles && one.subsegments == two.subsegments);
+  CHECK(one.stats.predicate_calls == two.stats.predicate_calls);
+  // A third box through the first: facets cross (found by the intersection check).
+  b.box(0.5, 0.25, 0.25, 1.5, 0.75, 0.75);
+  Mesh3DOutput bad1, bad2;
+  opt.threads = 1;
+  const PlcStatus s1 = mesh3d(b.in, opt, &bad1);
+  opt.threads = 2;
+  const PlcStatus s2 = mesh3d(b.in, opt, &bad2);
+  CHECK(s1 == PlcStatus::FacetsIntersect);
+  CHECK(s2 == s1 && bad2.error.message == bad1.error.message);
+  std::fprintf(stderr, "%-28s %s\n", "crossing boxes, 2 threads", bad2.error.message.c_str());
+}
+
 void test_mesh2d_square() {
   Mesh2DInput in;
   in.xy = {0, 0, 1, 0, 1, 1, 0, 1};
@@ -190,6 +221,7 @@ int main() {
   test_two_boxes();
   test_slanted_prism();
   test_budget();
+  test_two_threads();
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
