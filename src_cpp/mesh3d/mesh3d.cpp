@@ -338,6 +338,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.small_angle_deg = opt.small_angle_deg;
   eo.self_check = opt.self_check;
   eo.verbose = opt.verbose;
+  eo.threads = opt.threads;
   eo.rounded_points = opt.rounded_points;
   Engine eng(std::move(ein), eo);
   eng.prepare();

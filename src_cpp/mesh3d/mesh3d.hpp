@@ -49,8 +49,9 @@ struct Mesh3DOptions {
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
   // Threads (>= 1). With 2 or more, the input's intersection check runs on a second thread
-  // while the first classifies the angles and sets the engine up; the output is the same, bit
-  // for bit, whatever the number (only the input check uses the second thread today).
+  // while the first classifies the angles and sets the engine up, whose small-angle
+  // classification runs in two halves (Features::build); the output is the same, bit for bit,
+  // whatever the number (the refinement itself runs on one thread).
   int threads = 1;
   // Benchmark only, no user option: every Steiner point rounded to its doubles and taken as
   // exact (PointStore::set_rounded_points) by the 3D mesh and the engine's decisions, to

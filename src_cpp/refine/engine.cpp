@@ -38,7 +38,8 @@ void Engine::prepare() {
   if (prepared_) return;
   prepared_ = true;
   t0_ = last_progress_ = std::chrono::steady_clock::now();
-  feat_.build(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg);
+  feat_.build(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg,
+              opt_.threads);
 }
 
 void Engine::run() {

@@ -61,6 +61,7 @@ struct EngineOptions {
   bool offcenters = false;   // 2D: Ungor's off-centres instead of circumcentres
   bool self_check = false;
   int verbose = 0;
+  int threads = 1;  // >= 2: the features' classification in two halves (Features::build)
   // Benchmark only: Steiner points rounded to doubles (PointStore::set_rounded_points) in
   // every predicate of the top mesh (2D: the planar mesh; 3D: the 3D mesh, its encroachment
   // tests and the quality decisions). A 3D facet's own 2D mesh keeps them exact (face_ps_

@@ -2,7 +2,11 @@
 #include "refine/features.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <exception>
+#include <system_error>
+#include <thread>
 
 #include "predicates/angle_threshold.hpp"
 
@@ -20,10 +24,46 @@ void cross3(const double* a, const double* b, double* out) {
 }
 double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+
+// Runs body(z, emit) for every z in [0, n): with two threads, z in [n / 2, n) on a second one,
+// whose calls of emit(a, b, z) are recorded and replayed after the first half's, so that the
+// caller sees the calls of one thread in the same order. emit is called as emit(a, b, z).
+template <class Body, class Emit>
+void split_loop(size_t n, int threads, const Body& body, const Emit& emit) {
+  const size_t mid = threads >= 2 && n >= 2048 ? n / 2 : n;
+  std::vector<std::array<int32_t, 3>> found;
+  std::exception_ptr error;
+  auto second = [&] {
+    try {
+      for (size_t z = mid; z < n; ++z)
+        body(z, [&](int32_t a, int32_t b, size_t zz) { found.push_back({a, b, static_cast<int32_t>(zz)}); });
+    } catch (...) {
+      error = std::current_exception();
+    }
+  };
+  std::thread t;
+  if (mid < n) {
+    try {
+      t = std::thread(second);
+    } catch (const std::system_error&) {
+      second();  // no thread to be had: the second half on this one, recorded all the same
+    }
+  }
+  try {
+    for (size_t z = 0; z < mid; ++z) body(z, emit);
+  } catch (...) {
+    if (t.joinable()) t.join();
+    throw;
+  }
+  if (t.joinable()) t.join();
+  if (error) std::rethrow_exception(error);
+  for (const auto& x : found) emit(x[0], x[1], static_cast<size_t>(x[2]));
+}
+
 }  // namespace
 
 void Features::build(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
-                     std::vector<InputFacet> facets, double small_angle_deg) {
+                     std::vector<InputFacet> facets, double small_angle_deg, int threads) {
   dim_ = dim;
   nverts_ = nverts;
   small_deg_ = small_angle_deg;
@@ -116,8 +156,13 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
     }
   }
 
+  // What the loops below find: a pair of features meeting at vertex z below the threshold.
+  auto found = [&](int32_t a, int32_t b, size_t z) {
+    add_pair(a, b);
+    acute_[z] = 1;
+  };
   // Edge-edge pairs at a shared input vertex.
-  for (size_t z = 0; z < nv; ++z) {
+  split_loop(nv, threads, [&](size_t z, const auto& emit) {
     const auto& l = vedges_[z];
     for (size_t i = 0; i < l.size(); ++i)
       for (size_t j = i + 1; j < l.size(); ++j) {
@@ -125,12 +170,9 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         const InputEdge& b = edges_[static_cast<size_t>(l[j])];
         const int xa = a.v0 == static_cast<int32_t>(z) ? a.v1 : a.v0;
         const int xb = b.v0 == static_cast<int32_t>(z) ? b.v1 : b.v0;
-        if (thr.compare_at(dim, P(static_cast<int>(z)), P(xa), P(xb)) < 0) {
-          add_pair(l[i], l[j]);
-          acute_[z] = 1;
-        }
+        if (thr.compare_at(dim, P(static_cast<int>(z)), P(xa), P(xb)) < 0) emit(l[i], l[j], z);
       }
-  }
+  }, found);
   if (dim_ < 3) {
     finish_pairs();
     return;
@@ -181,7 +223,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   };
 
   // Edge-facet pairs at a shared input vertex (the edge not in the facet's plane).
-  for (size_t z = 0; z < nv; ++z) {
+  split_loop(nv, threads, [&](size_t z, const auto& emit) {
     for (const int32_t e : vedges_[z]) {
       const InputEdge& E = edges_[static_cast<size_t>(e)];
       const int x = E.v0 == static_cast<int32_t>(z) ? E.v1 : E.v0;
@@ -192,13 +234,11 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         // decided exactly.
         if (in_plane_combinatorially(x, f)) continue;
         if (orient3d(ps, F.frame[0], F.frame[1], F.frame[2], x) == 0) continue;
-        if (thr.compare_to_plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(static_cast<int>(z)), P(x)) < 0) {
-          add_pair(e, facet_feature(f));
-          acute_[z] = 1;
-        }
+        if (thr.compare_to_plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(static_cast<int>(z)), P(x)) < 0)
+          emit(e, facet_feature(f), z);
       }
     }
-  }
+  }, found);
 
   // Facet-facet pairs along a shared input edge: the dihedral angle between the half-planes
   // holding the facets' material next to the edge (InputEdge::sides, decided exactly from the

@@ -81,8 +81,10 @@ struct InputFacet {
 class Features {
  public:
   // dim 2: edges are the segments, no facets. Vertices 0 .. nverts-1 of `ps` are the input.
+  // threads >= 2: the vertex loops of the classification run in two halves, the second on a
+  // thread of its own; the pairs found are the same, recorded in the same order.
   void build(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
-             std::vector<InputFacet> facets, double small_angle_deg);
+             std::vector<InputFacet> facets, double small_angle_deg, int threads = 1);
 
   int dim() const { return dim_; }
   int nverts() const { return nverts_; }

@@ -31,6 +31,25 @@ struct Builder {
     f.marker = marker;
     in.plc.facets.push_back(std::move(f));
   }
+  // The unit cube's surface cut into k x k squares per face (6 k^2 + 2 vertices), sheared by
+  // x += shear y (k and shear dyadic: the coordinates are exact, the facets exactly planar).
+  void grid_cube(int k, double shear) {
+    std::vector<int> id(static_cast<size_t>((k + 1) * (k + 1) * (k + 1)), -1);
+    auto at = [&](int i, int j, int l) {
+      int& v = id[static_cast<size_t>((i * (k + 1) + j) * (k + 1) + l)];
+      if (v < 0) v = vertex(double(i) / k + shear * (double(j) / k), double(j) / k, double(l) / k);
+      return v;
+    };
+    for (int side = 0; side < 2; ++side) {
+      const int c = side * k;
+      for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b) {
+          facet({{at(c, a, b), at(c, a + 1, b), at(c, a + 1, b + 1), at(c, a, b + 1)}});
+          facet({{at(a, c, b), at(a + 1, c, b), at(a + 1, c, b + 1), at(a, c, b + 1)}});
+          facet({{at(a, b, c), at(a + 1, b, c), at(a + 1, b + 1, c), at(a, b + 1, c)}});
+        }
+    }
+  }
   // The six faces of the box [x0, x1] x [y0, y1] x [z0, z1] (new vertices).
   void box(double x0, double y0, double z0, double x1, double y1, double z1) {
     int v[8];
@@ -186,6 +205,22 @@ void test_two_threads() {
   CHECK(same);
   CHECK(one.triangles == two.triangles && one.subsegments == two.subsegments);
   CHECK(one.stats.predicate_calls == two.stats.predicate_calls);
+  // Over 2048 input vertices: the features' classification runs in two halves as well.
+  Builder g;
+  g.grid_cube(32, 0.75);  // edges meeting at 53 degrees: small-angle pairs to find
+  Mesh3DOptions gopt;
+  Mesh3DOutput g1 = run(g.in, gopt, "grid cube, 1 thread");
+  gopt.threads = 2;
+  Mesh3DOutput g2 = run(g.in, gopt, "grid cube, 2 threads");
+  CHECK(g.in.plc.xyz.size() / 3 > 2048);
+  CHECK(g1.complete && g2.complete && g1.xyz == g2.xyz && g1.triangles == g2.triangles);
+  CHECK(g1.stats.small_angle_pairs > 1000 && g1.stats.small_angle_pairs == g2.stats.small_angle_pairs);
+  CHECK(g1.stats.acute_vertices == g2.stats.acute_vertices);
+  std::fprintf(stderr, "%-28s %lld small-angle pairs, %lld acute vertices\n", "grid cube",
+               static_cast<long long>(g1.stats.small_angle_pairs), static_cast<long long>(g1.stats.acute_vertices));
+  same = g1.tets.size() == g2.tets.size();
+  for (size_t i = 0; same && i < g1.tets.size(); ++i) same = g1.tets[i] == g2.tets[i];
+  CHECK(same);
   // A third box through the first: facets cross (found by the intersection check).
   b.box(0.5, 0.25, 0.25, 1.5, 0.75, 0.75);
   Mesh3DOutput bad1, bad2;

@@ -88,7 +88,7 @@ may be left out; numbers may have exponents (a1e-6). Any other switch is an erro
   Long options only: --time-limit SECONDS, --small-angle DEGREES (input angles below it are
   protected; default 60), --max-facet-radius-edge RATIO (the facets' own 2D meshes; default
   1.5; 'none': facets are refined only as conformity and the tetrahedra require), --threads N
-  (default 1; with 2 the input's checks run beside the set-up; the output is the same).
+  (default 1; with 2 the input's checks and the set-up use two threads; the output is the same).
 
 Reading (any input): --merge-duplicates welds vertices with exactly equal coordinates;
 --merge-coplanar merges exactly coplanar adjacent triangles of a surface (.off, .stl, .obj,
@@ -236,7 +236,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--threads",
         type=int,
         metavar="N",
-        help="threads (default 1; 2: the input checks beside the set-up; same output)",
+        help="threads (default 1; 2: the input checks and set-up on two; same output)",
     )
     return ap
 
