@@ -20,9 +20,9 @@
 namespace incremesh {
 
 PredStats g_pred_stats[static_cast<int>(Pred::Count)];
-bool g_pred_stats_paused = false;
+std::atomic<int> g_pred_stats_paused{0};
 
-void pause_pred_stats(bool paused) { g_pred_stats_paused = paused; }
+void pause_pred_stats(bool paused) { g_pred_stats_paused.fetch_add(paused ? 1 : -1, std::memory_order_relaxed); }
 
 void reset_pred_stats() {
   for (auto& s : g_pred_stats) {

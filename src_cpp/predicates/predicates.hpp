@@ -100,9 +100,8 @@ enum class Pred : int {
 };
 const char* pred_name(Pred p);
 
-// Counting paused (pause_pred_stats below): read by every count, written only while no other
-// thread of the library runs.
-extern bool g_pred_stats_paused;
+// How many callers have paused the counting (pause_pred_stats below); counting while 0.
+extern std::atomic<int> g_pred_stats_paused;
 
 // A statistics counter that may be bumped from several threads without a data race: relaxed
 // atomic load and store, no read-modify-write (as cheap as a plain increment). Under truly
@@ -111,7 +110,7 @@ extern bool g_pred_stats_paused;
 class Counter {
  public:
   Counter& operator++() {
-    if (g_pred_stats_paused) return *this;
+    if (g_pred_stats_paused.load(std::memory_order_relaxed) != 0) return *this;
     v_.store(v_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     return *this;
   }
@@ -133,7 +132,8 @@ inline PredStats& pred_stats(Pred p) { return g_pred_stats[static_cast<int>(p)];
 void reset_pred_stats();
 // Pauses (true) or resumes (false) the counting, around work on two threads at once: two
 // threads bumping the same counters would pass their cache lines back and forth on every
-// predicate call. Call it only while no other thread uses the library (it is a plain flag).
+// predicate call. Pauses nest (a counter of them), also across threads; while any is in
+// force, no call of any thread is counted.
 void pause_pred_stats(bool paused);
 
 // ---- exact-stage entry points for raw input points (out of line; each counts its call as
