@@ -103,3 +103,29 @@ def test_process_counters_resume_after_two_threads() -> None:
         P.reset_stats()
         P.orient2d([0.0, 0.0], [1.0, 0.0], [0.0, 1.0])
         assert P.stats()["orient2d"]["calls"] == 1
+
+
+def test_concurrent_calls_with_two_threads_each() -> None:
+    """Two Python threads, each meshing with threads=2 at the same time (the GIL is released):
+    both get the one-thread result (but for the predicate counts, read off the process-wide
+    counters, to which the other call adds its own)."""
+    import threading
+
+    def digest(res: incremesh.Mesh3DResult) -> str:
+        for k in ("predicate_calls", "predicate_exact"):
+            res.stats.pop(k)
+        return _digest(res)
+
+    plc = hio.read(CORPUS / "real/cgal__fandisk.off")
+    want = digest(incremesh.mesh3d(plc))
+    got: list[str] = []
+
+    def work() -> None:
+        got.append(digest(incremesh.mesh3d(plc, threads=2)))
+
+    ts = [threading.Thread(target=work) for _ in range(2)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    assert got == [want, want]

@@ -101,6 +101,9 @@ class Mesh3DResult:
     unrefined_reason: npt.NDArray[np.int8]  # ... and why (UNREFINED_REASONS)
     # input facets outside the domain, not meshed (the promise's exception, above)
     exterior_facets: npt.NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
+    # counts and timings of the run; predicate_calls and predicate_exact are read off the
+    # process-wide counters (incremesh.predicates.stats) before and after the meshing, so
+    # meshing calls running at the same time in other Python threads add theirs in
     stats: dict[str, Any] = field(default_factory=dict)
     # Theorem 5.2's classification of the input (incremesh.plc.PLCAngles): the smallest
     # segment-segment, segment-facet, facet-facet and dihedral angles with the features making
