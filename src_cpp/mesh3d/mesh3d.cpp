@@ -343,7 +343,11 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   Engine eng(std::move(ein), eo);
   eng.prepare();
   second.join();
-
+  if (two) {  // the copies' originals, no longer read
+    std::vector<double>().swap(plc.xyz);
+    std::vector<PlcFacet>().swap(plc.facets);
+    for (PlcEdge& E : rel.edges) std::vector<int32_t>().swap(E.facets);
+  }
   if (check.error) std::rethrow_exception(check.error);
   if (two && check.result.status != PlcStatus::Ok) {
     out->error = check.result;
