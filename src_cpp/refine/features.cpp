@@ -24,7 +24,6 @@ void cross3(const double* a, const double* b, double* out) {
 }
 double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-
 // Runs body(z, emit) for every z in [0, n): with two threads, z in [n / 2, n) on a second one,
 // whose calls of emit(a, b, z) are recorded and replayed after the first half's, so that the
 // caller sees the calls of one thread in the same order. emit is called as emit(a, b, z).
