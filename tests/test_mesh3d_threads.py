@@ -1,6 +1,7 @@
 """``incremesh.mesh3d(..., threads=2)``: the input's intersection check runs on a second
 thread while the first classifies the angles and sets the refinement up
-(src_cpp/mesh3d/mesh3d.cpp). The promise is that the number of threads changes nothing: the
+(src_cpp/mesh3d/mesh3d.cpp), whose small-angle classification runs in two halves
+(src_cpp/refine/features.cpp; fandisk has enough vertices for it). The promise is that the number of threads changes nothing: the
 same result, every array and statistic bit for bit, and on a bad input the same named error
 with the same message."""
 

@@ -56,19 +56,10 @@ std::unique_ptr<Delaunay3DRun> delaunay3d_run(const double* xyz, int64_t n, bool
   }
   std::vector<int32_t>().swap(order);
 
-  // Every coordinate difference is at most the bounding box's largest side; the computed
-  // side may have been rounded down, so take the next double up. Points on a lattice (integer
-  // or dyadic grids) are decided by plain double evaluations (the lattice rule, predicates.hpp).
-  double side = 0;
-  for (int k = 0; k < 3; ++k) {
-    double lo = xyz[k], hi = xyz[k];
-    for (int64_t i = 1; i < n; ++i) {
-      lo = std::min(lo, xyz[3 * i + k]);
-      hi = std::max(hi, xyz[3 * i + k]);
-    }
-    side = std::max(side, hi - lo);
-  }
-  const double extent = std::nextafter(side, HUGE_VAL);
+  // Every coordinate difference is at most the bounding box's largest side. Points on a
+  // lattice (integer or dyadic grids) are decided by plain double evaluations (the lattice
+  // rule, predicates.hpp).
+  const double extent = coordinate_extent(xyz, n);
   const double quantum = common_power_of_two(xyz, 3 * n);
   const StaticBounds sb = static_bounds_for_extent(extent, quantum);
 

@@ -437,6 +437,19 @@ StaticBounds static_bounds_for_extent(double M, double quantum) {
   return sb;
 }
 
+double coordinate_extent(const double* xyz, int64_t n) {
+  double side = 0;
+  for (int k = 0; k < 3; ++k) {
+    double lo = xyz[k], hi = xyz[k];
+    for (int64_t i = 1; i < n; ++i) {
+      lo = std::min(lo, xyz[3 * i + k]);
+      hi = std::max(hi, xyz[3 * i + k]);
+    }
+    side = std::max(side, hi - lo);
+  }
+  return std::nextafter(side, HUGE_VAL);
+}
+
 double common_power_of_two(const double* x, int64_t n) {
   // The lowest set bit of a double: bit ctz of its 53-bit significand, scaled by its exponent.
   int lowest = INT_MAX;

@@ -259,6 +259,10 @@ StaticBounds static_bounds_for_extent(double max_coordinate_difference, double q
 // The largest power of two dividing every one of the n doubles in x (each finite), or 0 when
 // all are zero. For static_bounds_for_extent's quantum.
 double common_power_of_two(const double* x, int64_t n);
+// A bound on every coordinate difference of the n points xyz[3 i .. 3 i + 2] (n >= 1): the
+// largest side of their bounding box, taken one double up (the computed side may have been
+// rounded down). For static_bounds_for_extent's max_coordinate_difference.
+double coordinate_extent(const double* xyz, int64_t n);
 
 inline int orient3d_static(const StaticBounds& sb, const double* a, const double* b, const double* c, const double* d) {
   ++pred_stats(Pred::Orient3d).calls;

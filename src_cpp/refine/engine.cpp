@@ -200,16 +200,7 @@ void Engine::insert_inputs() {
     // covers every point in the store now (the inputs and the hole and region seeds that
     // point location may see) and is withdrawn before the first Steiner point.
     const int n = ps_.size();
-    double side = 0;
-    for (int k = 0; k < 3; ++k) {
-      double lo = ps_.coords(0)[k], hi = lo;
-      for (int v = 1; v < n; ++v) {
-        lo = std::min(lo, ps_.coords(v)[k]);
-        hi = std::max(hi, ps_.coords(v)[k]);
-      }
-      side = std::max(side, hi - lo);
-    }
-    vol_->tri().set_static_filter_extent(std::nextafter(side, HUGE_VAL), common_power_of_two(ps_.coords(0), 3 * n));
+    vol_->tri().set_static_filter_extent(coordinate_extent(ps_.coords(0), n), common_power_of_two(ps_.coords(0), 3 * n));
   }
   for (const int32_t v : order) {
     if ((++ops_ & 255) == 0 && over_budget()) break;

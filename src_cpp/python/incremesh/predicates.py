@@ -41,7 +41,7 @@ the function, the argument and the coordinate.
 :func:`stats` returns, per predicate, the number of calls, of exact-stage evaluations and of
 decisions by the double-double filter that precedes the exact stage on implicit points (counted
 by the library, including calls made by the meshers, but not those of ``mesh3d``'s input checks
-with ``threads=2``, while two threads run); :func:`reset_stats` clears them.
+and set-up with ``threads=2``, while two threads run); :func:`reset_stats` clears them.
 """
 
 from __future__ import annotations
