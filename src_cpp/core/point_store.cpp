@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "predicates/point_eval.hpp"
+
 namespace incremesh {
 
 void PointStore::reserve(int n) {
@@ -50,7 +52,7 @@ void PointStore::push_steiner_exactness(bool exact) {
 int PointStore::add_segment_point(int a, int b, double t) {
   if (a < 0 || b < 0 || a >= size() || b >= size() || !is_input(a) || !is_input(b)) return -1;
   const int id = size();
-  segs_.push_back({a, b, t, FilterCoords{}});
+  segs_.push_back({a, b, t, FilterCoords{}, {}});
   // Compute before pushing: push_back may reallocate xyz_, which A and B point into.
   const double* A = coords(a);
   const double* B = coords(b);
@@ -61,7 +63,9 @@ int PointStore::add_segment_point(int a, int b, double t) {
     x[i] = r.v;
     exact = exact && r.exact;
   }
-  segs_.back().fc = incremesh::filter_coords(PointDef::segment(A, B, t, dim_), dim_);
+  const PointDef def = PointDef::segment(A, B, t, dim_);
+  segs_.back().fc = incremesh::filter_coords(def, dim_);
+  detail::load_def(def, dim_, segs_.back().dd);
   xyz_.append(x, 3);
   kind_.push_back(PointKind::Segment);
   push_steiner_exactness(exact);
@@ -73,7 +77,7 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
   for (const int w : {o, p, q})
     if (w < 0 || w >= size() || !is_input(w)) return -1;
   const int id = size();
-  faces_.push_back({o, p, q, u, v, FilterCoords{}});
+  faces_.push_back({o, p, q, u, v, FilterCoords{}, {}});
   const double* O = coords(o);
   const double* P = coords(p);
   const double* Q = coords(q);
@@ -86,7 +90,9 @@ int PointStore::add_face_point(int o, int p, int q, double u, double v) {
     x[i] = r.v;
     exact = exact && r.exact;
   }
-  faces_.back().fc = incremesh::filter_coords(PointDef::face(O, P, Q, u, v, dim_), dim_);
+  const PointDef def = PointDef::face(O, P, Q, u, v, dim_);
+  faces_.back().fc = incremesh::filter_coords(def, dim_);
+  detail::load_def(def, dim_, faces_.back().dd);
   xyz_.append(x, 3);
   kind_.push_back(PointKind::Face);
   push_steiner_exactness(exact);

@@ -68,6 +68,9 @@ class PointStore {
   // The point's coordinates in the predicates' ErrF filter (predicates.hpp, FilterCoords):
   // its doubles with error 0 when explicit, otherwise kept from when it was made.
   void filter_coords(int i, FilterCoords* out) const;
+  // An implicit point's coordinates in the double-double filter (DdF), kept from when it was
+  // made: the definition evaluated in DdF (StoreDefs::dd_coords). false for explicit points.
+  bool dd_coords(int i, DdF (&out)[3]) const;
   bool is_input(int i) const { return kind(i) == PointKind::Input; }
   // The stored doubles are the exact position (Input, Volume, or exactly representable).
   bool is_explicit(int i) const { return explicit_[static_cast<size_t>(i)] != 0; }
@@ -101,11 +104,13 @@ class PointStore {
     int32_t a, b;
     double t;
     FilterCoords fc;
+    DdF dd[3];
   };
   struct FaceRef {
     int32_t o, p, q;
     double u, v;
     FilterCoords fc;
+    DdF dd[3];
   };
   void push_steiner_exactness(bool exact);
   const FaceRef& face_ref(int i) const { return faces_[static_cast<size_t>(ref_[static_cast<size_t>(i)])]; }
@@ -133,6 +138,14 @@ inline void PointStore::filter_coords(int i, FilterCoords* out) const {
   }
   const size_t r = static_cast<size_t>(ref_[static_cast<size_t>(i)]);
   *out = kind(i) == PointKind::Segment ? segs_[r].fc : faces_[r].fc;
+}
+
+inline bool PointStore::dd_coords(int i, DdF (&out)[3]) const {
+  if (is_explicit(i)) return false;
+  const size_t r = static_cast<size_t>(ref_[static_cast<size_t>(i)]);
+  const DdF* d = kind(i) == PointKind::Segment ? segs_[r].dd : faces_[r].dd;
+  for (int k = 0; k < 3; ++k) out[k] = d[k];
+  return true;
 }
 
 inline bool PointStore::on_frame(const FaceRef& f, int i) const {
@@ -201,6 +214,7 @@ class StoreDefs final : public DefSource {
   PointDef def(int j) const override { return s_.def(ids_[j]); }
   // def() gives explicit points as Input (PointStore::def), so the others are inexact.
   bool implicit_points_inexact() const override { return true; }
+  bool dd_coords(int j, DdF (&out)[3]) const override { return s_.dd_coords(ids_[j], out); }
 
  private:
   const PointStore& s_;

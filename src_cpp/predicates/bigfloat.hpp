@@ -2,7 +2,7 @@
 //
 // The exact stage of the predicate layer (predicates.hpp) evaluates each predicate's
 // polynomial in this type. A BigFloat is  (-1)^neg * M * 2^exp  with M an unsigned integer
-// of any length (32-bit limbs, little endian) and exp a 64-bit exponent. Every finite double
+// of any length (64-bit limbs, little endian) and exp a 64-bit exponent. Every finite double
 // converts exactly, and +, -, * are exact, so any polynomial in doubles is evaluated
 // without rounding, whatever the magnitudes (no underflow, no overflow). Only the sign of
 // the final value is ever read.
@@ -39,23 +39,37 @@ class BigFloat {
 
   int sign() const { return size_ == 0 ? 0 : (neg_ ? -1 : 1); }
   bool is_zero() const { return size_ == 0; }
-  // Nearest double is not needed by the predicates; to_double() is a truncating
-  // approximation for diagnostics and tests only.
+  // Nearest double is not needed by the predicates; to_double() is an approximation (the
+  // sum, in doubles, of the value's three highest 32-bit pieces, see piece_exp()) for the
+  // constructions' final rounding, diagnostics and tests.
   double to_double() const;
 
  private:
-  static constexpr int kInline = 20;
+  static constexpr int kInline = 10;  // 640 bits without allocating
   static BigFloat add(const BigFloat& a, const BigFloat& b, bool negate_b);
   void reserve(int n);  // capacity for n limbs, contents preserved
-  void normalize();     // strip zero limbs at both ends; zero has size 0, exp 0, neg false
-  uint32_t* data() { return heap_ ? heap_.get() : inline_; }
-  const uint32_t* data() const { return heap_ ? heap_.get() : inline_; }
+  void normalize();     // strip zero limbs at both ends; zero has size 0, exp 0, neg false, phase 0
+  uint64_t* data() { return heap_ ? heap_.get() : inline_; }
+  const uint64_t* data() const { return heap_ ? heap_.get() : inline_; }
+  // to_double's pieces: the value in 32-bit pieces at the bit positions piece_exp() + 32 k,
+  // piece_exp() the largest such position <= the lowest set bit with piece_exp() = phase_
+  // (mod 32). The phase follows the expression (a double's own exponent, sums take the phase
+  // of the operand with the lower piece_exp(), products add phases), so to_double is a
+  // function of how a value was computed as well as of the value.
+  int64_t piece_exp() const {
+    if (size_ == 0) return 0;
+    const int64_t low = exp_ + __builtin_ctzll(data()[0]);  // limb 0 is nonzero (normalized)
+    const int64_t d = low - phase_;
+    return phase_ + 32 * (d >= 0 ? d / 32 : -((-d + 31) / 32));
+  }
+  uint32_t bits32(int64_t pos) const;  // bits [pos, pos + 32) of the magnitude, pos absolute
 
-  uint32_t inline_[kInline];
-  std::unique_ptr<uint32_t[]> heap_;
+  uint64_t inline_[kInline];
+  std::unique_ptr<uint64_t[]> heap_;
   int32_t size_ = 0;
   int32_t cap_ = kInline;
-  int64_t exp_ = 0;  // value = +-(sum limb[i] 2^(32 i)) * 2^exp_
+  int64_t exp_ = 0;  // value = +-(sum limb[i] 2^(64 i)) * 2^exp_
+  uint8_t phase_ = 0;  // 0..31, see piece_exp()
   bool neg_ = false;
 };
 

@@ -148,17 +148,20 @@ Staged staged_raw(const double* const (&pts)[N], int dim, F f) {
 }
 
 // The double-double filter (DdF, filters.hpp) on point definitions: the certified sign, or 0.
+// With a source that keeps DdF coordinates, its points' are taken from it (the same values).
 template <int N, class F>
-int dd_sign(const PointDef* const (&pts)[N], int dim, F f) {
+int dd_sign(const PointDef* const (&pts)[N], int dim, F f, const DefSource* src = nullptr) {
   DdF P[N][3];
-  for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
+  for (int j = 0; j < N; ++j)
+    if (src == nullptr || !src->dd_coords(j, P[j])) load_def(*pts[j], dim, P[j]);
   return certified_sign(f(P));
 }
 
 // The exact stages on point definitions, once a filter has failed: ExactCheckF (exact when
 // nothing rounds), DdF (a filter, so a sign it certifies does not count as exact), BigFloat.
 template <int N, class F>
-Staged exact_def(const PointDef* const (&pts)[N], int dim, F f, bool implicit_inexact = false) {
+Staged exact_def(const PointDef* const (&pts)[N], int dim, F f, bool implicit_inexact = false,
+                 const DefSource* src = nullptr) {
   bool check = true;  // a known-inexact implicit point makes the exactness check fail anyway
   if (implicit_inexact)
     for (int j = 0; j < N; ++j) check = check && pts[j]->kind == PointKind::Input;
@@ -168,7 +171,7 @@ Staged exact_def(const PointDef* const (&pts)[N], int dim, F f, bool implicit_in
     const int s = certified_sign(f(P));
     if (s != kUndecided) return {s, true};
   }
-  if (const int s = dd_sign<N>(pts, dim, f)) return {s, false, true};
+  if (const int s = dd_sign<N>(pts, dim, f, src)) return {s, false, true};
   BigFloat P[N][3];
   for (int j = 0; j < N; ++j) load_def(*pts[j], dim, P[j]);
   return {f(P).sign(), true};
@@ -210,7 +213,7 @@ Staged exact_from_source(const DefSource& src, int dim, F f) {
     d[j] = src.def(j);
     pts[j] = &d[j];
   }
-  return exact_def<N>(pts, dim, f, src.implicit_points_inexact());
+  return exact_def<N>(pts, dim, f, src.implicit_points_inexact(), &src);
 }
 template <int N, class F>
 Staged staged_fc(const FilterCoords (&fc)[N], int dim, const DefSource& src, F f) {

@@ -359,6 +359,14 @@ class DefSource {
   // rounded, which could not succeed; skipping a stage never changes a sign (each is exact or
   // certified), only which stage decides.
   virtual bool implicit_points_inexact() const { return false; }
+  // The double-double filter coordinates (DdF, filters.hpp) of point j when the source keeps
+  // them (the point store does for its implicit points): exactly what evaluating def(j) in DdF
+  // gives, first the source's dimension of coordinates. false: the stage evaluates def(j).
+  virtual bool dd_coords(int j, DdF (&out)[3]) const {
+    (void)j;
+    (void)out;
+    return false;
+  }
 
  protected:
   ~DefSource() = default;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <utility>
 #include <vector>
@@ -37,8 +38,59 @@ static void test_bigfloat(std::mt19937_64& g) {
     CHECK((A - B).sign() == (a > b) - (a < b));
     CHECK((A * B).sign() == ((a > 0) - (a < 0)) * ((b > 0) - (b < 0)));
   }
+  // A double converts and comes back exactly (its 53 bits lie in at most three 32-bit
+  // pieces), subnormals and both ends of the range included; a product's to_double is
+  // within a few ulps of the exact product (truncated pieces, then one rounding each).
+  int back = 0;
+  for (int i = 0; i < 4000; ++i) {
+    double a = std::ldexp(m(g), ex(g));
+    if (i % 4 == 1) {
+      const uint64_t bits = g() % (uint64_t(1) << 52);
+      std::memcpy(&a, &bits, sizeof a);  // a subnormal
+    }
+    if (i % 4 == 2) a = std::ldexp(m(g), 1023 - static_cast<int>(g() % 8));
+    back += BigFloat(a).to_double() == a && (-BigFloat(a)).to_double() == -a;
+    const double b = std::ldexp(m(g), static_cast<int>(g() % 200) - 100), c = std::ldexp(m(g), static_cast<int>(g() % 200) - 100);
+    const double pc = (BigFloat(b) * BigFloat(c)).to_double();
+    CHECK(std::fabs(pc - b * c) <= 4 * DBL_EPSILON * std::fabs(b * c));
+    // A sum of far-apart magnitudes (the shift crosses many limbs) keeps both ends exactly.
+    const BigFloat far = BigFloat(std::ldexp(1.0, 700)) + BigFloat(b);
+    CHECK((far - BigFloat(std::ldexp(1.0, 700)) - BigFloat(b)).is_zero());
+    CHECK((far - BigFloat(b)).to_double() == std::ldexp(1.0, 700));
+  }
+  CHECK(back == 4000);
   CHECK((BigFloat(0x1p-1074) - BigFloat(0x1p-1074)).is_zero());
   CHECK((BigFloat(0x1p1023) * BigFloat(0x1p1023) - BigFloat(0x1p1000) * BigFloat(0x1p1000) * BigFloat(0x1p46)).is_zero());
+}
+
+// The point store keeps each implicit point's DdF coordinates (PointStore::dd_coords, read by
+// the exact stages through StoreDefs): they must be exactly the point's definition evaluated in
+// DdF, and explicit points have none.
+static void test_dd_coords(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-3, 3), T(0, 1);
+  PointStore s(3);
+  int in[6];
+  for (int& v : in) {
+    const double x[3] = {U(g), U(g), U(g)};
+    v = s.add_input(x);
+  }
+  int checked = 0;
+  for (int k = 0; k < 500; ++k) {
+    const int a = in[k % 6], b = in[(k + 1) % 6], c = in[(k + 3) % 6];
+    const int id = k % 2 == 0 ? s.add_segment_point(a, b, T(g)) : s.add_face_point(a, b, c, 0.5 * T(g), 0.5 * T(g));
+    DdF kept[3], fresh[3];
+    if (!s.dd_coords(id, kept)) {
+      CHECK(s.is_explicit(id));
+      continue;
+    }
+    detail::load_def(s.def(id), 3, fresh);
+    for (int i = 0; i < 3; ++i)
+      CHECK(kept[i].hi == fresh[i].hi && kept[i].lo == fresh[i].lo && kept[i].e == fresh[i].e);
+    ++checked;
+  }
+  CHECK(checked > 400);
+  DdF none[3];
+  CHECK(!s.dd_coords(in[0], none));
 }
 
 static void test_grid_degeneracies() {
@@ -909,6 +961,7 @@ static void test_exact_circumcentre(std::mt19937_64& g) {
 int main() {
   std::mt19937_64 g(20261213);
   test_bigfloat(g);
+  test_dd_coords(g);
   test_grid_degeneracies();
   test_swaps(g);
   test_implicit_points(g);
