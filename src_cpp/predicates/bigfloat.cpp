@@ -130,54 +130,64 @@ BigFloat BigFloat::add(const BigFloat& a, const BigFloat& b, bool negate_b) {
     return r;
   }
   const uint8_t phase = a.phase_ == b.phase_ || a.piece_exp() <= b.piece_exp() ? a.phase_ : b.phase_;
-  // X: the operand with the larger exponent, shifted left by s bits onto Y's exponent.
+  // X: the operand with the larger exponent, shifted left by s bits onto Y's exponent; the
+  // result is formed in place from X << s, then Y is added to it or subtracted.
   const bool a_is_x = a.exp_ >= b.exp_;
   const BigFloat& X = a_is_x ? a : b;
   const BigFloat& Y = a_is_x ? b : a;
   const bool xneg = a_is_x ? a.neg_ : bneg, yneg = a_is_x ? bneg : a.neg_;
   const int64_t s = X.exp_ - Y.exp_;
   const int ls = static_cast<int>(s / 64), bs = static_cast<int>(s % 64);
-  const int nx = X.size_ + ls + (bs != 0 ? 1 : 0);
-  const int n = std::max(nx, Y.size_);
-  const uint64_t* xd = X.data();
-  const uint64_t* yd = Y.data();
   const int xs = X.size_, ys = Y.size_;
-  auto xl = [&](int i) -> uint64_t {  // limb i of X << s
-    const int j = i - ls;
-    uint64_t v = j >= 0 && j < xs ? xd[j] << bs : 0;
-    if (bs != 0 && j >= 1 && j - 1 < xs) v |= xd[j - 1] >> (64 - bs);
-    return v;
-  };
-  auto yl = [&](int i) -> uint64_t { return i < ys ? yd[i] : 0; };
+  const int nx = xs + ls + (bs != 0 ? 1 : 0);
+  const int n = std::max(nx, ys);
   BigFloat r;
   r.reserve(n + 1);
   uint64_t* rd = r.data();
+  const uint64_t* xd = X.data();
+  const uint64_t* yd = Y.data();
+  for (int i = 0; i < ls; ++i) rd[i] = 0;
+  if (bs == 0) {
+    for (int j = 0; j < xs; ++j) rd[ls + j] = xd[j];
+  } else {
+    uint64_t carry = 0;
+    for (int j = 0; j < xs; ++j) {
+      rd[ls + j] = (xd[j] << bs) | carry;
+      carry = xd[j] >> (64 - bs);
+    }
+    rd[ls + xs] = carry;
+  }
+  for (int i = nx; i < n; ++i) rd[i] = 0;
   if (xneg == yneg) {
     uint64_t carry = 0;
-    for (int i = 0; i < n; ++i) {
-      const u128 t = static_cast<u128>(xl(i)) + yl(i) + carry;
+    int i = 0;
+    for (; i < ys; ++i) {
+      const u128 t = static_cast<u128>(rd[i]) + yd[i] + carry;
       rd[i] = static_cast<uint64_t>(t);
       carry = static_cast<uint64_t>(t >> 64);
+    }
+    for (; i < n && carry != 0; ++i) {
+      rd[i] += 1;
+      carry = rd[i] == 0 ? 1 : 0;
     }
     rd[n] = carry;
     r.size_ = n + 1;
     r.neg_ = xneg;
   } else {
-    int c = 0;
+    int c = 0;  // |X << s| against |Y|
     for (int i = n - 1; i >= 0 && c == 0; --i) {
-      const uint64_t u = xl(i), v = yl(i);
+      const uint64_t u = rd[i], v = i < ys ? yd[i] : 0;
       if (u != v) c = u > v ? 1 : -1;
     }
     if (c == 0) return BigFloat();
     uint64_t borrow = 0;
     for (int i = 0; i < n; ++i) {
-      const uint64_t u = c > 0 ? xl(i) : yl(i), v = c > 0 ? yl(i) : xl(i);
-      const uint64_t d1 = u - v;
-      const uint64_t b1 = u < v ? 1 : 0;
-      const uint64_t d2 = d1 - borrow;
-      const uint64_t b2 = d1 < borrow ? 1 : 0;
-      rd[i] = d2;
-      borrow = b1 | b2;
+      const uint64_t v = i < ys ? yd[i] : 0;
+      const uint64_t u = c > 0 ? rd[i] : v, w = c > 0 ? v : rd[i];
+      const uint64_t d1 = u - w;
+      const uint64_t b1 = u < w ? 1 : 0;
+      rd[i] = d1 - borrow;
+      borrow = b1 | (d1 < borrow ? 1 : 0);
     }
     r.size_ = n;
     r.neg_ = c > 0 ? xneg : yneg;
@@ -191,6 +201,17 @@ BigFloat BigFloat::add(const BigFloat& a, const BigFloat& b, bool negate_b) {
 BigFloat operator*(const BigFloat& a, const BigFloat& b) {
   BigFloat r;
   if (a.size_ == 0 || b.size_ == 0) return r;
+  r.exp_ = a.exp_ + b.exp_;
+  r.phase_ = static_cast<uint8_t>((a.phase_ + b.phase_) & 31);
+  r.neg_ = a.neg_ != b.neg_;
+  if (a.size_ == 1 && b.size_ == 1) {  // the common case: two doubles' significands
+    const u128 t = static_cast<u128>(a.data()[0]) * b.data()[0];
+    r.inline_[0] = static_cast<uint64_t>(t);
+    r.inline_[1] = static_cast<uint64_t>(t >> 64);
+    r.size_ = 2;
+    r.normalize();
+    return r;
+  }
   const int n = a.size_ + b.size_;
   r.reserve(n);
   uint64_t* rd = r.data();
@@ -208,9 +229,6 @@ BigFloat operator*(const BigFloat& a, const BigFloat& b) {
     rd[i + b.size_] = carry;
   }
   r.size_ = n;
-  r.exp_ = a.exp_ + b.exp_;
-  r.phase_ = static_cast<uint8_t>((a.phase_ + b.phase_) & 31);
-  r.neg_ = a.neg_ != b.neg_;
   r.normalize();
   return r;
 }
