@@ -240,14 +240,14 @@ struct DdF {
   double e;       // bound on |hi + lo - exact value|
 };
 
-inline void two_sum(double a, double b, double& s, double& r) {
+[[gnu::always_inline]] inline void two_sum(double a, double b, double& s, double& r) {
   s = a + b;
   const double bv = s - a;
   const double av = s - bv;
   r = (a - av) + (b - bv);
 }
 // Dekker's product; false (nothing written) when its exactness conditions fail.
-inline bool two_product(double a, double b, double& p, double& r) {
+[[gnu::always_inline]] inline bool two_product(double a, double b, double& p, double& r) {
   p = a * b;
   if (!(std::fabs(a) <= 0x1p995) || !(std::fabs(b) <= 0x1p995)) return false;
   if (p == 0.0) {
@@ -263,7 +263,7 @@ inline bool two_product(double a, double b, double& p, double& r) {
 }
 
 inline DdF dd_input(double x) { return {x, 0.0, 0.0}; }
-inline DdF dd_add(const DdF& a, double bhi, double blo, double be) {
+[[gnu::always_inline]] inline DdF dd_add(const DdF& a, double bhi, double blo, double be) {
   double s, r;
   two_sum(a.hi, bhi, s, r);
   const double t = a.lo + blo;
@@ -273,10 +273,10 @@ inline DdF dd_add(const DdF& a, double bhi, double blo, double be) {
   out.e = a.e + be + kUnitRoundoff * (std::fabs(t) + std::fabs(w)) + kTinyAbs;
   return out;
 }
-inline DdF operator+(const DdF& a, const DdF& b) { return dd_add(a, b.hi, b.lo, b.e); }
-inline DdF operator-(const DdF& a, const DdF& b) { return dd_add(a, -b.hi, -b.lo, b.e); }
+[[gnu::always_inline]] inline DdF operator+(const DdF& a, const DdF& b) { return dd_add(a, b.hi, b.lo, b.e); }
+[[gnu::always_inline]] inline DdF operator-(const DdF& a, const DdF& b) { return dd_add(a, -b.hi, -b.lo, b.e); }
 inline DdF operator-(const DdF& a) { return {-a.hi, -a.lo, a.e}; }
-inline DdF operator*(const DdF& a, const DdF& b) {
+[[gnu::always_inline]] inline DdF operator*(const DdF& a, const DdF& b) {
   double p, r;
   if (!two_product(a.hi, b.hi, p, r)) return {a.hi * b.hi, 0.0, HUGE_VAL};
   const double c1 = a.hi * b.lo, c2 = a.lo * b.hi, c3 = a.lo * b.lo;

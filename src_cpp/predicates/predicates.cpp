@@ -9,6 +9,7 @@
 #include "predicates/predicates.hpp"
 
 #include "predicates/bigfloat.hpp"
+#include "predicates/lattice_int.hpp"
 #include "predicates/point_eval.hpp"
 
 #include <algorithm>
@@ -104,12 +105,32 @@ struct Staged {
   bool dd = false;  // whether the double-double filter decided
 };
 
-// The stages for input points after a failed static filter: ExactCheckF (exact when nothing
-// rounds: decides the zeros of grid and dyadic inputs), DdF (a filter: decides the nonzero
-// signs the static bound was too coarse for; *dd is set when it did), then BigFloat (the
-// zeros of rounded coordinates).
+template <class F>
+constexpr bool kLatticeFormula =
+    std::is_same_v<F, std::decay_t<decltype(detail::kOrient2dF)>> || std::is_same_v<F, std::decay_t<decltype(detail::kOrient3dF)>> ||
+    std::is_same_v<F, std::decay_t<decltype(detail::kIncircleF)>> || std::is_same_v<F, std::decay_t<decltype(detail::kInsphereF)>>;
+
+// The stages for input points after a failed static filter. For orient2d, orient3d, incircle
+// and insphere on coordinates of one small lattice (lattice_int.hpp): the exact integer value
+// (any sign, zero included). Otherwise ExactCheckF (exact when nothing rounds: decides the
+// zeros of grid and dyadic inputs), DdF (a filter: decides the nonzero signs the static bound
+// was too coarse for; *dd is set when it did), then BigFloat (the zeros of rounded coordinates).
 template <int N, class F>
 int exact_raw(const double* const (&pts)[N], int dim, F f, bool* dd = nullptr) {
+  if constexpr (kLatticeFormula<F>) {
+    double v[N * 3];
+    int k = 0;
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < dim; ++i) v[k++] = pts[j][i];
+    int L = 0;
+    if (lattice_exponent(v, k, &L)) {
+      LatticeInt P[N][3];
+      for (int j = 0; j < N; ++j)
+        for (int i = 0; i < dim; ++i) P[j][i] = lattice_int_of(pts[j][i], L);
+      const int s = lattice_sign(f(P));
+      if (s != 2) return s;
+    }
+  }
   {
     ExactCheckF P[N][3] = {};
     for (int j = 0; j < N; ++j)

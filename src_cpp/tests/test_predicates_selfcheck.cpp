@@ -18,6 +18,7 @@
 #include "predicates/angle_threshold.hpp"
 #include "predicates/bigfloat.hpp"
 #include "predicates/constructions.hpp"
+#include "predicates/lattice_int.hpp"
 #include "predicates/point_eval.hpp"
 #include "predicates/predicates.hpp"
 
@@ -809,7 +810,7 @@ static void test_raw_stages(std::mt19937_64& g) {
   int nonzero[5] = {}, zero[5] = {};
   const int n = 300;
   for (int it = 0; it < n; ++it) {
-    double a[3], b[3], c[3], d[3], e[3];
+    double a[3], b[3], c[3], d[3];
     for (int i = 0; i < 3; ++i) {
       a[i] = U(g);
       b[i] = U(g);
@@ -906,8 +907,101 @@ static void test_raw_stages(std::mt19937_64& g) {
     const PredStats& st = pred_stats(ids[k]);
     std::printf("raw stages %d: %d nonzero, %d zero; %llu exact, %llu by DdF\n", k, nonzero[k], zero[k],
                 static_cast<unsigned long long>(st.exact), static_cast<unsigned long long>(st.dd));
-    CHECK(st.dd >= static_cast<uint64_t>(n / 4));  // the DdF stage does decide most of these
+    // These coordinates lie on one small lattice (lattice_int.hpp), so orient2d, orient3d,
+    // incircle and insphere are decided exactly in integers; the triangle's ball (degree 6)
+    // is not, and the DdF stage decides most of those.
+    if (k < 4) CHECK(st.exact >= static_cast<uint64_t>(n / 2));
+    else CHECK(st.dd >= static_cast<uint64_t>(n / 4));
   }
+}
+
+// The lattice stage of the raw predicates (lattice_int.hpp). Its arithmetic against BigFloat on
+// random 62-bit integers; its range rule (a spread of 61 bits accepted, 62 declined); exact
+// zeros on scaled and shifted lattices; and nearly degenerate points with one tiny coordinate,
+// which the rule declines, so the DdF stage and BigFloat decide them: every sign against the
+// BigFloat determinant.
+static void test_lattice_stage(std::mt19937_64& g) {
+  std::uniform_int_distribution<int64_t> I(-(int64_t(1) << 62) + 1, (int64_t(1) << 62) - 1);
+  for (int it = 0; it < 3000; ++it) {
+    const int64_t a = I(g), b = I(g), c = it % 3 == 0 ? a : I(g), d = I(g);
+    const LatticeInt A = lattice_int(a), B = lattice_int(b), C = lattice_int(c), D = lattice_int(d);
+    // (a b - c d)(a + b) - (c - d)(a d) compared through BigFloat of the same integers (each
+    // split into two exact doubles).
+    auto bf = [](int64_t v) { return BigFloat(static_cast<double>(v >> 20)) * BigFloat(1048576.0) + BigFloat(static_cast<double>(v & 0xFFFFF)); };
+    const LatticeInt L = (A * B - C * D) * (A + B) - (C - D) * (A * D);
+    const BigFloat F = (bf(a) * bf(b) - bf(c) * bf(d)) * (bf(a) + bf(b)) - (bf(c) - bf(d)) * (bf(a) * bf(d));
+    CHECK(lattice_sign(L) == F.sign());
+    CHECK(lattice_sign(A - A) == 0 && lattice_sign(-A) == -lattice_sign(A));
+  }
+  // Overflow is flagged, never wrapped.
+  {
+    LatticeInt x = lattice_int(int64_t(1) << 61);
+    for (int k = 0; k < 4; ++k) x = x * x;  // 2^976: more than eight limbs
+    CHECK(lattice_sign(x) == 2 && lattice_sign(x + lattice_int(1)) == 2);
+  }
+  {
+    int L = 0;
+    const double ok[2] = {std::ldexp(1.0, 61) + 1.0, 3.0};  // bits 0..61
+    CHECK(lattice_exponent(ok, 2, &L) && L == 0);
+    const double wide[2] = {std::ldexp(1.0, 62), 1.0};  // bits 0..62
+    CHECK(!lattice_exponent(wide, 2, &L));
+    const double zeros[2] = {0.0, -0.0};
+    CHECK(lattice_exponent(zeros, 2, &L));
+  }
+  auto bf_sign = [](auto f, const double (&x)[5][3], int n) {
+    BigFloat P[5][3];
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < 3; ++i) P[j][i] = BigFloat(x[j][i]);
+    return f(P).sign();
+  };
+  const auto o3 = [](const auto& P) { return formulas::orient3d_expr(P[0], P[1], P[2], P[3]); };
+  const auto is = [](const auto& P) { return formulas::insphere_expr(P[0], P[1], P[2], P[3], P[4]); };
+  // Exact zeros: the sphere of radius 3 about the origin and a plane, scaled by 2^k and
+  // shifted by a lattice vector.
+  const double s[5][3] = {{2, 2, 1}, {-2, 2, 1}, {2, -2, 1}, {1, 2, -2}, {-2, -1, 2}};
+  for (int k = -40; k <= 40; k += 8) {
+    double x[5][3];
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 3; ++i) x[j][i] = std::ldexp(s[j][i], k) + std::ldexp(double(7 * i + 3), k + 3);
+    CHECK(detail::insphere_raw(x[0], x[1], x[2], x[3], x[4]) == 0);
+    const double pl[4][3] = {{0, 0, std::ldexp(5.0, k)}, {std::ldexp(3.0, k), 1, std::ldexp(5.0, k)},
+                             {1, std::ldexp(9.0, k), std::ldexp(5.0, k)}, {7, -3, std::ldexp(5.0, k)}};
+    CHECK(orient3d(pl[0], pl[1], pl[2], pl[3]) == 0);
+  }
+  // Nearly degenerate, one coordinate tiny (its lowest bit far below the others'): declined.
+  std::uniform_real_distribution<double> U(-1, 1);
+  reset_pred_stats();
+  int n = 0;
+  for (int it = 0; it < 300; ++it) {
+    double x[5][3];
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) x[j][i] = U(g);
+    x[0][0] = std::ldexp(1.0 + U(g), -90);
+    const double sa = U(g), ta = U(g);
+    for (int i = 0; i < 3; ++i) x[3][i] = x[0][i] + sa * (x[1][i] - x[0][i]) + ta * (x[2][i] - x[0][i]);
+    CHECK(orient3d(x[0], x[1], x[2], x[3]) == bf_sign(o3, x, 4));
+    // Four points on the sphere about c through x[0], and x[0].
+    double c[3] = {U(g), U(g), U(g)}, r = 0;
+    for (int i = 0; i < 3; ++i) r += (x[0][i] - c[i]) * (x[0][i] - c[i]);
+    r = std::sqrt(r);
+    double y[5][3];
+    for (int j = 0; j < 4; ++j) {
+      double v[3] = {U(g), U(g), U(g)}, len = 0;
+      for (const double w : v) len += w * w;
+      len = std::sqrt(len);
+      for (int i = 0; i < 3; ++i) y[j][i] = c[i] + r * v[i] / len;
+    }
+    for (int i = 0; i < 3; ++i) y[4][i] = x[0][i];
+    double yy[5][3];
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 3; ++i) yy[j][i] = y[j][i];
+    CHECK(detail::insphere_raw(y[0], y[1], y[2], y[3], y[4]) == bf_sign(is, yy, 5));
+    ++n;
+  }
+  const PredStats& o = pred_stats(Pred::Orient3d);
+  std::printf("lattice stage, declined: orient3d %llu exact, %llu by DdF of %d\n", static_cast<unsigned long long>(o.exact),
+              static_cast<unsigned long long>(o.dd), n);
+  CHECK(o.dd >= static_cast<uint64_t>(n / 4));  // the later stages do run when the rule declines
 }
 
 // circumcenter_3d_exact: within a few ulps of the exact circumcentre, so strictly inside the
@@ -974,6 +1068,7 @@ int main() {
   test_bounds();
   test_static_bounds(g);
   test_raw_stages(g);
+  test_lattice_stage(g);
   test_triangle_bounds();
   test_terminator_lengths();
   test_shortest_edge_filter(g);
