@@ -13,7 +13,10 @@
 //      (and, for callers that know their points' extent, the static *_static variants; the
 //      point store's insphere_pos and encroaches_triangle on implicit points, and the bound
 //      decisions on explicit points, first try a cheaper semi-static bound: predicates.cpp);
-//   2. the exact stage when the filter cannot certify the sign: first ExactCheckF (plain
+//   2. the exact stage when the filter cannot certify the sign: for orient2d, orient3d,
+//      incircle and insphere on input points whose coordinates lie on one lattice 2^L Z
+//      within 62 bits, the exact integer value (lattice_int.hpp: every sign, zero included);
+//      otherwise first ExactCheckF (plain
 //      doubles, proven by error-free transformations to have rounded nothing: decides grid
 //      and other low-bit degeneracies cheaply); then the ErrF filter again in double-double
 //      precision (DdF: decides the nearly but not exactly degenerate configurations, of
