@@ -1,6 +1,8 @@
 // bigfloat.cpp: exact arithmetic for the predicates' exact stage (see bigfloat.hpp).
 #include "predicates/bigfloat.hpp"
 
+#include "predicates/double_bits.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,27 +15,18 @@ int phase_of(int64_t e) { return static_cast<int>(((e % 32) + 32) % 32); }
 }  // namespace
 
 BigFloat::BigFloat(double x) {
-  if (x == 0.0) return;
-  uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  const int be = static_cast<int>((bits >> 52) & 0x7ff);
-  uint64_t m = bits & ((uint64_t(1) << 52) - 1);
-  int64_t e;
-  int64_t piece;  // the exponent of x's leading 53 bits (x = m' 2^piece, m' in [2^52, 2^53))
-  if (be == 0) {  // subnormal: m 2^-1074, m's leading bit at position p
-    e = -1074;
-    const int p = 63 - __builtin_clzll(m);
-    piece = p - 1126;
-  } else {
-    m |= uint64_t(1) << 52;
-    e = be - 1075;
-    piece = e;
-  }
+  uint64_t m;
+  int e;
+  bool neg;
+  if (!double_parts(x, &m, &e, &neg)) return;
+  // The phase is that of x's leading 53 bits (x = m' 2^piece, m' in [2^52, 2^53)): for a
+  // subnormal, m's leading bit at position p gives piece = p - 1126.
+  const int64_t piece = e == -1074 && m < (uint64_t(1) << 52) ? (63 - __builtin_clzll(m)) - 1126 : e;
   inline_[0] = m;
   size_ = 1;
   exp_ = e;
   phase_ = static_cast<uint8_t>(phase_of(piece));
-  neg_ = (bits >> 63) != 0;
+  neg_ = neg;
 }
 
 BigFloat::BigFloat(const BigFloat& o) : size_(0), cap_(kInline), exp_(o.exp_), phase_(o.phase_), neg_(o.neg_) {

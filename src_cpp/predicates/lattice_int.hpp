@@ -16,6 +16,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "predicates/double_bits.hpp"
+
 namespace incremesh {
 
 struct LatticeInt {
@@ -169,16 +171,10 @@ inline int lattice_sign(const LatticeInt& v) {
 inline bool lattice_exponent(const double* x, int n, int* L) {
   int low = INT32_MAX, high = INT32_MIN;
   for (int i = 0; i < n; ++i) {
-    uint64_t bits;
-    std::memcpy(&bits, &x[i], sizeof bits);
-    const int biased = static_cast<int>((bits >> 52) & 0x7FF);
-    uint64_t sig = bits & ((uint64_t{1} << 52) - 1);
-    if (biased == 0 && sig == 0) continue;  // +-0
-    int scale = -1074;
-    if (biased != 0) {
-      sig |= uint64_t{1} << 52;
-      scale = biased - 1075;
-    }
+    uint64_t sig;
+    int scale;
+    bool neg;
+    if (!double_parts(x[i], &sig, &scale, &neg)) continue;  // +-0
     low = std::min(low, scale + __builtin_ctzll(sig));
     high = std::max(high, scale + 63 - __builtin_clzll(sig));
   }
@@ -192,21 +188,13 @@ inline bool lattice_exponent(const double* x, int n, int* L) {
 
 // x / 2^L exactly, for x on the lattice of lattice_exponent (so |x / 2^L| < 2^62).
 inline LatticeInt lattice_int_of(double x, int L) {
-  uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  const int biased = static_cast<int>((bits >> 52) & 0x7FF);
-  uint64_t sig = bits & ((uint64_t{1} << 52) - 1);
   LatticeInt r;
-  if (biased == 0 && sig == 0) return r;
-  int scale = -1074;
-  if (biased != 0) {
-    sig |= uint64_t{1} << 52;
-    scale = biased - 1075;
-  }
-  const int up = scale - L;  // >= 0; and sig shifted by up stays below 2^62
+  uint64_t sig;
+  int scale;
+  if (!double_parts(x, &sig, &scale, &r.neg)) return r;
+  const int up = scale - L;  // sig 2^up is an integer below 2^62 (its low bits below L are 0)
   r.m[0] = up >= 0 ? sig << up : sig >> (-up);
   r.n = 1;
-  r.neg = (bits >> 63) != 0;
   return r;
 }
 

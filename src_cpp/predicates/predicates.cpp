@@ -9,6 +9,7 @@
 #include "predicates/predicates.hpp"
 
 #include "predicates/bigfloat.hpp"
+#include "predicates/double_bits.hpp"
 #include "predicates/lattice_int.hpp"
 #include "predicates/point_eval.hpp"
 
@@ -475,22 +476,14 @@ double coordinate_extent(const double* xyz, int64_t n) {
 }
 
 double common_power_of_two(const double* x, int64_t n) {
-  // The lowest set bit of a double: bit ctz of its 53-bit significand, scaled by its exponent.
+  // The lowest set bit of a double: bit ctz of its significand, scaled by its exponent.
   int lowest = INT_MAX;
   for (int64_t i = 0; i < n; ++i) {
-    if (x[i] == 0) continue;
-    uint64_t bits;
-    std::memcpy(&bits, &x[i], sizeof bits);
-    const int biased = static_cast<int>((bits >> 52) & 0x7FF);
-    uint64_t significand = bits & ((uint64_t{1} << 52) - 1);
-    int scale = -1074;  // subnormal: significand * 2^-1074
-    if (biased != 0) {
-      significand |= uint64_t{1} << 52;
-      scale = biased - 1075;
-    }
-    int tz = 0;
-    while (((significand >> tz) & 1u) == 0) ++tz;
-    lowest = std::min(lowest, scale + tz);
+    uint64_t sig;
+    int scale;
+    bool neg;
+    if (!double_parts(x[i], &sig, &scale, &neg)) continue;
+    lowest = std::min(lowest, scale + __builtin_ctzll(sig));
   }
   return lowest == INT_MAX ? 0.0 : std::ldexp(1.0, lowest);
 }
