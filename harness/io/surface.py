@@ -6,7 +6,8 @@ makes a 3D :class:`harness.plc.PLC` with one facet per polygon, optionally
 - ``merge_duplicates=True``: weld vertices with exactly equal coordinates (no tolerance); the
   map old index -> new index is ``plc.info["vertex_map"]``;
 - ``merge_coplanar=True``: merge edge-adjacent triangles that are *exactly* coplanar (decided
-  with :func:`harness.checks.exact.orient3d` on Fractions) and lie on opposite sides of their
+  on the vertices scaled to integers by one power of two, ``harness.validate._to_ints``: the
+  signs of Fractions, in integer arithmetic) and lie on opposite sides of their
   shared edge into one polygonal facet. A merged facet's polygons are its boundary loops (the
   outer loop first, then inner loops, each of which gets a hole point inside it, found by exact
   ear search) and its interior vertices as one-vertex polygons, so no input vertex is lost.
@@ -22,7 +23,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from harness.checks import exact
 from harness.plc import PLC, Facet
 
 MAX_ABS = 2.0**100
@@ -98,21 +98,47 @@ class _DSU:
             self.p[max(ra, rb)] = min(ra, rb)
 
 
-def _axis(v: np.ndarray, t: tuple[int, int, int]) -> int | None:
-    """A projection axis along which triangle t projects non-degenerately (exact), or None."""
-    a, b, c = (v[i] for i in t)
-    n = np.cross(b - a, c - a)
-    for ax in np.argsort(-np.abs(n), kind="stable"):
-        if exact.orient2d_projected(tuple(a), tuple(b), tuple(c), int(ax)) != 0:
-            return int(ax)
-    return None
+def _axes(v: np.ndarray, iv: list, faces: list[np.ndarray], tri: list[int]) -> dict[int, int | None]:
+    """For each triangle of ``tri``, an axis along which it projects non-degenerately, or None.
+
+    Axes are tried by decreasing |normal component| in doubles (all normals at once); the exact
+    test is on the integer-scaled vertices ``iv`` (the same signs as on the doubles: one
+    positive scale).
+    """
+    if not tri:
+        return {}
+    t = np.asarray([faces[i] for i in tri], dtype=np.int64).reshape(-1, 3)
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    order = np.argsort(-np.abs(np.cross(b - a, c - a)), axis=1, kind="stable")
+    out: dict[int, int | None] = {}
+    for row, i in enumerate(tri):
+        out[i] = None
+        corners = t[row].tolist()
+        for ax in order[row].tolist():
+            if _o2(*(_proj(iv, x, ax) for x in corners)) != 0:
+                out[i] = ax
+                break
+    return out
+
+
+def _orient3d_int(iv: list, a: int, b: int, c: int, d: int) -> int:
+    """Sign of det[b-a; c-a; d-a] on the integer-scaled vertices (exact)."""
+    pa, pb, pc, pd = iv[a], iv[b], iv[c], iv[d]
+    ux, uy, uz = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
+    vx, vy, vz = pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]
+    wx, wy, wz = pd[0] - pa[0], pd[1] - pa[1], pd[2] - pa[2]
+    det = ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx)
+    return (det > 0) - (det < 0)
 
 
 def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
                     markers: np.ndarray) -> tuple[list[Facet], list[list[int]]]:
+    from harness.validate import _to_ints  # integers = Fractions with a common denominator
+
+    iv = _to_ints(v)[0]
     n = len(faces)
     tri = [i for i, f in enumerate(faces) if len(f) == 3 and len(set(f.tolist())) == 3]
-    axis: dict[int, int | None] = {i: _axis(v, tuple(faces[i].tolist())) for i in tri}
+    axis = _axes(v, iv, faces, tri)
     edge_faces: dict[tuple[int, int], list[int]] = {}
     for i in tri:
         if axis[i] is None:
@@ -128,18 +154,15 @@ def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
         t0, t1 = fs
         c = next(x for x in faces[t0].tolist() if x not in (a, b))
         d = next(x for x in faces[t1].tolist() if x not in (a, b))
-        pa, pb, pc, pd = (tuple(v[x]) for x in (a, b, c, d))
-        if exact.orient3d(pa, pb, pc, pd) != 0:
+        if _orient3d_int(iv, a, b, c, d) != 0:
             continue
         ax = axis[t0]
         assert ax is not None
-        s1 = exact.orient2d_projected(pa, pb, pc, ax)
-        s2 = exact.orient2d_projected(pa, pb, pd, ax)
+        pa, pb = _proj(iv, a, ax), _proj(iv, b, ax)
+        s1 = _o2(pa, pb, _proj(iv, c, ax))
+        s2 = _o2(pa, pb, _proj(iv, d, ax))
         if s1 * s2 < 0:  # opposite sides of the shared edge: a flat fold-free pair
             dsu.union(t0, t1)
-    from harness.validate import _to_ints  # integers = Fractions with a common denominator
-
-    iv = _to_ints(v)[0]
     comps: dict[int, list[int]] = {}
     for i in range(n):
         comps.setdefault(dsu.find(i), []).append(i)
@@ -211,8 +234,8 @@ def _component_facet(v: np.ndarray, iv: list, faces: list[np.ndarray], members: 
 
 def _proj(iv: list, i: int, ax: int) -> tuple[int, int]:
     """Vertex i of the integer-scaled vertices, coordinate ``ax`` dropped."""
-    q = [x for k, x in enumerate(iv[i]) if k != ax]
-    return q[0], q[1]
+    x, y, z = iv[i]
+    return (y, z) if ax == 0 else (x, z) if ax == 1 else (x, y)
 
 
 def _area2(iv: list, loop: list[int], ax: int) -> int:
