@@ -13,8 +13,15 @@ the boundary, so only its throughput is comparable) runs on the cube with cell_r
 2 and a cell size giving a comparable number of tetrahedra; reported as tets per second.
 
 Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flange,fandisk]
-                                    [--engines incremesh,incremesh2,tetgen,cgal] [--json OUT]
-(``incremesh2``: ours with ``threads=2``; the ratios are given for each of ours.)
+                                    [--engines incremesh,incremesh2,incremesh-merge,tetgen,cgal]
+                                    [--json OUT]
+(``incremesh2``: ours with ``threads=2``; ``incremesh-merge``: ours on a surface case (fandisk,
+u_arch) after merging its exactly coplanar edge-adjacent triangles into polygonal facets
+(``harness.io`` ``merge_coplanar``), the merge timed with the meshing call. TetGen merges
+coplanar facets itself unless given ``-M`` (within its tolerance ``-T``, 1e-8), inside the time
+measured here, so on a triangulated surface this row is the like-for-like one; ``incremesh``
+keeps every input triangle's edges, which a conforming mesh must then resolve. The ratios are
+given for each of ours.)
 Run on a quiet machine; the CPU column is less sensitive to other load.
 """
 
@@ -42,8 +49,9 @@ CORPUS_CASES = {
 
 
 # Our engines: incremesh.mesh3d with one thread, and with two (the input checks on the second
-# thread; the same mesh, so the same digest).
-OURS = {"incremesh": 1, "incremesh2": 2}
+# thread; the same mesh, so the same digest); and with one thread on the surface whose exactly
+# coplanar triangles are merged first (engine: (threads, merge)).
+OURS = {"incremesh": (1, False), "incremesh2": (2, False), "incremesh-merge": (1, True)}
 
 
 def _rss_mb() -> float:
@@ -105,21 +113,40 @@ def _mesh_sha256(res: Any) -> str:
     return h.hexdigest()
 
 
+def _surface(case: str) -> Any:
+    """The case's surface as read (harness.io.surface.SurfaceData), before it becomes a PLC."""
+    path = CORPUS_CASES.get(case)
+    if path is None or path.suffix.lower() != ".off":
+        raise SystemExit(f"{case}: incremesh-merge runs on the OFF surface cases (fandisk, u_arch)")
+    from harness.io.off import read_off
+
+    return read_off(path)
+
+
 def child(engine: str, case: str) -> dict[str, Any]:
-    plc, vol = _load(case)
+    threads, merge = OURS.get(engine, (1, False))
+    if merge:
+        from harness.io.surface import to_plc
+
+        surf, vol = _surface(case), None
+    else:
+        plc, vol = _load(case)
     base = _rss_mb()
     if engine in OURS:
         import incremesh
 
-        kw: dict[str, Any] = {"max_radius_edge": 2.0, "threads": OURS[engine]}
+        kw: dict[str, Any] = {"max_radius_edge": 2.0, "threads": threads}
         if vol is not None:
             kw["max_volume"] = vol
         t0, c0 = time.perf_counter(), time.process_time()
+        if merge:
+            plc = to_plc(surf, merge_coplanar=True)  # timed: TetGen's own merge is in its time
         res = incremesh.mesh3d(plc, **kw)
         dt, dc = time.perf_counter() - t0, time.process_time() - c0
         V, C = np.asarray(res.vertices), np.asarray(res.tetrahedra)
         extra = {
             "complete": bool(res.complete), "stop_reason": res.stop_reason, "mesh_sha256": _mesh_sha256(res),
+            "facets": len(plc.facets),
         }
     elif engine == "tetgen":
         from meshpy import tet
@@ -200,9 +227,9 @@ def main() -> None:
     print("\nratios (same run): ours / TetGen, and throughput against CGAL Mesh_3:")
     by = {(r["case"], r["engine"]): r for r in rows if "error" not in r}
     for case in a.cases.split(","):
-        for eng, threads in OURS.items():
+        for eng, (threads, merge) in OURS.items():
             o, t = by.get((case, eng)), by.get((case, "tetgen"))
-            label = f"{case:>12}  {threads} thread{'s' if threads > 1 else ' '}"
+            label = f"{case:>12}  {threads} thread{'s' if threads > 1 else ' '}" + (", merged" if merge else "")
             if o and t:
                 print(
                     f"{label}  time {o['time_s'] / t['time_s']:.2f}x  cpu {o['cpu_s'] / t['cpu_s']:.2f}x  "

@@ -139,21 +139,22 @@ def _merge_coplanar(v: np.ndarray, faces: list[np.ndarray],
     n = len(faces)
     tri = [i for i, f in enumerate(faces) if len(f) == 3 and len(set(f.tolist())) == 3]
     axis = _axes(v, iv, faces, tri)
-    edge_faces: dict[tuple[int, int], list[int]] = {}
-    for i in tri:
-        if axis[i] is None:
-            continue
-        f = faces[i].tolist()
-        for k in range(3):
-            a, b = f[k], f[(k + 1) % 3]
-            edge_faces.setdefault((min(a, b), max(a, b)), []).append(i)
+    # Every edge (a, b) of a triangle with an axis, its triangle and the triangle's third vertex;
+    # the edges used by exactly two such triangles with one marker are the merge candidates.
+    valid = np.asarray([i for i in tri if axis[i] is not None], dtype=np.int64)
+    T = np.asarray([faces[i] for i in valid.tolist()], dtype=np.int64).reshape(-1, 3)
+    ea, eb, ec = T.reshape(-1), np.roll(T, -1, axis=1).reshape(-1), np.roll(T, -2, axis=1).reshape(-1)
+    ef = np.repeat(valid, 3)
+    lo, hi = np.minimum(ea, eb), np.maximum(ea, eb)
+    order = np.lexsort((hi, lo))  # stable: a shared edge's entries stay in triangle order
+    lo, hi, ec, ef = lo[order], hi[order], ec[order], ef[order]
+    start = np.flatnonzero(np.r_[True, (lo[1:] != lo[:-1]) | (hi[1:] != hi[:-1])])
+    size = np.diff(np.r_[start, len(lo)])
+    two = start[size == 2]
+    two = two[markers[ef[two]] == markers[ef[two + 1]]]
     dsu = _DSU(n)
-    for (a, b), fs in edge_faces.items():
-        if len(fs) != 2 or markers[fs[0]] != markers[fs[1]]:
-            continue
-        t0, t1 = fs
-        c = next(x for x in faces[t0].tolist() if x not in (a, b))
-        d = next(x for x in faces[t1].tolist() if x not in (a, b))
+    for a, b, t0, t1, c, d in zip(lo[two].tolist(), hi[two].tolist(), ef[two].tolist(),
+                                  ef[two + 1].tolist(), ec[two].tolist(), ec[two + 1].tolist()):
         if _orient3d_int(iv, a, b, c, d) != 0:
             continue
         ax = axis[t0]
