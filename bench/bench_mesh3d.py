@@ -17,7 +17,7 @@ Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flang
                                     [--json OUT]
 (``incremesh2``: ours with ``threads=2``; ``incremesh-merge``: ours on a surface case (fandisk,
 u_arch) after merging its exactly coplanar edge-adjacent triangles into polygonal facets
-(``harness.io`` ``merge_coplanar``), the merge timed with the meshing call. TetGen merges
+(``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. TetGen merges
 coplanar facets itself unless given ``-M`` (within its tolerance ``-T``, 1e-8), inside the time
 measured here, so on a triangulated surface this row is the like-for-like one; ``incremesh``
 keeps every input triangle's edges, which a conforming mesh must then resolve. The ratios are
@@ -113,34 +113,20 @@ def _mesh_sha256(res: Any) -> str:
     return h.hexdigest()
 
 
-def _surface(case: str) -> Any:
-    """The case's surface as read (harness.io.surface.SurfaceData), before it becomes a PLC."""
-    path = CORPUS_CASES.get(case)
-    if path is None or path.suffix.lower() != ".off":
-        raise SystemExit(f"{case}: incremesh-merge runs on the OFF surface cases (fandisk, u_arch)")
-    from harness.io.off import read_off
-
-    return read_off(path)
-
-
 def child(engine: str, case: str) -> dict[str, Any]:
     threads, merge = OURS.get(engine, (1, False))
-    if merge:
-        from harness.io.surface import to_plc
-
-        surf, vol = _surface(case), None
-    else:
-        plc, vol = _load(case)
+    plc, vol = _load(case)
     base = _rss_mb()
     if engine in OURS:
         import incremesh
+        import incremesh.plc
 
         kw: dict[str, Any] = {"max_radius_edge": 2.0, "threads": threads}
         if vol is not None:
             kw["max_volume"] = vol
         t0, c0 = time.perf_counter(), time.process_time()
-        if merge:
-            plc = to_plc(surf, merge_coplanar=True)  # timed: TetGen's own merge is in its time
+        if merge:  # timed: TetGen's own merge is in its time
+            plc = incremesh.plc.merge_coplanar(plc)
         res = incremesh.mesh3d(plc, **kw)
         dt, dc = time.perf_counter() - t0, time.process_time() - c0
         V, C = np.asarray(res.vertices), np.asarray(res.tetrahedra)

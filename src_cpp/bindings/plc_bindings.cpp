@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <limits>
@@ -17,6 +18,7 @@
 #include "bindings/plc_dicts.hpp"
 #include "bindings/registry.hpp"
 #include "plc/angles.hpp"
+#include "plc/merge_coplanar.hpp"
 #include "plc/plc.hpp"
 
 namespace py = pybind11;
@@ -136,7 +138,88 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
   return d;
 }
 
+// merge_coplanar (plc/merge_coplanar.hpp) on flattened facets (as analyze_plc's, plus one
+// marker per facet); the merged facets come back flattened the same way, with their markers
+// and the input facets of each (group_ptr, group_facets). An index out of range raises
+// IndexError naming the facet, polygon and index (the Python wrapper turns it into BadIndex).
+py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly_ptr, IntArray poly_verts,
+                           IntArray hole_ptr, RealArray holes, IntArray markers) {
+  if (vertices.ndim() != 2 || vertices.shape(1) != 3) throw py::value_error("merge_coplanar: vertices must be an (n, 3) array");
+  const py::ssize_t nf = facet_ptr.size() > 0 ? facet_ptr.size() - 1 : 0;
+  if (hole_ptr.size() != facet_ptr.size()) throw py::value_error("merge_coplanar: hole_ptr must have one entry per facet_ptr");
+  if (markers.size() != nf) throw py::value_error("merge_coplanar: one marker per facet");
+  if (holes.size() % 3) throw py::value_error("merge_coplanar: hole points must be rows of 3");
+  Plc plc;
+  plc.dim = 3;
+  plc.xyz.assign(vertices.data(), vertices.data() + vertices.size());
+  const int64_t nv = vertices.shape(0);
+  const int64_t* fp = facet_ptr.data();
+  const int64_t* pp = poly_ptr.data();
+  const int64_t* pv = poly_verts.data();
+  const int64_t* hp = hole_ptr.data();
+  const py::ssize_t np_ = poly_ptr.size() > 0 ? poly_ptr.size() - 1 : 0;
+  plc.facets.resize(static_cast<size_t>(nf));
+  for (py::ssize_t f = 0; f < nf; ++f) {
+    PlcFacet& F = plc.facets[static_cast<size_t>(f)];
+    if (fp[f] < 0 || fp[f] > fp[f + 1] || fp[f + 1] > np_ || hp[f] < 0 || hp[f] > hp[f + 1] || 3 * hp[f + 1] > holes.size())
+      throw py::value_error("merge_coplanar: inconsistent facet arrays at facet " + std::to_string(f));
+    for (int64_t p = fp[f]; p < fp[f + 1]; ++p) {
+      if (pp[p] < 0 || pp[p] > pp[p + 1] || pp[p + 1] > poly_verts.size())
+        throw py::value_error("merge_coplanar: inconsistent polygon arrays at polygon " + std::to_string(p));
+      F.polygons.emplace_back();
+      for (int64_t k = pp[p]; k < pp[p + 1]; ++k) {
+        if (pv[k] < 0 || pv[k] >= nv)
+          throw py::index_error("facet " + std::to_string(f) + ", polygon " + std::to_string(p - fp[f]) +
+                                ": vertex index " + std::to_string(pv[k]) + " out of range (" + std::to_string(nv) +
+                                " vertices)");
+        F.polygons.back().push_back(static_cast<int32_t>(pv[k]));
+      }
+    }
+    F.holes.assign(holes.data() + 3 * hp[f], holes.data() + 3 * hp[f + 1]);
+    F.marker = static_cast<int32_t>(markers.data()[f]);
+  }
+  CoplanarMerge r;
+  {
+    py::gil_scoped_release release;
+    r = merge_coplanar(plc);
+  }
+  std::vector<int64_t> ofp{0}, opp{0}, opv, ohp{0}, omark, ogp{0}, ogf;
+  std::vector<double> oh;
+  for (size_t f = 0; f < r.facets.size(); ++f) {
+    const PlcFacet& F = r.facets[f];
+    for (const std::vector<int32_t>& poly : F.polygons) {
+      opv.insert(opv.end(), poly.begin(), poly.end());
+      opp.push_back(static_cast<int64_t>(opv.size()));
+    }
+    ofp.push_back(static_cast<int64_t>(opp.size()) - 1);
+    oh.insert(oh.end(), F.holes.begin(), F.holes.end());
+    ohp.push_back(static_cast<int64_t>(oh.size() / 3));
+    omark.push_back(F.marker);
+    ogf.insert(ogf.end(), r.groups[f].begin(), r.groups[f].end());
+    ogp.push_back(static_cast<int64_t>(ogf.size()));
+  }
+  auto arr = [](const std::vector<int64_t>& v) {
+    py::array_t<int64_t> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  };
+  py::array_t<double> ha({static_cast<py::ssize_t>(oh.size() / 3), static_cast<py::ssize_t>(3)});
+  std::copy(oh.begin(), oh.end(), ha.mutable_data());
+  py::dict d;
+  d["facet_ptr"] = arr(ofp);
+  d["poly_ptr"] = arr(opp);
+  d["poly_verts"] = arr(opv);
+  d["hole_ptr"] = arr(ohp);
+  d["holes"] = ha;
+  d["markers"] = arr(omark);
+  d["group_ptr"] = arr(ogp);
+  d["group_facets"] = arr(ogf);
+  return d;
+}
+
 void register_plc(py::module_& m) {
+  m.def("merge_coplanar", &py_merge_coplanar, py::arg("vertices"), py::arg("facet_ptr"), py::arg("poly_ptr"),
+        py::arg("poly_verts"), py::arg("hole_ptr"), py::arg("holes"), py::arg("markers"));
   m.def("analyze_plc", &py_analyze_plc, py::arg("vertices"), py::arg("segments"), py::arg("facet_ptr"),
         py::arg("poly_ptr"), py::arg("poly_verts"), py::arg("hole_ptr"), py::arg("holes"),
         py::arg("intersections") = true, py::arg("angles") = false, py::arg("time_limit") = -1.0);

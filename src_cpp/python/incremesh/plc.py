@@ -260,6 +260,107 @@ def classify(vertices: Any, segments: Any = None, facets: Any = None, *,
     return rel.angles
 
 
+@dataclass
+class MergedFacet:
+    """A facet of :func:`merge_coplanar`'s result, as :class:`harness.plc.Facet` has it."""
+
+    polygons: list[np.ndarray]
+    holes: np.ndarray
+    marker: int = 0
+
+
+@dataclass
+class MergedPLC:
+    """:func:`merge_coplanar`'s result, a PLC that :func:`incremesh.mesh3d` takes as it is.
+
+    ``facets[f]`` covers the input facets ``groups[f]`` (increasing ids); ``segments``,
+    ``holes`` and ``regions`` are the input's, unchanged.
+    """
+
+    vertices: np.ndarray
+    facets: list[MergedFacet]
+    groups: list[np.ndarray]
+    segments: Any = None
+    holes: Any = None
+    regions: Any = None
+    dim: int = 3
+    name: str = ""
+
+
+def _polygon_lists(facets: Any) -> Any:
+    """Facets as lists of polygons: a (f, k) array stays; an item that is one polygon (a flat
+    list of indices) becomes a one-polygon facet; objects with ``polygons`` stay."""
+    if isinstance(facets, np.ndarray) and facets.ndim == 2:
+        return facets
+    out = []
+    for fac in facets:
+        if hasattr(fac, "polygons"):
+            out.append(fac)
+        elif len(fac) and np.ndim(fac[0]) == 0:
+            out.append([fac])
+        else:
+            out.append(fac)
+    return out
+
+
+def merge_coplanar(plc: Any, facets: Any = None, *, facet_markers: Sequence[int] | None = None,
+                   facet_holes: Sequence[Any] | None = None) -> MergedPLC:
+    """Merge the exactly coplanar triangles of a triangulated surface into polygonal facets.
+
+    TetGen merges adjacent coplanar facets by default (within a tolerance, ``-T``; ``-M``
+    turns it off); a conforming mesh keeps every facet's edges, so a flat face given as many
+    triangles costs segment points on every edge between them. This is the exact merge
+    (``src_cpp/plc/merge_coplanar.hpp``): triangle facets sharing an edge that no third
+    triangle uses are joined when they carry the same marker, are exactly coplanar
+    (``orient3d`` = 0) and lie on opposite sides of the edge; a joined group becomes one facet
+    whose polygons are its boundary loops (largest first) and its vertices on no loop (as
+    one-vertex polygons), with a hole point inside every inner loop. A group whose boundary
+    touches itself at a vertex stays as its triangles. Other facets are kept. The result is
+    what ``harness.io``'s independent merge (``merge_coplanar=True`` when reading) gives, facet
+    for facet.
+
+    Input: a PLC-like object (``vertices``, ``facets`` with ``polygons``/``holes``/``marker``;
+    ``segments``, ``holes`` and ``regions`` are passed through), or ``vertices`` and
+    ``facets`` as :func:`incremesh.mesh3d` takes them, with ``facet_markers`` and
+    ``facet_holes``. A vertex index out of range raises :class:`BadIndexError` naming the
+    facet. On the 24,726 triangles of ``corpus/real/cgal__u_arch.off`` (600 facets after it)
+    it takes about 0.05 s (the C++ merge 0.026 s, the rest the conversion of the facets from
+    and to Python lists; fandisk, 12,946 triangles: 0.06 s, of which 0.009 s).
+    """
+    if not isinstance(plc, np.ndarray) and hasattr(plc, "vertices") and hasattr(plc, "facets"):
+        vertices, facet_list = plc.vertices, list(plc.facets)
+        segments, holes, regions = (getattr(plc, "segments", None), getattr(plc, "holes", None),
+                                    getattr(plc, "regions", None))
+        markers = [int(getattr(f, "marker", 0) or 0) for f in facet_list]
+        name = str(getattr(plc, "name", "") or "")
+        flat = _flatten_facets(facet_list, None)
+    else:
+        vertices, segments, holes, regions, name = plc, None, None, None, ""
+        facet_list = _polygon_lists(facets if facets is not None else [])
+        flat = _flatten_facets(facet_list, facet_holes)
+        nf = len(flat[0]) - 1
+        markers = [0] * nf if facet_markers is None else [int(m) for m in facet_markers]
+        if len(markers) != nf:
+            raise ValueError(f"merge_coplanar: {len(markers)} facet markers for {nf} facets")
+    v = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64)).reshape(-1, 3)
+    fptr, pptr, verts, hptr, hole_arr = flat
+    try:
+        r = _core.merge_coplanar(v, fptr, pptr, verts, hptr, hole_arr,
+                                 np.asarray(markers, dtype=np.int64))
+    except IndexError as e:
+        raise BadIndexError(f"merge_coplanar: {e}") from None
+    fp, pp, pv, hp = r["facet_ptr"], r["poly_ptr"], r["poly_verts"], r["hole_ptr"]
+    hs, mk, gp, gf = r["holes"], r["markers"], r["group_ptr"], r["group_facets"]
+    out_facets = [
+        MergedFacet(polygons=[pv[pp[p]:pp[p + 1]] for p in range(fp[f], fp[f + 1])],
+                    holes=hs[hp[f]:hp[f + 1]], marker=int(mk[f]))
+        for f in range(len(fp) - 1)
+    ]
+    groups = [gf[gp[f]:gp[f + 1]] for f in range(len(gp) - 1)]
+    return MergedPLC(vertices=v, facets=out_facets, groups=groups, segments=segments,
+                     holes=holes, regions=regions, name=name)
+
+
 __all__ = [
     "THRESHOLDS",
     "BadIndexError",
@@ -268,6 +369,8 @@ __all__ = [
     "NonFiniteError",
     "NonPlanarFacetError",
     "OutOfRangeError",
+    "MergedFacet",
+    "MergedPLC",
     "PLCAngle",
     "PLCAngles",
     "PLCError",
@@ -275,4 +378,5 @@ __all__ = [
     "ZeroLengthEdgeError",
     "analyze_plc",
     "classify",
+    "merge_coplanar",
 ]

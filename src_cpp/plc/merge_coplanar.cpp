@@ -1,0 +1,247 @@
+// merge_coplanar.cpp: see merge_coplanar.hpp.
+#include "plc/merge_coplanar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "predicates/bigfloat.hpp"
+#include "predicates/predicates.hpp"
+
+namespace incremesh {
+namespace {
+
+struct Dsu {
+  std::vector<int32_t> p;
+  explicit Dsu(int n) : p(static_cast<size_t>(n)) {
+    for (int i = 0; i < n; ++i) p[static_cast<size_t>(i)] = i;
+  }
+  int32_t find(int32_t x) {
+    while (p[static_cast<size_t>(x)] != x) {
+      p[static_cast<size_t>(x)] = p[static_cast<size_t>(p[static_cast<size_t>(x)])];
+      x = p[static_cast<size_t>(x)];
+    }
+    return x;
+  }
+  void unite(int32_t a, int32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) p[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+bool is_triangle(const PlcFacet& f) {
+  if (f.polygons.size() != 1 || !f.holes.empty() || f.polygons[0].size() != 3) return false;
+  const std::vector<int32_t>& t = f.polygons[0];
+  return t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+}
+
+// An axis along which triangle t projects non-degenerately, or -1: the axes by decreasing
+// |normal component| in doubles (ties by axis), the first whose exact projected orientation
+// is not 0. (Any such axis gives the same merge; this order is the Python merge's.)
+int triangle_axis(const Plc& plc, const std::vector<int32_t>& t) {
+  const double *a = plc.point(t[0]), *b = plc.point(t[1]), *c = plc.point(t[2]);
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double n[3] = {std::fabs(u[1] * w[2] - u[2] * w[1]), std::fabs(u[2] * w[0] - u[0] * w[2]),
+                       std::fabs(u[0] * w[1] - u[1] * w[0])};
+  int order[3] = {0, 1, 2};
+  std::stable_sort(order, order + 3, [&](int i, int j) { return n[i] > n[j]; });
+  for (int ax : order)
+    if (orient2d_projected(a, b, c, ax) != 0) return ax;
+  return -1;
+}
+
+// Twice the signed area of a loop projected along ax, exactly (the shoelace sum in BigFloat).
+BigFloat loop_area2(const Plc& plc, const std::vector<int32_t>& loop, int ax) {
+  const int i0 = ax == 0 ? 1 : 0, i1 = ax == 2 ? 1 : 2;
+  BigFloat s;
+  const size_t m = loop.size();
+  for (size_t k = 0; k < m; ++k) {
+    const double* p = plc.point(loop[k]);
+    const double* q = plc.point(loop[(k + 1) % m]);
+    s = s + (BigFloat(p[i0]) * BigFloat(q[i1]) - BigFloat(q[i0]) * BigFloat(p[i1]));
+  }
+  return s;
+}
+
+BigFloat abs_big(const BigFloat& x) { return x.sign() < 0 ? -x : x; }
+
+// |(b - a) x (c - a)| of the projections, exactly.
+BigFloat corner_area2(const double* a, const double* b, const double* c, int ax) {
+  const int i0 = ax == 0 ? 1 : 0, i1 = ax == 2 ? 1 : 2;
+  const BigFloat ux = BigFloat(b[i0]) - BigFloat(a[i0]), uy = BigFloat(b[i1]) - BigFloat(a[i1]);
+  const BigFloat vx = BigFloat(c[i0]) - BigFloat(a[i0]), vy = BigFloat(c[i1]) - BigFloat(a[i1]);
+  return abs_big(ux * vy - uy * vx);
+}
+
+// A point strictly inside the loop (merge_coplanar.hpp: its ear of largest area), or none.
+std::optional<std::vector<double>> point_inside(const Plc& plc, const std::vector<int32_t>& loop, int ax) {
+  const int orient = loop_area2(plc, loop, ax).sign() > 0 ? 1 : -1;
+  const int m = static_cast<int>(loop.size());
+  auto P = [&](int k) { return plc.point(loop[static_cast<size_t>(k)]); };
+  int best = -1;
+  BigFloat best_area;
+  for (int k = 0; k < m; ++k) {
+    const int kp = k ? k - 1 : m - 1, kn = (k + 1) % m;
+    const double *a = P(kp), *b = P(k), *c = P(kn);
+    if (orient2d_projected(a, b, c, ax) != orient) continue;
+    bool ok = true;
+    for (int j = 0; j < m && ok; ++j) {
+      if (j == kp || j == k || j == kn) continue;
+      const double* p = P(j);
+      if (orient2d_projected(a, b, p, ax) * orient >= 0 && orient2d_projected(b, c, p, ax) * orient >= 0 &&
+          orient2d_projected(c, a, p, ax) * orient >= 0)
+        ok = false;
+    }
+    if (!ok) continue;
+    BigFloat ar = corner_area2(a, b, c, ax);
+    if (best < 0 || (ar - best_area).sign() > 0) {
+      best = k;
+      best_area = std::move(ar);
+    }
+  }
+  if (best < 0) return std::nullopt;
+  const double *a = P(best ? best - 1 : m - 1), *b = P(best), *c = P((best + 1) % m);
+  return std::vector<double>{(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0, (a[2] + b[2] + c[2]) / 3.0};
+}
+
+// The merged facet of a group of at least two triangles, or none (merge_coplanar.hpp).
+std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& members, int ax) {
+  std::vector<std::pair<int32_t, int32_t>> edges;
+  std::vector<int32_t> used;
+  for (int32_t f : members) {
+    const std::vector<int32_t>& t = plc.facets[static_cast<size_t>(f)].polygons[0];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+      used.push_back(a);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::map<int32_t, std::vector<int32_t>> adj;  // boundary edges (used once), by vertex
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      adj[edges[i].first].push_back(edges[i].second);
+      adj[edges[i].second].push_back(edges[i].first);
+    }
+    i = j;
+  }
+  for (const auto& kv : adj)
+    if (kv.second.size() != 2) return std::nullopt;  // pinched: loops not unique
+  std::vector<std::vector<int32_t>> loops;
+  std::map<int32_t, bool> seen;
+  for (const auto& kv : adj) {
+    const int32_t start = kv.first;
+    if (seen[start]) continue;
+    std::vector<int32_t> loop{start};
+    seen[start] = true;
+    int32_t prev = start, cur = std::min(kv.second[0], kv.second[1]);
+    while (cur != start) {
+      loop.push_back(cur);
+      seen[cur] = true;
+      const std::vector<int32_t>& nb = adj[cur];
+      const int32_t next = nb[0] == prev ? nb[1] : nb[0];
+      prev = cur;
+      cur = next;
+    }
+    loops.push_back(std::move(loop));
+  }
+  size_t outer = 0;
+  BigFloat outer_area;
+  for (size_t k = 0; k < loops.size(); ++k) {
+    BigFloat a = abs_big(loop_area2(plc, loops[k], ax));
+    if (k == 0 || (a - outer_area).sign() > 0) {
+      outer = k;
+      outer_area = std::move(a);
+    }
+  }
+  PlcFacet out;
+  out.polygons.push_back(loops[outer]);
+  for (size_t k = 0; k < loops.size(); ++k) {
+    if (k == outer) continue;
+    const std::optional<std::vector<double>> h = point_inside(plc, loops[k], ax);
+    if (!h) return std::nullopt;
+    out.polygons.push_back(loops[k]);
+    out.holes.insert(out.holes.end(), h->begin(), h->end());
+  }
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  for (int32_t v : used)
+    if (!adj.count(v)) out.polygons.push_back({v});
+  out.marker = plc.facets[static_cast<size_t>(members[0])].marker;
+  return out;
+}
+
+}  // namespace
+
+CoplanarMerge merge_coplanar(const Plc& plc) {
+  const int nf = static_cast<int>(plc.facets.size());
+  CoplanarMerge out;
+  bool finite = true;
+  for (double x : plc.xyz) finite = finite && std::isfinite(x) && std::fabs(x) <= 0x1p100;
+  std::vector<int> axis(static_cast<size_t>(nf), -1);
+  if (finite && plc.dim == 3)
+    for (int f = 0; f < nf; ++f)
+      if (is_triangle(plc.facets[static_cast<size_t>(f)]))
+        axis[static_cast<size_t>(f)] = triangle_axis(plc, plc.facets[static_cast<size_t>(f)].polygons[0]);
+  // Every edge of a triangle with an axis, with its triangle and that triangle's third vertex.
+  struct Use {
+    int32_t lo, hi, facet, third;
+  };
+  std::vector<Use> uses;
+  for (int f = 0; f < nf; ++f) {
+    if (axis[static_cast<size_t>(f)] < 0) continue;
+    const std::vector<int32_t>& t = plc.facets[static_cast<size_t>(f)].polygons[0];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
+      uses.push_back({std::min(a, b), std::max(a, b), f, t[static_cast<size_t>((k + 2) % 3)]});
+    }
+  }
+  std::stable_sort(uses.begin(), uses.end(),
+                   [](const Use& x, const Use& y) { return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi; });
+  Dsu dsu(nf);
+  for (size_t i = 0; i < uses.size();) {
+    size_t j = i;
+    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    if (j - i == 2) {
+      const Use &u0 = uses[i], &u1 = uses[i + 1];
+      const PlcFacet &f0 = plc.facets[static_cast<size_t>(u0.facet)], &f1 = plc.facets[static_cast<size_t>(u1.facet)];
+      const double *a = plc.point(u0.lo), *b = plc.point(u0.hi);
+      const double *c = plc.point(u0.third), *d = plc.point(u1.third);
+      if (f0.marker == f1.marker && orient3d(a, b, c, d) == 0) {
+        const int ax = axis[static_cast<size_t>(u0.facet)];
+        if (orient2d_projected(a, b, c, ax) * orient2d_projected(a, b, d, ax) < 0) dsu.unite(u0.facet, u1.facet);
+      }
+    }
+    i = j;
+  }
+  std::vector<std::vector<int32_t>> members(static_cast<size_t>(nf));
+  for (int f = 0; f < nf; ++f) members[static_cast<size_t>(dsu.find(f))].push_back(f);
+  for (int r = 0; r < nf; ++r) {
+    const std::vector<int32_t>& m = members[static_cast<size_t>(r)];
+    if (m.empty()) continue;
+    std::optional<PlcFacet> merged;
+    if (m.size() > 1) merged = group_facet(plc, m, axis[static_cast<size_t>(m[0])]);
+    if (merged) {
+      out.facets.push_back(std::move(*merged));
+      out.groups.push_back(m);
+      continue;
+    }
+    for (int32_t f : m) {
+      PlcFacet copy;
+      copy.polygons = plc.facets[static_cast<size_t>(f)].polygons;
+      copy.holes = plc.facets[static_cast<size_t>(f)].holes;
+      copy.marker = plc.facets[static_cast<size_t>(f)].marker;
+      out.facets.push_back(std::move(copy));
+      out.groups.push_back({f});
+    }
+  }
+  return out;
+}
+
+}  // namespace incremesh

@@ -1,0 +1,45 @@
+// merge_coplanar.hpp: merging the exactly coplanar triangles of a triangulated surface into
+// polygonal facets, before meshing.
+//
+// A conforming mesh keeps every input facet's edges, so a flat face given as many triangles
+// costs segment points along every edge between them; TetGen merges adjacent coplanar facets
+// by default (within a tolerance). This is the exact version: two triangle facets (one
+// polygon of three distinct vertices, no hole points) sharing an edge used by no other
+// triangle facet are joined when they carry the same marker, the fourth point lies exactly on
+// the plane of the first three (orient3d = 0) and the two triangles lie on opposite sides of
+// the shared edge (orient2d_projected along an axis on which the first triangle projects
+// non-degenerately), so that no fold is flattened. Each group joined so becomes one facet:
+//   polygons  its boundary loops, the loop of largest projected area first, then the others
+//             in the order found (by their smallest vertex id), each walked from its smallest
+//             vertex towards the smaller neighbour; then every vertex of the group on no loop,
+//             as a one-vertex polygon (no input vertex is lost);
+//   holes     one point per inner loop: the centroid (in doubles) of the loop's ear of
+//             largest area, an ear being a corner turning with the loop whose closed triangle
+//             holds no other loop vertex;
+//   marker    the group's marker.
+// A group whose boundary touches itself at a vertex (boundary degree other than 2), or with
+// an inner loop without an ear, stays as its separate triangles (its loops are not unique).
+// Every other facet is kept as it is. Every sign is decided exactly by the predicate layer
+// (orient3d, orient2d_projected) and areas are compared in BigFloat, so the result is the one
+// harness.io's independent Python merge computes on rationals; the tests compare the two on
+// every surface of corpus/real.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "plc/plc.hpp"
+
+namespace incremesh {
+
+struct CoplanarMerge {
+  std::vector<PlcFacet> facets;              // the output facets, in order of their first input facet
+  std::vector<std::vector<int32_t>> groups;  // per output facet, its input facets (increasing)
+};
+
+// Precondition: every vertex index of every facet is in range (the binding checks it). A
+// coordinate that is not finite or exceeds 2^100 in magnitude merges nothing (analyze_plc
+// names it later).
+CoplanarMerge merge_coplanar(const Plc& plc);
+
+}  // namespace incremesh

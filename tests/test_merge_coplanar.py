@@ -1,0 +1,129 @@
+"""The library's exact coplanar merge, ``incremesh.plc.merge_coplanar``.
+
+It is a second implementation of ``harness.io``'s merge (``merge_coplanar=True`` when reading,
+exact on integers): the two must agree facet for facet (polygons, hole points, markers, input
+groups) on every surface of ``corpus/real``; then its own rules on small cases (exact
+coplanarity, folds, markers, a pinched boundary, a ring's hole point), its error, and a mesh of
+a merged input that keeps the input surface.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from pathlib import Path
+
+import incremesh
+import incremesh.plc as ip
+import numpy as np
+import pytest
+
+import harness.io as hio
+from harness.io.surface import _merge_coplanar
+
+ROOT = Path(__file__).resolve().parents[1]
+SURFACES = sorted(p.name for p in (ROOT / "corpus" / "real").iterdir()
+                  if p.suffix.lower() in hio.SURFACE_EXTENSIONS)
+
+CUBE_V = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0),
+          (0.0, 0.0, 1.0), (1.0, 0.0, 1.0), (1.0, 1.0, 1.0), (0.0, 1.0, 1.0)]
+CUBE_QUADS = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+CUBE_TRIS = [t for q in CUBE_QUADS for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
+
+
+def test_the_corpus_has_surfaces() -> None:
+    assert len(SURFACES) >= 20, SURFACES  # the comparison below runs on the shipped files
+
+
+@pytest.mark.parametrize("name", SURFACES)
+def test_library_merge_equals_the_harness_merge(name: str) -> None:
+    plc = hio.read(ROOT / "corpus" / "real" / name, merge_duplicates=True)
+    v = np.asarray(plc.vertices, dtype=np.float64)
+    assert np.all(np.isfinite(v)) and np.all(np.abs(v) <= 2.0**100)  # what both merge
+    faces = [np.asarray(f.polygons[0]) for f in plc.facets]
+    markers = np.asarray([f.marker for f in plc.facets])
+    want, want_groups = _merge_coplanar(v, faces, markers)
+    got = ip.merge_coplanar(plc)
+    assert [g.tolist() for g in got.groups] == [list(g) for g in want_groups]
+    assert len(got.facets) == len(want)
+    for k, (a, b) in enumerate(zip(got.facets, want)):
+        assert [p.tolist() for p in a.polygons] == [np.asarray(p).tolist() for p in b.polygons], k
+        assert np.array_equal(np.asarray(a.holes).reshape(-1, 3),
+                              np.asarray(b.holes, dtype=np.float64).reshape(-1, 3)), k
+        assert a.marker == b.marker, k
+
+
+def test_cube_merges_into_six_squares_and_meshes() -> None:
+    m = ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS)
+    assert [g.tolist() for g in m.groups] == [[0, 1], [2, 3], [4, 5], [6, 7], [8, 9], [10, 11]]
+    for f, q in zip(m.facets, CUBE_QUADS):
+        assert len(f.polygons) == 1 and sorted(f.polygons[0].tolist()) == sorted(q)
+        assert f.holes.shape == (0, 3)
+    res = incremesh.mesh3d(m, max_radius_edge=2.0)
+    assert res.complete
+    # The merged squares' diagonals are no constraint any more: the mesh needs no segment
+    # point on them, and the boundary still covers the six faces (total area 6, exactly
+    # computed from the output triangles with rationals).
+    V = [[Fraction(x) for x in p] for p in np.asarray(res.vertices).tolist()]
+    area2 = Fraction(0)
+    for a, b, c in np.asarray(res.triangles).tolist():
+        u = [V[b][i] - V[a][i] for i in range(3)]
+        w = [V[c][i] - V[a][i] for i in range(3)]
+        n = (u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0])
+        area2 += max(abs(x) for x in n)  # each triangle lies in an axis plane
+    assert area2 == 12
+
+
+def test_exact_coplanarity_markers_and_folds() -> None:
+    v = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 1.0, 2.0**-50)]
+    assert len(ip.merge_coplanar(np.asarray(v), [(0, 1, 2), (1, 3, 2)]).facets) == 2
+    v[3] = (1.0, 1.0, 0.0)
+    m = ip.merge_coplanar(np.asarray(v), [(0, 1, 2), (1, 3, 2)])
+    assert len(m.facets) == 1 and sorted(m.facets[0].polygons[0].tolist()) == [0, 1, 2, 3]
+    assert len(ip.merge_coplanar(np.asarray(v), [(0, 1, 2), (1, 3, 2)],
+                                 facet_markers=[1, 2]).facets) == 2
+    # coplanar but on the same side of their common edge: a fold, kept
+    f = [(0.0, 0.0, 0.0), (2.0, 0.0, 0.0), (1.0, 1.0, 0.0), (1.0, 2.0, 0.0)]
+    assert len(ip.merge_coplanar(np.asarray(f), [(0, 1, 2), (0, 1, 3)]).facets) == 2
+    # an edge of three triangles is never merged across
+    f.append((1.0, -1.0, 0.0))
+    assert len(ip.merge_coplanar(np.asarray(f), [(0, 1, 2), (0, 1, 3), (0, 1, 4)]).facets) == 3
+
+
+def test_ring_gets_a_hole_point_inside_its_inner_loop() -> None:
+    v = [(0.0, 0.0, 0.0), (4.0, 0.0, 0.0), (4.0, 4.0, 0.0), (0.0, 4.0, 0.0),
+         (1.0, 1.0, 0.0), (3.0, 1.0, 0.0), (3.0, 3.0, 0.0), (1.0, 3.0, 0.0)]
+    tris = []
+    for k in range(4):
+        a, b, c, d = k, (k + 1) % 4, 4 + (k + 1) % 4, 4 + k
+        tris += [(a, b, c), (a, c, d)]
+    m = ip.merge_coplanar(np.asarray(v), tris)
+    assert len(m.facets) == 1
+    f = m.facets[0]
+    assert [sorted(p.tolist()) for p in f.polygons] == [[0, 1, 2, 3], [4, 5, 6, 7]]
+    (hx, hy, hz), = f.holes.tolist()
+    assert 1 < hx < 3 and 1 < hy < 3 and hz == 0.0
+
+
+def test_pinched_boundary_keeps_its_triangles() -> None:
+    # Unit squares (cells) of one plane, each two triangles, edge-connected through a path of
+    # cells, with two of them meeting at the vertex (2, 2) only: merged, the boundary would
+    # pass that vertex twice (degree 4), so the loops are not unique and nothing merges.
+    cells = [(1, 1), (0, 1), (0, 2), (0, 3), (1, 3), (2, 3), (2, 2)]
+    v = [(float(x), float(y), 0.0) for x in range(4) for y in range(5)]
+    vid = {(x, y): 5 * x + y for x in range(4) for y in range(5)}
+    tris = []
+    for x, y in cells:
+        a, b, c, d = vid[x, y], vid[x + 1, y], vid[x + 1, y + 1], vid[x, y + 1]
+        tris += [(a, b, c), (a, c, d)]
+    m = ip.merge_coplanar(np.asarray(v), tris)
+    assert [g.tolist() for g in m.groups] == [[k] for k in range(len(tris))]
+    faces = [np.asarray(t) for t in tris]
+    assert len(_merge_coplanar(np.asarray(v), faces, np.zeros(len(tris), dtype=np.int64))[0]) == 14
+    # without the cell (2, 2) the rest is one facet (a simple polygon)
+    m2 = ip.merge_coplanar(np.asarray(v), tris[:-2])
+    assert len(m2.facets) == 1 and len(m2.facets[0].polygons[0]) == 14
+
+
+def test_bad_index_names_the_facet() -> None:
+    with pytest.raises(ip.BadIndexError, match=r"facet 1, polygon 0: vertex index 9"):
+        ip.merge_coplanar(np.asarray(CUBE_V), [(0, 1, 2), (0, 2, 9)])
