@@ -314,3 +314,23 @@ def test_a_facet_outside_the_domain_is_named_in_a_warning(
     shutil.copyfile(regressions / "dangling_flap_interior.poly", src)
     assert main([str(src), "-pq2.0", "-Q"]) == 0
     assert "outside the domain" not in capsys.readouterr().err
+
+
+def test_merge_coplanar_merges_a_triangulated_cube(tmp_path: Path) -> None:
+    """--merge-coplanar (the library's exact merge) makes the cube's 12 triangles 6 squares:
+    the mesh needs no point on the squares' diagonals (8 vertices, 12 boundary triangles);
+    without it the diagonals are kept and split (13 vertices here)."""
+    v = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+    quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+    tris = [t for q in quads for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
+    src = tmp_path / "cube.off"
+    src.write_text(f"OFF\n8 {len(tris)} 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in v)
+                   + "".join(f"3 {a} {b} {c}\n" for a, b, c in tris))
+    assert main([str(src), "-pq2.0", "-Q", "--merge-coplanar", "-o", str(tmp_path / "m")]) == 0
+    assert main([str(src), "-pq2.0", "-Q", "-o", str(tmp_path / "u")]) == 0
+
+    def count(path: Path) -> int:
+        return int(path.read_text().split()[0])
+
+    assert count(tmp_path / "m.node") == 8 and count(tmp_path / "m.face") == 12
+    assert count(tmp_path / "u.node") > 8

@@ -92,7 +92,8 @@ may be left out; numbers may have exponents (a1e-6). Any other switch is an erro
 
 Reading (any input): --merge-duplicates welds vertices with exactly equal coordinates;
 --merge-coplanar merges exactly coplanar adjacent triangles of a surface (.off, .stl, .obj,
-.ply, .mesh) into polygonal facets. STL corners are always identified by exact coordinates.
+.ply, .mesh) into polygonal facets (incremesh.plc.merge_coplanar; TetGen merges by default,
+within a tolerance). STL corners are always identified by exact coordinates.
 
 Output, 2D: BASE.node (vertices; marker 1 on segments, 0 elsewhere), BASE.ele (triangles; the
 region attribute as a column when the input has regions), BASE.poly (with p: the mesh's
@@ -829,9 +830,11 @@ def main(argv: list[str] | None = None) -> int:
         import harness.io as hio
 
         input_path = Path(ns.input)
-        plc = hio.read(
-            input_path, merge_duplicates=ns.merge_duplicates, merge_coplanar=ns.merge_coplanar
-        )
+        plc = hio.read(input_path, merge_duplicates=ns.merge_duplicates)
+        if ns.merge_coplanar and input_path.suffix.lower() in hio.SURFACE_EXTENSIONS:
+            import incremesh.plc
+
+            plc = incremesh.plc.merge_coplanar(plc)  # the library's exact merge (C++)
         front = FRONT_ENDS.get(plc.dim)
         if front is None:
             dims = ", ".join(f"{d}D" for d in sorted(FRONT_ENDS))
