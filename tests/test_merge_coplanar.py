@@ -127,3 +127,15 @@ def test_pinched_boundary_keeps_its_triangles() -> None:
 def test_bad_index_names_the_facet() -> None:
     with pytest.raises(ip.BadIndexError, match=r"facet 1, polygon 0: vertex index 9"):
         ip.merge_coplanar(np.asarray(CUBE_V), [(0, 1, 2), (0, 2, 9)])
+
+
+def test_bad_shapes_are_refused_by_name() -> None:
+    with pytest.raises(ValueError, match=r"vertices must be an \(n, 3\) array"):
+        ip.merge_coplanar(np.zeros((4, 2)), [(0, 1, 2)])
+    with pytest.raises(ValueError, match="1 facet markers for 2 facets"):
+        ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS[:2], facet_markers=[0])
+    plc2d = hio.read(ROOT / "corpus" / "real" / sorted(
+        p.name for p in (ROOT / "corpus" / "real").iterdir() if p.name.startswith("ours__"))[0])
+    assert plc2d.dim == 2
+    with pytest.raises(ValueError, match="the PLC is 2D"):
+        ip.merge_coplanar(plc2d)

@@ -328,6 +328,8 @@ def merge_coplanar(plc: Any, facets: Any = None, *, facet_markers: Sequence[int]
     and to Python lists; fandisk, 12,946 triangles: 0.06 s, of which 0.009 s).
     """
     if not isinstance(plc, np.ndarray) and hasattr(plc, "vertices") and hasattr(plc, "facets"):
+        if int(getattr(plc, "dim", 3)) != 3:
+            raise ValueError(f"merge_coplanar: the PLC is {plc.dim}D; facets to merge are 3D")
         vertices, facet_list = plc.vertices, list(plc.facets)
         segments, holes, regions = (getattr(plc, "segments", None), getattr(plc, "holes", None),
                                     getattr(plc, "regions", None))
@@ -342,7 +344,10 @@ def merge_coplanar(plc: Any, facets: Any = None, *, facet_markers: Sequence[int]
         markers = [0] * nf if facet_markers is None else [int(m) for m in facet_markers]
         if len(markers) != nf:
             raise ValueError(f"merge_coplanar: {len(markers)} facet markers for {nf} facets")
-    v = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64)).reshape(-1, 3)
+    v = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64))
+    if v.size and (v.ndim != 2 or v.shape[1] != 3):
+        raise ValueError(f"merge_coplanar: vertices must be an (n, 3) array, got shape {v.shape}")
+    v = v.reshape(-1, 3)
     fptr, pptr, verts, hptr, hole_arr = flat
     try:
         r = _core.merge_coplanar(v, fptr, pptr, verts, hptr, hole_arr,
