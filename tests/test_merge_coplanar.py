@@ -134,6 +134,8 @@ def test_bad_shapes_are_refused_by_name() -> None:
         ip.merge_coplanar(np.zeros((4, 2)), [(0, 1, 2)])
     with pytest.raises(ValueError, match="1 facet markers for 2 facets"):
         ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS[:2], facet_markers=[0])
+    with pytest.raises(ValueError, match="facet 1 has marker 4294967296"):
+        ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS[:2], facet_markers=[0, 2**32])
     plc2d = hio.read(ROOT / "corpus" / "real" / "ours__gear.poly")
     assert plc2d.dim == 2
     with pytest.raises(ValueError, match="the PLC is 2D"):

@@ -176,7 +176,11 @@ py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly
       }
     }
     F.holes.assign(holes.data() + 3 * hp[f], holes.data() + 3 * hp[f + 1]);
-    F.marker = static_cast<int32_t>(markers.data()[f]);
+    const int64_t mk = markers.data()[f];
+    if (mk < std::numeric_limits<int32_t>::min() || mk > std::numeric_limits<int32_t>::max())
+      throw py::value_error("merge_coplanar: facet " + std::to_string(f) + " has marker " + std::to_string(mk) +
+                            ", outside the 32-bit range of facet markers");
+    F.marker = static_cast<int32_t>(mk);
   }
   CoplanarMerge r;
   {

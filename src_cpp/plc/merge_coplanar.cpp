@@ -151,6 +151,7 @@ std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& 
     }
     loops.push_back(std::move(loop));
   }
+  if (loops.empty()) return std::nullopt;  // no boundary: not a planar region (kept as triangles)
   size_t outer = 0;
   BigFloat outer_area;
   for (size_t k = 0; k < loops.size(); ++k) {
