@@ -46,6 +46,42 @@ int32_t to_id(int64_t x) {
   return static_cast<int32_t>(x);
 }
 
+// The facets of the flattened arrays (see the top of this file) into plc->facets; fn names the
+// caller in errors. With strict_ids an index outside [0, n_vertices) raises IndexError naming
+// the facet, polygon and index; without, it is kept out of range (to_id) for analyze_plc to name.
+void read_facets(const char* fn, Plc* plc, const IntArray& facet_ptr, const IntArray& poly_ptr,
+                 const IntArray& poly_verts, const IntArray& hole_ptr, const RealArray& holes, bool strict_ids) {
+  const std::string name = fn;
+  const py::ssize_t nf = facet_ptr.size() > 0 ? facet_ptr.size() - 1 : 0;
+  if (hole_ptr.size() != facet_ptr.size()) throw py::value_error(name + ": hole_ptr must have one entry per facet_ptr");
+  if (holes.size() % 3) throw py::value_error(name + ": hole points must be rows of 3");
+  const int64_t nv = plc->n_vertices();
+  const int64_t* fp = facet_ptr.data();
+  const int64_t* pp = poly_ptr.data();
+  const int64_t* pv = poly_verts.data();
+  const int64_t* hp = hole_ptr.data();
+  const py::ssize_t np_ = poly_ptr.size() > 0 ? poly_ptr.size() - 1 : 0;
+  plc->facets.resize(static_cast<size_t>(nf));
+  for (py::ssize_t f = 0; f < nf; ++f) {
+    PlcFacet& F = plc->facets[static_cast<size_t>(f)];
+    if (fp[f] < 0 || fp[f] > fp[f + 1] || fp[f + 1] > np_ || hp[f] < 0 || hp[f] > hp[f + 1] || 3 * hp[f + 1] > holes.size())
+      throw py::value_error(name + ": inconsistent facet arrays at facet " + std::to_string(f));
+    for (int64_t p = fp[f]; p < fp[f + 1]; ++p) {
+      if (pp[p] < 0 || pp[p] > pp[p + 1] || pp[p + 1] > poly_verts.size())
+        throw py::value_error(name + ": inconsistent polygon arrays at polygon " + std::to_string(p));
+      F.polygons.emplace_back();
+      for (int64_t k = pp[p]; k < pp[p + 1]; ++k) {
+        if (strict_ids && (pv[k] < 0 || pv[k] >= nv))
+          throw py::index_error("facet " + std::to_string(f) + ", polygon " + std::to_string(p - fp[f]) +
+                                ": vertex index " + std::to_string(pv[k]) + " out of range (" + std::to_string(nv) +
+                                " vertices)");
+        F.polygons.back().push_back(to_id(pv[k]));
+      }
+    }
+    F.holes.assign(holes.data() + 3 * hp[f], holes.data() + 3 * hp[f + 1]);
+  }
+}
+
 
 py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_ptr, IntArray poly_ptr,
                         IntArray poly_verts, IntArray hole_ptr, RealArray holes, bool intersections, bool angles,
@@ -53,31 +89,11 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
   if (vertices.ndim() != 2 || (vertices.shape(1) != 2 && vertices.shape(1) != 3))
     throw py::value_error("analyze_plc: vertices must be an (n, 2) or (n, 3) array");
   if (segments.size() % 2) throw py::value_error("analyze_plc: segments must be a (k, 2) array");
-  const py::ssize_t nf = facet_ptr.size() > 0 ? facet_ptr.size() - 1 : 0;
-  if (hole_ptr.size() != facet_ptr.size()) throw py::value_error("analyze_plc: hole_ptr must have one entry per facet_ptr");
-  if (holes.size() % 3) throw py::value_error("analyze_plc: hole points must be rows of 3");
   Plc plc;
   plc.dim = static_cast<int>(vertices.shape(1));
   plc.xyz.assign(vertices.data(), vertices.data() + vertices.size());
   for (py::ssize_t i = 0; i < segments.size(); ++i) plc.segments.push_back(to_id(segments.data()[i]));
-  const int64_t* fp = facet_ptr.data();
-  const int64_t* pp = poly_ptr.data();
-  const int64_t* pv = poly_verts.data();
-  const int64_t* hp = hole_ptr.data();
-  const py::ssize_t np_ = poly_ptr.size() > 0 ? poly_ptr.size() - 1 : 0;
-  plc.facets.resize(static_cast<size_t>(nf));
-  for (py::ssize_t f = 0; f < nf; ++f) {
-    PlcFacet& F = plc.facets[static_cast<size_t>(f)];
-    if (fp[f] < 0 || fp[f] > fp[f + 1] || fp[f + 1] > np_ || hp[f] < 0 || hp[f] > hp[f + 1] || 3 * hp[f + 1] > holes.size())
-      throw py::value_error("analyze_plc: inconsistent facet arrays at facet " + std::to_string(f));
-    for (int64_t p = fp[f]; p < fp[f + 1]; ++p) {
-      if (pp[p] < 0 || pp[p] > pp[p + 1] || pp[p + 1] > poly_verts.size())
-        throw py::value_error("analyze_plc: inconsistent polygon arrays at polygon " + std::to_string(p));
-      F.polygons.emplace_back();
-      for (int64_t k = pp[p]; k < pp[p + 1]; ++k) F.polygons.back().push_back(to_id(pv[k]));
-    }
-    F.holes.assign(holes.data() + 3 * hp[f], holes.data() + 3 * hp[f + 1]);
-  }
+  read_facets("analyze_plc", &plc, facet_ptr, poly_ptr, poly_verts, hole_ptr, holes, false);
   PlcRelations rel;
   PlcResult r;
   PlcAngles ang;
@@ -145,42 +161,18 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
 py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly_ptr, IntArray poly_verts,
                            IntArray hole_ptr, RealArray holes, IntArray markers) {
   if (vertices.ndim() != 2 || vertices.shape(1) != 3) throw py::value_error("merge_coplanar: vertices must be an (n, 3) array");
-  const py::ssize_t nf = facet_ptr.size() > 0 ? facet_ptr.size() - 1 : 0;
-  if (hole_ptr.size() != facet_ptr.size()) throw py::value_error("merge_coplanar: hole_ptr must have one entry per facet_ptr");
-  if (markers.size() != nf) throw py::value_error("merge_coplanar: one marker per facet");
-  if (holes.size() % 3) throw py::value_error("merge_coplanar: hole points must be rows of 3");
   Plc plc;
   plc.dim = 3;
   plc.xyz.assign(vertices.data(), vertices.data() + vertices.size());
-  const int64_t nv = vertices.shape(0);
-  const int64_t* fp = facet_ptr.data();
-  const int64_t* pp = poly_ptr.data();
-  const int64_t* pv = poly_verts.data();
-  const int64_t* hp = hole_ptr.data();
-  const py::ssize_t np_ = poly_ptr.size() > 0 ? poly_ptr.size() - 1 : 0;
-  plc.facets.resize(static_cast<size_t>(nf));
-  for (py::ssize_t f = 0; f < nf; ++f) {
-    PlcFacet& F = plc.facets[static_cast<size_t>(f)];
-    if (fp[f] < 0 || fp[f] > fp[f + 1] || fp[f + 1] > np_ || hp[f] < 0 || hp[f] > hp[f + 1] || 3 * hp[f + 1] > holes.size())
-      throw py::value_error("merge_coplanar: inconsistent facet arrays at facet " + std::to_string(f));
-    for (int64_t p = fp[f]; p < fp[f + 1]; ++p) {
-      if (pp[p] < 0 || pp[p] > pp[p + 1] || pp[p + 1] > poly_verts.size())
-        throw py::value_error("merge_coplanar: inconsistent polygon arrays at polygon " + std::to_string(p));
-      F.polygons.emplace_back();
-      for (int64_t k = pp[p]; k < pp[p + 1]; ++k) {
-        if (pv[k] < 0 || pv[k] >= nv)
-          throw py::index_error("facet " + std::to_string(f) + ", polygon " + std::to_string(p - fp[f]) +
-                                ": vertex index " + std::to_string(pv[k]) + " out of range (" + std::to_string(nv) +
-                                " vertices)");
-        F.polygons.back().push_back(static_cast<int32_t>(pv[k]));
-      }
-    }
-    F.holes.assign(holes.data() + 3 * hp[f], holes.data() + 3 * hp[f + 1]);
+  read_facets("merge_coplanar", &plc, facet_ptr, poly_ptr, poly_verts, hole_ptr, holes, true);
+  if (markers.size() != static_cast<py::ssize_t>(plc.facets.size()))
+    throw py::value_error("merge_coplanar: one marker per facet");
+  for (size_t f = 0; f < plc.facets.size(); ++f) {
     const int64_t mk = markers.data()[f];
     if (mk < std::numeric_limits<int32_t>::min() || mk > std::numeric_limits<int32_t>::max())
       throw py::value_error("merge_coplanar: facet " + std::to_string(f) + " has marker " + std::to_string(mk) +
                             ", outside the 32-bit range of facet markers");
-    F.marker = static_cast<int32_t>(mk);
+    plc.facets[f].marker = static_cast<int32_t>(mk);
   }
   CoplanarMerge r;
   {
