@@ -316,21 +316,28 @@ def test_a_facet_outside_the_domain_is_named_in_a_warning(
     assert "outside the domain" not in capsys.readouterr().err
 
 
-def test_merge_coplanar_merges_a_triangulated_cube(tmp_path: Path) -> None:
-    """--merge-coplanar (the library's exact merge) makes the cube's 12 triangles 6 squares:
-    the mesh needs no point on the squares' diagonals (8 vertices, 12 boundary triangles);
-    without it the diagonals are kept and split (13 vertices here)."""
+def test_merge_coplanar_merges_a_triangulated_cube(tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    """A surface's exactly coplanar triangles are merged by default (the library's exact
+    merge; TetGen merges too): the cube's 12 triangles become 6 squares, so the mesh needs no
+    point on their diagonals (8 vertices, 12 boundary triangles). M (--no-merge-coplanar)
+    keeps the triangles, whose diagonals a conforming mesh then keeps and splits."""
     v = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
     quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
     tris = [t for q in quads for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
     src = tmp_path / "cube.off"
     src.write_text(f"OFF\n8 {len(tris)} 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in v)
                    + "".join(f"3 {a} {b} {c}\n" for a, b, c in tris))
+    assert main([str(src), "-pq2.0", "-o", str(tmp_path / "d")]) == 0
+    assert "merged 12 surface triangles into 6 facets" in capsys.readouterr().out
     assert main([str(src), "-pq2.0", "-Q", "--merge-coplanar", "-o", str(tmp_path / "m")]) == 0
-    assert main([str(src), "-pq2.0", "-Q", "-o", str(tmp_path / "u")]) == 0
+    assert main([str(src), "-pq2.0M", "-Q", "-o", str(tmp_path / "u")]) == 0
+    assert main([str(src), "-pq2.0", "-Q", "--no-merge-coplanar", "-o", str(tmp_path / "n")]) == 0
 
     def count(path: Path) -> int:
         return int(path.read_text().split()[0])
 
-    assert count(tmp_path / "m.node") == 8 and count(tmp_path / "m.face") == 12
+    for base in ("d", "m"):
+        assert count(tmp_path / f"{base}.node") == 8 and count(tmp_path / f"{base}.face") == 12
     assert count(tmp_path / "u.node") > 8
+    assert (tmp_path / "u.node").read_text() == (tmp_path / "n.node").read_text()

@@ -82,6 +82,9 @@ may be left out; numbers may have exponents (a1e-6). Any other switch is an erro
   S<N>       stop after N Steiner points; the mesh is then incomplete     --max-steiner
   C          check the final mesh (the mesher's exact self-checks)       --self-check
   D          conforming Delaunay: always so (accepted for compatibility)
+  M          keep a surface's coplanar triangles apart: by default (as TetGen's) edge-adjacent
+             triangles of a surface (.off, .stl, .obj, .ply, .mesh) that are exactly coplanar
+             become one facet before meshing                        --no-merge-coplanar
   z          number items from zero in the output files (default: one) --zero-based
   Q          quiet: print nothing but errors and the incomplete flag      --quiet
   V          verbose: progress lines on stderr while meshing, statistics after  --verbose
@@ -90,10 +93,11 @@ may be left out; numbers may have exponents (a1e-6). Any other switch is an erro
   1.5; 'none': facets are refined only as conformity and the tetrahedra require), --threads N
   (default 1; with 2 the input's checks and the set-up use two threads; the output is the same).
 
-Reading (any input): --merge-duplicates welds vertices with exactly equal coordinates;
---merge-coplanar merges exactly coplanar adjacent triangles of a surface (.off, .stl, .obj,
-.ply, .mesh) into polygonal facets (incremesh.plc.merge_coplanar; TetGen merges by default,
-within a tolerance). STL corners are always identified by exact coordinates.
+Reading (any input): --merge-duplicates welds vertices with exactly equal coordinates.
+A 3D surface's exactly coplanar adjacent triangles are merged into polygonal facets
+(incremesh.plc.merge_coplanar; TetGen merges too, within a tolerance) unless M or
+--no-merge-coplanar is given; --merge-coplanar, the default, is accepted. STL corners are
+always identified by exact coordinates.
 
 Output, 2D: BASE.node (vertices; marker 1 on segments, 0 elsewhere), BASE.ele (triangles; the
 region attribute as a column when the input has regions), BASE.poly (with p: the mesh's
@@ -192,7 +196,8 @@ def build_parser() -> argparse.ArgumentParser:
     both.add_argument(
         "--merge-coplanar",
         action="store_true",
-        help="reading a surface: merge exactly coplanar adjacent triangles into facets",
+        help="reading a 3D surface: merge exactly coplanar adjacent triangles into facets "
+        "(the default)",
     )
     two = ap.add_argument_group("2D inputs (Triangle's switches)")
     two.add_argument("--min-angle", type=float, metavar="DEG", help="as q: minimum angle, degrees")
@@ -201,6 +206,11 @@ def build_parser() -> argparse.ArgumentParser:
     two.add_argument("--no-poly", action="store_true", help="as P: do not write BASE.poly")
     three = ap.add_argument_group("3D inputs (TetGen's switches)")
     three.add_argument("--plc", action="store_true", help="as p: mesh the input's facets")
+    three.add_argument(
+        "--no-merge-coplanar",
+        action="store_true",
+        help="as M: keep a surface's exactly coplanar triangles as separate facets",
+    )
     three.add_argument(
         "--max-radius-edge",
         type=float,
@@ -345,11 +355,13 @@ class TetGenSwitches:
     zero_based: bool = False  # z
     quiet: bool = False  # Q
     verbose: bool = False  # V
+    no_merge: bool = False  # M
 
 
 _FLAGS_3D = {"p": "plc", "A": "region_attributes", "C": "self_check", "z": "zero_based",
-             "Q": "quiet", "V": "verbose"}  # fmt: skip
+             "Q": "quiet", "V": "verbose", "M": "no_merge"}  # fmt: skip
 DEFAULT_RADIUS_EDGE_3D = 2.0  # TetGen's -q default
+SURFACE_SUFFIXES = (".off", ".stl", ".obj", ".ply", ".mesh")  # harness.io.SURFACE_EXTENSIONS
 
 
 def parse_tetgen_switches(s: str, into: TetGenSwitches | None = None) -> TetGenSwitches:
@@ -381,7 +393,7 @@ def parse_tetgen_switches(s: str, into: TetGenSwitches | None = None) -> TetGenS
                 )
             out.max_steiner = int(num)
         elif c != "D":  # conforming Delaunay: always so
-            raise _unknown(c, s, "pqaASCDzQV", "3D inputs")
+            raise _unknown(c, s, "pqaASCDMzQV", "3D inputs")
     return out
 
 
@@ -738,6 +750,14 @@ def mesh_3d_command(plc: Any, input_path: Path, ns: argparse.Namespace, groups: 
         options["max_facet_radius_edge"] = ns.max_facet_radius_edge
     if ns.threads is not None:
         options["threads"] = ns.threads
+    if input_path.suffix.lower() in SURFACE_SUFFIXES and not (sw.no_merge or ns.no_merge_coplanar):
+        import incremesh.plc
+
+        n_in = len(plc.facets)
+        plc = incremesh.plc.merge_coplanar(plc)  # the library's exact merge (C++), as TetGen's
+        if not sw.quiet and len(plc.facets) < n_in:
+            print(f"merged {n_in:,} surface triangles into {len(plc.facets):,} facets "
+                  "(exactly coplanar neighbours; M keeps them apart)")
     vertices = np.asarray(plc.vertices, dtype=np.float64)
     if sw.plc:
         given: dict[str, Any] = {
@@ -831,10 +851,6 @@ def main(argv: list[str] | None = None) -> int:
 
         input_path = Path(ns.input)
         plc = hio.read(input_path, merge_duplicates=ns.merge_duplicates)
-        if ns.merge_coplanar and input_path.suffix.lower() in hio.SURFACE_EXTENSIONS:
-            import incremesh.plc
-
-            plc = incremesh.plc.merge_coplanar(plc)  # the library's exact merge (C++)
         front = FRONT_ENDS.get(plc.dim)
         if front is None:
             dims = ", ".join(f"{d}D" for d in sorted(FRONT_ENDS))
