@@ -8,13 +8,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _surfaces import CUBE_QUADS, CUBE_TRIS, CUBE_V, off_text, square_ring
 
 import harness.io as hio
 from harness.errors import InputError, ParseError, UnsupportedFormatError
-
-CUBE_V = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
-CUBE_QUADS = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
-CUBE_TRIS = [t for q in CUBE_QUADS for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
 
 
 def write(tmp: Path, name: str, text: str) -> Path:
@@ -349,11 +346,6 @@ def test_ply_counts_larger_than_body(tmp_path: Path) -> None:
 # ----------------------------------------------------------------------------- welding, merging
 
 
-def off_text(v: list, faces: list) -> str:
-    return (f"OFF\n{len(v)} {len(faces)} 0\n" + "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in v)
-            + "".join(f"{len(f)} " + " ".join(map(str, f)) + "\n" for f in faces))
-
-
 def test_merge_duplicates_reports_the_map(tmp_path: Path) -> None:
     v = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.0), (-0.0, 1.0, 0.0),
          (1.0, 1.0, 0.0)]
@@ -375,12 +367,7 @@ def test_merge_coplanar_cube_gives_six_squares(tmp_path: Path) -> None:
 def test_merge_coplanar_square_annulus_gets_a_hole_point(tmp_path: Path) -> None:
     """Figure 8's face: a square ring triangulated in 8 triangles merges into one facet with
     an outer loop, an inner loop, and a hole point strictly inside the inner square."""
-    v = [(0.0, 0.0, 0.0), (4.0, 0.0, 0.0), (4.0, 4.0, 0.0), (0.0, 4.0, 0.0),
-         (1.0, 1.0, 0.0), (3.0, 1.0, 0.0), (3.0, 3.0, 0.0), (1.0, 3.0, 0.0)]
-    tris = []
-    for k in range(4):
-        a, b, c, d = k, (k + 1) % 4, 4 + (k + 1) % 4, 4 + k
-        tris += [(a, b, c), (a, c, d)]
+    v, tris = square_ring()
     plc = hio.read(write(tmp_path, "ring.off", off_text(v, tris)), merge_coplanar=True)
     assert len(plc.facets) == 1
     f = plc.facets[0]

@@ -16,6 +16,7 @@ import incremesh
 import incremesh.plc as ip
 import numpy as np
 import pytest
+from _surfaces import CUBE_QUADS, CUBE_TRIS, CUBE_V, square_ring
 
 import harness.io as hio
 from harness.io.surface import _merge_coplanar
@@ -24,10 +25,6 @@ ROOT = Path(__file__).resolve().parents[1]
 SURFACES = sorted(p.name for p in (ROOT / "corpus" / "real").iterdir()
                   if p.suffix.lower() in hio.SURFACE_EXTENSIONS)
 
-CUBE_V = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0),
-          (0.0, 0.0, 1.0), (1.0, 0.0, 1.0), (1.0, 1.0, 1.0), (0.0, 1.0, 1.0)]
-CUBE_QUADS = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
-CUBE_TRIS = [t for q in CUBE_QUADS for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
 
 
 def test_the_corpus_has_surfaces() -> None:
@@ -53,7 +50,7 @@ def test_library_merge_equals_the_harness_merge(name: str) -> None:
 
 
 def test_cube_merges_into_six_squares_and_meshes() -> None:
-    m = ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS)
+    m = ip.merge_coplanar(np.asarray(CUBE_V, dtype=np.float64), CUBE_TRIS)
     assert [g.tolist() for g in m.groups] == [[0, 1], [2, 3], [4, 5], [6, 7], [8, 9], [10, 11]]
     for f, q in zip(m.facets, CUBE_QUADS):
         assert len(f.polygons) == 1 and sorted(f.polygons[0].tolist()) == sorted(q)
@@ -90,12 +87,7 @@ def test_exact_coplanarity_markers_and_folds() -> None:
 
 
 def test_ring_gets_a_hole_point_inside_its_inner_loop() -> None:
-    v = [(0.0, 0.0, 0.0), (4.0, 0.0, 0.0), (4.0, 4.0, 0.0), (0.0, 4.0, 0.0),
-         (1.0, 1.0, 0.0), (3.0, 1.0, 0.0), (3.0, 3.0, 0.0), (1.0, 3.0, 0.0)]
-    tris = []
-    for k in range(4):
-        a, b, c, d = k, (k + 1) % 4, 4 + (k + 1) % 4, 4 + k
-        tris += [(a, b, c), (a, c, d)]
+    v, tris = square_ring()
     m = ip.merge_coplanar(np.asarray(v), tris)
     assert len(m.facets) == 1
     f = m.facets[0]
@@ -126,16 +118,16 @@ def test_pinched_boundary_keeps_its_triangles() -> None:
 
 def test_bad_index_names_the_facet() -> None:
     with pytest.raises(ip.BadIndexError, match=r"facet 1, polygon 0: vertex index 9"):
-        ip.merge_coplanar(np.asarray(CUBE_V), [(0, 1, 2), (0, 2, 9)])
+        ip.merge_coplanar(np.asarray(CUBE_V, dtype=np.float64), [(0, 1, 2), (0, 2, 9)])
 
 
 def test_bad_shapes_are_refused_by_name() -> None:
     with pytest.raises(ValueError, match=r"vertices must be an \(n, 3\) array"):
         ip.merge_coplanar(np.zeros((4, 2)), [(0, 1, 2)])
     with pytest.raises(ValueError, match="1 facet markers for 2 facets"):
-        ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS[:2], facet_markers=[0])
+        ip.merge_coplanar(np.asarray(CUBE_V, dtype=np.float64), CUBE_TRIS[:2], facet_markers=[0])
     with pytest.raises(ValueError, match="facet 1 has marker 4294967296"):
-        ip.merge_coplanar(np.asarray(CUBE_V), CUBE_TRIS[:2], facet_markers=[0, 2**32])
+        ip.merge_coplanar(np.asarray(CUBE_V, dtype=np.float64), CUBE_TRIS[:2], facet_markers=[0, 2**32])
     plc2d = hio.read(ROOT / "corpus" / "real" / "ours__gear.poly")
     assert plc2d.dim == 2
     with pytest.raises(ValueError, match="the PLC is 2D"):

@@ -16,6 +16,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
+from _surfaces import CUBE_TRIS, CUBE_V, off_text
 from incremesh.cli import build_parser, main, parse_tetgen_switches
 
 from harness.check_cmd import read_mesh
@@ -322,12 +323,8 @@ def test_merge_coplanar_merges_a_triangulated_cube(tmp_path: Path,
     merge; TetGen merges too): the cube's 12 triangles become 6 squares, so the mesh needs no
     point on their diagonals (8 vertices, 12 boundary triangles). M (--no-merge-coplanar)
     keeps the triangles, whose diagonals a conforming mesh then keeps and splits."""
-    v = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
-    quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
-    tris = [t for q in quads for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
     src = tmp_path / "cube.off"
-    src.write_text(f"OFF\n8 {len(tris)} 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in v)
-                   + "".join(f"3 {a} {b} {c}\n" for a, b, c in tris))
+    src.write_text(off_text(CUBE_V, CUBE_TRIS))
     assert main([str(src), "-pq2.0", "-o", str(tmp_path / "d")]) == 0
     assert "merged 12 surface triangles into 6 facets" in capsys.readouterr().out
     assert main([str(src), "-pq2.0", "-Q", "--merge-coplanar", "-o", str(tmp_path / "m")]) == 0
