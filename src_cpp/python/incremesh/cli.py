@@ -361,7 +361,6 @@ class TetGenSwitches:
 _FLAGS_3D = {"p": "plc", "A": "region_attributes", "C": "self_check", "z": "zero_based",
              "Q": "quiet", "V": "verbose", "M": "no_merge"}  # fmt: skip
 DEFAULT_RADIUS_EDGE_3D = 2.0  # TetGen's -q default
-SURFACE_SUFFIXES = (".off", ".stl", ".obj", ".ply", ".mesh")  # harness.io.SURFACE_EXTENSIONS
 
 
 def parse_tetgen_switches(s: str, into: TetGenSwitches | None = None) -> TetGenSwitches:
@@ -750,7 +749,9 @@ def mesh_3d_command(plc: Any, input_path: Path, ns: argparse.Namespace, groups: 
         options["max_facet_radius_edge"] = ns.max_facet_radius_edge
     if ns.threads is not None:
         options["threads"] = ns.threads
-    if input_path.suffix.lower() in SURFACE_SUFFIXES and not (sw.no_merge or ns.no_merge_coplanar):
+    from harness.io import SURFACE_EXTENSIONS
+
+    if input_path.suffix.lower() in SURFACE_EXTENSIONS and not (sw.no_merge or ns.no_merge_coplanar):
         import incremesh.plc
 
         n_in = len(plc.facets)
