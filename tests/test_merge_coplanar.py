@@ -132,3 +132,44 @@ def test_bad_shapes_are_refused_by_name() -> None:
     assert plc2d.dim == 2
     with pytest.raises(ValueError, match="the PLC is 2D"):
         ip.merge_coplanar(plc2d)
+
+
+def _hole_in_square(tri: list[tuple[float, float, float]]) -> tuple[np.ndarray, list]:
+    """The plane z = 0 between the square [-10, 10]^2 and the triangle ``tri`` (a hole),
+    triangulated in seven triangles (which side of A-C the chain A-B-C bends to decides how)."""
+    v = np.asarray(tri + [(-10.0, -10.0, 0.0), (10.0, -10.0, 0.0), (10.0, 10.0, 0.0),
+                          (-10.0, 10.0, 0.0)])
+    a, b, c, q0, q1, q2, q3 = range(7)
+    (ax, ay), (bx, by), (cx, cy) = ((Fraction(p[0]), Fraction(p[1])) for p in tri)
+    if (cx - ax) * (by - ay) - (cy - ay) * (bx - ax) > 0:  # B left of A -> C: the chain is above
+        tris = [(a, b, q3), (b, c, q2), (b, q2, q3), (a, c, q0), (c, q1, q0), (a, q3, q0), (c, q1, q2)]
+    else:
+        tris = [(a, c, q3), (c, q2, q3), (a, b, q0), (b, c, q1), (b, q1, q0), (a, q3, q0), (c, q1, q2)]
+    return v, tris
+
+
+def test_a_rounded_hole_point_outside_its_ear_merges_nothing() -> None:
+    """The hole of a merged facet needs a point strictly inside it; for a sliver hole the
+    rounded centroid of its only ear falls outside the sliver (checked exactly here), so both
+    merges keep the seven triangles; a fat hole merges into one facet with its centroid."""
+    from harness.plc import PLC, Facet
+    from harness.validate import validate
+
+    sliver = [(0.0, 0.0, 0.0), (0.7015463661686019, 0.49881328342874187, 0.0),
+              (3.6948674738744653, 2.6271235450094905, 0.0)]
+    h = [Fraction(sum(x) / 3.0) for x in zip(*[np.asarray(p) for p in sliver])]
+    P = [(Fraction(p[0]), Fraction(p[1])) for p in sliver]
+
+    def side(p: tuple, q: tuple) -> int:
+        d = (q[0] - p[0]) * (h[1] - p[1]) - (q[1] - p[1]) * (h[0] - p[0])
+        return (d > 0) - (d < 0)
+
+    assert len({side(P[k], P[(k + 1) % 3]) for k in range(3)}) > 1  # not strictly inside
+    for tri, n_facets in ((sliver, 7), ([(0.0, 0.0, 0.0), (1.0, 0.6, 0.0), (3.0, 1.0, 0.0)], 1)):
+        v, tris = _hole_in_square(tri)
+        assert validate(PLC(dim=3, vertices=v, facets=[Facet(polygons=[np.asarray(t)]) for t in tris]),
+                        angles=False).ok
+        got = ip.merge_coplanar(v, tris)
+        want = _merge_coplanar(v, [np.asarray(t) for t in tris], np.zeros(7, dtype=np.int64))[0]
+        assert len(got.facets) == len(want) == n_facets
+    assert got.facets[0].holes.tolist() == [[4.0 / 3.0, 1.6 / 3.0, 0.0]]

@@ -20,6 +20,7 @@ makes a 3D :class:`harness.plc.PLC` with one facet per polygon, optionally
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import numpy as np
 
@@ -258,7 +259,8 @@ def _point_inside(v: np.ndarray, iv: list, loop: list[int], ax: int) -> list[flo
 
     An ear is a corner turning with the loop's orientation whose triangle contains no other
     loop vertex (closed test, exact); among ears the one of largest area is used, so the
-    rounded centroid stays well inside. None if no ear exists (a non-simple loop).
+    rounded centroid stays well inside, and it is kept only if it is (exact test). None if no
+    ear exists (a non-simple loop) or the rounded centroid left its ear.
     """
     pts = [_proj(iv, i, ax) for i in loop]
     orient = 1 if _area2(iv, loop, ax) > 0 else -1
@@ -285,7 +287,14 @@ def _point_inside(v: np.ndarray, iv: list, loop: list[int], ax: int) -> list[flo
         return None
     k = best[1]
     i0, i1, i2 = loop[k - 1], loop[k], loop[(k + 1) % m]
-    return [float(x) for x in (v[i0] + v[i1] + v[i2]) / 3.0]
+    h = [float(x) for x in (v[i0] + v[i1] + v[i2]) / 3.0]
+    # The centroid is rounded: keep it only if it is still strictly inside the ear (exact, on
+    # rationals, in the same projection); otherwise the loop gets no hole point (None).
+    q = [tuple(Fraction(float(x)) for k2, x in enumerate(p) if k2 != ax)
+         for p in (v[i0], v[i1], v[i2], h)]
+    if any(_o2(q[s], q[(s + 1) % 3], q[3]) != orient for s in range(3)):
+        return None
+    return h
 
 
 def weld_plc(plc: PLC) -> PLC:

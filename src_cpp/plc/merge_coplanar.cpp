@@ -105,7 +105,12 @@ std::optional<std::vector<double>> point_inside(const Plc& plc, const std::vecto
   }
   if (best < 0) return std::nullopt;
   const double *a = P(best ? best - 1 : m - 1), *b = P(best), *c = P((best + 1) % m);
-  return std::vector<double>{(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0, (a[2] + b[2] + c[2]) / 3.0};
+  std::vector<double> h{(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0, (a[2] + b[2] + c[2]) / 3.0};
+  // The centroid is rounded: kept only if still strictly inside the ear (exact, projected).
+  if (orient2d_projected(a, b, h.data(), ax) != orient || orient2d_projected(b, c, h.data(), ax) != orient ||
+      orient2d_projected(c, a, h.data(), ax) != orient)
+    return std::nullopt;
+  return h;
 }
 
 // The merged facet of a group of at least two triangles, or none (merge_coplanar.hpp).

@@ -16,9 +16,10 @@
 //   holes     one point per inner loop: the centroid (in doubles) of the loop's ear of
 //             largest area, an ear being a corner turning with the loop whose closed triangle
 //             holds no other loop vertex;
+//             the rounded centroid must still lie strictly inside the ear (exact test);
 //   marker    the group's marker.
 // A group whose boundary touches itself at a vertex (boundary degree other than 2), or with
-// an inner loop without an ear, stays as its separate triangles (its loops are not unique).
+// an inner loop without such a hole point, stays as its separate triangles.
 // Every other facet is kept as it is. Every sign is decided exactly by the predicate layer
 // (orient3d, orient2d_projected) and areas are compared in BigFloat, so the result is the one
 // harness.io's independent Python merge computes on rationals; the tests compare the two on
