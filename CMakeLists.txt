@@ -41,6 +41,11 @@ else()
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(incremesh_core PUBLIC -O3)
   endif()
+  # The core is linked statically into the module (and the C++ tests): nothing outside needs
+  # its symbols, so calls between its translation units need no PLT and the compiler may
+  # inline its own functions (-fPIC alone assumes any of them could be interposed).
+  target_compile_options(incremesh_core PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden
+                         -fno-semantic-interposition)
 endif()
 
 if(INCREMESH_SANITIZE)

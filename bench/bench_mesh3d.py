@@ -13,9 +13,10 @@ the boundary, so only its throughput is comparable) runs on the cube with cell_r
 2 and a cell size giving a comparable number of tetrahedra; reported as tets per second.
 
 Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flange,fandisk]
-                                    [--engines incremesh,incremesh2,incremesh-merge,tetgen,cgal]
+                                    [--engines incremesh,incremesh2,incremesh-merge,
+                                               incremesh2-merge,tetgen,cgal]
                                     [--json OUT]
-(``incremesh2``: ours with ``threads=2``; ``incremesh-merge``: ours on a surface case (fandisk,
+(``incremesh2``: ours with ``threads=2``; ``incremesh2-merge``: both; ``incremesh-merge``: ours on a surface case (fandisk,
 u_arch) after merging its exactly coplanar edge-adjacent triangles into polygonal facets
 (``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. TetGen merges
 coplanar facets itself unless given ``-M`` (within its tolerance ``-T``, 1e-8), inside the time
@@ -49,9 +50,10 @@ CORPUS_CASES = {
 
 
 # Our engines: incremesh.mesh3d with one thread, and with two (the input checks on the second
-# thread; the same mesh, so the same digest); and with one thread on the surface whose exactly
-# coplanar triangles are merged first (engine: (threads, merge)).
-OURS = {"incremesh": (1, False), "incremesh2": (2, False), "incremesh-merge": (1, True)}
+# thread; the same mesh, so the same digest); and with one or two threads on the surface whose
+# exactly coplanar triangles are merged first (engine: (threads, merge)).
+OURS = {"incremesh": (1, False), "incremesh2": (2, False), "incremesh-merge": (1, True),
+        "incremesh2-merge": (2, True)}
 
 
 def _rss_mb() -> float:

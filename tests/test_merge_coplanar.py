@@ -173,3 +173,31 @@ def test_a_rounded_hole_point_outside_its_ear_merges_nothing() -> None:
         want = _merge_coplanar(v, [np.asarray(t) for t in tris], np.zeros(7, dtype=np.int64))[0]
         assert len(got.facets) == len(want) == n_facets
     assert got.facets[0].holes.tolist() == [[4.0 / 3.0, 1.6 / 3.0, 0.0]]
+
+
+def _mesh_arrays(res: incremesh.Mesh3DResult) -> list[np.ndarray]:
+    return [np.asarray(getattr(res, k)) for k in ("vertices", "tetrahedra", "triangles",
+                                                   "triangle_facet", "triangle_marker")]
+
+
+def test_mesh3d_reads_the_merge_rows_as_it_would_read_the_facets() -> None:
+    # mesh3d takes a MergedPLC's compressed rows without building its facet list; the mesh is
+    # the one the list gives, and the one of the same facets passed as plain lists.
+    markers = [10 + k // 2 for k in range(len(CUBE_TRIS))]  # one marker per square
+    v = np.asarray(CUBE_V, dtype=np.float64)
+    m = ip.merge_coplanar(v, CUBE_TRIS, facet_markers=markers)
+    by_rows = incremesh.mesh3d(m, max_radius_edge=2.0, max_volume=0.05)
+    assert m._facets is None  # the rows were read, the list was never built
+    plain = incremesh.mesh3d(v, [[p.tolist() for p in f.polygons] for f in m.facets],
+                             facet_markers=[f.marker for f in m.facets], max_radius_edge=2.0,
+                             max_volume=0.05)
+    by_list = incremesh.mesh3d(m, max_radius_edge=2.0, max_volume=0.05)  # m.facets built now
+    assert sorted(set(np.asarray(by_rows.triangle_marker).tolist())) == list(range(10, 16))
+    for a, b, c in zip(_mesh_arrays(by_rows), _mesh_arrays(by_list), _mesh_arrays(plain)):
+        assert np.array_equal(a, b) and np.array_equal(a, c)
+    # Once built, the list is what mesh3d reads: a change to it shows in the mesh.
+    m.facets[0].marker = 99
+    changed = incremesh.mesh3d(m, max_radius_edge=2.0, max_volume=0.05)
+    got = np.asarray(changed.triangle_marker)
+    want = np.where(np.asarray(by_rows.triangle_facet) == 0, 99, np.asarray(by_rows.triangle_marker))
+    assert np.array_equal(got, want) and 99 in got.tolist()

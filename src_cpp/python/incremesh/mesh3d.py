@@ -128,7 +128,9 @@ class Mesh3DResult:
 
 
 def _is_plc(x: Any) -> bool:
-    return not isinstance(x, np.ndarray) and hasattr(x, "vertices") and hasattr(x, "facets")
+    # (facet_arrays first: hasattr(x, "facets") builds a MergedPLC's facet list)
+    return not isinstance(x, np.ndarray) and hasattr(x, "vertices") and (
+        callable(getattr(x, "facet_arrays", None)) or hasattr(x, "facets"))
 
 
 def _index_array(x: Any, what: str) -> npt.NDArray[np.int64]:
@@ -214,15 +216,16 @@ def _raise(status: str, r: dict[str, Any]) -> None:
 
 
 def _flatten(
-    vertices: Any, facets: Any, segments: Any, facet_markers: Any, facet_holes: Any
+    vertices: Any, facets: Any, segments: Any, facet_markers: Any, facet_holes: Any,
+    rows: dict[str, np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
+    """The engine's compressed rows; ``rows``: the facets' already (a MergedPLC's)."""
     try:
         v = np.asarray(vertices, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"mesh3d: vertices must be an (n, 3) array of floats ({exc})") from None
     if v.ndim != 2 or v.shape[1] != 3:
         raise ValueError(f"mesh3d: vertices must be an (n, 3) array, got shape {v.shape}")
-    n = v.shape[0]
     if segments is None or np.asarray(segments).size == 0:
         s = np.zeros((0, 2), dtype=np.int64)
     else:
@@ -232,6 +235,8 @@ def _flatten(
                 f"mesh3d: segments must be an (k, 2) integer array, got {s.dtype} {s.shape}"
             )
         s = np.ascontiguousarray(s, dtype=np.int64)
+    if rows is not None:
+        return _checked_rows(v, s, dict(rows))
     facets = [] if facets is None else list(facets)
     nf = len(facets)
     if facet_markers is not None and len(facet_markers) != nf:
@@ -277,7 +282,22 @@ def _flatten(
     if polys:
         np.cumsum([len(p) for p in polys], out=poly_ptr[1:])
     pv = np.concatenate(polys) if polys else np.zeros(0, dtype=np.int64)
-    # Indices beyond 32 bits cannot reach the engine; name them here as the engine would.
+    return _checked_rows(v, s, {
+        "poly_vertices": pv,
+        "poly_ptr": poly_ptr,
+        "facet_ptr": np.asarray(facet_ptr, dtype=np.int64),
+        "facet_holes": np.concatenate(holes) if holes else np.zeros((0, 3)),
+        "facet_hole_ptr": np.asarray(hole_ptr, dtype=np.int64),
+        "facet_markers": np.asarray(markers, dtype=np.int64).reshape(nf),
+    })
+
+
+def _checked_rows(v: np.ndarray, s: np.ndarray, rows: dict[str, np.ndarray]
+                  ) -> dict[str, np.ndarray]:
+    """The engine's arguments: indices beyond 32 bits cannot reach the engine, so they are
+    named here as the engine would name them."""
+    n, pv = v.shape[0], rows["poly_vertices"]
+    poly_ptr, facet_ptr = rows["poly_ptr"], rows["facet_ptr"]
     for what, arr in (("segment", s.reshape(-1)), ("facet", pv)):
         big = np.nonzero(np.abs(arr) > _INT32_MAX)[0]
         if len(big):
@@ -292,16 +312,7 @@ def _flatten(
                 f"({n} vertices)",
                 int(arr[k]),
             )
-    return {
-        "vertices": np.ascontiguousarray(v),
-        "segments": s,
-        "poly_vertices": pv,
-        "poly_ptr": poly_ptr,
-        "facet_ptr": np.asarray(facet_ptr, dtype=np.int64),
-        "facet_holes": np.concatenate(holes) if holes else np.zeros((0, 3)),
-        "facet_hole_ptr": np.asarray(hole_ptr, dtype=np.int64),
-        "facet_markers": np.asarray(markers, dtype=np.int64).reshape(nf),
-    }
+    return {"vertices": np.ascontiguousarray(v), "segments": s, **rows}
 
 
 # --------------------------------------------------------------------------- options
@@ -429,14 +440,21 @@ def mesh3d(
         if int(getattr(plc, "dim", 3)) != 3:
             raise ValueError(f"mesh3d: the PLC is {plc.dim}D; use incremesh.mesh2d for 2D inputs")
         vertices = plc.vertices
-        facets, segments = plc.facets, getattr(plc, "segments", None)
+        # a MergedPLC (incremesh.plc.merge_coplanar) hands its compressed rows over as they are
+        as_rows = getattr(plc, "facet_arrays", None)
+        rows = as_rows() if callable(as_rows) else None
+        facets = None if rows is not None else plc.facets
+        segments = getattr(plc, "segments", None)
         holes, regions = getattr(plc, "holes", None), getattr(plc, "regions", None)
     else:
-        vertices = plc
-    hull = facets is None or len(facets) == 0
+        vertices, rows = plc, None
+    if rows is not None:
+        hull = len(rows["facet_ptr"]) <= 1
+    else:
+        hull = facets is None or len(facets) == 0
     if hull:  # a point set (and free segments): meshed in its convex hull, as TetGen does
-        facets, facet_markers, facet_holes = _hull_facets(vertices), None, None
-    arrays = _flatten(vertices, facets, segments, facet_markers, facet_holes)
+        facets, facet_markers, facet_holes, rows = _hull_facets(vertices), None, None, None
+    arrays = _flatten(vertices, facets, segments, facet_markers, facet_holes, rows)
     h = _float_rows(holes, 3, "holes")
     r = _regions(regions)
     if max_steiner is not None and (

@@ -157,14 +157,17 @@ def _flatten_facets(facets: Any, holes: Sequence[Any] | None
         facet_list = list(facets) if facets is not None else []
         polys: list[Any] = []
         fptr_l = [0]
+        extend, append = polys.extend, fptr_l.append
         for fac in facet_list:
-            polys.extend(fac.polygons if hasattr(fac, "polygons") else fac)
-            fptr_l.append(len(polys))
+            ps = getattr(fac, "polygons", None)
+            extend(fac if ps is None else ps)
+            append(len(polys))
         fptr = np.asarray(fptr_l, dtype=np.int64)
-        lens = np.fromiter((len(p) for p in polys), dtype=np.int64, count=len(polys))
-        pptr = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
+        lens = np.fromiter(map(len, polys), dtype=np.int64, count=len(polys))
+        pptr = np.zeros(len(polys) + 1, dtype=np.int64)
+        np.cumsum(lens, out=pptr[1:])
         nonempty = [p for p in polys if len(p)]
-        verts = (np.concatenate(nonempty).astype(np.int64) if nonempty
+        verts = (np.concatenate(nonempty).astype(np.int64, copy=False) if nonempty
                  else np.zeros(0, np.int64))
     n_f = len(fptr) - 1
     hole_rows: list[np.ndarray] = []
@@ -269,22 +272,62 @@ class MergedFacet:
     marker: int = 0
 
 
-@dataclass
 class MergedPLC:
     """:func:`merge_coplanar`'s result, a PLC that :func:`incremesh.mesh3d` takes as it is.
 
     ``facets[f]`` covers the input facets ``groups[f]`` (increasing ids); ``segments``,
-    ``holes`` and ``regions`` are the input's, unchanged.
+    ``holes`` and ``regions`` are the input's, unchanged. The merge keeps its facets in
+    compressed rows (:meth:`facet_arrays`); ``facets`` and ``groups`` are built from them when
+    first read, and :func:`incremesh.mesh3d` reads the rows directly while ``facets`` has not
+    been built (once it has, it reads the list, with any change made to it).
     """
 
-    vertices: np.ndarray
-    facets: list[MergedFacet]
-    groups: list[np.ndarray]
-    segments: Any = None
-    holes: Any = None
-    regions: Any = None
-    dim: int = 3
-    name: str = ""
+    dim = 3
+
+    def __init__(self, vertices: np.ndarray, rows: dict[str, np.ndarray], segments: Any = None,
+                 holes: Any = None, regions: Any = None, name: str = "") -> None:
+        self.vertices = vertices
+        self.segments, self.holes, self.regions, self.name = segments, holes, regions, name
+        self._rows = rows
+        self._facets: list[MergedFacet] | None = None
+        self._groups: list[np.ndarray] | None = None
+
+    @property
+    def facets(self) -> list[MergedFacet]:
+        if self._facets is None:
+            r = self._rows
+            fp, pp, pv, hp = r["facet_ptr"], r["poly_ptr"], r["poly_verts"], r["hole_ptr"]
+            hs, mk = r["holes"], r["markers"]
+            self._facets = [
+                MergedFacet(polygons=[pv[pp[p]:pp[p + 1]] for p in range(fp[f], fp[f + 1])],
+                            holes=hs[hp[f]:hp[f + 1]], marker=int(mk[f]))
+                for f in range(len(fp) - 1)
+            ]
+        return self._facets
+
+    @property
+    def groups(self) -> list[np.ndarray]:
+        if self._groups is None:
+            gp, gf = self._rows["group_ptr"], self._rows["group_facets"]
+            self._groups = [gf[gp[f]:gp[f + 1]] for f in range(len(gp) - 1)]
+        return self._groups
+
+    def facet_arrays(self) -> dict[str, np.ndarray] | None:
+        """The facets as :func:`incremesh.mesh3d`'s compressed rows (``facet_ptr``,
+        ``poly_ptr``, ``poly_vertices``, ``facet_hole_ptr``, ``facet_holes``,
+        ``facet_markers``, all int64 but the (h, 3) float hole points), or None once
+        ``facets`` has been built (the list may have been changed since)."""
+        if self._facets is not None:
+            return None
+        r = self._rows
+        return {"facet_ptr": r["facet_ptr"], "poly_ptr": r["poly_ptr"],
+                "poly_vertices": r["poly_verts"], "facet_hole_ptr": r["hole_ptr"],
+                "facet_holes": np.ascontiguousarray(r["holes"], dtype=np.float64).reshape(-1, 3),
+                "facet_markers": r["markers"]}
+
+    def __repr__(self) -> str:
+        return (f"MergedPLC({len(self.vertices)} vertices, {len(self._rows['facet_ptr']) - 1} "
+                f"facets{', ' + repr(self.name) if self.name else ''})")
 
 
 def _polygon_lists(facets: Any) -> Any:
@@ -354,16 +397,10 @@ def merge_coplanar(plc: Any, facets: Any = None, *, facet_markers: Sequence[int]
                                  np.asarray(markers, dtype=np.int64))
     except IndexError as e:
         raise BadIndexError(f"merge_coplanar: {e}") from None
-    fp, pp, pv, hp = r["facet_ptr"], r["poly_ptr"], r["poly_verts"], r["hole_ptr"]
-    hs, mk, gp, gf = r["holes"], r["markers"], r["group_ptr"], r["group_facets"]
-    out_facets = [
-        MergedFacet(polygons=[pv[pp[p]:pp[p + 1]] for p in range(fp[f], fp[f + 1])],
-                    holes=hs[hp[f]:hp[f + 1]], marker=int(mk[f]))
-        for f in range(len(fp) - 1)
-    ]
-    groups = [gf[gp[f]:gp[f + 1]] for f in range(len(gp) - 1)]
-    return MergedPLC(vertices=v, facets=out_facets, groups=groups, segments=segments,
-                     holes=holes, regions=regions, name=name)
+    rows = {k: np.ascontiguousarray(r[k], dtype=np.float64 if k == "holes" else np.int64)
+            for k in ("facet_ptr", "poly_ptr", "poly_verts", "hole_ptr", "holes", "markers",
+                      "group_ptr", "group_facets")}
+    return MergedPLC(v, rows, segments=segments, holes=holes, regions=regions, name=name)
 
 
 __all__ = [
