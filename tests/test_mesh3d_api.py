@@ -841,3 +841,61 @@ def test_a_run_stopped_before_its_domain_is_marked_lists_no_exterior_facet() -> 
         assert r.exterior_facets.tolist() == []
         assert sorted(set(r.facet_triangle_facet.tolist())) == list(range(len(plc.facets)))
         assert sorted(set(r.subsegment_edge.tolist())) == list(range(len(r.edges)))
+
+
+# --------------------------------------------------------------------------- hypotheses
+
+
+def _hypotheses_cases() -> list[tuple[str, object]]:
+    import incremesh.plc as ip
+
+    import harness.io as hio
+
+    root = Path(__file__).resolve().parents[1] / "corpus"
+    rng = np.random.default_rng(7)
+    return [
+        ("cube_minus_pyramid", cube_minus_pyramid()),
+        ("annulus_slab", annulus_slab()),
+        ("plate_hole (facet holes)", hio.read(root / "families" / "fam3d_plate_hole_16.poly")),
+        ("fandisk merged", ip.merge_coplanar(hio.read(root / "real" / "cgal__fandisk.off"))),
+        ("point set (its hull)", rng.random((40, 3))),
+    ]
+
+
+@pytest.mark.parametrize("case", range(5))
+def test_hypotheses_read_later_are_the_meshing_calls_own(monkeypatch: pytest.MonkeyPatch,
+                                                         case: int) -> None:
+    # mesh3d leaves Theorem 5.2's classification to the first reading of ``hypotheses``; it
+    # must be what the meshing call classifies when asked (classify_angles=True), for the same
+    # mesh, on inputs with facet holes, a merged surface and a point set's hull.
+    from incremesh.plc import _angles
+
+    name, plc = _hypotheses_cases()[case]
+    raw = _core.mesh3d_raw
+    seen: list = []
+
+    def classifying(**kw):
+        d = raw(**{**kw, "classify_angles": True})
+        seen.append(d.pop("angles"))
+        return {**d, "angles": None}
+
+    ref = incremesh.mesh3d(plc, max_radius_edge=2.0)
+    assert isinstance(ref.__dict__["hypotheses"], sys.modules["incremesh.mesh3d"]._DeferredAngles)
+    monkeypatch.setattr(_core, "mesh3d_raw", classifying)
+    r = incremesh.mesh3d(plc, max_radius_edge=2.0)
+    monkeypatch.undo()
+    want = _angles(seen[0])
+    assert np.array_equal(r.tetrahedra, ref.tetrahedra), name  # classifying changes no mesh
+    assert ref.hypotheses == want, name
+    assert ref.__dict__["hypotheses"] is ref.hypotheses  # computed once, then kept
+
+
+def test_hypotheses_keep_the_input_as_it_was_meshed() -> None:
+    # The deferred classification reads copies: changing the caller's arrays after the call
+    # changes nothing (the unit cube's vertices, all moved to one point).
+    V, facets = cube_arrays()
+    v = np.array(V, dtype=np.float64)
+    want = incremesh.mesh3d(v, facets).hypotheses
+    r = incremesh.mesh3d(v, facets)
+    v[:] = 0.0
+    assert want is not None and want.meets_hypotheses and r.hypotheses == want

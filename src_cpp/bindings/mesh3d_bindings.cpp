@@ -143,7 +143,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
                    const py::object& facet_hole_ptr, const py::object& facet_markers, const py::object& holes,
                    const py::object& regions, double max_radius_edge, double max_facet_radius_edge,
                    double max_volume, int64_t max_steiner, double time_limit, double small_angle, bool self_check,
-                   int verbose, int threads, bool rounded_points) {
+                   int verbose, int threads, bool rounded_points, bool classify_angles) {
   Arr V = float_rows(vertices, 3, "vertices");
   IArr S = IArr::ensure(segments);
   if (!S || S.ndim() != 2 || S.shape(1) != 2) {
@@ -198,6 +198,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   opt.verbose = verbose;
   opt.threads = threads;
   opt.rounded_points = rounded_points;
+  opt.classify_angles = classify_angles;
 
   const PlcResult seeds = check_seeds(in);
   if (seeds.status != PlcStatus::Ok) return plc_dicts::status(seeds);
@@ -239,7 +240,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   py::dict stats = stats_dict(out.stats);
   stats["rounded_points"] = rounded_points;
   d["stats"] = stats;
-  d["angles"] = plc_dicts::angles(out.angles);
+  d["angles"] = classify_angles ? py::object(plc_dicts::angles(out.angles)) : py::object(py::none());
   return d;
 }
 
@@ -265,9 +266,10 @@ void register_mesh3d(py::module_& m) {
         py::arg("facet_markers"), py::arg("holes"), py::arg("regions"), py::arg("max_radius_edge"),
         py::arg("max_facet_radius_edge"), py::arg("max_volume"), py::arg("max_steiner"), py::arg("time_limit"),
         py::arg("small_angle"), py::arg("self_check"), py::arg("verbose"), py::arg("threads") = 1,
-        py::arg("rounded_points") = false,
+        py::arg("rounded_points") = false, py::arg("classify_angles") = true,
         "Internal: the 3D mesher; use incremesh.mesh3d. rounded_points is benchmark only: every Steiner point "
-        "rounded to doubles and taken as exact; the mesh is not exactly conforming.");
+        "rounded to doubles and taken as exact; the mesh is not exactly conforming. classify_angles=False: "
+        "angles is None (incremesh.mesh3d classifies on first reading).");
   m.def("mesh3d_defaults", &py_mesh3d_defaults, "Internal: the C++ defaults of the 3D mesher's options.");
 }
 

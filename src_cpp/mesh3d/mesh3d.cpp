@@ -283,7 +283,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
       check(plc, rel);  // no thread to be had: the same work on this one
     }
   }
-  const PlcAngles angles = classify_angles(plc, rel, regions.get());
+  const PlcAngles angles = opt.classify_angles ? classify_angles(plc, rel, regions.get()) : PlcAngles();
   // The sides of each edge its facets' regions lie on (dihedral angles, refine/features.hpp),
   // decided before the coordinates move to the engine.
   std::vector<std::vector<uint8_t>> sides(rel.edges.size());

@@ -53,6 +53,10 @@ struct Mesh3DOptions {
   // classification runs in two halves (Features::build); the output is the same, bit for bit,
   // whatever the number (the refinement itself runs on one thread).
   int threads = 1;
+  // Classify the input's angles (Theorem 5.2: Mesh3DOutput::angles). They are a report on the
+  // input, not used by the meshing; false leaves Mesh3DOutput::angles at its defaults (the
+  // Python wrapper classifies on first reading instead, with analyze_plc).
+  bool classify_angles = true;
   // Benchmark only, no user option: every Steiner point rounded to its doubles and taken as
   // exact (PointStore::set_rounded_points) by the 3D mesh and the engine's decisions, to
   // measure what exact Steiner points cost; the facets' own 2D meshes keep exact points (they

@@ -107,7 +107,9 @@ class Mesh3DResult:
     stats: dict[str, Any] = field(default_factory=dict)
     # Theorem 5.2's classification of the input (incremesh.plc.PLCAngles): the smallest
     # segment-segment, segment-facet, facet-facet and dihedral angles with the features making
-    # them, and whether the input meets the theorem's hypotheses.
+    # them, and whether the input meets the theorem's hypotheses. A report on the input that
+    # the meshing does not use: mesh3d leaves it to the first reading (incremesh.plc's
+    # analyze_plc on the same checked input, the same values), which then keeps it.
     hypotheses: PLCAngles | None = None
 
     def write(
@@ -122,6 +124,46 @@ class Mesh3DResult:
         from incremesh.io3d import write_mesh3d
 
         return write_mesh3d(self, path_prefix, formats=formats, index_base=index_base)
+
+
+class _DeferredAngles:
+    """Theorem 5.2's classification of an input mesh3d has checked, for its first reading."""
+
+    __slots__ = ("arrays",)
+
+    def __init__(self, arrays: dict[str, np.ndarray]) -> None:
+        # copies: the caller's arrays may change before the first reading
+        self.arrays = {k: np.array(arrays[k]) for k in (
+            "vertices", "segments", "facet_ptr", "poly_ptr", "poly_vertices", "facet_hole_ptr",
+            "facet_holes")}
+
+    def __call__(self) -> PLCAngles:
+        a = self.arrays
+        r = _core.analyze_plc(a["vertices"], a["segments"], a["facet_ptr"], a["poly_ptr"],
+                              a["poly_vertices"], a["facet_hole_ptr"], a["facet_holes"],
+                              False, True, -1.0)
+        if r["status"] != "ok":  # not expected: mesh3d checked this input with the same code
+            raise RuntimeError(f"mesh3d: classifying the checked input failed: {r['message']}")
+        return _angles(r["angles"])
+
+
+def _get_hypotheses(self: Mesh3DResult) -> PLCAngles | None:
+    h = self.__dict__.get("hypotheses")
+    if isinstance(h, _DeferredAngles):
+        h = self.__dict__["hypotheses"] = h()
+    return h
+
+
+def _set_hypotheses(self: Mesh3DResult, value: Any) -> None:
+    self.__dict__["hypotheses"] = value
+
+
+# The field stays a dataclass field (its __init__ argument, fields(), repr, ==); reading it
+# computes a deferred classification once.
+Mesh3DResult.hypotheses = property(  # type: ignore[assignment]
+    _get_hypotheses, _set_hypotheses,
+    doc="Theorem 5.2's classification of the input (incremesh.plc.PLCAngles), computed when "
+        "first read.")
 
 
 # --------------------------------------------------------------------------- input
@@ -483,6 +525,7 @@ def mesh3d(
         verbose=int(verbose),
         threads=min(int(threads), 2**31 - 1),
         rounded_points=bool(_rounded_points),
+        classify_angles=False,  # (the result classifies on first reading: _DeferredAngles)
         **arrays,
     )
     status = d.pop("status")
@@ -490,7 +533,8 @@ def mesh3d(
         _raise(status, d)
     for k in ("message", "element", "other", "feature_a", "feature_b"):
         d.pop(k)
-    hypotheses = _angles(d.pop("angles"))
+    d.pop("angles")  # None: not classified in the meshing call
+    hypotheses = _DeferredAngles(arrays)
     if d["stop_reason"] == "complete" and len(d["tetrahedra"]) == 0:
         raise _empty_domain(arrays, hull, len(h))
     if hull:
