@@ -15,8 +15,10 @@ the boundary, so only its throughput is comparable) runs on the cube with cell_r
 Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flange,fandisk]
                                     [--engines incremesh,incremesh2,incremesh-merge,
                                                incremesh2-merge,tetgen,cgal]
-                                    [--json OUT]
-(``incremesh2``: ours with ``threads=2``; ``incremesh2-merge``: both; ``incremesh-merge``: ours on a surface case (fandisk,
+                                    [--repeat N] [--json OUT]
+(``--repeat N``: N rounds over the engines, each run a fresh process; each engine's run with the
+least CPU time is reported, and ours must give the same digest in every run.
+``incremesh2``: ours with ``threads=2``; ``incremesh2-merge``: both; ``incremesh-merge``: ours on a surface case (fandisk,
 u_arch) after merging its exactly coplanar edge-adjacent triangles into polygonal facets
 (``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. TetGen merges
 coplanar facets itself unless given ``-M`` (within its tolerance ``-T``, 1e-8), inside the time
@@ -180,25 +182,43 @@ def main() -> None:
     ap.add_argument("--cases", default="cube:1e-4,cube:1e-5,cube:1e-6,flange,fandisk")
     ap.add_argument("--engines", default="incremesh,tetgen,cgal")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs per engine and case (rounds over the engines); the least CPU time is kept")
     ap.add_argument("--child", nargs=2, metavar=("ENGINE", "CASE"), help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child:
         print(json.dumps(child(*a.child)))
         return
+    if a.repeat < 1:
+        ap.error("--repeat must be >= 1")
     rows: list[dict[str, Any]] = []
     for case in a.cases.split(","):
-        for eng in a.engines.split(","):
-            if eng == "cgal" and not case.startswith("cube"):
-                continue
-            p = subprocess.run(
-                [sys.executable, __file__, "--child", eng, case], capture_output=True, text=True, cwd=ROOT,
-                check=False,  # a failed child is reported below, not raised
-            )
-            if p.returncode != 0:
-                rows.append({"engine": eng, "case": case, "error": (p.stderr.strip().splitlines() or ["?"])[-1]})
+        engines = [e for e in a.engines.split(",") if not (e == "cgal" and not case.startswith("cube"))]
+        runs: dict[str, list[dict[str, Any]]] = {e: [] for e in engines}
+        # Rounds over the engines (a fresh process each run), so that load that comes and goes
+        # falls on all of them; each engine's run with the least CPU time is kept.
+        for _ in range(a.repeat):
+            for eng in engines:
+                p = subprocess.run(
+                    [sys.executable, __file__, "--child", eng, case], capture_output=True, text=True,
+                    cwd=ROOT, check=False,  # a failed child is reported below, not raised
+                )
+                if p.returncode != 0:
+                    err = (p.stderr.strip().splitlines() or ["?"])[-1]
+                    runs[eng].append({"engine": eng, "case": case, "error": err})
+                else:
+                    runs[eng].append(json.loads(p.stdout.strip().splitlines()[-1]))
+        for eng in engines:
+            ok = [r for r in runs[eng] if "error" not in r]
+            if ok:
+                r = dict(min(ok, key=lambda r: r["cpu_s"]))
+                r["cpu_runs_s"] = [x["cpu_s"] for x in ok]
+                digests = {x["mesh_sha256"] for x in ok if "mesh_sha256" in x}
+                if len(digests) > 1:  # the same input and options must give the same mesh
+                    r["error"] = f"the mesh differs between runs ({len(digests)} digests)"
             else:
-                rows.append(json.loads(p.stdout.strip().splitlines()[-1]))
-            r = rows[-1]
+                r = runs[eng][0]
+            rows.append(r)
             print(
                 f"{case:>12} {eng:>10} "
                 + (
