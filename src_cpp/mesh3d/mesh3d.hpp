@@ -49,7 +49,7 @@ struct Mesh3DOptions {
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
   // Threads (>= 1). With 2 or more, the input's intersection check runs on a second thread
-  // while the first classifies the angles and sets the engine up, whose small-angle
+  // while the first classifies the angles (if asked) and sets the engine up, whose small-angle
   // classification runs in two halves (Features::build); the output is the same, bit for bit,
   // whatever the number (the refinement itself runs on one thread).
   int threads = 1;
