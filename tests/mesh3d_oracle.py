@@ -38,7 +38,7 @@ from harness.compare.ours import Ours3DEngine
 from harness.mesh import Mesh
 from harness.plc import PLC
 
-BUDGET = 300.0  # seconds per mesh (the adapter gives the mesher 80% of it as its time limit)
+BUDGET = 300.0  # seconds per mesh (the adapter gives the mesher 60% of it as its time limit)
 SKIP = ("lfs", "termination")  # a measure and a report; completion is checked directly
 
 

@@ -745,7 +745,7 @@ def test_adapter_rebuilds_exact_positions_and_reports_everything(
     m = Ours3DEngine().mesh(plc, Bounds(radius_edge=None, max_size=0.125), 10)
     ((got_plc, kw),) = calls
     assert got_plc is plc  # holes, regions, facet holes and markers travel with the PLC
-    assert kw["max_radius_edge"] is None and kw["max_volume"] == 0.125 and kw["time_limit"] == 8.0
+    assert kw["max_radius_edge"] is None and kw["max_volume"] == 0.125 and kw["time_limit"] == 6.0
     u = Fraction(1.0 / 3.0)  # the doubles u = v = s, exactly
     assert m.exact_vertices[4] == (1 - 2 * u, u, u) and sum(m.exact_vertices[4]) == 1
     assert sum(Fraction(float(x)) for x in m.vertices[4]) != 1  # its rounding is off the plane

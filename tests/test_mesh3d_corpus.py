@@ -54,7 +54,7 @@ EXTRA = Path(os.environ.get("INCREMESH_EXTRA_CORPUS", ROOT.parent / "shared" / "
 MANIFESTS = ("MANIFEST.tsv", "families/MANIFEST.tsv", "regressions/MANIFEST.tsv")
 RUN_SLOW = os.environ.get("RUN_SLOW") == "1"
 READ = ("merge_duplicates", "merge_coplanar")
-BUDGET = 120.0  # seconds per row; the mesher gets 80% of it as its own time limit
+BUDGET = 120.0  # seconds per row; the mesher gets 60% of it as its own time limit
 VOLUME_ERRORS = ("OpenBoundaryError",)  # about closing a volume: not asked of surface rows
 OVERRIDES = CORPUS / "MESH3D.tsv"
 

@@ -22,8 +22,12 @@ from harness.mesh import ExactDefinitions, Mesh
 from harness.plc import PLC
 
 # Our meshers get this share of the harness's budget as their own time limit, so that they stop
-# themselves and return an honest incomplete result before the harness would kill them.
-OWN_BUDGET_SHARE = 0.8
+# themselves and return an honest incomplete result before the harness would kill them. The
+# rest pays for what follows the limit and grows with the partial mesh: finishing it, the exact
+# positions of its Steiner points and the transfer from the child process (on
+# corpus/real/trimesh__7_8ths_cube.stl, 1.3 M tetrahedra after a 24 s limit: 5 s more; with a
+# share of 0.8 its 120 s corpus row overran).
+OWN_BUDGET_SHARE = 0.6
 
 
 def _import_incremesh() -> Any:
