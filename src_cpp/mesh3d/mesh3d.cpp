@@ -261,8 +261,8 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   // builds the engine and its features (Engine::prepare). Both sides are pure functions of the
   // input checked by stages 1-3, all that the angles and the engine's set-up need
   // (plc/facet_region.hpp); the engine runs only once stage 4 has passed, and a failing stage 4
-  // returns the error one thread returns. The second thread reads `plc` and `rel`, so the engine gets copies of what
-  // it would take over.
+  // returns the error one thread returns. The second thread reads `plc` and `rel`, so the
+  // engine gets copies of what it would take over.
   const bool two = opt.threads >= 2;
   PlcCheckOptions checks;
   checks.intersections = !two;
