@@ -18,9 +18,9 @@ Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flang
                                     [--repeat N] [--json OUT]
 (``--repeat N``: N rounds over the engines, each run a fresh process; each engine's run with the
 least CPU time is reported, and ours must give the same digest in every run.
-``incremesh2``: ours with ``threads=2``; ``incremesh2-merge``: both; ``incremesh-merge``: ours on a surface case (fandisk,
-u_arch) after merging its exactly coplanar edge-adjacent triangles into polygonal facets
-(``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. TetGen merges
+``incremesh2``: ours with ``threads=2``; ``incremesh2-merge``: both; ``incremesh-merge``: ours on
+a surface case (fandisk, u_arch) after merging its exactly coplanar edge-adjacent triangles into
+polygonal facets (``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. TetGen merges
 coplanar facets itself unless given ``-M`` (within its tolerance ``-T``, 1e-8), inside the time
 measured here, so on a triangulated surface this row is the like-for-like one; ``incremesh``
 keeps every input triangle's edges, which a conforming mesh must then resolve. The ratios are
@@ -183,7 +183,8 @@ def main() -> None:
     ap.add_argument("--engines", default="incremesh,tetgen,cgal")
     ap.add_argument("--json", default=None)
     ap.add_argument("--repeat", type=int, default=1,
-                    help="runs per engine and case (rounds over the engines); the least CPU time is kept")
+                    help="runs per engine and case (rounds over the engines); the least CPU "
+                         "time is kept")
     ap.add_argument("--child", nargs=2, metavar=("ENGINE", "CASE"), help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child:
