@@ -32,10 +32,31 @@ class AngleThreshold {
   // sign(phi - theta) for the angle phi between the vectors x - z and y - z (dim 2 or 3
   // coordinates; both nonzero): -1 below, 0 equal, +1 above, kAngleUndecided.
   int compare_at(int dim, const double* z, const double* x, const double* y) const;
+  // The same for many pairs of rays from one point z: each ray's filter vector x - z and its
+  // squared length, computed once. compare_at(ray(dim, z, x), ray(dim, z, y)) is
+  // compare_at(dim, z, x, y) (the same filter operations on the same values; an uncertain
+  // filter falls back to it).
+  struct Ray {
+    int dim;
+    const double *z, *x;
+    double a[3], a_err[3], aa, aa_err;
+  };
+  static Ray ray(int dim, const double* z, const double* x);
+  int compare_at(const Ray& r, const Ray& s) const;
   // sign(psi - theta) for the angle psi in [0, 90] between the segment z x and the plane of
   // o, p, q (3D, o p q not collinear, x != z).
   int compare_to_plane(const double* o, const double* p, const double* q, const double* z,
                        const double* x) const;
+  // The same for many segments and one plane: the filter's normal (p - o) x (q - o) and its
+  // squared length, computed once (each value with its rounding bound, as the filter has them).
+  // compare_to_plane(plane(o, p, q), z, x) is compare_to_plane(o, p, q, z, x): the filter
+  // performs the same operations on the same values, and an uncertain filter falls back to it.
+  struct Plane {
+    const double *o, *p, *q;
+    double n[3], n_err[3], nn, nn_err;
+  };
+  static Plane plane(const double* o, const double* p, const double* q);
+  int compare_to_plane(const Plane& pl, const double* z, const double* x) const;
   // sign(phi - theta) for the angle between s1 (n1 x d) and s2 (n2 x d), d = b - a and n_i the
   // normal (p_i - o_i) x (q_i - o_i) of plane i (both containing a and b), s_i = +-1: the
   // dihedral angle between two half-planes bounded by the line ab, each given by the side of

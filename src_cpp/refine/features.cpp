@@ -163,13 +163,22 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   // Edge-edge pairs at a shared input vertex.
   split_loop(nv, threads, [&](size_t z, const auto& emit) {
     const auto& l = vedges_[z];
+    auto far_end = [&](size_t i) {
+      const InputEdge& a = edges_[static_cast<size_t>(l[i])];
+      return a.v0 == static_cast<int32_t>(z) ? a.v1 : a.v0;
+    };
+    // Each edge's ray from z once for its pairs (most vertices have a few edges; a vertex with
+    // more than 32 compares its pairs directly, with the same outcome).
+    constexpr size_t kRays = 32;
+    AngleThreshold::Ray rays[kRays];
+    const bool cached = l.size() <= kRays;
+    if (cached)
+      for (size_t i = 0; i < l.size(); ++i) rays[i] = AngleThreshold::ray(dim, P(static_cast<int>(z)), P(far_end(i)));
     for (size_t i = 0; i < l.size(); ++i)
       for (size_t j = i + 1; j < l.size(); ++j) {
-        const InputEdge& a = edges_[static_cast<size_t>(l[i])];
-        const InputEdge& b = edges_[static_cast<size_t>(l[j])];
-        const int xa = a.v0 == static_cast<int32_t>(z) ? a.v1 : a.v0;
-        const int xb = b.v0 == static_cast<int32_t>(z) ? b.v1 : b.v0;
-        if (thr.compare_at(dim, P(static_cast<int>(z)), P(xa), P(xb)) < 0) emit(l[i], l[j], z);
+        const int c = cached ? thr.compare_at(rays[i], rays[j])
+                             : thr.compare_at(dim, P(static_cast<int>(z)), P(far_end(i)), P(far_end(j)));
+        if (c < 0) emit(l[i], l[j], z);
       }
   }, found);
   if (dim_ < 3) {
@@ -221,7 +230,11 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
     return false;
   };
 
-  // Edge-facet pairs at a shared input vertex (the edge not in the facet's plane).
+  // Edge-facet pairs at a shared input vertex (the edge not in the facet's plane). Each facet's
+  // plane is tested against every edge at each of its vertices: its part of the filter once.
+  std::vector<AngleThreshold::Plane> planes;
+  planes.reserve(facets_.size());
+  for (const InputFacet& F : facets_) planes.push_back(AngleThreshold::plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2])));
   split_loop(nv, threads, [&](size_t z, const auto& emit) {
     for (const int32_t e : vedges_[z]) {
       const InputEdge& E = edges_[static_cast<size_t>(e)];
@@ -233,7 +246,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         // decided exactly.
         if (in_plane_combinatorially(x, f)) continue;
         if (orient3d(ps, F.frame[0], F.frame[1], F.frame[2], x) == 0) continue;
-        if (thr.compare_to_plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(static_cast<int>(z)), P(x)) < 0)
+        if (thr.compare_to_plane(planes[static_cast<size_t>(f)], P(static_cast<int>(z)), P(x)) < 0)
           emit(e, facet_feature(f), z);
       }
     }

@@ -489,6 +489,42 @@ static void test_angle_thresholds(std::mt19937_64& g) {
       CHECK(T.compare_at(3, z, u, v) == (phi > t ? 1 : -1));
     }
   }
+  // The forms with a ray's or a plane's part computed once (Features::build) give the direct
+  // forms' answers: at the exact ties above (where the filter is uncertain and they fall back)
+  // and on random rays, segments and planes at rational and irrational thresholds, with small
+  // integer coordinates (many ties) and random doubles.
+  CHECK(AngleThreshold(60).compare_at(AngleThreshold::ray(3, z, x), AngleThreshold::ray(3, z, y)) == 0);
+  CHECK(AngleThreshold(45).compare_at(AngleThreshold::ray(2, z, x), AngleThreshold::ray(2, z, y)) == 0);
+  CHECK(AngleThreshold(45).compare_to_plane(AngleThreshold::plane(o, p, q), z, w) == 0);
+  std::uniform_int_distribution<int> I(-3, 3);
+  int same = 0;
+  for (const double t : {30.0, 45.0, 60.0, 20.7, 69.29518894536457}) {
+    const AngleThreshold T(t);
+    for (int k = 0; k < 3000; ++k) {
+      const bool ints = k % 2 == 0;
+      double c[6][3];
+      for (auto& row : c)
+        for (double& v : row) v = ints ? I(g) : U(g);
+      const double *zz = c[0], *xx = c[1], *yy = c[2];
+      if ((xx[0] == zz[0] && xx[1] == zz[1] && xx[2] == zz[2]) || (yy[0] == zz[0] && yy[1] == zz[1] && yy[2] == zz[2]))
+        continue;
+      for (int dim = 2; dim <= 3; ++dim) {
+        if (dim == 2 && ((xx[0] == zz[0] && xx[1] == zz[1]) || (yy[0] == zz[0] && yy[1] == zz[1]))) continue;
+        const int a = T.compare_at(dim, zz, xx, yy);
+        CHECK(T.compare_at(AngleThreshold::ray(dim, zz, xx), AngleThreshold::ray(dim, zz, yy)) == a);
+        same += 1;
+      }
+      const double *oo = c[3], *pp = c[4], *qq = c[5];
+      double u[3], v[3];
+      for (int i = 0; i < 3; ++i) u[i] = pp[i] - oo[i], v[i] = qq[i] - oo[i];
+      const double n2 = std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) +
+                        std::pow(u[0] * v[1] - u[1] * v[0], 2);
+      if (ints ? !(n2 > 0) : !(n2 > 1e-6)) continue;  // o, p, q not collinear (exact for integers)
+      CHECK(T.compare_to_plane(AngleThreshold::plane(oo, pp, qq), zz, xx) == T.compare_to_plane(oo, pp, qq, zz, xx));
+      same += 1;
+    }
+  }
+  CHECK(same > 30000);
 }
 
 // The double-double filter (DdF, filters.hpp) against BigFloat on nearly degenerate implicit
