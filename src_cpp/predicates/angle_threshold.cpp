@@ -213,23 +213,37 @@ int AngleThreshold::compare_to_plane(const double* o, const double* p, const dou
   });
 }
 
+namespace {
+
+// FilterVector from and to the filter's numbers: the squared length is dot(a, a), as the direct
+// forms compute it.
+AngleThreshold::FilterVector keep(const ErrF (&a)[3]) {
+  const ErrF aa = dot(a, a);
+  AngleThreshold::FilterVector f;
+  for (int k = 0; k < 3; ++k) f.v[k] = a[k].v, f.err[k] = a[k].e;
+  f.len2 = aa.v, f.len2_err = aa.e;
+  return f;
+}
+void load(const AngleThreshold::FilterVector& f, ErrF (&a)[3], ErrF* len2) {
+  for (int k = 0; k < 3; ++k) a[k] = {f.v[k], f.err[k]};
+  *len2 = {f.len2, f.len2_err};
+}
+
+}  // namespace
+
 AngleThreshold::Ray AngleThreshold::ray(int dim, const double* z, const double* x) {
   ErrF a[3];
   diff(dim, x, z, a);
-  const ErrF aa = dot(a, a);
-  Ray r;
-  r.dim = dim, r.z = z, r.x = x;
-  for (int k = 0; k < 3; ++k) r.a[k] = a[k].v, r.a_err[k] = a[k].e;
-  r.aa = aa.v, r.aa_err = aa.e;
-  return r;
+  return {dim, z, x, keep(a)};
 }
 
 int AngleThreshold::compare_at(const Ray& r, const Ray& s) const {
   // compare_at()'s filter stage with each ray's part done: the same ErrF operations in the same
   // order on the same values.
-  const ErrF a[3] = {{r.a[0], r.a_err[0]}, {r.a[1], r.a_err[1]}, {r.a[2], r.a_err[2]}};
-  const ErrF b[3] = {{s.a[0], s.a_err[0]}, {s.a[1], s.a_err[1]}, {s.a[2], s.a_err[2]}};
-  const int c = cos_form(deg_, rational_, p_, q_, lo_, hi_, dot(a, b), ErrF{r.aa, r.aa_err} * ErrF{s.aa, s.aa_err});
+  ErrF a[3], b[3], aa, bb;
+  load(r.a, a, &aa);
+  load(s.a, b, &bb);
+  const int c = cos_form(deg_, rational_, p_, q_, lo_, hi_, dot(a, b), aa * bb);
   if (c != kUnknown) return c;
   return compare_at(r.dim, r.z, r.x, s.x);  // (the filter again, then exact)
 }
@@ -239,20 +253,14 @@ AngleThreshold::Plane AngleThreshold::plane(const double* o, const double* p, co
   diff(3, p, o, u);
   diff(3, q, o, w);
   cross(u, w, n);
-  const ErrF nn = dot(n, n);
-  Plane pl;
-  pl.o = o, pl.p = p, pl.q = q;
-  for (int k = 0; k < 3; ++k) pl.n[k] = n[k].v, pl.n_err[k] = n[k].e;
-  pl.nn = nn.v, pl.nn_err = nn.e;
-  return pl;
+  return {o, p, q, keep(n)};
 }
 
 int AngleThreshold::compare_to_plane(const Plane& pl, const double* z, const double* x) const {
   // compare_to_plane()'s filter stage with the plane's part done: the same ErrF operations in
   // the same order on the same values.
-  const ErrF n[3] = {{pl.n[0], pl.n_err[0]}, {pl.n[1], pl.n_err[1]}, {pl.n[2], pl.n_err[2]}};
-  const ErrF nn{pl.nn, pl.nn_err};
-  ErrF d[3];
+  ErrF n[3], nn, d[3];
+  load(pl.n, n, &nn);
   diff(3, x, z, d);
   const ErrF s = dot(d, n);
   const int r = sin_form(deg_, rational_, p_, q_, lo_, hi_, s * s, nn * dot(d, d));

@@ -36,10 +36,15 @@ class AngleThreshold {
   // squared length, computed once. compare_at(ray(dim, z, x), ray(dim, z, y)) is
   // compare_at(dim, z, x, y) (the same filter operations on the same values; an uncertain
   // filter falls back to it).
+  // A vector and its squared length as the filter computed them (each value with its rounding
+  // bound): the part of a comparison that Ray and Plane compute once.
+  struct FilterVector {
+    double v[3], err[3], len2, len2_err;
+  };
   struct Ray {
     int dim;
     const double *z, *x;
-    double a[3], a_err[3], aa, aa_err;
+    FilterVector a;  // x - z
   };
   static Ray ray(int dim, const double* z, const double* x);
   int compare_at(const Ray& r, const Ray& s) const;
@@ -53,7 +58,7 @@ class AngleThreshold {
   // performs the same operations on the same values, and an uncertain filter falls back to it.
   struct Plane {
     const double *o, *p, *q;
-    double n[3], n_err[3], nn, nn_err;
+    FilterVector n;  // (p - o) x (q - o)
   };
   static Plane plane(const double* o, const double* p, const double* q);
   int compare_to_plane(const Plane& pl, const double* z, const double* x) const;
