@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Build the core with ThreadSanitizer and run the C++ mesher self-test, whose two-thread case
-# (Mesh3DOptions::threads = 2: the input's intersection check on a second thread) must show no
+# (Mesh3DOptions::threads = 2: the input's intersection check and the small-angle
+# classification on a second thread, beside the insertion of the input points) must show no
 # data race. Usage: bash .ci/tsan.sh [BUILD_DIR]   (from the repository root)
 set -euo pipefail
 build=${1:-build-tsan}

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <future>
 #include <memory>
 #include <system_error>
 #include <thread>
@@ -221,29 +222,31 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   out->tets = SharedArray<int64_t>(std::move(owner), data, static_cast<size_t>(4 * rows));
 }
 
-// The input's stage 4 (intersections) on its own facet regions: what the second thread does
-// (mesh3d below).
+// What the second thread does (mesh3d below): the input's stage 4 (intersections) on its own
+// facet regions, then, if it passed, the engine's small-angle classification once the engine's
+// features have their structure (`ready`). Its predicate calls are not counted.
 struct InputCheck {
   PlcResult result;
   std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
-  void operator()(const Plc& plc, const PlcRelations& rel) {
+  void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready) {
+    pause_pred_stats(true);
     try {
       FacetRegions regions(plc);
       result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
+      if (result.status == PlcStatus::Ok) ready.get()->classify_features(plc.xyz.data());
     } catch (...) {
       error = std::current_exception();
     }
+    pause_pred_stats(false);
   }
+  bool passed() const { return !error && result.status == PlcStatus::Ok; }
 };
 
-// The second thread, joined (and the predicate statistics resumed) however the scope is left.
+// The second thread, joined however the scope is left.
 struct Second {
   std::thread t;
-  bool paused = false;
   void join() {
     if (t.joinable()) t.join();
-    if (paused) pause_pred_stats(false);
-    paused = false;
   }
   ~Second() { join(); }
 };
@@ -257,12 +260,15 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   plc.dim = 3;
   PlcRelations rel;
   // With two threads, stage 4 of the checks (the improper intersections, by far the costliest)
-  // runs on the second thread while this one classifies the angles (if classify_angles) and
-  // builds the engine and its features (Engine::prepare). Both sides are pure functions of the
-  // input checked by stages 1-3, all that the angles and the engine's set-up need
-  // (plc/facet_region.hpp); the engine runs only once stage 4 has passed, and a failing stage 4
-  // returns the error one thread returns. The second thread reads `plc` and `rel`, so the
-  // engine gets copies of what it would take over.
+  // runs on the second thread while this one classifies the angles (if classify_angles), builds
+  // the engine and the structure of its features, and inserts the input points; the second
+  // thread then classifies the features' small angles (Engine::prepare(false)). Stage 4, the
+  // set-up and the insertion of the input points are pure functions of the input checked by
+  // stages 1-3 (plc/facet_region.hpp; Delaunay insertion and the facets' 2D meshes need no
+  // more), and nothing reads the classification before Engine::run's input gate, where this
+  // thread waits for the second: the engine goes on only once stage 4 has passed, and a
+  // failing stage 4 returns the error one thread returns. The second thread reads `plc` and
+  // `rel`, so the engine gets copies of what it would take over.
   const bool two = opt.threads >= 2;
   PlcCheckOptions checks;
   checks.intersections = !two;
@@ -271,16 +277,19 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   auto regions = std::make_unique<FacetRegions>(plc);
   out->error = analyze_plc(plc, &rel, checks, regions.get());
   if (out->error.status != PlcStatus::Ok) return out->error.status;
+  // (declared in this order so that, however the scope is left, the promise is broken before
+  // the second thread is joined, and the engine outlives the thread)
+  std::unique_ptr<Engine> eng;
   InputCheck check;
   Second second;
+  std::promise<Engine*> ready;
   if (two) {
-    // (the predicate statistics of the process do not count the two threads' calls)
-    pause_pred_stats(true);
-    second.paused = true;
     try {
-      second.t = std::thread([&] { check(plc, rel); });
+      second.t = std::thread([&, f = ready.get_future()]() mutable { check(plc, rel, std::move(f)); });
     } catch (const std::system_error&) {
-      check(plc, rel);  // no thread to be had: the same work on this one
+      // no thread to be had: the check on this one (the classification is then the engine's)
+      FacetRegions r(plc);
+      check.result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &r);
     }
   }
   const PlcAngles angles = opt.classify_angles ? classify_angles(plc, rel, regions.get()) : PlcAngles();
@@ -338,34 +347,42 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   eo.small_angle_deg = opt.small_angle_deg;
   eo.self_check = opt.self_check;
   eo.verbose = opt.verbose;
-  eo.threads = opt.threads;
   eo.rounded_points = opt.rounded_points;
-  Engine eng(std::move(ein), eo);
-  eng.prepare();
-  second.join();
-  if (two) {  // the copies' originals, no longer read
-    std::vector<double>().swap(plc.xyz);
-    std::vector<PlcFacet>().swap(plc.facets);
-    for (PlcEdge& E : rel.edges) std::vector<int32_t>().swap(E.facets);
-  }
-  if (check.error) std::rethrow_exception(check.error);
-  if (two && check.result.status != PlcStatus::Ok) {
-    out->error = check.result;
-    return out->error.status;
+  eng = std::make_unique<Engine>(std::move(ein), eo);
+  const bool beside = second.t.joinable();  // the classification on the second thread
+  eng->prepare(!beside);
+  if (two) {
+    ready.set_value(eng.get());
+    eng->set_input_gate([&] {
+      second.join();
+      // the copies' originals, no longer read
+      std::vector<double>().swap(plc.xyz);
+      std::vector<PlcFacet>().swap(plc.facets);
+      for (PlcEdge& E : rel.edges) std::vector<int32_t>().swap(E.facets);
+      return check.passed();
+    });
   }
   out->angles = angles;
   // The predicate calls of the meshing proper (the input checks and the features' set-up not
   // counted: with two threads they overlap).
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
-  eng.run();
+  Engine& engine = *eng;
+  engine.run();
+  second.join();
+  if (check.error) std::rethrow_exception(check.error);
+  if (two && check.result.status != PlcStatus::Ok) {
+    *out = Mesh3DOutput();
+    out->error = check.result;
+    return out->error.status;
+  }
   // (the edge meshes and the store are gone after write_output)
-  const int64_t unsplittable = eng.edge_meshes().unsplittable_count();
-  const int64_t small_pairs = eng.features().num_small_pairs(), acute = eng.features().num_acute();
-  const int64_t inexact_steiner = eng.store().inexact_steiner();
-  write_output(eng, in, rel, out);
-  out->complete = eng.complete();
-  out->stop_reason = eng.complete() ? "complete" : eng.stop_reason();
-  const EngineStats& es = eng.stats();
+  const int64_t unsplittable = engine.edge_meshes().unsplittable_count();
+  const int64_t small_pairs = engine.features().num_small_pairs(), acute = engine.features().num_acute();
+  const int64_t inexact_steiner = engine.store().inexact_steiner();
+  write_output(engine, in, rel, out);
+  out->complete = engine.complete();
+  out->stop_reason = engine.complete() ? "complete" : engine.stop_reason();
+  const EngineStats& es = engine.stats();
   Mesh3DStats& st = out->stats;
   st.input_vertices = es.vertices[0];
   st.segment_vertices = es.vertices[1];
@@ -375,7 +392,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
     st.provisional_attempts[d] = es.provisional_attempts[d];
     st.provisional_rejections[d] = es.provisional_rejections[d];
   }
-  st.queue_pushes = eng.queue_pushes();
+  st.queue_pushes = engine.queue_pushes();
   st.queue_stale = es.queue_stale;
   st.unsplittable_segments = unsplittable;
   st.small_angle_pairs = small_pairs;
@@ -388,7 +405,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   st.predicate_exact = predicate_total(true) - exact0;
   st.seconds_conforming = es.seconds_conforming;
   st.seconds_refining = es.seconds_refining;
-  st.self_check = eng.self_check();
+  st.self_check = engine.self_check();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return PlcStatus::Ok;
 }

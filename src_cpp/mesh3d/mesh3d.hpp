@@ -48,10 +48,11 @@ struct Mesh3DOptions {
   double small_angle_deg = 60.0;        // input angles below this are protected
   bool self_check = false;              // run the engine's exact self-checks at the end
   int verbose = 0;                      // -V: 1 = a progress line on stderr every few seconds
-  // Threads (>= 1). With 2 or more, the input's intersection check runs on a second thread
-  // while the first classifies the angles (if asked) and sets the engine up, whose small-angle
-  // classification runs in two halves (Features::build); the output is the same, bit for bit,
-  // whatever the number (the refinement itself runs on one thread).
+  // Threads (>= 1). With 2 or more, the input's intersection check and then the engine's
+  // small-angle classification (Features::classify) run on a second thread while the first
+  // classifies the angles (if asked), sets the engine up and inserts the input points; the
+  // output is the same, bit for bit, whatever the number (the refinement itself runs on one
+  // thread).
   int threads = 1;
   // Classify the input's angles (Theorem 5.2: Mesh3DOutput::angles). They are a report on the
   // input, not used by the meshing; false leaves Mesh3DOutput::angles at its defaults (the

@@ -23,8 +23,15 @@ namespace incremesh {
 
 PredStats g_pred_stats[static_cast<int>(Pred::Count)];
 std::atomic<int> g_pred_stats_paused{0};
+__thread int t_pred_stats_paused = 0;
 
-void pause_pred_stats(bool paused) { g_pred_stats_paused.fetch_add(paused ? 1 : -1, std::memory_order_relaxed); }
+void pause_pred_stats(bool paused) {
+  if (paused) {
+    if (t_pred_stats_paused++ == 0) g_pred_stats_paused.fetch_add(1, std::memory_order_relaxed);
+  } else if (t_pred_stats_paused > 0 && --t_pred_stats_paused == 0) {
+    g_pred_stats_paused.fetch_sub(1, std::memory_order_relaxed);
+  }
+}
 
 void reset_pred_stats() {
   for (auto& s : g_pred_stats) {

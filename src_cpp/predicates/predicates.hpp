@@ -103,8 +103,11 @@ enum class Pred : int {
 };
 const char* pred_name(Pred p);
 
-// How many callers have paused the counting (pause_pred_stats below); counting while 0.
+// How many threads have paused their counting (pause_pred_stats below), and how many pauses
+// the calling thread has in force. A call is counted unless both are nonzero (the thread-local
+// one is read only while some thread has paused).
 extern std::atomic<int> g_pred_stats_paused;
+extern __thread int t_pred_stats_paused;
 
 // A statistics counter that may be bumped from several threads without a data race: relaxed
 // atomic load and store, no read-modify-write (as cheap as a plain increment). Under truly
@@ -113,7 +116,7 @@ extern std::atomic<int> g_pred_stats_paused;
 class Counter {
  public:
   Counter& operator++() {
-    if (g_pred_stats_paused.load(std::memory_order_relaxed) != 0) return *this;
+    if (g_pred_stats_paused.load(std::memory_order_relaxed) != 0 && t_pred_stats_paused != 0) return *this;
     v_.store(v_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     return *this;
   }
@@ -133,10 +136,10 @@ struct PredStats {
 extern PredStats g_pred_stats[static_cast<int>(Pred::Count)];
 inline PredStats& pred_stats(Pred p) { return g_pred_stats[static_cast<int>(p)]; }
 void reset_pred_stats();
-// Pauses (true) or resumes (false) the counting, around work on two threads at once: two
-// threads bumping the same counters would pass their cache lines back and forth on every
-// predicate call. Pauses nest (a counter of them), also across threads; while any is in
-// force, no call of any thread is counted.
+// Pauses (true) or resumes (false) the counting of the calling thread's calls, around work a
+// second thread does beside a counting one: two threads bumping the same counters would pass
+// their cache lines back and forth on every predicate call, and the count of the first would
+// not be its own. Pauses nest (a counter per thread); other threads count on.
 void pause_pred_stats(bool paused);
 
 // ---- exact-stage entry points for raw input points (out of line; each counts its call as

@@ -34,13 +34,17 @@ Engine::Engine(EngineInput in, EngineOptions opt) : dim_(in.dim), opt_(opt), ps_
 // ---------------------------------------------------------------------------------------------
 // set-up and the driver
 
-void Engine::prepare() {
+void Engine::prepare(bool classify) {
   if (prepared_) return;
   prepared_ = true;
   t0_ = last_progress_ = std::chrono::steady_clock::now();
-  feat_.build(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg,
-              opt_.threads);
+  if (classify)
+    feat_.build(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg);
+  else
+    feat_.build_structure(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg);
 }
+
+void Engine::classify_features(const double* xyz) { feat_.classify(xyz); }
 
 void Engine::run() {
   prepare();
@@ -93,7 +97,23 @@ void Engine::run() {
   queue_.set_bounds(dim_ == 2 ? B2_top_ : B2_face_, B2_top_);
   st_.vertices[0] = nin_;
 
+  // The input points go in with what they meet kept aside (queue_hits): the policy on small
+  // angles decides which of it is queued, and the classification behind it may still be under
+  // way on another thread (prepare(false)); nothing is taken off the queue before drain(), and
+  // no decision queue_hits makes depends on the meshes' state while only input points are in
+  // them (no subsegment is split, no piece is stuck yet), so the queue is the same as if each
+  // hit had been queued at once.
+  defer_hits_ = true;
   insert_inputs();
+  defer_hits_ = false;
+  if (input_gate_ && !input_gate_()) {
+    stopped_ = true;
+    stop_reason_ = "input refused";
+    return;
+  }
+  if (!feat_.classified()) feat_.classify(ps_.coords(0));
+  queue_hits(deferred_hits_);
+  Hits().swap(deferred_hits_);
   if (dim_ == 2 && (opt_.convex_hull || feat_.edges().empty()) && !stopped_) add_hull_segments();
   refining_ = true;
   drain();
@@ -281,6 +301,10 @@ void Engine::after_commit(VolumeMesh& vm) {
 // Queue what an insertion met (Force), or what a rejected Provisional point encroached.
 // Returns how many jobs were queued.
 int Engine::queue_hits(const Hits& hits) {
+  if (defer_hits_) {
+    deferred_hits_.insert(deferred_hits_.end(), hits.begin(), hits.end());
+    return 0;
+  }
   int n = 0;
   for (const Hit& h : hits) {
     if (h.dim == 1) {

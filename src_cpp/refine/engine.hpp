@@ -28,6 +28,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,7 +62,6 @@ struct EngineOptions {
   bool offcenters = false;   // 2D: Ungor's off-centres instead of circumcentres
   bool self_check = false;
   int verbose = 0;
-  int threads = 1;  // >= 2: the features' classification in two halves (Features::build)
   // Benchmark only: Steiner points rounded to doubles (PointStore::set_rounded_points) in
   // every predicate of the top mesh (2D: the planar mesh; 3D: the 3D mesh, its encroachment
   // tests and the quality decisions). A 3D facet's own 2D mesh keeps them exact (face_ps_
@@ -101,7 +101,17 @@ class Engine {
   // The set-up that needs only the input: the features and their protection (Section 5's
   // small angles, refine/features.hpp). run() does it first unless prepare() was called; the
   // 3D front door calls it while a second thread still checks the input (mesh3d/mesh3d.cpp).
-  void prepare();
+  // prepare(false) leaves the small-angle classification out, for classify_features() (on
+  // another thread, while run() inserts the input points) or else run() itself.
+  void prepare(bool classify = true);
+  // Features::classify on the input vertices' coordinates xyz (3 per vertex, the values given
+  // to the engine), on the calling thread. Once prepare(false) has returned, it may run on
+  // another thread until the input gate below returns.
+  void classify_features(const double* xyz);
+  // Called by run() once the input points are in, before anything reads the small-angle
+  // classification: it waits for whatever runs beside the engine (the input's intersection
+  // check, classify_features) and returns false when the input is refused; run() then stops.
+  void set_input_gate(std::function<bool()> gate) { input_gate_ = std::move(gate); }
   void run();
 
   // --- results ------------------------------------------------------------------------------
@@ -217,6 +227,9 @@ class Engine {
   bool quality_top_ = true, quality_face_ = false, refining_ = false;
 
   Hits hits_, one_hit_;
+  Hits deferred_hits_;       // what the input points met (run(), queue_hits)
+  bool defer_hits_ = false;  // while the input points go in
+  std::function<bool()> input_gate_;
   std::vector<int32_t> dirty_faces_, scratch_;
   std::vector<std::vector<uint32_t>> face_stuck_;  // per face mesh: slot -> generation + 1
   std::vector<std::vector<int8_t>> face_stuck_reason_;  // ... and why (Unrefined codes)

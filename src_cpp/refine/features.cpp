@@ -4,9 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <exception>
-#include <system_error>
-#include <thread>
 
 #include "predicates/angle_threshold.hpp"
 
@@ -24,45 +21,23 @@ void cross3(const double* a, const double* b, double* out) {
 }
 double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-// Runs body(z, emit) for every z in [0, n): with two threads, z in [n / 2, n) on a second one,
-// whose calls of emit(a, b, z) are recorded and replayed after the first half's, so that the
-// caller sees the calls of one thread in the same order. emit is called as emit(a, b, z).
+// Runs body(z, emit) for every z in [0, n); emit is called as emit(a, b, z).
 template <class Body, class Emit>
-void split_loop(size_t n, int threads, const Body& body, const Emit& emit) {
-  const size_t mid = threads >= 2 && n >= 2048 ? n / 2 : n;
-  std::vector<std::array<int32_t, 3>> found;
-  std::exception_ptr error;
-  auto second = [&] {
-    try {
-      for (size_t z = mid; z < n; ++z)
-        body(z, [&](int32_t a, int32_t b, size_t zz) { found.push_back({a, b, static_cast<int32_t>(zz)}); });
-    } catch (...) {
-      error = std::current_exception();
-    }
-  };
-  std::thread t;
-  if (mid < n) {
-    try {
-      t = std::thread(second);
-    } catch (const std::system_error&) {
-      second();  // no thread to be had: the second half on this one, recorded all the same
-    }
-  }
-  try {
-    for (size_t z = 0; z < mid; ++z) body(z, emit);
-  } catch (...) {
-    if (t.joinable()) t.join();
-    throw;
-  }
-  if (t.joinable()) t.join();
-  if (error) std::rethrow_exception(error);
-  for (const auto& x : found) emit(x[0], x[1], static_cast<size_t>(x[2]));
+void each_vertex(size_t n, const Body& body, const Emit& emit) {
+  for (size_t z = 0; z < n; ++z) body(z, emit);
 }
 
 }  // namespace
 
 void Features::build(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
-                     std::vector<InputFacet> facets, double small_angle_deg, int threads) {
+                     std::vector<InputFacet> facets, double small_angle_deg) {
+  build_structure(ps, dim, nverts, std::move(edges), std::move(facets), small_angle_deg);
+  classify(ps.coords(0));
+}
+
+void Features::build_structure(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
+                               std::vector<InputFacet> facets, double small_angle_deg) {
+  classified_ = false;
   dim_ = dim;
   nverts_ = nverts;
   small_deg_ = small_angle_deg;
@@ -102,7 +77,6 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   }
   const double* X = ps.coords(0);
   auto P = [&](int v) { return X + 3 * static_cast<size_t>(v); };
-  const AngleThreshold thr(small_angle_deg);
 
   // Facet frames for the facet points: three vertices of the facet, exactly not collinear,
   // chosen so that o + u (p - o) + v (q - o) is as often as possible exact in doubles (a corner
@@ -155,13 +129,23 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
     }
   }
 
+}
+
+// The input vertices' coordinates are read from xyz (3 per vertex, the values the point store
+// holds for them), never from the store: a second thread may classify while the engine adds
+// points to the store (Engine::classify_features).
+void Features::classify(const double* xyz) {
+  const size_t nv = static_cast<size_t>(nverts_);
+  const int dim = dim_;
+  auto P = [&](int v) { return xyz + 3 * static_cast<size_t>(v); };
+  const AngleThreshold thr(small_deg_);
   // What the loops below find: a pair of features meeting at vertex z below the threshold.
   auto found = [&](int32_t a, int32_t b, size_t z) {
     add_pair(a, b);
     acute_[z] = 1;
   };
   // Edge-edge pairs at a shared input vertex.
-  split_loop(nv, threads, [&](size_t z, const auto& emit) {
+  each_vertex(nv, [&](size_t z, const auto& emit) {
     const auto& l = vedges_[z];
     auto far_end = [&](size_t i) {
       const InputEdge& a = edges_[static_cast<size_t>(l[i])];
@@ -183,6 +167,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   }, found);
   if (dim_ < 3) {
     finish_pairs();
+    classified_ = true;
     return;
   }
 
@@ -215,7 +200,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       bool same = true;
       for (int k = 0; k < 3 && same; ++k) {
         const int32_t v = facets_[static_cast<size_t>(g)].frame[k];
-        same = lists(v, f) || orient3d(ps, F.frame[0], F.frame[1], F.frame[2], v) == 0;
+        same = lists(v, f) || orient3d(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(v)) == 0;
       }
       if (same) cluster[static_cast<size_t>(root(g))] = root(f);
     }
@@ -235,7 +220,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
   std::vector<AngleThreshold::Plane> planes;
   planes.reserve(facets_.size());
   for (const InputFacet& F : facets_) planes.push_back(AngleThreshold::plane(P(F.frame[0]), P(F.frame[1]), P(F.frame[2])));
-  split_loop(nv, threads, [&](size_t z, const auto& emit) {
+  each_vertex(nv, [&](size_t z, const auto& emit) {
     for (const int32_t e : vedges_[z]) {
       const InputEdge& E = edges_[static_cast<size_t>(e)];
       const int x = E.v0 == static_cast<int32_t>(z) ? E.v1 : E.v0;
@@ -245,7 +230,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
         // In the plane: x a vertex of f's coplanar cluster (facets are exactly planar), or
         // decided exactly.
         if (in_plane_combinatorially(x, f)) continue;
-        if (orient3d(ps, F.frame[0], F.frame[1], F.frame[2], x) == 0) continue;
+        if (orient3d(P(F.frame[0]), P(F.frame[1]), P(F.frame[2]), P(x)) == 0) continue;
         if (thr.compare_to_plane(planes[static_cast<size_t>(f)], P(static_cast<int>(z)), P(x)) < 0)
           emit(e, facet_feature(f), z);
       }
@@ -265,8 +250,8 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       for (size_t j = i + 1; j < E.facets.size(); ++j) {
         const InputFacet& A = facets_[static_cast<size_t>(E.facets[i])];
         const InputFacet& B = facets_[static_cast<size_t>(E.facets[j])];
-        const int sa = orient2d_projected(ps, A.frame[0], A.frame[1], A.frame[2], A.region_axis);
-        const int sb = orient2d_projected(ps, B.frame[0], B.frame[1], B.frame[2], B.region_axis);
+        const int sa = orient2d_projected(P(A.frame[0]), P(A.frame[1]), P(A.frame[2]), A.region_axis);
+        const int sb = orient2d_projected(P(B.frame[0]), P(B.frame[1]), P(B.frame[2]), B.region_axis);
         bool small = false;
         for (int ka = 0; ka < 2 && !small; ++ka) {
           if (!(E.sides[i] & (1 << ka))) continue;
@@ -282,6 +267,7 @@ void Features::build(const PointStore& ps, int dim, int nverts, std::vector<Inpu
       }
   }
   finish_pairs();
+  classified_ = true;
 }
 
 void Features::finish_pairs() {

@@ -81,10 +81,18 @@ struct InputFacet {
 class Features {
  public:
   // dim 2: edges are the segments, no facets. Vertices 0 .. nverts-1 of `ps` are the input.
-  // threads >= 2: the vertex loops of the classification run in two halves, the second on a
-  // thread of its own; the pairs found are the same, recorded in the same order.
   void build(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
-             std::vector<InputFacet> facets, double small_angle_deg, int threads = 1);
+             std::vector<InputFacet> facets, double small_angle_deg);
+  // build() in its two parts. build_structure: the edges, facets, incidences, facet frames and
+  // projection planes (all that the meshes need to take the input points). classify: the
+  // small-angle pairs and the acute vertices (the policy below), from the input vertices'
+  // coordinates xyz (3 per vertex, the point store's values for them); it reads only what
+  // build_structure wrote and writes only its own results, so it may run on another thread
+  // while the meshes take the input points, as long as nothing asks the policy meanwhile.
+  void build_structure(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
+                       std::vector<InputFacet> facets, double small_angle_deg);
+  void classify(const double* xyz);
+  bool classified() const { return classified_; }
 
   int dim() const { return dim_; }
   int nverts() const { return nverts_; }
@@ -139,6 +147,7 @@ class Features {
   const int32_t* partners_end(int32_t a) const { return partners_.data() + partner_ptr_[static_cast<size_t>(a) + 1]; }
   int dim_ = 2, nverts_ = 0;
   double small_deg_ = 60;
+  bool classified_ = false;
   std::vector<InputEdge> edges_;
   std::vector<InputFacet> facets_;
   std::vector<std::vector<int32_t>> vedges_, vfacets_;

@@ -186,8 +186,9 @@ void test_budget() {
   CHECK(out.stop_reason == "max_steiner");
 }
 
-// threads = 2 (the intersection check on a second thread): the same output as one thread, and
-// the same error for an input with crossing facets. Run under ThreadSanitizer too.
+// threads = 2 (the intersection check and the small-angle classification on a second thread,
+// beside the insertion of the input points): the same output as one thread, and the same error
+// for an input with crossing facets. Run under ThreadSanitizer too.
 void test_two_threads() {
   Builder b;
   b.box(0, 0, 0, 1, 1, 1);
@@ -205,14 +206,13 @@ void test_two_threads() {
   CHECK(same);
   CHECK(one.triangles == two.triangles && one.subsegments == two.subsegments);
   CHECK(one.stats.predicate_calls == two.stats.predicate_calls);
-  // Over 2048 input vertices: the features' classification runs in two halves as well.
+  // A classification with many small-angle pairs, made on the second thread.
   Builder g;
   g.grid_cube(32, 0.75);  // edges meeting at 53 degrees: small-angle pairs to find
   Mesh3DOptions gopt;
   Mesh3DOutput g1 = run(g.in, gopt, "grid cube, 1 thread");
   gopt.threads = 2;
   Mesh3DOutput g2 = run(g.in, gopt, "grid cube, 2 threads");
-  CHECK(g.in.plc.xyz.size() / 3 > 2048);
   CHECK(g1.complete && g2.complete && g1.xyz == g2.xyz && g1.triangles == g2.triangles);
   CHECK(g1.stats.small_angle_pairs > 1000 && g1.stats.small_angle_pairs == g2.stats.small_angle_pairs);
   CHECK(g1.stats.acute_vertices == g2.stats.acute_vertices);

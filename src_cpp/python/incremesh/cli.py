@@ -91,7 +91,8 @@ may be left out; numbers may have exponents (a1e-6). Any other switch is an erro
   Long options only: --time-limit SECONDS, --small-angle DEGREES (input angles below it are
   protected; default 60), --max-facet-radius-edge RATIO (the facets' own 2D meshes; default
   1.5; 'none': facets are refined only as conformity and the tetrahedra require), --threads N
-  (default 1; with 2 the input's checks and the set-up use two threads; the output is the same).
+  (default 1; with 2 the input's checks, the set-up and the input points' insertion use two
+  threads; the output is the same).
 
 Reading (any input): --merge-duplicates welds vertices with exactly equal coordinates.
 A 3D surface's exactly coplanar adjacent triangles are merged into polygonal facets
@@ -247,7 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--threads",
         type=int,
         metavar="N",
-        help="threads (default 1; 2: the input checks and set-up on two; same output)",
+        help="threads (default 1; 2: the input checks, set-up and input points on two; same output)",
     )
     return ap
 

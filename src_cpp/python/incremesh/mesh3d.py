@@ -451,10 +451,10 @@ def mesh3d(
       conformity, local Delaunay, each facet mesh = the 3D mesh on it): ``stats["self_check"]``.
     - ``verbose`` [``-V``]: a progress line on stderr every few seconds.
     - ``threads`` (no TetGen switch): threads to use, default 1. With 2 or more, the input's
-      intersection check runs on a second thread while the first sets the refinement up,
-      whose small-angle classification also runs in two halves; the refinement itself runs
-      on one thread (more than 2 use 2 today). The result is the same, bit for bit, whatever
-      the number.
+      intersection check and then the small-angle classification of the refinement run on a
+      second thread while the first sets the refinement up and inserts the input points; the
+      refinement itself runs on one thread (more than 2 use 2 today). The result is the same,
+      bit for bit, whatever the number.
     - ``_rounded_points``: benchmark only, not a user option (bench/bench_exact_points.py):
       every Steiner point is rounded to its doubles and taken as exact by the 3D mesh and the
       refinement decisions (the facets' own 2D meshes keep exact points: they need exactly
