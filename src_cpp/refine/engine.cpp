@@ -104,7 +104,12 @@ void Engine::run() {
   // them (no subsegment is split, no piece is stuck yet), so the queue is the same as if each
   // hit had been queued at once.
   defer_hits_ = true;
+  if (dim_ == 3) vol_->set_bulk(true);
   insert_inputs();
+  if (dim_ == 3) {
+    vol_->set_bulk(false);
+    check_inputs();
+  }
   defer_hits_ = false;
   if (input_gate_ && !input_gate_()) {
     stopped_ = true;
@@ -222,11 +227,67 @@ void Engine::insert_inputs() {
     const int n = ps_.size();
     vol_->tri().set_static_filter_extent(coordinate_extent(ps_.coords(0), n), common_power_of_two(ps_.coords(0), 3 * n));
   }
+  inserted_.clear();
+  inserted_hits_.clear();
   for (const int32_t v : order) {
     if ((++ops_ & 255) == 0 && over_budget()) break;
     insert_everywhere(v, -1);
+    inserted_.push_back(v);
+    inserted_hits_.push_back(deferred_hits_.size());
   }
   if (dim_ == 3) vol_->tri().clear_static_filter();
+}
+
+// Steps 5-8 of add-point3d (Figure 6) for the input points, once, after their bulk insertion
+// into the volume (VolumeMesh::set_bulk): every subsegment and every facet triangle (other
+// than "out") is checked on the Delaunay mesh of the input points, missing or encroached
+// (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is encroached iff
+// a vertex of a tetrahedron on it is; Section 4). Each piece is checked at the input point
+// inserted last of its vertices, in the insertion order, and its hits follow those the face
+// meshes met at that point: the queue gets what the mesh of the inputs needs, in the order
+// (and locality) of the insertion. The incremental steps would also queue pieces that were
+// missing or encroached only on the way, each cut later for nothing.
+void Engine::check_inputs() {
+  Hits raw;
+  raw.swap(deferred_hits_);
+  deferred_hits_.reserve(raw.size() + raw.size() / 2);
+  std::vector<int32_t> rank(static_cast<size_t>(nin_), -1);
+  for (size_t i = 0; i < inserted_.size(); ++i) rank[static_cast<size_t>(inserted_[i])] = static_cast<int32_t>(i);
+  // an input point inserted before v, or a point that is not an input (no piece has one yet)
+  auto before = [&](int w, int32_t rv) { return w >= nin_ || rank[static_cast<size_t>(w)] < rv; };
+  std::vector<int32_t> tris;
+  size_t from = 0;
+  for (size_t i = 0; i < inserted_.size(); ++i) {
+    const int v = inserted_[i];
+    const int32_t rv = static_cast<int32_t>(i);
+    deferred_hits_.insert(deferred_hits_.end(), raw.begin() + static_cast<std::ptrdiff_t>(from),
+                          raw.begin() + static_cast<std::ptrdiff_t>(inserted_hits_[i]));
+    from = inserted_hits_[i];
+    if (!vol_->initialized()) continue;
+    for (const int id : em_.at(v)) {
+      const SubSeg& s = em_.sub(id);
+      if (before(s.a == v ? s.b : s.a, rv)) vol_->check_subsegment(id, &deferred_hits_);
+    }
+    const FaceRef* r = vt_.faces(v);
+    for (int k = 0, nf = vt_.nfaces(v); k < nf; ++k) {
+      const FaceMesh& fm = *faces_[static_cast<size_t>(r[k].face)];
+      if (!fm.initialized()) continue;
+      tris.clear();
+      fm.triangles_at(v, &tris);
+      for (const int32_t t : tris) {
+        if (fm.label(t) == LABEL_OUT) continue;
+        bool last = true;
+        for (int j = 0; j < 3 && last; ++j) {
+          const int w = fm.store_of(fm.tri().vertex(t, j));
+          last = w == v || before(w, rv);
+        }
+        if (last) vol_->check_facet(r[k].face, t, &deferred_hits_);
+      }
+    }
+  }
+  deferred_hits_.insert(deferred_hits_.end(), raw.begin() + static_cast<std::ptrdiff_t>(from), raw.end());
+  std::vector<int32_t>().swap(inserted_);
+  std::vector<size_t>().swap(inserted_hits_);
 }
 
 // Section 6: the point goes into the meshes of every polytope holding it, by increasing

@@ -195,6 +195,7 @@ class Engine {
   void offcenter(const FaceMesh& fm, int t, double* cc) const;
   void add_hull_segments();
   void insert_inputs();
+  void check_inputs();  // after insert_inputs in 3D: the pieces the input points need
   bool over_budget();
   void progress();
   void run_self_check();
@@ -228,6 +229,9 @@ class Engine {
 
   Hits hits_, one_hit_;
   Hits deferred_hits_;       // what the input points met (run(), queue_hits)
+  // the input points in their insertion order, and deferred_hits_.size() after each
+  std::vector<int32_t> inserted_;
+  std::vector<size_t> inserted_hits_;
   bool defer_hits_ = false;  // while the input points go in
   std::function<bool()> input_gate_;
   std::vector<int32_t> dirty_faces_, scratch_;

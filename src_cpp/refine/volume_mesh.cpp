@@ -104,7 +104,7 @@ CavityStatus VolumeMesh::find(int p, int32_t hint_tet, Hits* hits) {
   if (!tri_.initialized()) return CavityStatus::NotInitialized;
   int32_t dup = -1;
   const CavityStatus cs = tri_.find_cavity(p, hint_tet, &dup);
-  if (cs != CavityStatus::Ready) return cs;
+  if (cs != CavityStatus::Ready || bulk_) return cs;
   label_safe_ = true;
   const auto& cav = tri_.cavity();
   // Step 5 for facets: faces between two cavity tetrahedra are deleted.
@@ -186,6 +186,7 @@ void VolumeMesh::commit(Hits* hits) {
     labels_[static_cast<size_t>(n)] = new_labels_[i];
     if (marked_ && new_labels_[i] == LABEL_UNKNOWN) unknown_.push_back(n);
   }
+  if (bulk_) return;
   // The star of p is exactly the new tetrahedra.
   const bool on_face = vt_.nfaces(p) > 0;
   const auto& subs = em_.at(p);
@@ -310,7 +311,7 @@ std::vector<int32_t> VolumeMesh::start(Hits* hits) {
   for (int32_t t = 0; t < tri_.num_slots(); ++t)
     if (tri_.is_ghost(t)) labels_[static_cast<size_t>(t)] = LABEL_OUT;
   // Steps 7-8 for the first tetrahedron: its facets and subsegments against its vertices.
-  for (int32_t t = 0; t < tri_.num_slots(); ++t) {
+  for (int32_t t = 0; t < tri_.num_slots() && !bulk_; ++t) {
     if (!tri_.is_finite(t)) continue;
     for (int f = 0; f < 4; ++f) {
       const int x = tri_.vertex(t, FACE_VERTEX[f][0]), y = tri_.vertex(t, FACE_VERTEX[f][1]);
@@ -324,6 +325,7 @@ std::vector<int32_t> VolumeMesh::start(Hits* hits) {
     }
   }
   for (const int v : {a, b, c, d}) {
+    if (bulk_) break;
     for (const int id : em_.at(v)) check_subsegment(id, hits);  // missing ones
     const FaceRef* r = vt_.faces(v);
     for (int k = 0, nf = vt_.nfaces(v); k < nf; ++k) {

@@ -19,6 +19,8 @@
 //             the point) and subsegments at the new point whose vertices are all in the mesh
 //             but which are not in it; the labels of the new tetrahedra.
 // The hits go to the engine, which queues them (Force) or abandons the insertion (Provisional).
+// The input points are inserted in bulk (set_bulk): the two steps triangulate and label only,
+// and steps 5-8 are done once on the Delaunay mesh of the inputs (Engine::check_inputs).
 //
 // Marking: ghosts are outside; flooding across faces that are not facets from the hull and
 // from the volume hole seeds marks outside; the rest is region 0, and region seeds flood their
@@ -75,6 +77,10 @@ class VolumeMesh {
   // diametral ball) and reports it when one is. Used at the start and by self-checks.
   void check_facet(int face, int slot, Hits* hits) const;
   void check_subsegment(int id, Hits* hits) const;
+  // Bulk insertion: while set, find() and commit() (and start()) only triangulate and keep the
+  // labels, with no hits; the caller checks the subsegments and facets afterwards, once, with
+  // check_subsegment and check_facet (Engine::check_inputs).
+  void set_bulk(bool bulk) { bulk_ = bulk; }
 
   // --- marking ------------------------------------------------------------------------------------
   void set_seeds(std::vector<int32_t> holes, std::vector<int32_t> regions) {
@@ -107,6 +113,7 @@ class VolumeMesh {
   std::vector<int32_t> waiting_;
   int pending_ = -1;
   bool label_safe_ = true;
+  bool bulk_ = false;
 
   SlotArray<int32_t> labels_;  // per slot of tri_ (grows with it, without copies: slot_array.hpp)
   std::vector<int32_t> holes_, regions_;  // store ids of the seeds
