@@ -170,8 +170,10 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   in.plc.facets.resize(static_cast<size_t>(nf));
   for (py::ssize_t f = 0; f < nf; ++f) {
     PlcFacet& F = in.plc.facets[static_cast<size_t>(f)];
+    F.polygons.reserve(static_cast<size_t>(FP.data()[f + 1] - FP.data()[f]));
     for (int64_t p = FP.data()[f]; p < FP.data()[f + 1]; ++p) {
       std::vector<int32_t> poly;
+      poly.reserve(static_cast<size_t>(PP.data()[p + 1] - PP.data()[p]));
       for (int64_t k = PP.data()[p]; k < PP.data()[p + 1]; ++k) poly.push_back(to_index(PV.data()[k]));
       F.polygons.push_back(std::move(poly));
     }
@@ -205,7 +207,7 @@ py::dict py_mesh3d(const py::object& vertices, const py::object& segments, const
   Mesh3DOutput out;
   {
     py::gil_scoped_release nogil;
-    mesh3d(in, opt, &out);
+    mesh3d(std::move(in), opt, &out);
   }
   if (out.error.status != PlcStatus::Ok) return plc_dicts::status(out.error);
   py::dict d = plc_dicts::status(out.error);

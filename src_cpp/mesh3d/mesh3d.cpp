@@ -254,9 +254,14 @@ struct Second {
 }  // namespace
 
 PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* out) {
+  Mesh3DInput copy = in;
+  return mesh3d(std::move(copy), opt, out);
+}
+
+PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) {
   *out = Mesh3DOutput();
   const auto t0 = std::chrono::steady_clock::now();
-  Plc plc = in.plc;
+  Plc plc = std::move(in.plc);
   plc.dim = 3;
   PlcRelations rel;
   // With two threads, stage 4 of the checks (the improper intersections, by far the costliest)
@@ -299,6 +304,7 @@ PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* 
   for (size_t e = 0; e < rel.edges.size(); ++e) {
     const PlcEdge& E = rel.edges[e];
     if (E.facets.size() < 2) continue;
+    sides[e].reserve(E.facets.size());
     for (const int32_t f : E.facets) {
       bool left = false, right = false;
       (*regions)(f).edge_sides(E.a, E.b, &left, &right);

@@ -139,5 +139,7 @@ struct Mesh3DOutput {
 // Validates the input exactly (analyze_plc), then meshes it. Returns the input's status (also
 // in out->error); on a bad input nothing else is set. Never throws on user input.
 PlcStatus mesh3d(const Mesh3DInput& in, const Mesh3DOptions& opt, Mesh3DOutput* out);
+// The same, taking the input over (its PLC is moved from, not copied).
+PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out);
 
 }  // namespace incremesh
