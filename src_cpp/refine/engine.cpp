@@ -256,9 +256,10 @@ void Engine::insert_inputs() {
 
 // Steps 5-8 of add-point3d (Figure 6) for the input points, once, after their bulk insertion
 // into the volume (VolumeMesh::set_bulk) and the face meshes' labelling: every subsegment and
-// every "in" facet triangle is checked on the Delaunay mesh of the input points, missing or encroached
-// (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is encroached iff
-// a vertex of a tetrahedron on it is; Section 4). Each piece is checked at the input point
+// every "in" facet triangle is checked on the Delaunay mesh of the input points, missing or
+// encroached (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is
+// encroached iff a vertex of a tetrahedron on it is, since the empty circumspheres of those
+// tetrahedra cover its diametral ball otherwise). Each piece is checked at the input point
 // inserted last of its vertices, in the insertion order, and its hits follow those the face
 // meshes met at that point: the queue gets what the mesh of the inputs needs, in the order
 // (and locality) of the insertion. The incremental steps would also queue pieces that were
