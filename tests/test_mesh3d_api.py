@@ -899,3 +899,20 @@ def test_hypotheses_keep_the_input_as_it_was_meshed() -> None:
     r = incremesh.mesh3d(v, facets)
     v[:] = 0.0
     assert want is not None and want.meets_hypotheses and r.hypotheses == want
+
+
+def test_welded_merged_boeing_meshes_with_every_face_labelled_late() -> None:
+    # cgal__boeing.off welded and merged: 906 planar polygonal facets, some of whose boundary
+    # edges are not edges of the Delaunay triangulation of their vertices. A face mesh may be
+    # labelled ("in"/"out", Section 6) only once its subsegments are all present; a build that
+    # labelled them right after the input points flooded across a missing edge and found no
+    # interior (EmptyDomain). Its full exact checks are a slow corpus row; this is the quick
+    # guard: the engine's own exact self-checks on a complete mesh.
+    import harness.io as hio
+
+    root = Path(__file__).resolve().parent.parent / "corpus" / "real"
+    plc = hio.read(root / "cgal__boeing.off", merge_duplicates=True, merge_coplanar=True)
+    r = incremesh.mesh3d(plc, max_radius_edge=2.0, self_check=True, time_limit=60)
+    assert r.complete and r.stop_reason == "complete"
+    assert r.stats["self_check"] == "ok"
+    assert len(r.tetrahedra) > 10_000

@@ -106,18 +106,12 @@ void Engine::run() {
   defer_hits_ = true;
   if (dim_ == 3) vol_->set_bulk(true);
   insert_inputs();
-  std::vector<int32_t> remarked;  // 3D: the face meshes labelled here, before the checks
   if (dim_ == 3) {
     vol_->set_bulk(false);
-    // The face meshes' labels (Section 6) first, so that check_inputs sees their "in"
-    // triangles only and drain()'s first prepare_level has no face left to label and check.
-    remarked.swap(dirty_faces_);
-    std::sort(remarked.begin(), remarked.end());
-    remarked.erase(std::unique(remarked.begin(), remarked.end()), remarked.end());
-    for (const int32_t f : remarked)
-      if (faces_[static_cast<size_t>(f)]->initialized()) faces_[static_cast<size_t>(f)]->remark();
     check_inputs();
   }
+  std::vector<int32_t>().swap(inserted_);  // (what check_inputs read)
+  std::vector<size_t>().swap(inserted_hits_);
   defer_hits_ = false;
   if (input_gate_ && !input_gate_()) {
     stopped_ = true;
@@ -129,14 +123,6 @@ void Engine::run() {
   Hits().swap(deferred_hits_);
   if (dim_ == 2 && (opt_.convex_hull || feat_.edges().empty()) && !stopped_) add_hull_segments();
   refining_ = true;
-  // (what prepare_level does for a face it labels, after its facets' checks: its triangles
-  // over the facet bound are queued)
-  for (const int32_t f : remarked) {
-    const FaceMesh& fm = *faces_[static_cast<size_t>(f)];
-    if (!fm.initialized() || !quality_face_) continue;
-    for (int t = 0; t < fm.tri().num_slots(); ++t)
-      if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0) push_triangle(f, t);
-  }
   drain();
   // The terminator rule (features.hpp) leaves a cell because of the subsegment or facet
   // triangle its circumcentre encroached when it was tried; later splits may have removed that
@@ -255,15 +241,17 @@ void Engine::insert_inputs() {
 }
 
 // Steps 5-8 of add-point3d (Figure 6) for the input points, once, after their bulk insertion
-// into the volume (VolumeMesh::set_bulk) and the face meshes' labelling: every subsegment and
-// every "in" facet triangle is checked on the Delaunay mesh of the input points, missing or
-// encroached (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is
+// into the volume (VolumeMesh::set_bulk): every subsegment and every facet triangle not known
+// to be "out" is checked on the Delaunay mesh of the input points, missing or encroached (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is
 // encroached iff a vertex of a tetrahedron on it is, since the empty circumspheres of those
 // tetrahedra cover its diametral ball otherwise). Each piece is checked at the input point
 // inserted last of its vertices, in the insertion order, and its hits follow those the face
 // meshes met at that point: the queue gets what the mesh of the inputs needs, in the order
 // (and locality) of the insertion. The incremental steps would also queue pieces that were
-// missing or encroached only on the way, each cut later for nothing.
+// missing or encroached only on the way, each cut later for nothing. (The face meshes are not
+// labelled yet: that waits until their subsegments are all present, prepare_level, which then
+// checks their "in" triangles again; labelled now, a face whose boundary edge is missing from
+// its 2D mesh would be flooded across it.)
 void Engine::check_inputs() {
   Hits raw;
   raw.swap(deferred_hits_);
@@ -292,7 +280,7 @@ void Engine::check_inputs() {
       tris.clear();
       fm.triangles_at(v, &tris);
       for (const int32_t t : tris) {
-        if (fm.label(t) < 0) continue;
+        if (fm.label(t) == LABEL_OUT) continue;
         bool last = true;
         for (int j = 0; j < 3 && last; ++j) {
           const int w = fm.store_of(fm.tri().vertex(t, j));
@@ -303,8 +291,6 @@ void Engine::check_inputs() {
     }
   }
   deferred_hits_.insert(deferred_hits_.end(), raw.begin() + static_cast<std::ptrdiff_t>(from), raw.end());
-  std::vector<int32_t>().swap(inserted_);
-  std::vector<size_t>().swap(inserted_hits_);
 }
 
 // Section 6: the point goes into the meshes of every polytope holding it, by increasing

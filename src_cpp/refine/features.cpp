@@ -128,7 +128,6 @@ void Features::build_structure(const PointStore& ps, int dim, int nverts, std::v
       }
     }
   }
-
 }
 
 // The input vertices' coordinates are read from xyz (3 per vertex, the values the point store
