@@ -228,11 +228,14 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
 struct InputCheck {
   PlcResult result;
   std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
+  void stage4(const Plc& plc, const PlcRelations& rel) {
+    FacetRegions regions(plc);
+    result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
+  }
   void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready) {
     pause_pred_stats(true);
     try {
-      FacetRegions regions(plc);
-      result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
+      stage4(plc, rel);
       if (result.status == PlcStatus::Ok) ready.get()->classify_features(plc.xyz.data());
     } catch (...) {
       error = std::current_exception();
@@ -292,9 +295,7 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
     try {
       second.t = std::thread([&, f = ready.get_future()]() mutable { check(plc, rel, std::move(f)); });
     } catch (const std::system_error&) {
-      // no thread to be had: the check on this one (the classification is then the engine's)
-      FacetRegions r(plc);
-      check.result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &r);
+      check.stage4(plc, rel);  // no thread to be had: on this one (and the classification is the engine's)
     }
   }
   const PlcAngles angles = opt.classify_angles ? classify_angles(plc, rel, regions.get()) : PlcAngles();

@@ -32,15 +32,15 @@ class AngleThreshold {
   // sign(phi - theta) for the angle phi between the vectors x - z and y - z (dim 2 or 3
   // coordinates; both nonzero): -1 below, 0 equal, +1 above, kAngleUndecided.
   int compare_at(int dim, const double* z, const double* x, const double* y) const;
-  // The same for many pairs of rays from one point z: each ray's filter vector x - z and its
-  // squared length, computed once. compare_at(ray(dim, z, x), ray(dim, z, y)) is
-  // compare_at(dim, z, x, y) (the same filter operations on the same values; an uncertain
-  // filter falls back to it).
   // A vector and its squared length as the filter computed them (each value with its rounding
   // bound): the part of a comparison that Ray and Plane compute once.
   struct FilterVector {
     double v[3], err[3], len2, len2_err;
   };
+  // The same for many pairs of rays from one point z: each ray's filter vector x - z and its
+  // squared length, computed once. compare_at(ray(dim, z, x), ray(dim, z, y)) is
+  // compare_at(dim, z, x, y) (the same filter operations on the same values; an uncertain
+  // filter falls back to it).
   struct Ray {
     int dim;
     const double *z, *x;
