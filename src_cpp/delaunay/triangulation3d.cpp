@@ -772,18 +772,21 @@ bool Triangulation3D::for_each_in_star(int32_t a, F&& f) const {
 }
 
 int32_t Triangulation3D::find_face(int32_t a, int32_t b, int32_t c) const {
+  // A tetrahedron on the edge ab first (a search of a's star), then the ring of tetrahedra
+  // around ab: the face abc, if it exists, is in that ring. The ring is a few tetrahedra; the
+  // star search ends at its first one instead of at the face.
+  const int32_t t0 = find_edge(a, b);
+  if (t0 == NO_TET) return -1;
   int32_t found = -1;
-  for_each_in_star(a, [&](int32_t t) {
+  around_edge(t0, a, b, [&](int32_t t) {
     const int32_t* tv = tet(t).v;
-    int hits = 0, other = -1;
-    for (int i = 0; i < 4; ++i) {
-      if (tv[i] == a || tv[i] == b || tv[i] == c) ++hits;
-      else other = i;
-    }
-    if (hits == 3) {
-      found = 4 * t + other;
-      return false;
-    }
+    for (int i = 0; i < 4; ++i)
+      if (tv[i] == c) {
+        // The face abc is opposite the vertex that is none of a, b, c.
+        for (int j = 0; j < 4; ++j)
+          if (tv[j] != a && tv[j] != b && tv[j] != c) found = 4 * t + j;
+        return false;
+      }
     return true;
   });
   return found;

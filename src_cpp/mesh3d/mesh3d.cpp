@@ -88,6 +88,8 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   };
   std::vector<int32_t> tris;
   std::vector<uint8_t> kept;
+  VolumeMesh::PieceIndex ix;  // the facets' triangles and the subsegments in the final mesh
+  vm.index_pieces(&ix);
   for (int f = 0; f < eng.num_faces(); ++f) {
     const FaceMesh& fm = eng.face(f);
     const Triangulation2D& F = fm.tri();
@@ -100,7 +102,7 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
       const int a = fm.store_of(F.vertex(t, 0)), b = fm.store_of(F.vertex(t, 1)), c = fm.store_of(F.vertex(t, 2));
       const int32_t tri[3] = {newid[static_cast<size_t>(a)], newid[static_cast<size_t>(b)], newid[static_cast<size_t>(c)]};
       tris.insert(tris.end(), tri, tri + 3);
-      const int32_t packed = T.find_face(a, b, c);
+      const int32_t packed = vm.piece_face(ix, f, t);
       const bool inside = packed >= 0 && next_to_domain(packed >> 2, T.neighbor(packed >> 2, packed & 3));
       kept.push_back(inside ? 1 : 0);
       any_inside |= inside;
@@ -143,7 +145,7 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
     const int sa = em.sub(id).a, sb = em.sub(id).b;
     const int a = newid[static_cast<size_t>(sa)], b = newid[static_cast<size_t>(sb)];
     if (a < 0 || b < 0) continue;
-    const int32_t t0 = may_be_outside[static_cast<size_t>(em.sub(id).edge)] ? T.find_edge(sa, sb) : Triangulation3D::NO_TET;
+    const int32_t t0 = may_be_outside[static_cast<size_t>(em.sub(id).edge)] ? vm.piece_edge(ix, id) : Triangulation3D::NO_TET;
     if (t0 != Triangulation3D::NO_TET) {
       bool inside = false;
       T.around_edge(t0, sa, sb, [&](int32_t t) {

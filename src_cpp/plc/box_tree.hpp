@@ -40,7 +40,7 @@ class BoxTree {
   const Box3& box(int32_t i) const { return boxes_[static_cast<size_t>(i)]; }
 
  private:
-  static constexpr int kLeaf = 4;
+  static constexpr int kLeaf = 8;
   struct alignas(64) Node {  // one cache line
     Box3 box;
     int32_t begin, end;   // range in order_ (leaves)

@@ -261,6 +261,9 @@ void Engine::check_inputs() {
   // an input point inserted before v, or a point that is not an input (no piece has one yet)
   auto before = [&](int w, int32_t rv) { return w >= nin_ || rank[static_cast<size_t>(w)] < rv; };
   std::vector<int32_t> tris;
+  // The mesh does not change while its pieces are checked: each looked up in one index.
+  VolumeMesh::PieceIndex ix;
+  if (vol_->initialized()) vol_->index_pieces(&ix, true);
   size_t from = 0;
   for (size_t i = 0; i < inserted_.size(); ++i) {
     const int v = inserted_[i];
@@ -271,7 +274,7 @@ void Engine::check_inputs() {
     if (!vol_->initialized()) continue;
     for (const int id : em_.at(v)) {
       const SubSeg& s = em_.sub(id);
-      if (before(s.a == v ? s.b : s.a, rv)) vol_->check_subsegment(id, &deferred_hits_);
+      if (before(s.a == v ? s.b : s.a, rv)) vol_->check_subsegment(id, ix, &deferred_hits_);
     }
     const FaceRef* r = vt_.faces(v);
     for (int k = 0, nf = vt_.nfaces(v); k < nf; ++k) {
@@ -286,7 +289,7 @@ void Engine::check_inputs() {
           const int w = fm.store_of(fm.tri().vertex(t, j));
           last = w == v || before(w, rv);
         }
-        if (last) vol_->check_facet(r[k].face, t, &deferred_hits_);
+        if (last) vol_->check_facet(r[k].face, t, ix, &deferred_hits_);
       }
     }
   }
@@ -1159,6 +1162,8 @@ void Engine::progress() {
 // the 3D mesh.
 int64_t Engine::count_missing() const {
   int64_t n = 0;
+  VolumeMesh::PieceIndex ix;
+  if (dim_ == 3) vol_->index_pieces(&ix);
   for (int id = 0; id < em_.size(); ++id) {
     if (!em_.alive(id)) continue;
     const SubSeg& s = em_.sub(id);
@@ -1167,15 +1172,15 @@ int64_t Engine::count_missing() const {
       continue;
     }
     if (dim_ == 2) n += top_face_->tri().find_edge(s.a, s.b) < 0 && top_face_->tri().find_edge(s.b, s.a) < 0;
-    else n += vol_->tri().find_edge(s.a, s.b) == Triangulation3D::NO_TET;
+    else n += vol_->piece_edge(ix, id) == Triangulation3D::NO_TET;
   }
   if (dim_ == 2) return n;
-  for (const auto& fm : faces_) {
-    const Triangulation2D& T = fm->tri();
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    const FaceMesh& fm = *faces_[f];
+    const Triangulation2D& T = fm.tri();
     for (int t = 0; t < T.num_slots(); ++t) {
-      if (!T.is_alive(t) || T.is_ghost(t) || fm->label(t) < 0) continue;
-      n += vol_->tri().find_face(fm->store_of(T.vertex(t, 0)), fm->store_of(T.vertex(t, 1)),
-                                 fm->store_of(T.vertex(t, 2))) < 0;
+      if (!T.is_alive(t) || T.is_ghost(t) || fm.label(t) < 0) continue;
+      n += vol_->piece_face(ix, static_cast<int>(f), t) < 0;
     }
   }
   return n;

@@ -12,6 +12,67 @@ inline uint64_t pair_key(int32_t x, int32_t y) {
   if (x > y) std::swap(x, y);
   return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
 }
+
+// The face meshes' live triangles by their store vertices, sorted, in an open-addressing table
+// (a triangle that several face meshes hold, e.g. of coplanar facets, has an entry for each):
+// for the passes that ask about many triangles of a mesh that stays as it is (the marking,
+// PieceIndex), one probe per triangle instead of a walk in each face mesh holding its vertices.
+// With skip_out, the triangles labelled outside their facet are left out.
+class TriangleTable {
+ public:
+  TriangleTable(const std::vector<std::unique_ptr<FaceMesh>>& faces, bool skip_out) {
+    size_t n = 0;
+    for (const auto& fm : faces) n += static_cast<size_t>(fm->tri().num_slots());
+    size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    mask_ = cap - 1;
+    table_.resize(cap);
+    for (size_t f = 0; f < faces.size(); ++f) {
+      const FaceMesh& fm = *faces[f];
+      if (!fm.initialized()) continue;
+      const Triangulation2D& t2 = fm.tri();
+      for (int t = 0; t < t2.num_slots(); ++t) {
+        if (!t2.is_alive(t) || t2.is_ghost(t) || (skip_out && fm.label(t) == LABEL_OUT)) continue;
+        int32_t v[3] = {fm.store_of(t2.vertex(t, 0)), fm.store_of(t2.vertex(t, 1)), fm.store_of(t2.vertex(t, 2))};
+        sort3(v);
+        size_t h = hash(v) & mask_;
+        while (table_[h].x >= 0) h = (h + 1) & mask_;
+        table_[h] = {v[0], v[1], v[2], static_cast<int32_t>(f), t};
+      }
+    }
+  }
+  // Calls fn(face, slot) for each face-mesh triangle with store vertices a, b, c.
+  template <class F>
+  void for_each(int32_t a, int32_t b, int32_t c, F&& fn) const {
+    int32_t v[3] = {a, b, c};
+    sort3(v);
+    for (size_t h = hash(v) & mask_; table_[h].x >= 0; h = (h + 1) & mask_) {
+      const Entry& e = table_[h];
+      if (e.x == v[0] && e.y == v[1] && e.z == v[2]) fn(e.face, e.slot);
+    }
+  }
+  bool contains(int32_t a, int32_t b, int32_t c) const {
+    bool found = false;
+    for_each(a, b, c, [&](int32_t, int32_t) { found = true; });
+    return found;
+  }
+
+ private:
+  struct Entry {
+    int32_t x = -1, y = 0, z = 0, face = 0, slot = 0;
+  };
+  static void sort3(int32_t* v) {
+    if (v[0] > v[1]) std::swap(v[0], v[1]);
+    if (v[1] > v[2]) std::swap(v[1], v[2]);
+    if (v[0] > v[1]) std::swap(v[0], v[1]);
+  }
+  static uint32_t hash(const int32_t* v) {
+    return static_cast<uint32_t>(v[0]) * 0x9E3779B1u ^ static_cast<uint32_t>(v[1]) * 0x85EBCA77u ^
+           static_cast<uint32_t>(v[2]) * 0xC2B2AE3Du;
+  }
+  std::vector<Entry> table_;
+  size_t mask_ = 0;
+};
 }  // namespace
 
 VolumeMesh::VolumeMesh(const PointStore& ps, const Features& feat, VertexTable& vt, const EdgeMeshes& em,
@@ -57,8 +118,19 @@ void VolumeMesh::check_facet(int face, int slot, Hits* hits) const {
   const Triangulation2D& t2 = fm.tri();
   const int a = fm.store_of(t2.vertex(slot, 0)), b = fm.store_of(t2.vertex(slot, 1)), c = fm.store_of(t2.vertex(slot, 2));
   if (!vt_.in_top(a) || !vt_.in_top(b) || !vt_.in_top(c)) return;
-  const int32_t packed = tri_.find_face(a, b, c);
-  const uint32_t gen = t2.generation(slot);
+  check_facet_found(face, slot, a, b, c, tri_.find_face(a, b, c), hits);
+}
+
+void VolumeMesh::check_facet(int face, int slot, const PieceIndex& ix, Hits* hits) const {
+  const FaceMesh& fm = *faces_[static_cast<size_t>(face)];
+  const Triangulation2D& t2 = fm.tri();
+  const int a = fm.store_of(t2.vertex(slot, 0)), b = fm.store_of(t2.vertex(slot, 1)), c = fm.store_of(t2.vertex(slot, 2));
+  if (!vt_.in_top(a) || !vt_.in_top(b) || !vt_.in_top(c)) return;
+  check_facet_found(face, slot, a, b, c, piece_face(ix, face, slot), hits);
+}
+
+void VolumeMesh::check_facet_found(int face, int slot, int a, int b, int c, int32_t packed, Hits* hits) const {
+  const uint32_t gen = faces_[static_cast<size_t>(face)]->tri().generation(slot);
   if (packed < 0) {
     hits->push_back(facet_hit(face, slot, gen, -1));
     return;
@@ -76,7 +148,17 @@ void VolumeMesh::check_facet(int face, int slot, Hits* hits) const {
 void VolumeMesh::check_subsegment(int id, Hits* hits) const {
   const SubSeg& s = em_.sub(id);
   if (!vt_.in_top(s.a) || !vt_.in_top(s.b)) return;
-  const int32_t t0 = tri_.find_edge(s.a, s.b);
+  check_subsegment_found(id, tri_.find_edge(s.a, s.b), hits);
+}
+
+void VolumeMesh::check_subsegment(int id, const PieceIndex& ix, Hits* hits) const {
+  const SubSeg& s = em_.sub(id);
+  if (!vt_.in_top(s.a) || !vt_.in_top(s.b)) return;
+  check_subsegment_found(id, piece_edge(ix, id), hits);
+}
+
+void VolumeMesh::check_subsegment_found(int id, int32_t t0, Hits* hits) const {
+  const SubSeg& s = em_.sub(id);
   if (t0 == Triangulation3D::NO_TET) {
     hits->push_back(subsegment_hit(id, -1));
     return;
@@ -94,6 +176,66 @@ void VolumeMesh::check_subsegment(int id, Hits* hits) const {
     return true;
   });
   if (by >= 0) hits->push_back(subsegment_hit(id, by));
+}
+
+int32_t VolumeMesh::piece_face(const PieceIndex& ix, int face, int slot) const {
+  if (ix.built) return ix.tri_face[static_cast<size_t>(ix.face_base[static_cast<size_t>(face)] + slot)];
+  const FaceMesh& fm = *faces_[static_cast<size_t>(face)];
+  const Triangulation2D& t2 = fm.tri();
+  return tri_.find_face(fm.store_of(t2.vertex(slot, 0)), fm.store_of(t2.vertex(slot, 1)), fm.store_of(t2.vertex(slot, 2)));
+}
+
+int32_t VolumeMesh::piece_edge(const PieceIndex& ix, int id) const {
+  if (ix.built) return ix.sub_tet[static_cast<size_t>(id)];
+  const SubSeg& s = em_.sub(id);
+  return tri_.find_edge(s.a, s.b);
+}
+
+void VolumeMesh::index_pieces(PieceIndex* ix, bool always) const {
+  ix->built = false;
+  int64_t pieces = em_.size();
+  for (const auto& fm : faces_) pieces += fm->tri().num_slots();
+  // A star search is some hundreds of instructions; the scan a few tens per tetrahedron.
+  if (!always && 16 * pieces < tri_.num_slots()) return;
+  ix->built = true;
+  ix->face_base.assign(faces_.size() + 1, 0);
+  for (size_t f = 0; f < faces_.size(); ++f) ix->face_base[f + 1] = ix->face_base[f] + faces_[f]->tri().num_slots();
+  ix->tri_face.assign(static_cast<size_t>(ix->face_base.back()), -1);
+  ix->sub_tet.assign(static_cast<size_t>(em_.size()), Triangulation3D::NO_TET);
+  if (!tri_.initialized()) return;
+  const TriangleTable table(faces_, false);
+  for (int32_t t = 0; t < tri_.num_slots(); ++t) {
+    if (!tri_.is_finite(t)) continue;
+    const int32_t tv[4] = {tri_.vertex(t, 0), tri_.vertex(t, 1), tri_.vertex(t, 2), tri_.vertex(t, 3)};
+    uint32_t m[4];
+    for (int i = 0; i < 4; ++i) m[i] = vt_.face_mask(tv[i]);
+    if (((m[0] & m[1]) | (m[2] & m[3])) == 0) continue;  // no three vertices share a face mesh
+    for (int f = 0; f < 4; ++f) {
+      if ((m[FACE_VERTEX[f][0]] & m[FACE_VERTEX[f][1]] & m[FACE_VERTEX[f][2]]) == 0) continue;  // may_be_facet
+      const int32_t n = tri_.neighbor(t, f);
+      if (n < t && tri_.is_finite(n)) continue;  // each face once, from its lowest finite tetrahedron
+      const int a = tv[FACE_VERTEX[f][0]], b = tv[FACE_VERTEX[f][1]], c = tv[FACE_VERTEX[f][2]];
+      bool found = false;
+      table.for_each(a, b, c, [&](int32_t face, int32_t slot) {
+        int32_t& x = ix->tri_face[static_cast<size_t>(ix->face_base[static_cast<size_t>(face)] + slot)];
+        if (x < 0) x = 4 * t + f;
+        found = true;
+      });
+      if (!found) continue;
+      // Its sides' subsegments are edges of t.
+      const int w[3] = {a, b, c};
+      for (int k = 0; k < 3; ++k) {
+        const int id = em_.find(w[k], w[(k + 1) % 3]);
+        if (id >= 0 && ix->sub_tet[static_cast<size_t>(id)] == Triangulation3D::NO_TET) ix->sub_tet[static_cast<size_t>(id)] = t;
+      }
+    }
+  }
+  // The subsegments on no facet triangle of the mesh: a search of a vertex's star each.
+  for (int id = 0; id < em_.size(); ++id) {
+    if (!em_.alive(id) || ix->sub_tet[static_cast<size_t>(id)] != Triangulation3D::NO_TET) continue;
+    const SubSeg& s = em_.sub(id);
+    if (vt_.in_top(s.a) && vt_.in_top(s.b)) ix->sub_tet[static_cast<size_t>(id)] = tri_.find_edge(s.a, s.b);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -348,6 +490,14 @@ std::vector<int32_t> VolumeMesh::start(Hits* hits) {
 
 void VolumeMesh::mark() {
   ++remarks_;
+  // facet_face's answers on this pass: a triangle is a facet iff some face mesh has it, not
+  // labelled outside (facet_of).
+  const TriangleTable facets(faces_, true);
+  auto facet_face = [&](int32_t t, int f) {
+    const int a = tri_.vertex(t, FACE_VERTEX[f][0]), b = tri_.vertex(t, FACE_VERTEX[f][1]);
+    const int c = tri_.vertex(t, FACE_VERTEX[f][2]);
+    return may_be_facet(a, b, c) && facets.contains(a, b, c);
+  };
   const int32_t cap = tri_.num_slots();
   labels_.assign(static_cast<size_t>(cap), LABEL_UNKNOWN);
   unknown_.clear();

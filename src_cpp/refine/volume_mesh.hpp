@@ -77,6 +77,31 @@ class VolumeMesh {
   // diametral ball) and reports it when one is. Used at the start and by self-checks.
   void check_facet(int face, int slot, Hits* hits) const;
   void check_subsegment(int id, Hits* hits) const;
+  // Every piece at once, for a mesh that stays as it is while many pieces are looked up (the
+  // input points' checks, the final count of missing pieces, the output): one scan of the
+  // tetrahedra finds, for every face-mesh triangle that is a face of the 3D mesh, a
+  // tetrahedron face holding it (4t + f, the lowest such finite t), and for every subsegment
+  // that is an edge, a tetrahedron on it (one of a facet triangle found on it, else a star
+  // search's). A triangle or edge is found iff
+  // Triangulation3D::find_face / find_edge would find it (every face and edge of a 3D mesh
+  // that has a finite tetrahedron is on a finite one). The scan costs a few array reads per
+  // tetrahedron, a star search some hundreds of instructions per piece: index_pieces builds the
+  // index when the pieces are many for the tetrahedra (a surface's mesh; always when `always`),
+  // and piece_face / piece_edge search the star of a vertex otherwise (a large volume mesh).
+  struct PieceIndex {
+    bool built = false;
+    std::vector<int64_t> face_base;  // per face mesh: its first entry in tri_face
+    std::vector<int32_t> tri_face;   // per face-mesh slot: 4t + f, or -1
+    std::vector<int32_t> sub_tet;    // per subsegment id: t, or NO_TET
+  };
+  void index_pieces(PieceIndex* ix, bool always = false) const;
+  // The face 4t + f of the 3D mesh that is triangle `slot` of face mesh `face`, or -1; a
+  // tetrahedron on subsegment id, or NO_TET.
+  int32_t piece_face(const PieceIndex& ix, int face, int slot) const;
+  int32_t piece_edge(const PieceIndex& ix, int id) const;
+  // check_facet and check_subsegment with the piece looked up in ix (built on this mesh).
+  void check_facet(int face, int slot, const PieceIndex& ix, Hits* hits) const;
+  void check_subsegment(int id, const PieceIndex& ix, Hits* hits) const;
   // Bulk insertion: while set, find() and commit() (and start()) only triangulate and keep the
   // labels, with no hits; the caller checks the subsegments and facets afterwards, once, with
   // check_subsegment and check_facet (Engine::check_inputs).
@@ -100,6 +125,10 @@ class VolumeMesh {
  private:
   void push_face_hits(int32_t t, int f, int by_point, Hits* hits);
   bool facet_face(int32_t t, int f) const;  // is face f of t a facet?
+  // The checks of check_facet / check_subsegment once the piece is looked up: packed is the
+  // face 4t + f holding the triangle (or -1), t0 a tetrahedron on the subsegment (or NO_TET).
+  void check_facet_found(int face, int slot, int a, int b, int c, int32_t packed, Hits* hits) const;
+  void check_subsegment_found(int id, int32_t t0, Hits* hits) const;
   void ensure_labels() {
     if (labels_.size() < static_cast<size_t>(tri_.num_slots())) labels_.resize(static_cast<size_t>(tri_.num_slots()), LABEL_UNKNOWN);
   }
