@@ -88,8 +88,7 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   };
   std::vector<int32_t> tris;
   std::vector<uint8_t> kept;
-  VolumeMesh::PieceIndex ix;  // the facets' triangles and the subsegments in the final mesh
-  vm.index_pieces(&ix);
+  const VolumeMesh::PieceIndex& ix = eng.piece_index();  // the facets' triangles and subsegments
   for (int f = 0; f < eng.num_faces(); ++f) {
     const FaceMesh& fm = eng.face(f);
     const Triangulation2D& F = fm.tri();

@@ -23,7 +23,7 @@ namespace incremesh {
 
 PredStats g_pred_stats[static_cast<int>(Pred::Count)];
 std::atomic<int> g_pred_stats_paused{0};
-__thread int t_pred_stats_paused = 0;
+__thread int t_pred_stats_paused __attribute__((tls_model("initial-exec"))) = 0;
 
 void pause_pred_stats(bool paused) {
   if (paused) {

@@ -105,9 +105,12 @@ const char* pred_name(Pred p);
 
 // How many threads have paused their counting (pause_pred_stats below), and how many pauses
 // the calling thread has in force. A call is counted unless both are nonzero (the thread-local
-// one is read only while some thread has paused).
+// one is read only while some thread has paused). The thread-local is in the initial-exec TLS
+// model: one load relative to the thread pointer instead of a __tls_get_addr call on every
+// counted predicate of a thread running beside a paused one (a 4-byte variable fits the static
+// TLS space glibc keeps for libraries loaded later).
 extern std::atomic<int> g_pred_stats_paused;
-extern __thread int t_pred_stats_paused;
+extern __thread int t_pred_stats_paused __attribute__((tls_model("initial-exec")));
 
 // A statistics counter that may be bumped from several threads without a data race: relaxed
 // atomic load and store, no read-modify-write (as cheap as a plain increment). Under truly

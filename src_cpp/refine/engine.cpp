@@ -71,12 +71,19 @@ void Engine::run() {
   } else {
     if (ps_.rounded_points()) face_ps_ = std::make_unique<PointStore>(dim_);
     sync_face_store();
+    {
+      size_t corners = 0;  // about the triangles of the facets' first meshes
+      for (const InputFacet& F : feat_.facets())
+        for (const auto& poly : F.polygons) corners += poly.size();
+      facet_tris_.reserve(corners);
+    }
     for (size_t f = 0; f < feat_.facets().size(); ++f) {
       const InputFacet& F = feat_.facets()[f];
       PlaneGeometry g = PlaneGeometry::in_face(face_store(), F.axis, F.sign);
       const double* O = ps_.coords(F.frame[0]);
       if (O[F.axis] == ps_.coords(F.frame[1])[F.axis] && O[F.axis] == ps_.coords(F.frame[2])[F.axis]) g = g.axis_aligned();
       faces_.push_back(std::make_unique<FaceMesh>(static_cast<int>(f), face_store(), g, true, feat_, vt_, em_));
+      faces_.back()->set_triangle_table(&facet_tris_);
       std::vector<int32_t> fh;
       for (size_t h = 0; h + 3 <= F.holes.size(); h += 3) {
         fh.push_back(faces_.back()->add_seed(aux(&F.holes[h])));
@@ -84,7 +91,7 @@ void Engine::run() {
       }
       faces_.back()->set_holes(fh);
     }
-    vol_ = std::make_unique<VolumeMesh>(ps_, feat_, vt_, em_, faces_);
+    vol_ = std::make_unique<VolumeMesh>(ps_, feat_, vt_, em_, faces_, facet_tris_);
     vol_->set_seeds(holes, regions);
   }
   face_stuck_.resize(faces_.size());
@@ -1162,8 +1169,7 @@ void Engine::progress() {
 // the 3D mesh.
 int64_t Engine::count_missing() const {
   int64_t n = 0;
-  VolumeMesh::PieceIndex ix;
-  if (dim_ == 3) vol_->index_pieces(&ix);
+  const VolumeMesh::PieceIndex& ix = dim_ == 3 ? piece_index() : piece_index_;
   for (int id = 0; id < em_.size(); ++id) {
     if (!em_.alive(id)) continue;
     const SubSeg& s = em_.sub(id);
@@ -1231,14 +1237,25 @@ void Engine::run_self_check() {
 // ---------------------------------------------------------------------------------------------
 // output
 
+const VolumeMesh::PieceIndex& Engine::piece_index() const {
+  if (piece_index_at_ != steiner_) {
+    vol_->index_pieces(&piece_index_);
+    piece_index_at_ = steiner_;
+  }
+  return piece_index_;
+}
+
 void Engine::release_for_output() {
   queue_.release();
+  piece_index_ = VolumeMesh::PieceIndex();
+  piece_index_at_ = -1;
   std::vector<uint32_t>().swap(tet_stuck_);
   std::vector<int8_t>().swap(tet_stuck_reason_);
   std::vector<uint32_t>().swap(tet_excused_);
   std::vector<std::vector<uint32_t>>().swap(face_stuck_);
   std::vector<std::vector<int8_t>>().swap(face_stuck_reason_);
   std::vector<std::unique_ptr<FaceMesh>>().swap(faces_);  // they refer to ps_, vt_, em_: first
+  facet_tris_ = FacetTriangles();
   top_face_ = nullptr;
   face_ps_.reset();
   if (vol_) vol_->tri().release_topology();

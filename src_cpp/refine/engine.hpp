@@ -135,6 +135,9 @@ class Engine {
   // Returns 0 when within the bounds, else the reason (Unrefined codes: 1 small angle, 2
   // precision, 3 budget).
   int unrefined_reason_top(int t) const;
+  // 3D: the facets' triangles and the subsegments in the mesh as it is (VolumeMesh::PieceIndex),
+  // kept from the final count of missing pieces while no point has been inserted since.
+  const VolumeMesh::PieceIndex& piece_index() const;
   // For a caller that has read the rest of the results and now writes the vertices and the
   // tetrahedra out (mesh3d.cpp), so that the output's peak memory is lower:
   // release_for_output frees everything but the store, the vertex table and the 3D mesh's
@@ -213,6 +216,7 @@ class Engine {
   Features feat_;
   EdgeMeshes em_;
   std::vector<std::unique_ptr<FaceMesh>> faces_;
+  FacetTriangles facet_tris_;  // 3D: the face meshes' live triangles (facet_triangles.hpp)
   FaceMesh* top_face_ = nullptr;  // 2D: the domain
   std::unique_ptr<VolumeMesh> vol_;
   WorkQueue queue_;
@@ -246,6 +250,10 @@ class Engine {
   std::vector<uint32_t> tet_excused_;
 
   int64_t steiner_ = 0, ops_ = 0;
+  // piece_index(): built when steiner_ was piece_index_at_ (every change of a triangulation
+  // after the input points is the insertion of a Steiner point, which counts in steiner_).
+  mutable VolumeMesh::PieceIndex piece_index_;
+  mutable int64_t piece_index_at_ = -1;
   bool prepared_ = false;
   bool stopped_ = false;
   std::string stop_reason_, self_check_;

@@ -118,6 +118,8 @@ void FaceMesh::commit(Hits* hits) {
       }
     }
   }
+  if (table_)
+    for (const int c : cav) table_erase(c);
   tri_.commit();
   inserted_[static_cast<size_t>(lp)] = 1;
   pending_ = -1;
@@ -127,6 +129,7 @@ void FaceMesh::commit(Hits* hits) {
   for (size_t i = 0; i < cr.size(); ++i) {
     const int n = cr[i];
     labels_[static_cast<size_t>(n)] = tri_.is_ghost(n) ? LABEL_OUT : (marked_ ? new_labels_[i] : LABEL_UNKNOWN);
+    table_insert(n);
   }
   const auto& subs_at_p = em_.at(p);
   if (subs_at_p.empty()) return;
@@ -178,8 +181,10 @@ std::vector<int32_t> FaceMesh::start(Hits* hits) {
   initialized_ = true;
   for (const int l : {la, lb, lc}) inserted_[static_cast<size_t>(l)] = 1;
   labels_.assign(static_cast<size_t>(tri_.num_slots()), LABEL_UNKNOWN);
-  for (int t = 0; t < tri_.num_slots(); ++t)
+  for (int t = 0; t < tri_.num_slots(); ++t) {
     if (tri_.is_alive(t) && tri_.is_ghost(t)) labels_[static_cast<size_t>(t)] = LABEL_OUT;
+    if (tri_.is_alive(t)) table_insert(t);
+  }
   // The three edges: constraint flags, encroachment by the opposite vertex (step 6).
   const int v[3] = {a, b, c};
   for (int i = 0; i < 3; ++i) {

@@ -36,6 +36,7 @@
 #include "core/point_store.hpp"
 #include "delaunay/triangulation2d.hpp"
 #include "refine/edge_meshes.hpp"
+#include "refine/facet_triangles.hpp"
 #include "refine/features.hpp"
 #include "refine/hits.hpp"
 #include "refine/vertex_table.hpp"
@@ -101,6 +102,9 @@ class FaceMesh {
   int find_triangle_local(int la, int lb, int lc) const;
   // The live triangles at store vertex v, appended to out (ghosts excluded).
   void triangles_at(int v, std::vector<int32_t>* out) const;
+  // The table of every face mesh's live triangles (3D) that this mesh keeps its own in, from
+  // its first triangle on.
+  void set_triangle_table(FacetTriangles* table) { table_ = table; }
 
  private:
   int32_t assign_local(int v);
@@ -126,6 +130,15 @@ class FaceMesh {
   bool marked_ = false, needs_remark_ = false;
   int64_t remarks_ = 0;
   std::vector<int32_t> new_labels_, flood_stack_, star_;
+  FacetTriangles* table_ = nullptr;
+  void table_insert(int t) {
+    if (table_ && !tri_.is_ghost(t))
+      table_->insert(store_of(tri_.vertex(t, 0)), store_of(tri_.vertex(t, 1)), store_of(tri_.vertex(t, 2)), index_, t);
+  }
+  void table_erase(int t) {
+    if (table_ && !tri_.is_ghost(t))
+      table_->erase(store_of(tri_.vertex(t, 0)), store_of(tri_.vertex(t, 1)), store_of(tri_.vertex(t, 2)), index_, t);
+  }
 };
 
 }  // namespace incremesh

@@ -13,71 +13,11 @@ inline uint64_t pair_key(int32_t x, int32_t y) {
   return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
 }
 
-// The face meshes' live triangles by their store vertices, sorted, in an open-addressing table
-// (a triangle that several face meshes hold, e.g. of coplanar facets, has an entry for each):
-// for the passes that ask about many triangles of a mesh that stays as it is (the marking,
-// PieceIndex), one probe per triangle instead of a walk in each face mesh holding its vertices.
-// With skip_out, the triangles labelled outside their facet are left out.
-class TriangleTable {
- public:
-  TriangleTable(const std::vector<std::unique_ptr<FaceMesh>>& faces, bool skip_out) {
-    size_t n = 0;
-    for (const auto& fm : faces) n += static_cast<size_t>(fm->tri().num_slots());
-    size_t cap = 16;
-    while (cap < 2 * n) cap *= 2;
-    mask_ = cap - 1;
-    table_.resize(cap);
-    for (size_t f = 0; f < faces.size(); ++f) {
-      const FaceMesh& fm = *faces[f];
-      if (!fm.initialized()) continue;
-      const Triangulation2D& t2 = fm.tri();
-      for (int t = 0; t < t2.num_slots(); ++t) {
-        if (!t2.is_alive(t) || t2.is_ghost(t) || (skip_out && fm.label(t) == LABEL_OUT)) continue;
-        int32_t v[3] = {fm.store_of(t2.vertex(t, 0)), fm.store_of(t2.vertex(t, 1)), fm.store_of(t2.vertex(t, 2))};
-        sort3(v);
-        size_t h = hash(v) & mask_;
-        while (table_[h].x >= 0) h = (h + 1) & mask_;
-        table_[h] = {v[0], v[1], v[2], static_cast<int32_t>(f), t};
-      }
-    }
-  }
-  // Calls fn(face, slot) for each face-mesh triangle with store vertices a, b, c.
-  template <class F>
-  void for_each(int32_t a, int32_t b, int32_t c, F&& fn) const {
-    int32_t v[3] = {a, b, c};
-    sort3(v);
-    for (size_t h = hash(v) & mask_; table_[h].x >= 0; h = (h + 1) & mask_) {
-      const Entry& e = table_[h];
-      if (e.x == v[0] && e.y == v[1] && e.z == v[2]) fn(e.face, e.slot);
-    }
-  }
-  bool contains(int32_t a, int32_t b, int32_t c) const {
-    bool found = false;
-    for_each(a, b, c, [&](int32_t, int32_t) { found = true; });
-    return found;
-  }
-
- private:
-  struct Entry {
-    int32_t x = -1, y = 0, z = 0, face = 0, slot = 0;
-  };
-  static void sort3(int32_t* v) {
-    if (v[0] > v[1]) std::swap(v[0], v[1]);
-    if (v[1] > v[2]) std::swap(v[1], v[2]);
-    if (v[0] > v[1]) std::swap(v[0], v[1]);
-  }
-  static uint32_t hash(const int32_t* v) {
-    return static_cast<uint32_t>(v[0]) * 0x9E3779B1u ^ static_cast<uint32_t>(v[1]) * 0x85EBCA77u ^
-           static_cast<uint32_t>(v[2]) * 0xC2B2AE3Du;
-  }
-  std::vector<Entry> table_;
-  size_t mask_ = 0;
-};
 }  // namespace
 
 VolumeMesh::VolumeMesh(const PointStore& ps, const Features& feat, VertexTable& vt, const EdgeMeshes& em,
-                       const std::vector<std::unique_ptr<FaceMesh>>& faces)
-    : ps_(ps), feat_(feat), vt_(vt), em_(em), faces_(faces), tri_(ps) {
+                       const std::vector<std::unique_ptr<FaceMesh>>& faces, const FacetTriangles& facet_tris)
+    : ps_(ps), feat_(feat), vt_(vt), em_(em), faces_(faces), facet_tris_(facet_tris), tri_(ps) {
   tri_.track_vertex_simplices(true);
 }
 
@@ -85,24 +25,24 @@ VolumeMesh::VolumeMesh(const PointStore& ps, const Features& feat, VertexTable& 
 // the constraint layer
 
 bool VolumeMesh::facet_of(int a, int b, int c, int* face, int* slot) const {
-  const FaceRef* r = vt_.faces(a);
-  const uint32_t bc = vt_.face_mask(b) & vt_.face_mask(c);  // F's bit is set in both if b, c are on F
-  for (int k = 0, n = vt_.nfaces(a); k < n; ++k) {
-    const int F = r[k].face;
-    if (r[k].local < 0 || (VertexTable::face_bit(F) & bc) == 0) continue;
-    const int lb = vt_.local_in(b, F);
-    if (lb < 0) continue;
-    const int lc = vt_.local_in(c, F);
-    if (lc < 0) continue;
-    const FaceMesh& fm = *faces_[static_cast<size_t>(F)];
-    const int t = fm.find_triangle_local(r[k].local, lb, lc);
-    if (t >= 0 && fm.label(t) != LABEL_OUT) {
-      *face = F;
-      *slot = t;
-      return true;
-    }
-  }
-  return false;
+  // The face meshes holding abc, not labelled outside there; of several, the first in a's list
+  // of faces (VertexTable::faces).
+  int n = 0, F = -1, S = -1;
+  facet_tris_.for_each(a, b, c, [&](int32_t f, int32_t s) {
+    if (faces_[static_cast<size_t>(f)]->label(s) == LABEL_OUT) return;
+    if (n++ == 0 || rank_in_faces(a, f) < rank_in_faces(a, F)) F = f, S = s;
+  });
+  if (n == 0) return false;
+  *face = F;
+  *slot = S;
+  return true;
+}
+
+int VolumeMesh::rank_in_faces(int v, int f) const {
+  const FaceRef* r = vt_.faces(v);
+  for (int k = 0, nf = vt_.nfaces(v); k < nf; ++k)
+    if (r[k].face == f) return k;
+  return vt_.nfaces(v);
 }
 
 bool VolumeMesh::facet_face(int32_t t, int f) const {
@@ -203,7 +143,6 @@ void VolumeMesh::index_pieces(PieceIndex* ix, bool always) const {
   ix->tri_face.assign(static_cast<size_t>(ix->face_base.back()), -1);
   ix->sub_tet.assign(static_cast<size_t>(em_.size()), Triangulation3D::NO_TET);
   if (!tri_.initialized()) return;
-  const TriangleTable table(faces_, false);
   for (int32_t t = 0; t < tri_.num_slots(); ++t) {
     if (!tri_.is_finite(t)) continue;
     const int32_t tv[4] = {tri_.vertex(t, 0), tri_.vertex(t, 1), tri_.vertex(t, 2), tri_.vertex(t, 3)};
@@ -216,7 +155,7 @@ void VolumeMesh::index_pieces(PieceIndex* ix, bool always) const {
       if (n < t && tri_.is_finite(n)) continue;  // each face once, from its lowest finite tetrahedron
       const int a = tv[FACE_VERTEX[f][0]], b = tv[FACE_VERTEX[f][1]], c = tv[FACE_VERTEX[f][2]];
       bool found = false;
-      table.for_each(a, b, c, [&](int32_t face, int32_t slot) {
+      facet_tris_.for_each(a, b, c, [&](int32_t face, int32_t slot) {
         int32_t& x = ix->tri_face[static_cast<size_t>(ix->face_base[static_cast<size_t>(face)] + slot)];
         if (x < 0) x = 4 * t + f;
         found = true;
@@ -490,14 +429,6 @@ std::vector<int32_t> VolumeMesh::start(Hits* hits) {
 
 void VolumeMesh::mark() {
   ++remarks_;
-  // facet_face's answers on this pass: a triangle is a facet iff some face mesh has it, not
-  // labelled outside (facet_of).
-  const TriangleTable facets(faces_, true);
-  auto facet_face = [&](int32_t t, int f) {
-    const int a = tri_.vertex(t, FACE_VERTEX[f][0]), b = tri_.vertex(t, FACE_VERTEX[f][1]);
-    const int c = tri_.vertex(t, FACE_VERTEX[f][2]);
-    return may_be_facet(a, b, c) && facets.contains(a, b, c);
-  };
   const int32_t cap = tri_.num_slots();
   labels_.assign(static_cast<size_t>(cap), LABEL_UNKNOWN);
   unknown_.clear();

@@ -45,8 +45,9 @@ namespace incremesh {
 
 class VolumeMesh {
  public:
+  // facet_tris: the face meshes' live triangles, which they keep up to date.
   VolumeMesh(const PointStore& ps, const Features& feat, VertexTable& vt, const EdgeMeshes& em,
-             const std::vector<std::unique_ptr<FaceMesh>>& faces);
+             const std::vector<std::unique_ptr<FaceMesh>>& faces, const FacetTriangles& facet_tris);
 
   Triangulation3D& tri() { return tri_; }
   const Triangulation3D& tri() const { return tri_; }
@@ -125,6 +126,7 @@ class VolumeMesh {
  private:
   void push_face_hits(int32_t t, int f, int by_point, Hits* hits);
   bool facet_face(int32_t t, int f) const;  // is face f of t a facet?
+  int rank_in_faces(int v, int f) const;     // position of face f in v's list (nfaces if absent)
   // The checks of check_facet / check_subsegment once the piece is looked up: packed is the
   // face 4t + f holding the triangle (or -1), t0 a tetrahedron on the subsegment (or NO_TET).
   void check_facet_found(int face, int slot, int a, int b, int c, int32_t packed, Hits* hits) const;
@@ -138,6 +140,7 @@ class VolumeMesh {
   VertexTable& vt_;
   const EdgeMeshes& em_;
   const std::vector<std::unique_ptr<FaceMesh>>& faces_;
+  const FacetTriangles& facet_tris_;
   Triangulation3D tri_;
   std::vector<int32_t> waiting_;
   int pending_ = -1;
