@@ -216,6 +216,7 @@ void test_two_threads() {
   CHECK(g1.complete && g2.complete && g1.xyz == g2.xyz && g1.triangles == g2.triangles);
   CHECK(g1.stats.small_angle_pairs > 1000 && g1.stats.small_angle_pairs == g2.stats.small_angle_pairs);
   CHECK(g1.stats.acute_vertices == g2.stats.acute_vertices);
+  CHECK(g1.stats.predicate_calls == g2.stats.predicate_calls && g1.stats.predicate_exact == g2.stats.predicate_exact);
   std::fprintf(stderr, "%-28s %lld small-angle pairs, %lld acute vertices\n", "grid cube",
                static_cast<long long>(g1.stats.small_angle_pairs), static_cast<long long>(g1.stats.acute_vertices));
   same = g1.tets.size() == g2.tets.size();

@@ -5,13 +5,18 @@
 // through the table's growth), and the face signatures of the vertex table
 // (refine/vertex_table.hpp): vertices sharing a face always share a signature bit; and the
 // order of the work queue (refine/work_queue.hpp): levels, worst bucket first, FIFO at level
-// 2, and at level 3 a bucket sorted by the cells' Z-order index, then LIFO for later jobs.
+// 2, and at level 3 a bucket sorted by the cells' Z-order index, then LIFO for later jobs;
+// and the face meshes' triangle table (refine/facet_triangles.hpp) against std::set, with
+// triangles that several faces hold, under inserts and erases through its growth.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <utility>
 #include <vector>
 
+#include "refine/facet_triangles.hpp"
 #include "refine/pair_table.hpp"
 #include "refine/work_queue.hpp"
 #include "refine/vertex_table.hpp"
@@ -139,9 +144,58 @@ void test_work_queue_order() {
   CHECK(q.lowest() == 0);
 }
 
+void test_facet_triangles_against_set() {
+  FacetTriangles t;
+  // (sorted a, b, c, face, slot): the reference holds what the table must answer.
+  std::set<std::array<int32_t, 5>> ref;
+  uint64_t s = 777;
+  auto query = [&](int32_t a, int32_t b, int32_t c) {
+    std::vector<std::pair<int32_t, int32_t>> got, want;
+    t.for_each(a, b, c, [&](int32_t f, int32_t sl) { got.emplace_back(f, sl); });
+    std::array<int32_t, 3> k = {a, b, c};
+    std::sort(k.begin(), k.end());
+    for (const auto& e : ref)
+      if (e[0] == k[0] && e[1] == k[1] && e[2] == k[2]) want.emplace_back(e[3], e[4]);
+    std::sort(got.begin(), got.end());
+    CHECK(got == want);
+  };
+  for (int step = 0; step < 60000; ++step) {
+    // Few vertices and faces: many equal triples (the same triangle in several faces).
+    int32_t v[3];
+    for (int32_t& x : v) x = static_cast<int32_t>(lcg(&s) % 40);
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
+    const int32_t face = static_cast<int32_t>(lcg(&s) % 4), slot = static_cast<int32_t>(lcg(&s) % 50);
+    std::array<int32_t, 3> k = {v[0], v[1], v[2]};
+    std::sort(k.begin(), k.end());
+    const std::array<int32_t, 5> e = {k[0], k[1], k[2], face, slot};
+    const uint64_t op = lcg(&s) % 10;
+    if (op < 5 && ref.count(e) == 0) {
+      t.insert(v[2], v[0], v[1], face, slot);  // any vertex order
+      ref.insert(e);
+    } else if (op < 8) {
+      t.erase(v[1], v[2], v[0], face, slot);  // present or not
+      ref.erase(e);
+    } else {
+      query(v[0], v[1], v[2]);
+    }
+    CHECK(t.size() == ref.size());
+  }
+  for (int32_t a = 0; a < 40; ++a)
+    for (int32_t b = a + 1; b < 40; b += 3)
+      for (int32_t c = b + 1; c < 40; c += 5) query(c, a, b);
+  const std::set<std::array<int32_t, 5>> all = ref;
+  for (const auto& e : all) {
+    t.erase(e[0], e[1], e[2], e[3], e[4]);
+    ref.erase(e);
+  }
+  CHECK(t.size() == 0);
+  query(1, 2, 3);
+}
+
 }  // namespace
 
 int main() {
+  test_facet_triangles_against_set();
   test_pair_table_against_map();
   test_face_signatures();
   test_work_queue_order();
