@@ -163,25 +163,31 @@ def _flatten_facets(facets: Any, holes: Sequence[Any] | None
             extend(fac if ps is None else ps)
             append(len(polys))
         fptr = np.asarray(fptr_l, dtype=np.int64)
-        lens = np.fromiter(map(len, polys), dtype=np.int64, count=len(polys))
+        lens = list(map(len, polys))
         pptr = np.zeros(len(polys) + 1, dtype=np.int64)
-        np.cumsum(lens, out=pptr[1:])
-        nonempty = [p for p in polys if len(p)]
+        np.cumsum(np.asarray(lens, dtype=np.int64), out=pptr[1:])
+        nonempty = [p for p, n in zip(polys, lens) if n] if 0 in lens else polys
         verts = (np.concatenate(nonempty).astype(np.int64, copy=False) if nonempty
                  else np.zeros(0, np.int64))
     n_f = len(fptr) - 1
-    hole_rows: list[np.ndarray] = []
+    if holes is None:
+        hole_lists = [getattr(fac, "holes", None) for fac in facet_list]
+    else:  # the given list first, then the facets' own
+        hole_lists = [holes[f] if f < len(holes) else
+                      (getattr(facet_list[f], "holes", None) if facet_list else None) for f in range(n_f)]
     hptr = np.zeros(n_f + 1, dtype=np.int64)
+    if not any(h is not None and len(h) for h in hole_lists):  # (a surface: no facet has holes)
+        return fptr, pptr, verts, hptr, np.zeros((0, 3), dtype=np.float64)
+    hole_rows: list[np.ndarray] = []
     count = 0
-    for f in range(n_f):
-        h = holes[f] if holes is not None and f < len(holes) else (
-            getattr(facet_list[f], "holes", None) if facet_list else None)
+    for f, h in enumerate(hole_lists):
         if h is not None and len(h):
             arr = np.asarray(h, dtype=np.float64).reshape(-1, 3)
             hole_rows.append(arr)
             count += len(arr)
         hptr[f + 1] = count
-    hole_arr = np.concatenate(hole_rows) if hole_rows else np.zeros((0, 3))
+    hptr[len(hole_lists) + 1:] = count
+    hole_arr = np.concatenate(hole_rows)
     return fptr, pptr, verts, hptr, np.ascontiguousarray(hole_arr, dtype=np.float64).reshape(-1, 3)
 
 
