@@ -12,7 +12,6 @@ inline uint64_t pair_key(int32_t x, int32_t y) {
   if (x > y) std::swap(x, y);
   return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
 }
-
 }  // namespace
 
 VolumeMesh::VolumeMesh(const PointStore& ps, const Features& feat, VertexTable& vt, const EdgeMeshes& em,
