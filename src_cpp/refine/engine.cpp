@@ -249,9 +249,11 @@ void Engine::insert_inputs() {
 
 // Steps 5-8 of add-point3d (Figure 6) for the input points, once, after their bulk insertion
 // into the volume (VolumeMesh::set_bulk): every subsegment and every facet triangle not known
-// to be "out" is checked on the Delaunay mesh of the input points, missing or encroached (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is
-// encroached iff a vertex of a tetrahedron on it is, since the empty circumspheres of those
-// tetrahedra cover its diametral ball otherwise). Each piece is checked at the input point
+// to be "out" is checked on the Delaunay mesh of the input points, missing or encroached
+// (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is encroached iff
+// a vertex of a tetrahedron on it is, since the empty circumspheres of those tetrahedra cover
+// its diametral ball otherwise), each looked up in one index of the mesh (index_pieces).
+// Each piece is checked at the input point
 // inserted last of its vertices, in the insertion order, and its hits follow those the face
 // meshes met at that point: the queue gets what the mesh of the inputs needs, in the order
 // (and locality) of the insertion. The incremental steps would also queue pieces that were
@@ -268,8 +270,7 @@ void Engine::check_inputs() {
   // an input point inserted before v, or a point that is not an input (no piece has one yet)
   auto before = [&](int w, int32_t rv) { return w >= nin_ || rank[static_cast<size_t>(w)] < rv; };
   std::vector<int32_t> tris;
-  // The mesh does not change while its pieces are checked: each looked up in one index.
-  VolumeMesh::PieceIndex ix;
+  VolumeMesh::PieceIndex ix;  // (the mesh does not change while its pieces are checked)
   if (vol_->initialized()) vol_->index_pieces(&ix, true);
   size_t from = 0;
   for (size_t i = 0; i < inserted_.size(); ++i) {

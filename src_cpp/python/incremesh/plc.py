@@ -186,7 +186,6 @@ def _flatten_facets(facets: Any, holes: Sequence[Any] | None
             hole_rows.append(arr)
             count += len(arr)
         hptr[f + 1] = count
-    hptr[len(hole_lists) + 1:] = count
     hole_arr = np.concatenate(hole_rows)
     return fptr, pptr, verts, hptr, np.ascontiguousarray(hole_arr, dtype=np.float64).reshape(-1, 3)
 
