@@ -11,11 +11,14 @@
 //
 // Build: recursive median split along the longest side of the box centres' bounds (ties by
 // index: deterministic), leaves of at most kLeaf boxes. Query: O(log n + k) for k hits in
-// the typical case.
+// the typical case. Join: every overlapping pair of two trees (or of one tree with itself)
+// by a simultaneous descent, which shares the descent that a query per box repeats; the
+// same closed tests, so the same pairs as a query per box.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace incremesh {
@@ -36,6 +39,14 @@ class BoxTree {
   // Appends to `out` the ids of every box overlapping `q` (closed boxes), in the tree's
   // (deterministic) order.
   void query(const Box3& q, std::vector<int32_t>* out) const;
+  // Calls f(i, j) for every box i of this tree and j of `other` whose boxes overlap, in a
+  // deterministic order (not the order of a query per box); stops as soon as f returns true,
+  // and then returns true.
+  template <class F>
+  bool join(const BoxTree& other, F&& f) const;
+  // Calls f(i, j), i < j, once for every pair of overlapping boxes of this tree, as join().
+  template <class F>
+  bool self_join(F&& f) const;
   int size() const { return static_cast<int>(boxes_.size()); }
   const Box3& box(int32_t i) const { return boxes_[static_cast<size_t>(i)]; }
 
@@ -52,5 +63,83 @@ class BoxTree {
   std::vector<Box3> leaf_boxes_;  // boxes_[order_[i]]: the leaves' boxes, contiguous
   std::vector<Node> nodes_;
 };
+
+template <class F>
+bool BoxTree::join(const BoxTree& other, F&& f) const {
+  if (nodes_.empty() || other.nodes_.empty()) return false;
+  std::vector<std::pair<int32_t, int32_t>> stack{{0, 0}};
+  while (!stack.empty()) {
+    const auto [ia, ib] = stack.back();
+    stack.pop_back();
+    const Node& a = nodes_[static_cast<size_t>(ia)];
+    const Node& b = other.nodes_[static_cast<size_t>(ib)];
+    if (!a.box.overlaps(b.box)) continue;
+    const bool leaf_a = a.left < 0, leaf_b = b.left < 0;
+    if (leaf_a && leaf_b) {
+      for (int32_t i = a.begin; i < a.end; ++i) {
+        const Box3& bi = leaf_boxes_[static_cast<size_t>(i)];
+        if (!bi.overlaps(b.box)) continue;
+        for (int32_t j = b.begin; j < b.end; ++j)
+          if (bi.overlaps(other.leaf_boxes_[static_cast<size_t>(j)]) &&
+              f(order_[static_cast<size_t>(i)], other.order_[static_cast<size_t>(j)]))
+            return true;
+      }
+    } else if (leaf_b || (!leaf_a && a.end - a.begin >= b.end - b.begin)) {  // split the larger
+      stack.emplace_back(a.right, ib);
+      stack.emplace_back(a.left, ib);
+    } else {
+      stack.emplace_back(ia, b.right);
+      stack.emplace_back(ia, b.left);
+    }
+  }
+  return false;
+}
+
+template <class F>
+bool BoxTree::self_join(F&& f) const {
+  if (nodes_.empty()) return false;
+  // (a, a): the pairs inside subtree a; (a, b), a != b: disjoint subtrees, every pair across.
+  std::vector<std::pair<int32_t, int32_t>> stack{{0, 0}};
+  auto report = [&](int32_t i, int32_t j) {
+    const int32_t x = order_[static_cast<size_t>(i)], y = order_[static_cast<size_t>(j)];
+    return x < y ? f(x, y) : f(y, x);
+  };
+  while (!stack.empty()) {
+    const auto [ia, ib] = stack.back();
+    stack.pop_back();
+    const Node& a = nodes_[static_cast<size_t>(ia)];
+    const Node& b = nodes_[static_cast<size_t>(ib)];
+    const bool leaf_a = a.left < 0, leaf_b = b.left < 0;
+    if (ia == ib) {
+      if (leaf_a) {
+        for (int32_t i = a.begin; i < a.end; ++i)
+          for (int32_t j = i + 1; j < a.end; ++j)
+            if (leaf_boxes_[static_cast<size_t>(i)].overlaps(leaf_boxes_[static_cast<size_t>(j)]) && report(i, j))
+              return true;
+      } else {
+        stack.emplace_back(a.left, a.right);
+        stack.emplace_back(a.right, a.right);
+        stack.emplace_back(a.left, a.left);
+      }
+      continue;
+    }
+    if (!a.box.overlaps(b.box)) continue;
+    if (leaf_a && leaf_b) {
+      for (int32_t i = a.begin; i < a.end; ++i) {
+        const Box3& bi = leaf_boxes_[static_cast<size_t>(i)];
+        if (!bi.overlaps(b.box)) continue;
+        for (int32_t j = b.begin; j < b.end; ++j)
+          if (bi.overlaps(leaf_boxes_[static_cast<size_t>(j)]) && report(i, j)) return true;
+      }
+    } else if (leaf_b || (!leaf_a && a.end - a.begin >= b.end - b.begin)) {
+      stack.emplace_back(a.right, ib);
+      stack.emplace_back(a.left, ib);
+    } else {
+      stack.emplace_back(ia, b.right);
+      stack.emplace_back(ia, b.left);
+    }
+  }
+  return false;
+}
 
 }  // namespace incremesh

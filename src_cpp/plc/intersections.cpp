@@ -120,7 +120,7 @@ class IntersectionCheck {
     etree_ = std::make_unique<BoxTree>(std::move(eboxes));
     PlcResult r = stage_vertex_in_edge();
     if (r.status != PlcStatus::Ok || !r.complete) return r;
-    r = stage_edge_edge();
+    r = stage_edge_edge_joined();
     if (r.status != PlcStatus::Ok || !r.complete || plc_.facets.empty()) return r;
     std::vector<Box3> fboxes;
     fboxes.reserve(plc_.facets.size());
@@ -134,7 +134,7 @@ class IntersectionCheck {
     ftree_ = std::make_unique<BoxTree>(std::move(fboxes));
     r = stage_vertex_in_facet();
     if (r.status != PlcStatus::Ok || !r.complete) return r;
-    r = stage_edge_facet();
+    r = stage_edge_facet_joined();
     if (r.status != PlcStatus::Ok || !r.complete) return r;
     return stage_coplanar_overlap();
   }
@@ -249,21 +249,61 @@ class IntersectionCheck {
     const int32_t m = static_cast<int32_t>(rel_.edges.size());
     for (int32_t i = 0; i < m; ++i) {
       if (out_of_time("edge-edge", static_cast<size_t>(i), static_cast<size_t>(m), cand.size(), &r)) return r;
-      const PlcEdge& A = rel_.edges[static_cast<size_t>(i)];
       cand.clear();
       etree_->query(etree_->box(i), &cand);
       for (int32_t j : cand) {
         if (j <= i) continue;
-        const PlcEdge& B = rel_.edges[static_cast<size_t>(j)];
-        int32_t s = -1, p = -1, q = -1;
-        if (A.a == B.a || A.a == B.b) s = A.a, p = A.b, q = A.a == B.a ? B.b : B.a;
-        else if (A.b == B.a || A.b == B.b) s = A.b, p = A.a, q = A.b == B.a ? B.b : B.a;
-        const EdgeContact c = s >= 0 ? edges_contact_shared(P(s), P(p), P(q), dim_)
-                                     : edges_contact(P(A.a), P(A.b), P(B.a), P(B.b), dim_);
+        int32_t s = -1;
+        const EdgeContact c = edge_edge(i, j, &s);
         if (c != EdgeContact::None) return edge_pair_failure(i, j, c, s);
       }
     }
     return r;
+  }
+
+  // The contact of edges i < j, and their shared vertex (or -1) in *shared.
+  EdgeContact edge_edge(int32_t i, int32_t j, int32_t* shared) const {
+    const PlcEdge& A = rel_.edges[static_cast<size_t>(i)];
+    const PlcEdge& B = rel_.edges[static_cast<size_t>(j)];
+    int32_t s = -1, p = -1, q = -1;
+    if (A.a == B.a || A.a == B.b) s = A.a, p = A.b, q = A.a == B.a ? B.b : B.a;
+    else if (A.b == B.a || A.b == B.b) s = A.b, p = A.a, q = A.b == B.a ? B.b : B.a;
+    *shared = s;
+    return s >= 0 ? edges_contact_shared(P(s), P(p), P(q), dim_) : edges_contact(P(A.a), P(A.b), P(B.a), P(B.b), dim_);
+  }
+
+  // Stages B and D test the candidate pairs of a join of two box trees (box_tree.hpp), in the
+  // join's order, which shares the trees' descent among the features. Only when a pair fails
+  // does the stage run again feature by feature (stage_edge_edge, stage_edge_facet), so that
+  // the failure reported is the first in the features' order, as without the join.
+  // (every 4096 pairs)
+  bool join_out_of_time(const char* stage, size_t pairs, PlcResult* r) {
+    if ((pairs & 4095) != 0 || !has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
+    r->complete = false;
+    r->message = std::string("the intersection check stopped at its time limit (") + plc_text::fmt(time_limit_) +
+                 " s) in the " + stage + " stage, after " + str(static_cast<int64_t>(pairs)) + " candidate pairs";
+    return true;
+  }
+  PlcResult stage_edge_edge_joined() {
+    PlcResult r;
+    size_t pairs = 0;
+    bool stopped = false;
+    const bool failed = etree_->self_join([&](int32_t i, int32_t j) {
+      if (join_out_of_time("edge-edge", ++pairs, &r)) return stopped = true;
+      int32_t s;
+      return edge_edge(i, j, &s) != EdgeContact::None;
+    });
+    return failed && !stopped ? stage_edge_edge() : r;
+  }
+  PlcResult stage_edge_facet_joined() {
+    PlcResult r;
+    size_t pairs = 0;
+    bool stopped = false;
+    const bool failed = etree_->join(*ftree_, [&](int32_t e, int32_t f) {
+      if (join_out_of_time("edge-facet", ++pairs, &r)) return stopped = true;
+      return edge_facet(e, f) != nullptr;
+    });
+    return failed && !stopped ? stage_edge_facet() : r;
   }
 
   // C: a vertex inside a facet that does not list it.
@@ -304,30 +344,31 @@ class IntersectionCheck {
     const int32_t m = static_cast<int32_t>(rel_.edges.size());
     for (int32_t e = 0; e < m; ++e) {
       if (out_of_time("edge-facet", static_cast<size_t>(e), static_cast<size_t>(m), cand.size(), &r)) return r;
-      const PlcEdge& E = rel_.edges[static_cast<size_t>(e)];
       cand.clear();
       ftree_->query(etree_->box(e), &cand);
-      for (int32_t f : cand) {
-        if (contains(E.facets, f)) continue;
-        const bool ina = contains(rel_.vertex_facets[static_cast<size_t>(E.a)], f);
-        const bool inb = contains(rel_.vertex_facets[static_cast<size_t>(E.b)], f);
-        // One end a vertex of f: off the plane the edge meets f only there; in the plane, its
-        // other end is inside f (stage C) or it leaves f across a side (stages A, B).
-        if (ina != inb) continue;
-        if (ina) {  // both ends vertices of f: a chord, inside f or outside it as a whole
-          if (region(f).inside_near(E.a, P(E.b))) return edge_facet_failure(e, f, "runs through the interior of");
-          continue;
-        }
-        if (outside_triangle_shadow(f, E.a, E.b)) continue;
-        const int sa = side_of_plane(f, E.a);
-        if (sa == 0) continue;  // an end in the plane: stages A and C decide its contacts
-        const int sb = side_of_plane(f, E.b);
-        if (sa * sb >= 0) continue;
-        if (region(f).locate_crossing(P(E.a), P(E.b)) == FacetRegion::Where::Inside)
-          return edge_facet_failure(e, f, "crosses");
-      }
+      for (int32_t f : cand)
+        if (const char* how = edge_facet(e, f)) return edge_facet_failure(e, f, how);
     }
     return r;
+  }
+
+  // How edge e meets facet f improperly ("crosses", "runs through the interior of"), or null.
+  const char* edge_facet(int32_t e, int32_t f) {
+    const PlcEdge& E = rel_.edges[static_cast<size_t>(e)];
+    if (contains(E.facets, f)) return nullptr;
+    const bool ina = contains(rel_.vertex_facets[static_cast<size_t>(E.a)], f);
+    const bool inb = contains(rel_.vertex_facets[static_cast<size_t>(E.b)], f);
+    // One end a vertex of f: off the plane the edge meets f only there; in the plane, its
+    // other end is inside f (stage C) or it leaves f across a side (stages A, B).
+    if (ina != inb) return nullptr;
+    if (ina)  // both ends vertices of f: a chord, inside f or outside it as a whole
+      return region(f).inside_near(E.a, P(E.b)) ? "runs through the interior of" : nullptr;
+    if (outside_triangle_shadow(f, E.a, E.b)) return nullptr;
+    const int sa = side_of_plane(f, E.a);
+    if (sa == 0) return nullptr;  // an end in the plane: stages A and C decide its contacts
+    const int sb = side_of_plane(f, E.b);
+    if (sa * sb >= 0) return nullptr;
+    return region(f).locate_crossing(P(E.a), P(E.b)) == FacetRegion::Where::Inside ? "crosses" : nullptr;
   }
 
   // E: two coplanar facets on the same side of a common edge both list.

@@ -13,9 +13,11 @@
 // boundary of their intersection is made of points where an edge of one meets the other, and
 // such a point is a vertex inside an edge or facet (A, C), a crossing of edges (B), or an edge
 // passing through a facet (D) — unless the two facets share all of that boundary, which E
-// catches. Candidates come from a bounding-box tree (box_tree.hpp, exact boxes); every
-// decision is an exact predicate (orient2d, orient3d, orient2d_projected) or an exact
-// comparison of coordinates.
+// catches. Candidates come from bounding-box trees (box_tree.hpp, exact boxes): a query per
+// vertex (A, C), a join of the trees (B, D; on a failure, B or D runs again with a query per
+// edge, so that the failure reported is the first in the edges' order); every decision is an
+// exact predicate (orient2d, orient3d, orient2d_projected) or an exact comparison of
+// coordinates.
 //
 // The pair tests below are the stage's building blocks, exposed for the self-test and for
 // callers that need one answer (they assume 3D points unless dim says otherwise).

@@ -6,13 +6,17 @@
 // ulp away, every failure status of analyze_plc with its features — and the facet region's
 // queries on a facet with a carved loop, the Theorem 5.2 angles of a cube, and that facet
 // regions shared between the checks and the angles (FacetRegions) change no answer.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plc/angles.hpp"
+#include "plc/box_tree.hpp"
 #include "plc/facet_region.hpp"
 #include "plc/intersections.hpp"
 #include "plc/plc.hpp"
@@ -318,8 +322,59 @@ static void test_shared_regions() {
   CHECK(e1.status == PlcStatus::VertexInFacet && e1.status == e2.status && e1.message == e2.message);
 }
 
+// The box tree's joins against every pair tested directly: boxes on a coarse integer grid (many
+// share a face, an edge or a corner exactly, and some are single points), several hundred of
+// them (trees of many levels), the same pair sets from join, self_join and queries, and a
+// join that stops when asked.
+static void test_box_tree_joins() {
+  uint64_t seed = 12345;
+  auto next = [&](int m) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>((seed >> 33) % static_cast<uint64_t>(m));
+  };
+  auto boxes = [&](int n) {
+    std::vector<Box3> v(static_cast<size_t>(n));
+    for (Box3& b : v)
+      for (int k = 0; k < 3; ++k) {
+        b.lo[k] = next(16);
+        b.hi[k] = b.lo[k] + (next(4) == 0 ? 0 : next(5));
+      }
+    return v;
+  };
+  const std::vector<Box3> A = boxes(700), B = boxes(300);
+  const BoxTree ta(A), tb(B);
+  std::vector<std::pair<int32_t, int32_t>> want, got, want_self, got_self, by_query;
+  for (int32_t i = 0; i < 700; ++i)
+    for (int32_t j = 0; j < 300; ++j)
+      if (A[static_cast<size_t>(i)].overlaps(B[static_cast<size_t>(j)])) want.emplace_back(i, j);
+  for (int32_t i = 0; i < 700; ++i)
+    for (int32_t j = i + 1; j < 700; ++j)
+      if (A[static_cast<size_t>(i)].overlaps(A[static_cast<size_t>(j)])) want_self.emplace_back(i, j);
+  ta.join(tb, [&](int32_t i, int32_t j) { return got.emplace_back(i, j), false; });
+  ta.self_join([&](int32_t i, int32_t j) {
+    CHECK(i < j);
+    return got_self.emplace_back(i, j), false;
+  });
+  std::vector<int32_t> cand;
+  for (int32_t i = 0; i < 700; ++i) {
+    cand.clear();
+    tb.query(A[static_cast<size_t>(i)], &cand);
+    for (const int32_t j : cand) by_query.emplace_back(i, j);
+  }
+  for (auto* v : {&got, &got_self, &by_query}) std::sort(v->begin(), v->end());
+  CHECK(want.size() > 1000 && want_self.size() > 1000);
+  CHECK(got == want);
+  CHECK(got_self == want_self);
+  CHECK(by_query == want);
+  size_t calls = 0;
+  CHECK(ta.self_join([&](int32_t, int32_t) { return ++calls == 10; }));
+  CHECK(calls == 10);
+  CHECK(!ta.join(BoxTree(std::vector<Box3>()), [](int32_t, int32_t) { return true; }));
+}
+
 int main() {
   test_pair_predicates();
+  test_box_tree_joins();
   test_facet_region();
   test_statuses();
   test_angles();
