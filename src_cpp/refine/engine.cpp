@@ -568,6 +568,7 @@ void Engine::truncate_store(int n) {
   ps_.truncate(n);
   if (face_ps_) face_ps_->truncate(n);
   vt_.truncate(n);
+  feat_.forget_vertices_from(n);
 }
 
 void Engine::sync_face_store() {

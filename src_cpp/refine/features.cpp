@@ -309,6 +309,8 @@ int Features::add_edge(int v0, int v1) {
   for (int32_t& b : partners_)
     if (b >= e) ++b;
   partner_ptr_.insert(partner_ptr_.begin() + e + 1, partner_ptr_[static_cast<size_t>(e)]);
+  excused_memo_.clear();  // (the new edge has no small pair: the answers stand; ids moved)
+  excused_max_vertex_ = -1;
   return e;
 }
 
@@ -340,6 +342,15 @@ bool Features::small_pair(int32_t a, int32_t b) const {
 
 bool Features::excused_edge(const VertexTable& vt, int u, int w) const {
   if (partners_.empty()) return false;
+  const int32_t known = excused_memo_.find(u, w);
+  if (known != PairTable::NONE) return known != 0;
+  const bool r = excused_edge_uncached(vt, u, w);
+  excused_memo_.put(u, w, r ? 1 : 0);
+  excused_max_vertex_ = std::max(excused_max_vertex_, std::max(u, w));
+  return r;
+}
+
+bool Features::excused_edge_uncached(const VertexTable& vt, int u, int w) const {
   int32_t fu[64], fw[64];
   const int nu = features_of(vt, u, fu, 64), nw = features_of(vt, w, fw, 64);
   auto has = [](const int32_t* l, int n, int32_t x) { return std::find(l, l + n, x) != l + n; };

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "core/point_store.hpp"
+#include "refine/pair_table.hpp"
 #include "refine/vertex_table.hpp"
 
 namespace incremesh {
@@ -130,12 +131,21 @@ class Features {
     return has_small_[static_cast<size_t>(facet_feature(f))] != 0;
   }
   bool small_pair(int32_t a, int32_t b) const;
-  bool excused_edge(const VertexTable& vt, int u, int w) const;       // u, w: the shortest edge
+  // u, w: the shortest edge. A function of the two vertices' features only (fixed once the
+  // features are classified and the vertices exist), remembered per edge: a sliver's shortest
+  // edge is asked about again and again (on fandisk 13,306 calls, 3,449 edges).
+  bool excused_edge(const VertexTable& vt, int u, int w) const;
+  // Vertices from n on are gone (rejected points, Engine::truncate_store): their answers are
+  // forgotten, as a later vertex of the same id may lie on other features.
+  void forget_vertices_from(int n) {
+    if (excused_max_vertex_ >= n) excused_memo_.clear(), excused_max_vertex_ = -1;
+  }
   bool excused_encroachment(const VertexTable& vt, int face, int v) const;
   bool excused_segment_encroachment(const VertexTable& vt, int edge, int v) const;
 
  private:
   bool excused_by_feature(const VertexTable& vt, int32_t F, int v) const;
+  bool excused_edge_uncached(const VertexTable& vt, int u, int w) const;
   void add_pair(int32_t a, int32_t b) {
     pending_pairs_.push_back({a, b});
     pending_pairs_.push_back({b, a});
@@ -153,6 +163,8 @@ class Features {
   std::vector<std::vector<int32_t>> vedges_, vfacets_;
   std::vector<uint8_t> acute_;
   std::vector<uint8_t> has_small_;  // per feature: in some small pair
+  mutable PairTable excused_memo_;  // excused_edge's answers: {u, w} -> 0 or 1
+  mutable int excused_max_vertex_ = -1;
   // The small pairs, both ways, as sorted adjacency lists (CSR): the partners of feature a
   // are partners_[partner_ptr_[a] .. partner_ptr_[a + 1]).
   std::vector<int32_t> partner_ptr_, partners_;
