@@ -225,15 +225,18 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
 
 // What the second thread does (mesh3d below): the input's stage 4 (intersections) on its own
 // facet regions, then, if it passed, the engine's small-angle classification once the engine's
-// features have their structure (`ready`). Its predicate calls are not counted.
+// features have their structure (`ready`); their predicate calls are not counted. Then the
+// share of the input points' checks the engine gives it (`job`, Engine::set_beside), or none.
 struct InputCheck {
   PlcResult result;
   std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
+  std::promise<void> job_done;
   void stage4(const Plc& plc, const PlcRelations& rel) {
     FacetRegions regions(plc);
     result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
   }
-  void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready) {
+  void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready,
+                  std::future<std::function<void()>> job) {
     pause_pred_stats(true);
     try {
       stage4(plc, rel);
@@ -242,6 +245,12 @@ struct InputCheck {
       error = std::current_exception();
     }
     pause_pred_stats(false);
+    try {  // (the job keeps its own errors; a broken promise: the caller is leaving)
+      const std::function<void()> f = job.get();
+      if (f) f();
+    } catch (...) {
+    }
+    job_done.set_value();
   }
   bool passed() const { return !error && result.status == PlcStatus::Ok; }
 };
@@ -292,9 +301,17 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   InputCheck check;
   Second second;
   std::promise<Engine*> ready;
+  std::promise<std::function<void()>> job;  // (set once: a share of the engine's checks, or none)
+  bool job_set = false;
+  auto no_job = [&] {
+    if (!job_set) job.set_value(nullptr);
+    job_set = true;
+  };
   if (two) {
     try {
-      second.t = std::thread([&, f = ready.get_future()]() mutable { check(plc, rel, std::move(f)); });
+      second.t = std::thread([&, f = ready.get_future(), j = job.get_future()]() mutable {
+        check(plc, rel, std::move(f), std::move(j));
+      });
     } catch (const std::system_error&) {
       check.stage4(plc, rel);  // no thread to be had: on this one (and the classification is the engine's)
     }
@@ -361,7 +378,15 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   eng->prepare(!beside);
   if (two) {
     ready.set_value(eng.get());
+    if (beside) {
+      eng->set_beside([&, done = check.job_done.get_future().share()](std::function<void()> task) {
+        job.set_value(std::move(task));
+        job_set = true;
+        return std::function<void()>([done] { done.wait(); });
+      });
+    }
     eng->set_input_gate([&] {
+      no_job();
       second.join();
       // the copies' originals, no longer read
       std::vector<double>().swap(plc.xyz);
@@ -376,6 +401,7 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
   Engine& engine = *eng;
   engine.run();
+  if (two) no_job();
   second.join();
   if (check.error) std::rethrow_exception(check.error);
   if (two && check.result.status != PlcStatus::Ok) {

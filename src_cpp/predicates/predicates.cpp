@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <type_traits>
 
@@ -30,6 +31,35 @@ void pause_pred_stats(bool paused) {
     if (t_pred_stats_paused++ == 0) g_pred_stats_paused.fetch_add(1, std::memory_order_relaxed);
   } else if (t_pred_stats_paused > 0 && --t_pred_stats_paused == 0) {
     g_pred_stats_paused.fetch_sub(1, std::memory_order_relaxed);
+  }
+}
+
+namespace {
+// (read by every call of a paused thread: initial-exec, as t_pred_stats_paused)
+__thread PredStats* t_pred_aside __attribute__((tls_model("initial-exec"))) = nullptr;
+}  // namespace
+
+void count_paused(const void* counter) {
+  PredStats* const aside = t_pred_aside;
+  if (!aside) return;
+  static_assert(sizeof(PredStats) == 3 * sizeof(Counter), "PredStats: three counters, no padding");
+  const auto at = reinterpret_cast<std::uintptr_t>(counter), first = reinterpret_cast<std::uintptr_t>(&g_pred_stats[0]);
+  if (at < first || at >= first + sizeof(g_pred_stats)) return;  // not a predicate's counter
+  const size_t i = (at - first) / sizeof(Counter);
+  PredStats& s = aside[i / 3];
+  (i % 3 == 0 ? s.calls : i % 3 == 1 ? s.exact : s.dd).add(1);
+}
+
+void count_pred_stats_aside(PredStats* aside) {
+  t_pred_aside = aside;
+  pause_pred_stats(aside != nullptr);
+}
+
+void add_pred_stats(const PredStats* aside) {
+  for (int p = 0; p < static_cast<int>(Pred::Count); ++p) {
+    g_pred_stats[p].calls.add(aside[p].calls);
+    g_pred_stats[p].exact.add(aside[p].exact);
+    g_pred_stats[p].dd.add(aside[p].dd);
   }
 }
 

@@ -112,19 +112,28 @@ const char* pred_name(Pred p);
 extern std::atomic<int> g_pred_stats_paused;
 extern __thread int t_pred_stats_paused __attribute__((tls_model("initial-exec")));
 
+// A paused thread's call: counted in the thread's own counters if it counts aside
+// (count_pred_stats_aside below), else not at all.
+void count_paused(const void* counter);
+
 // A statistics counter that may be bumped from several threads without a data race: relaxed
 // atomic load and store, no read-modify-write (as cheap as a plain increment). Under truly
 // concurrent use some increments may be lost, so counts are then lower bounds; a single
-// thread (every mesher run) counts exactly.
+// thread (every mesher run) counts exactly, and so does work split over threads whose helpers
+// count aside.
 class Counter {
  public:
   Counter& operator++() {
-    if (g_pred_stats_paused.load(std::memory_order_relaxed) != 0 && t_pred_stats_paused != 0) return *this;
+    if (g_pred_stats_paused.load(std::memory_order_relaxed) != 0 && t_pred_stats_paused != 0) {
+      count_paused(this);
+      return *this;
+    }
     v_.store(v_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     return *this;
   }
   operator uint64_t() const { return v_.load(std::memory_order_relaxed); }
   void reset() { v_.store(0, std::memory_order_relaxed); }
+  void add(uint64_t n) { v_.store(v_.load(std::memory_order_relaxed) + n, std::memory_order_relaxed); }
 
  private:
   std::atomic<uint64_t> v_{0};
@@ -144,6 +153,13 @@ void reset_pred_stats();
 // their cache lines back and forth on every predicate call, and the count of the first would
 // not be its own. Pauses nest (a counter per thread); other threads count on.
 void pause_pred_stats(bool paused);
+// A helper thread doing part of a counted computation (the input points' checks,
+// Engine::check_inputs): with aside non-null, the calling thread's counting pauses and its
+// calls are counted in aside[0 .. Pred::Count) instead; with nullptr, it resumes. The thread
+// that waits for the helper then adds them (add_pred_stats): the counts are those of the
+// computation on one thread.
+void count_pred_stats_aside(PredStats* aside);
+void add_pred_stats(const PredStats* aside);
 
 // ---- exact-stage entry points for raw input points (out of line; each counts its call as
 // exact, or as decided by DdF) ----

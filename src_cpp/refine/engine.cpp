@@ -3,8 +3,10 @@
 #include "refine/engine.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 
 #include "delaunay/spatial_sort.hpp"
 #include "predicates/constructions.hpp"
@@ -264,42 +266,95 @@ void Engine::insert_inputs() {
 void Engine::check_inputs() {
   Hits raw;
   raw.swap(deferred_hits_);
-  deferred_hits_.reserve(raw.size() + raw.size() / 2);
   std::vector<int32_t> rank(static_cast<size_t>(nin_), -1);
   for (size_t i = 0; i < inserted_.size(); ++i) rank[static_cast<size_t>(inserted_[i])] = static_cast<int32_t>(i);
   // an input point inserted before v, or a point that is not an input (no piece has one yet)
   auto before = [&](int w, int32_t rv) { return w >= nin_ || rank[static_cast<size_t>(w)] < rv; };
-  std::vector<int32_t> tris;
   VolumeMesh::PieceIndex ix;  // (the mesh does not change while its pieces are checked)
   if (vol_->initialized()) vol_->index_pieces(&ix, true);
-  size_t from = 0;
-  for (size_t i = 0; i < inserted_.size(); ++i) {
+  // The pieces whose last input point is the i-th inserted: its subsegments and facet
+  // triangles, checked against the mesh (read only: the index spares the star searches).
+  auto check = [&](size_t i, std::vector<int32_t>* tris, Hits* hits) {
     const int v = inserted_[i];
     const int32_t rv = static_cast<int32_t>(i);
-    deferred_hits_.insert(deferred_hits_.end(), raw.begin() + static_cast<std::ptrdiff_t>(from),
-                          raw.begin() + static_cast<std::ptrdiff_t>(inserted_hits_[i]));
-    from = inserted_hits_[i];
-    if (!vol_->initialized()) continue;
     for (const int id : em_.at(v)) {
       const SubSeg& s = em_.sub(id);
-      if (before(s.a == v ? s.b : s.a, rv)) vol_->check_subsegment(id, ix, &deferred_hits_);
+      if (before(s.a == v ? s.b : s.a, rv)) vol_->check_subsegment(id, ix, hits);
     }
     const FaceRef* r = vt_.faces(v);
     for (int k = 0, nf = vt_.nfaces(v); k < nf; ++k) {
       const FaceMesh& fm = *faces_[static_cast<size_t>(r[k].face)];
       if (!fm.initialized()) continue;
-      tris.clear();
-      fm.triangles_at(v, &tris);
-      for (const int32_t t : tris) {
+      tris->clear();
+      fm.triangles_at(v, tris);
+      for (const int32_t t : *tris) {
         if (fm.label(t) == LABEL_OUT) continue;
         bool last = true;
         for (int j = 0; j < 3 && last; ++j) {
           const int w = fm.store_of(fm.tri().vertex(t, j));
           last = w == v || before(w, rv);
         }
-        if (last) vol_->check_facet(r[k].face, t, ix, &deferred_hits_);
+        if (last) vol_->check_facet(r[k].face, t, ix, hits);
       }
     }
+  };
+  // Chunks of points, taken in turn by this thread and, if there is one, the second; each
+  // chunk's hits in a list of its own, read in the points' order below: the same hits in the
+  // same order whoever checked what.
+  const size_t n = vol_->initialized() ? inserted_.size() : 0;
+  constexpr size_t kChunk = 64;
+  const size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<Hits> chunk_hits(chunks);
+  std::vector<uint32_t> ends(n);  // the end of point i's hits in its chunk's list
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    std::vector<int32_t> tris;
+    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
+      Hits& h = chunk_hits[c];
+      for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+        check(i, &tris, &h);
+        ends[i] = static_cast<uint32_t>(h.size());
+      }
+    }
+  };
+  struct Helper {  // the second thread's share: its predicate calls counted aside
+    PredStats aside[static_cast<int>(Pred::Count)];
+    std::exception_ptr error;
+    std::function<void()> wait;
+    ~Helper() {  // (however this scope is left, the helper is done before its data goes)
+      if (wait) wait();
+    }
+  } helper;
+  if (beside_ && chunks > 1)
+    helper.wait = beside_([&] {
+      count_pred_stats_aside(helper.aside);
+      try {
+        work();
+      } catch (...) {
+        helper.error = std::current_exception();
+        next.store(chunks, std::memory_order_relaxed);  // (the error is rethrown here)
+      }
+      count_pred_stats_aside(nullptr);
+    });
+  work();
+  if (helper.wait) {
+    helper.wait();
+    helper.wait = nullptr;
+    add_pred_stats(helper.aside);
+    if (helper.error) std::rethrow_exception(helper.error);
+  }
+  size_t total = raw.size();
+  for (const Hits& h : chunk_hits) total += h.size();
+  deferred_hits_.reserve(total + total / 4);
+  size_t from = 0;
+  for (size_t i = 0; i < inserted_.size(); ++i) {
+    deferred_hits_.insert(deferred_hits_.end(), raw.begin() + static_cast<std::ptrdiff_t>(from),
+                          raw.begin() + static_cast<std::ptrdiff_t>(inserted_hits_[i]));
+    from = inserted_hits_[i];
+    if (i >= n) continue;
+    const Hits& h = chunk_hits[i / kChunk];
+    const uint32_t b = i % kChunk == 0 ? 0 : ends[i - 1];
+    deferred_hits_.insert(deferred_hits_.end(), h.begin() + b, h.begin() + ends[i]);
   }
   deferred_hits_.insert(deferred_hits_.end(), raw.begin() + static_cast<std::ptrdiff_t>(from), raw.end());
 }

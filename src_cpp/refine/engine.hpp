@@ -112,6 +112,11 @@ class Engine {
   // classification: it waits for whatever runs beside the engine (the input's intersection
   // check, classify_features) and returns false when the input is refused; run() then stops.
   void set_input_gate(std::function<bool()> gate) { input_gate_ = std::move(gate); }
+  // A second thread for a share of the input points' checks (check_inputs, before the input
+  // gate): beside(task) has task run there and returns a function that waits until it has
+  // run. Unset, run() does them all on its own thread; the hits and the counts are the same.
+  using Beside = std::function<std::function<void()>(std::function<void()>)>;
+  void set_beside(Beside beside) { beside_ = std::move(beside); }
   void run();
 
   // --- results ------------------------------------------------------------------------------
@@ -238,6 +243,7 @@ class Engine {
   std::vector<size_t> inserted_hits_;
   bool defer_hits_ = false;  // while the input points go in
   std::function<bool()> input_gate_;
+  Beside beside_;
   std::vector<int32_t> dirty_faces_, scratch_;
   std::vector<std::vector<uint32_t>> face_stuck_;  // per face mesh: slot -> generation + 1
   std::vector<std::vector<int8_t>> face_stuck_reason_;  // ... and why (Unrefined codes)
