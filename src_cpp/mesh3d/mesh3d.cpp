@@ -379,10 +379,22 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   if (two) {
     ready.set_value(eng.get());
     if (beside) {
+      // The first share goes to the input check's thread (waiting for it after its own work);
+      // later ones, once that thread is done, to a thread of their own.
       eng->set_beside([&, done = check.job_done.get_future().share()](std::function<void()> task) {
-        job.set_value(std::move(task));
-        job_set = true;
-        return std::function<void()>([done] { done.wait(); });
+        if (!job_set) {
+          job.set_value(std::move(task));
+          job_set = true;
+          return std::function<void()>([done] { done.wait(); });
+        }
+        std::shared_ptr<Second> t = std::make_shared<Second>();
+        try {
+          t->t = std::thread(task);
+        } catch (const std::system_error&) {
+          task();  // no thread to be had: on this one
+          return std::function<void()>();
+        }
+        return std::function<void()>([t] { t->join(); });
       });
     }
     eng->set_input_gate([&] {

@@ -146,20 +146,53 @@ void Engine::run() {
     const int64_t before = steiner_;
     int64_t queued = requeue_terminated();
     if (round == 0 && (dim_ == 2 || quality_face_)) {
+      // Every facet triangle of the domain decided again, in chunks of face meshes on one or
+      // two threads (bad_triangle reads only), then the bad ones queued in order.
       const int64_t pushes = queue_.pushes();
-      for (size_t f = 0; f < faces_.size(); ++f) {
-        const FaceMesh& fm = *faces_[f];
-        if (!fm.initialized()) continue;
-        for (int t = 0; t < fm.tri().num_slots(); ++t)
-          if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0) push_triangle(static_cast<int>(f), t);
-      }
+      constexpr size_t kChunk = 256;
+      const size_t chunks = (faces_.size() + kChunk - 1) / kChunk;
+      struct Bad {
+        int32_t face, t;
+        double key;
+      };
+      std::vector<std::vector<Bad>> bad(chunks);
+      std::atomic<size_t> next{0};
+      both([&] {
+        for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+          for (size_t f = c * kChunk; f < std::min(faces_.size(), (c + 1) * kChunk); ++f) {
+            const FaceMesh& fm = *faces_[f];
+            if (!fm.initialized()) continue;
+            for (int t = 0; t < fm.tri().num_slots(); ++t) {
+              double key;
+              if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0 && bad_triangle(fm, t, &key, false) != 0)
+                bad[c].push_back({static_cast<int32_t>(f), t, key});
+            }
+          }
+      }, chunks);
+      for (const auto& list : bad)
+        for (const Bad& b : list) push_triangle_job(b.face, b.t, b.key);
       queued += queue_.pushes() - pushes;
     }
     if (round == 0 && dim_ == 3 && vol_ && vol_->initialized()) {
+      // Every tetrahedron of the domain decided again (exactly: certify_), in chunks of slots
+      // on one or two threads (bad_tet reads only), then the bad ones queued in slot order.
       const Triangulation3D& T = vol_->tri();
       const int64_t pushes = queue_.pushes();
-      for (int32_t t = 0; t < T.num_slots(); ++t)
-        if (T.is_finite(t) && vol_->label(t) >= 0) push_tet(t);
+      const size_t slots = static_cast<size_t>(T.num_slots());
+      constexpr size_t kChunk = 2048;
+      const size_t chunks = (slots + kChunk - 1) / kChunk;
+      std::vector<std::vector<std::pair<int32_t, double>>> bad(chunks);
+      std::atomic<size_t> next{0};
+      both([&] {
+        for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+          for (size_t i = c * kChunk; i < std::min(slots, (c + 1) * kChunk); ++i) {
+            const int32_t t = static_cast<int32_t>(i);
+            double key;
+            if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].emplace_back(t, key);
+          }
+      }, chunks);
+      for (const auto& list : bad)
+        for (const auto& [t, key] : list) push_tet_job(t, key);
       queued += queue_.pushes() - pushes;
     }
     if (queued == 0) break;
@@ -263,6 +296,33 @@ void Engine::insert_inputs() {
 // labelled yet: that waits until their subsegments are all present, prepare_level, which then
 // checks their "in" triangles again; labelled now, a face whose boundary edge is missing from
 // its 2D mesh would be flooded across it.)
+void Engine::both(const std::function<void()>& work, size_t chunks) const {
+  struct Helper {
+    PredStats aside[static_cast<int>(Pred::Count)];
+    std::exception_ptr error;
+    std::function<void()> wait;
+    ~Helper() {  // (however this scope is left, the second thread is done before its data goes)
+      if (wait) wait();
+    }
+  } helper;
+  if (beside_ && chunks > 1)
+    helper.wait = beside_([&] {
+      count_pred_stats_aside(helper.aside);
+      try {
+        work();
+      } catch (...) {
+        helper.error = std::current_exception();
+      }
+      count_pred_stats_aside(nullptr);
+    });
+  work();
+  if (!helper.wait) return;
+  helper.wait();
+  helper.wait = nullptr;
+  add_pred_stats(helper.aside);
+  if (helper.error) std::rethrow_exception(helper.error);
+}
+
 void Engine::check_inputs() {
   Hits raw;
   raw.swap(deferred_hits_);
@@ -317,32 +377,7 @@ void Engine::check_inputs() {
       }
     }
   };
-  struct Helper {  // the second thread's share: its predicate calls counted aside
-    PredStats aside[static_cast<int>(Pred::Count)];
-    std::exception_ptr error;
-    std::function<void()> wait;
-    ~Helper() {  // (however this scope is left, the helper is done before its data goes)
-      if (wait) wait();
-    }
-  } helper;
-  if (beside_ && chunks > 1)
-    helper.wait = beside_([&] {
-      count_pred_stats_aside(helper.aside);
-      try {
-        work();
-      } catch (...) {
-        helper.error = std::current_exception();
-        next.store(chunks, std::memory_order_relaxed);  // (the error is rethrown here)
-      }
-      count_pred_stats_aside(nullptr);
-    });
-  work();
-  if (helper.wait) {
-    helper.wait();
-    helper.wait = nullptr;
-    add_pred_stats(helper.aside);
-    if (helper.error) std::rethrow_exception(helper.error);
-  }
+  both(work, chunks);
   size_t total = raw.size();
   for (const Hits& h : chunk_hits) total += h.size();
   deferred_hits_.reserve(total + total / 4);
@@ -1079,9 +1114,12 @@ bool Engine::shortest_edge_excused_tet(int32_t t) const {
 }
 
 void Engine::push_triangle(int face, int t) {
-  const FaceMesh& fm = *faces_[static_cast<size_t>(face)];
   double key;
-  if (bad_triangle(fm, t, &key, false) == 0) return;
+  if (bad_triangle(*faces_[static_cast<size_t>(face)], t, &key, false) != 0) push_triangle_job(face, t, key);
+}
+
+void Engine::push_triangle_job(int face, int t, double key) {
+  const FaceMesh& fm = *faces_[static_cast<size_t>(face)];
   CellJob j;
   j.key = key;
   j.mesh = face;
@@ -1092,7 +1130,10 @@ void Engine::push_triangle(int face, int t) {
 
 void Engine::push_tet(int32_t t) {
   double key;
-  if (bad_tet(t, &key, false) == 0) return;
+  if (bad_tet(t, &key, false) != 0) push_tet_job(t, key);
+}
+
+void Engine::push_tet_job(int32_t t, double key) {
   CellJob j;
   j.key = key;
   j.mesh = 0;

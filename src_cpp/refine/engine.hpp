@@ -192,7 +192,9 @@ class Engine {
   std::vector<int32_t> left_top_;
   bool left_complete_ = false;
   void push_triangle(int face, int t);
+  void push_triangle_job(int face, int t, double key);  // t is bad_triangle with this key
   void push_tet(int32_t t);
+  void push_tet_job(int32_t t, double key);  // t is bad_tet with this key: queue it
   uint64_t tet_where(int32_t t);
   double region_max_size(int label) const;
   bool shortest_edge_excused(const int32_t* v, int n) const;
@@ -204,6 +206,12 @@ class Engine {
   void add_hull_segments();
   void insert_inputs();
   void check_inputs();  // after insert_inputs in 3D: the pieces the input points need
+  // Runs work() on this thread and, if there is a second one (set_beside), on that one too at
+  // the same time: work takes its share itself (chunks claimed in turn) and keeps each chunk's
+  // result apart, so the result does not depend on who did what. The second thread's
+  // predicate calls are counted aside and added: the counts are one thread's.
+  // (chunks: how many there are; with one, this thread alone.)
+  void both(const std::function<void()>& work, size_t chunks) const;
   bool over_budget();
   void progress();
   void run_self_check();
