@@ -177,7 +177,7 @@ py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly
   CoplanarMerge r;
   {
     py::gil_scoped_release release;
-    r = merge_coplanar(plc);
+    r = merge_coplanar(std::move(plc));
   }
   std::vector<int64_t> ofp{0}, opp{0}, opv, ohp{0}, omark, ogp{0}, ogf;
   std::vector<double> oh;
@@ -191,7 +191,7 @@ py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly
     oh.insert(oh.end(), F.holes.begin(), F.holes.end());
     ohp.push_back(static_cast<int64_t>(oh.size() / 3));
     omark.push_back(F.marker);
-    ogf.insert(ogf.end(), r.groups[f].begin(), r.groups[f].end());
+    ogf.insert(ogf.end(), r.group_facets.begin() + r.group_ptr[f], r.group_facets.begin() + r.group_ptr[f + 1]);
     ogp.push_back(static_cast<int64_t>(ogf.size()));
   }
   auto arr = [](const std::vector<int64_t>& v) {

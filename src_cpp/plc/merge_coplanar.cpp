@@ -186,6 +186,11 @@ std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& 
 }  // namespace
 
 CoplanarMerge merge_coplanar(const Plc& plc) {
+  Plc copy = plc;
+  return merge_coplanar(std::move(copy));
+}
+
+CoplanarMerge merge_coplanar(Plc&& plc) {
   const int nf = static_cast<int>(plc.facets.size());
   CoplanarMerge out;
   bool finite = true;
@@ -208,8 +213,21 @@ CoplanarMerge merge_coplanar(const Plc& plc) {
       uses.push_back({std::min(a, b), std::max(a, b), f, t[static_cast<size_t>((k + 2) % 3)]});
     }
   }
-  std::stable_sort(uses.begin(), uses.end(),
-                   [](const Use& x, const Use& y) { return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi; });
+  // Sorted by (lo, hi), stably (uses of one edge in facet order): counting passes by hi, then
+  // by lo, over the vertex ids.
+  {
+    const size_t nv = static_cast<size_t>(plc.n_vertices());
+    std::vector<Use> tmp(uses.size());
+    std::vector<int32_t> start(nv + 1);
+    auto pass = [&](const std::vector<Use>& in, std::vector<Use>* to, bool by_lo) {
+      std::fill(start.begin(), start.end(), 0);
+      for (const Use& u : in) ++start[static_cast<size_t>(by_lo ? u.lo : u.hi) + 1];
+      for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+      for (const Use& u : in) (*to)[static_cast<size_t>(start[static_cast<size_t>(by_lo ? u.lo : u.hi)]++)] = u;
+    };
+    pass(uses, &tmp, false);
+    pass(tmp, &uses, true);
+  }
   Dsu dsu(nf);
   for (size_t i = 0; i < uses.size();) {
     size_t j = i;
@@ -226,25 +244,41 @@ CoplanarMerge merge_coplanar(const Plc& plc) {
     }
     i = j;
   }
-  std::vector<std::vector<int32_t>> members(static_cast<size_t>(nf));
-  for (int f = 0; f < nf; ++f) members[static_cast<size_t>(dsu.find(f))].push_back(f);
+  // Each root's members, increasing (a counting pass over the roots).
+  std::vector<int32_t> root(static_cast<size_t>(nf)), first(static_cast<size_t>(nf) + 1, 0), members(static_cast<size_t>(nf));
+  for (int f = 0; f < nf; ++f) ++first[static_cast<size_t>(root[static_cast<size_t>(f)] = dsu.find(f)) + 1];
+  for (int f = 0; f < nf; ++f) first[static_cast<size_t>(f) + 1] += first[static_cast<size_t>(f)];
+  {
+    std::vector<int32_t> at(first.begin(), first.end() - 1);
+    for (int f = 0; f < nf; ++f) members[static_cast<size_t>(at[static_cast<size_t>(root[static_cast<size_t>(f)])]++)] = f;
+  }
+  out.facets.reserve(static_cast<size_t>(nf));
+  out.group_facets.reserve(static_cast<size_t>(nf));
+  std::vector<int32_t> m;
   for (int r = 0; r < nf; ++r) {
-    const std::vector<int32_t>& m = members[static_cast<size_t>(r)];
-    if (m.empty()) continue;
+    const int32_t* const b = members.data() + first[static_cast<size_t>(r)];
+    const int32_t* const e = members.data() + first[static_cast<size_t>(r) + 1];
+    if (b == e) continue;
     std::optional<PlcFacet> merged;
-    if (m.size() > 1) merged = group_facet(plc, m, axis[static_cast<size_t>(m[0])]);
+    if (e - b > 1) {
+      m.assign(b, e);
+      merged = group_facet(plc, m, axis[static_cast<size_t>(*b)]);
+    }
     if (merged) {
       out.facets.push_back(std::move(*merged));
-      out.groups.push_back(m);
+      out.group_facets.insert(out.group_facets.end(), b, e);
+      out.group_ptr.push_back(static_cast<int32_t>(out.group_facets.size()));
       continue;
     }
-    for (int32_t f : m) {
-      PlcFacet copy;
-      copy.polygons = plc.facets[static_cast<size_t>(f)].polygons;
-      copy.holes = plc.facets[static_cast<size_t>(f)].holes;
-      copy.marker = plc.facets[static_cast<size_t>(f)].marker;
-      out.facets.push_back(std::move(copy));
-      out.groups.push_back({f});
+    for (const int32_t* f = b; f != e; ++f) {  // kept as they are (their group is done: moved)
+      PlcFacet& F = plc.facets[static_cast<size_t>(*f)];
+      PlcFacet kept;
+      kept.polygons = std::move(F.polygons);
+      kept.holes = std::move(F.holes);
+      kept.marker = F.marker;
+      out.facets.push_back(std::move(kept));
+      out.group_facets.push_back(*f);
+      out.group_ptr.push_back(static_cast<int32_t>(out.group_facets.size()));
     }
   }
   return out;

@@ -34,13 +34,16 @@
 namespace incremesh {
 
 struct CoplanarMerge {
-  std::vector<PlcFacet> facets;              // the output facets, in order of their first input facet
-  std::vector<std::vector<int32_t>> groups;  // per output facet, its input facets (increasing)
+  std::vector<PlcFacet> facets;  // the output facets, in order of their first input facet
+  // Per output facet f, its input facets (increasing): group_facets[group_ptr[f] ..
+  // group_ptr[f + 1]).
+  std::vector<int32_t> group_ptr{0}, group_facets;
 };
 
 // Precondition: every vertex index of every facet is in range (the binding checks it). A
 // coordinate that is not finite or exceeds 2^100 in magnitude merges nothing (analyze_plc
-// names it later).
+// names it later). The second form takes the facets it keeps as they are from plc.
 CoplanarMerge merge_coplanar(const Plc& plc);
+CoplanarMerge merge_coplanar(Plc&& plc);
 
 }  // namespace incremesh

@@ -155,14 +155,15 @@ def _flatten_facets(facets: Any, holes: Sequence[Any] | None
         facet_list: list[Any] = []
     else:
         facet_list = list(facets) if facets is not None else []
-        polys: list[Any] = []
-        fptr_l = [0]
-        extend, append = polys.extend, fptr_l.append
-        for fac in facet_list:
-            ps = getattr(fac, "polygons", None)
-            extend(fac if ps is None else ps)
-            append(len(polys))
-        fptr = np.asarray(fptr_l, dtype=np.int64)
+        per_facet = [fac if (ps := getattr(fac, "polygons", None)) is None else ps for fac in facet_list]
+        counts = list(map(len, per_facet))
+        fptr = np.zeros(len(per_facet) + 1, dtype=np.int64)
+        if counts.count(1) == len(counts):  # one loop per facet (a triangulated surface)
+            polys = [q[0] for q in per_facet]
+            fptr[1:] = np.arange(1, len(per_facet) + 1)
+        else:
+            polys = [p for q in per_facet for p in q]
+            np.cumsum(np.asarray(counts, dtype=np.int64), out=fptr[1:])
         lens = list(map(len, polys))
         pptr = np.zeros(len(polys) + 1, dtype=np.int64)
         np.cumsum(np.asarray(lens, dtype=np.int64), out=pptr[1:])
@@ -382,7 +383,10 @@ def merge_coplanar(plc: Any, facets: Any = None, *, facet_markers: Sequence[int]
         vertices, facet_list = plc.vertices, list(plc.facets)
         segments, holes, regions = (getattr(plc, "segments", None), getattr(plc, "holes", None),
                                     getattr(plc, "regions", None))
-        markers = [int(getattr(f, "marker", 0) or 0) for f in facet_list]
+        try:  # (every facet with an integer marker: one array)
+            markers = np.array([f.marker for f in facet_list], dtype=np.int64)
+        except (AttributeError, TypeError, ValueError):
+            markers = [int(getattr(f, "marker", 0) or 0) for f in facet_list]
         name = str(getattr(plc, "name", "") or "")
         flat = _flatten_facets(facet_list, None)
     else:
