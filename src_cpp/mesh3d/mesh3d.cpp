@@ -280,13 +280,15 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   // With two threads, stage 4 of the checks (the improper intersections, by far the costliest)
   // runs on the second thread while this one classifies the angles (if classify_angles), builds
   // the engine and the structure of its features, and inserts the input points; the second
-  // thread then classifies the features' small angles (Engine::prepare(false)). Stage 4, the
-  // set-up and the insertion of the input points are pure functions of the input checked by
-  // stages 1-3 (plc/facet_region.hpp; Delaunay insertion and the facets' 2D meshes need no
-  // more), and nothing reads the classification before Engine::run's input gate, where this
-  // thread waits for the second: the engine goes on only once stage 4 has passed, and a
-  // failing stage 4 returns the error one thread returns. The second thread reads `plc` and
-  // `rel`, so the engine gets copies of what it would take over.
+  // thread then classifies the features' small angles (Engine::prepare(false)) and takes a share
+  // of the input points' checks (Engine::set_beside; later shares of the engine's work, in
+  // Engine::both, go to a thread started for each). Stage 4, the set-up and the insertion of
+  // the input points are pure functions of the input checked by stages 1-3
+  // (plc/facet_region.hpp; Delaunay insertion and the facets' 2D meshes need no more), and
+  // nothing reads the classification before Engine::run's input gate, where this thread waits
+  // for the second: the engine goes on only once stage 4 has passed, and a failing stage 4
+  // returns the error one thread returns. The second thread reads `plc` and `rel`, so the
+  // engine gets copies of what it would take over.
   const bool two = opt.threads >= 2;
   PlcCheckOptions checks;
   checks.intersections = !two;

@@ -282,20 +282,6 @@ void Engine::insert_inputs() {
   if (dim_ == 3) vol_->tri().clear_static_filter();
 }
 
-// Steps 5-8 of add-point3d (Figure 6) for the input points, once, after their bulk insertion
-// into the volume (VolumeMesh::set_bulk): every subsegment and every facet triangle not known
-// to be "out" is checked on the Delaunay mesh of the input points, missing or encroached
-// (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is encroached iff
-// a vertex of a tetrahedron on it is, since the empty circumspheres of those tetrahedra cover
-// its diametral ball otherwise), each looked up in one index of the mesh (index_pieces).
-// Each piece is checked at the input point
-// inserted last of its vertices, in the insertion order, and its hits follow those the face
-// meshes met at that point: the queue gets what the mesh of the inputs needs, in the order
-// (and locality) of the insertion. The incremental steps would also queue pieces that were
-// missing or encroached only on the way, each cut later for nothing. (The face meshes are not
-// labelled yet: that waits until their subsegments are all present, prepare_level, which then
-// checks their "in" triangles again; labelled now, a face whose boundary edge is missing from
-// its 2D mesh would be flooded across it.)
 void Engine::both(const std::function<void()>& work, size_t chunks) const {
   struct Helper {
     PredStats aside[static_cast<int>(Pred::Count)];
@@ -323,6 +309,20 @@ void Engine::both(const std::function<void()>& work, size_t chunks) const {
   if (helper.error) std::rethrow_exception(helper.error);
 }
 
+// Steps 5-8 of add-point3d (Figure 6) for the input points, once, after their bulk insertion
+// into the volume (VolumeMesh::set_bulk): every subsegment and every facet triangle not known
+// to be "out" is checked on the Delaunay mesh of the input points, missing or encroached
+// (check_subsegment, check_facet: a piece that is a face of a Delaunay mesh is encroached iff
+// a vertex of a tetrahedron on it is, since the empty circumspheres of those tetrahedra cover
+// its diametral ball otherwise), each looked up in one index of the mesh (index_pieces).
+// Each piece is checked at the input point
+// inserted last of its vertices, in the insertion order, and its hits follow those the face
+// meshes met at that point: the queue gets what the mesh of the inputs needs, in the order
+// (and locality) of the insertion. The incremental steps would also queue pieces that were
+// missing or encroached only on the way, each cut later for nothing. (The face meshes are not
+// labelled yet: that waits until their subsegments are all present, prepare_level, which then
+// checks their "in" triangles again; labelled now, a face whose boundary edge is missing from
+// its 2D mesh would be flooded across it.)
 void Engine::check_inputs() {
   Hits raw;
   raw.swap(deferred_hits_);
