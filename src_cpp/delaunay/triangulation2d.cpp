@@ -75,17 +75,71 @@ void Triangulation2D::ensure_vertex(int v) {
   if (v >= static_cast<int>(vert_tri_.size())) {
     size_t n = std::max<size_t>(static_cast<size_t>(v) + 1, vert_tri_.size() * 2);
     vert_tri_.resize(n, -1);
-    link_.resize(n + 1, -1);
   }
 }
 
+void Triangulation2D::Slots::point(uint32_t* base, size_t n) {
+  v = reinterpret_cast<int32_t*>(base);
+  adj = v + 3 * n;
+  gen = base + 6 * n;
+  stamp = gen + n;
+  cons = reinterpret_cast<uint8_t*>(stamp + n);
+}
+
+void Triangulation2D::Slots::resize(size_t n) {
+  if (n <= n_) return;
+  std::unique_ptr<uint32_t[]> nb(new uint32_t[8 * n + (n + 3) / 4]);  // v, adj, gen, stamp; cons
+  Slots old;
+  old.point(buf_.get(), n_);
+  point(nb.get(), n);
+  const size_t m = n_;
+  if (m) {
+    std::copy(old.v, old.v + 3 * m, v);
+    std::copy(old.adj, old.adj + 3 * m, adj);
+    std::copy(old.gen, old.gen + m, gen);
+    std::copy(old.stamp, old.stamp + m, stamp);
+    std::copy(old.cons, old.cons + m, cons);
+  }
+  std::fill(v + 3 * m, v + 3 * n, DEAD);
+  std::fill(adj + 3 * m, adj + 3 * n, -1);
+  std::fill(gen + m, gen + n, 0u);
+  std::fill(stamp + m, stamp + n, 0u);
+  std::fill(cons + m, cons + n, uint8_t{0});
+  buf_ = std::move(nb);
+  n_ = n;
+}
+
+Triangulation2D::Slots& Triangulation2D::Slots::operator=(const Slots& o) {
+  if (this == &o) return *this;
+  buf_.reset();
+  n_ = 0;
+  v = adj = nullptr;
+  gen = stamp = nullptr;
+  cons = nullptr;
+  resize(o.n_);
+  if (n_) {
+    std::copy(o.v, o.v + 3 * n_, v);
+    std::copy(o.adj, o.adj + 3 * n_, adj);
+    std::copy(o.gen, o.gen + n_, gen);
+    std::copy(o.stamp, o.stamp + n_, stamp);
+    std::copy(o.cons, o.cons + n_, cons);
+  }
+  return *this;
+}
+
+Triangulation2D::Slots& Triangulation2D::Slots::operator=(Slots&& o) noexcept {
+  buf_ = std::move(o.buf_);
+  n_ = o.n_;
+  v = o.v, adj = o.adj, gen = o.gen, stamp = o.stamp, cons = o.cons;
+  o.n_ = 0;
+  o.v = o.adj = nullptr;
+  o.gen = o.stamp = nullptr;
+  o.cons = nullptr;
+  return *this;
+}
+
 void Triangulation2D::reserve_vertices(int n) {
-  const size_t slots = 2 * static_cast<size_t>(std::max(n, 0)) + 16;
-  tri_v_.reserve(3 * slots);
-  tri_adj_.reserve(3 * slots);
-  tri_gen_.reserve(slots);
-  tri_cons_.reserve(slots);
-  stamp_.reserve(slots);
+  slots_.resize(2 * static_cast<size_t>(std::max(n, 0)) + 16);
   ensure_vertex(std::max(n, 1) - 1);
 }
 
@@ -96,26 +150,19 @@ int Triangulation2D::new_triangle(int a, int b, int c) {
     free_.pop_back();
   } else {
     t = num_slots_++;
-    if (num_slots_ > static_cast<int>(tri_gen_.size())) {
-      // grow every per-slot array together, geometrically
-      const size_t n = std::max<size_t>(4, 2 * tri_gen_.size());  // 4: a first triangle and its ghosts
-      tri_v_.resize(3 * n, DEAD);
-      tri_adj_.resize(3 * n, -1);
-      tri_gen_.resize(n, 0);
-      tri_cons_.resize(n, 0);
-      stamp_.resize(n, 0);
-    }
+    if (num_slots_ > static_cast<int>(slots_.size()))  // every per-slot array, geometrically
+      slots_.resize(std::max<size_t>(4, 2 * slots_.size()));  // 4: a first triangle and its ghosts
   }
-  tri_v_[3 * t] = a;
-  tri_v_[3 * t + 1] = b;
-  tri_v_[3 * t + 2] = c;
-  tri_cons_[t] = 0;
+  slots_.v[3 * t] = a;
+  slots_.v[3 * t + 1] = b;
+  slots_.v[3 * t + 2] = c;
+  slots_.cons[t] = 0;
   return t;
 }
 
 void Triangulation2D::free_triangle(int t) {
-  tri_v_[3 * t] = DEAD;
-  ++tri_gen_[t];
+  slots_.v[3 * t] = DEAD;
+  ++slots_.gen[t];
   free_.push_back(t);
 }
 
@@ -130,8 +177,8 @@ bool Triangulation2D::init(int a, int b, int c) {
   int g1 = new_triangle(a, c, I);  // across edge 1 (c, a)
   int g2 = new_triangle(b, a, I);  // across edge 2 (a, b)
   auto link = [&](int t, int e, int u, int f) {
-    tri_adj_[3 * t + e] = 3 * u + f;
-    tri_adj_[3 * u + f] = 3 * t + e;
+    slots_.adj[3 * t + e] = 3 * u + f;
+    slots_.adj[3 * u + f] = 3 * t + e;
   };
   link(r, 0, g0, 2);
   link(r, 1, g1, 2);
@@ -157,9 +204,9 @@ std::vector<int32_t> Triangulation2D::finite_simplices() const {
   std::vector<int32_t> out;
   for (int t = 0; t < num_slots(); ++t) {
     if (!is_alive(t) || is_ghost(t)) continue;
-    out.push_back(tri_v_[3 * t]);
-    out.push_back(tri_v_[3 * t + 1]);
-    out.push_back(tri_v_[3 * t + 2]);
+    out.push_back(slots_.v[3 * t]);
+    out.push_back(slots_.v[3 * t + 1]);
+    out.push_back(slots_.v[3 * t + 2]);
   }
   return out;
 }
@@ -175,10 +222,10 @@ int Triangulation2D::find_edge(int a, int b) const {
   // rotate around a: in t, a = v[i]; the edge a -> v[i+1] is edge i+2 (prv(i)).
   int t = t0;
   for (int guard = 0; guard < 1 << 20; ++guard) {
-    int i = tri_v_[3 * t] == a ? 0 : (tri_v_[3 * t + 1] == a ? 1 : 2);
-    if (tri_v_[3 * t + nxt(i)] == b) return 3 * t + prv(i);
+    int i = slots_.v[3 * t] == a ? 0 : (slots_.v[3 * t + 1] == a ? 1 : 2);
+    if (slots_.v[3 * t + nxt(i)] == b) return 3 * t + prv(i);
     // next triangle around a (clockwise): across edge a -> v[i+1] (edge prv(i))
-    t = tri_adj_[3 * t + prv(i)] / 3;
+    t = slots_.adj[3 * t + prv(i)] / 3;
     if (t == t0) break;
   }
   return -1;
@@ -192,14 +239,14 @@ bool Triangulation2D::set_constraint(int a, int b, bool on) {
 }
 
 void Triangulation2D::set_constraint_slot(int s, bool on) {
-  int o = tri_adj_[s];
+  int o = slots_.adj[s];
   uint8_t m1 = static_cast<uint8_t>(1u << (s % 3)), m2 = static_cast<uint8_t>(1u << (o % 3));
   if (on) {
-    tri_cons_[s / 3] |= m1;
-    tri_cons_[o / 3] |= m2;
+    slots_.cons[s / 3] |= m1;
+    slots_.cons[o / 3] |= m2;
   } else {
-    tri_cons_[s / 3] &= static_cast<uint8_t>(~m1);
-    tri_cons_[o / 3] &= static_cast<uint8_t>(~m2);
+    slots_.cons[s / 3] &= static_cast<uint8_t>(~m1);
+    slots_.cons[o / 3] &= static_cast<uint8_t>(~m2);
   }
 }
 
@@ -207,7 +254,7 @@ void Triangulation2D::set_constraint_slot(int s, bool on) {
 // geometry of conflicts
 
 bool Triangulation2D::conflict(int t, int p) const {
-  const int32_t* v = &tri_v_[3 * t];
+  const int32_t* v = &slots_.v[3 * t];
   for (int i = 0; i < 3; ++i) {
     if (v[i] == INFINITE_VERTEX) {
       int a = v[nxt(i)], b = v[prv(i)];
@@ -227,8 +274,8 @@ int Triangulation2D::locate(int p, int hint) {
       if (is_alive(t)) break;
   }
   if (is_ghost(t)) {
-    int i = tri_v_[3 * t] == INFINITE_VERTEX ? 0 : (tri_v_[3 * t + 1] == INFINITE_VERTEX ? 1 : 2);
-    t = tri_adj_[3 * t + i] / 3;
+    int i = slots_.v[3 * t] == INFINITE_VERTEX ? 0 : (slots_.v[3 * t + 1] == INFINITE_VERTEX ? 1 : 2);
+    t = slots_.adj[3 * t + i] / 3;
   }
   int from = -1;
   // Visibility walk. Each step crosses an edge whose line separates t from p; in a Delaunay
@@ -238,13 +285,13 @@ int Triangulation2D::locate(int p, int hint) {
   // their plane can make one): it ends in a scan of every triangle, so no caller hangs here.
   for (int64_t step = 0;; ++step) {
     if (step > static_cast<int64_t>(num_slots()) + 16) return locate_by_scan(p);
-    const int32_t* v = &tri_v_[3 * t];
+    const int32_t* v = &slots_.v[3 * t];
     int start = walk_rot_;
     walk_rot_ = walk_rot_ == 2 ? 0 : walk_rot_ + 1;
     int next = -1;
     for (int k = 0; k < 3; ++k) {
       int e = (start + k) % 3;
-      int n = tri_adj_[3 * t + e] / 3;
+      int n = slots_.adj[3 * t + e] / 3;
       if (n == from) continue;
       if (geom_.orient(v[nxt(e)], v[prv(e)], p) < 0) {
         next = n;
@@ -265,12 +312,12 @@ int Triangulation2D::locate_by_scan(int p) const {
   int outside = -1;
   for (int t = 0; t < num_slots(); ++t) {
     if (!is_alive(t) || is_ghost(t)) continue;
-    const int32_t* v = &tri_v_[3 * t];
+    const int32_t* v = &slots_.v[3 * t];
     bool inside = true;
     for (int e = 0; e < 3; ++e) {
       if (geom_.orient(v[nxt(e)], v[prv(e)], p) >= 0) continue;
       inside = false;
-      const int n = tri_adj_[3 * t + e] / 3;
+      const int n = slots_.adj[3 * t + e] / 3;
       if (outside < 0 && is_ghost(n)) outside = n;  // p beyond this hull edge
     }
     if (inside) return t;
@@ -294,7 +341,7 @@ CavityStatus Triangulation2D::find_cavity(int p, int hint, bool stop_at_constrai
   if (!conflict(t, p)) {
     // p is in the closure of real triangle t and not strictly inside its circumcircle: it is
     // one of t's vertices (every other point of a closed triangle is inside the open disk).
-    const int32_t* v = &tri_v_[3 * t];
+    const int32_t* v = &slots_.v[3 * t];
     for (int i = 0; i < 3; ++i) {
       if (geom_.orient(v[i], v[nxt(i)], p) == 0 && geom_.orient(v[prv(i)], v[i], p) == 0) {
         dup_of_ = v[i];
@@ -304,11 +351,11 @@ CavityStatus Triangulation2D::find_cavity(int p, int hint, bool stop_at_constrai
     return CavityStatus::Duplicate;
   }
   if (++epoch_ >= 0x7fffffffu) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    std::fill(slots_.stamp, slots_.stamp + slots_.size(), 0u);
     epoch_ = 1;
   }
   const uint32_t IN = 2 * epoch_, OUT = 2 * epoch_ + 1;
-  stamp_[t] = IN;
+  slots_.stamp[t] = IN;
   cavity_.push_back(t);
   stack_.clear();
   stack_.push_back(t);
@@ -316,24 +363,24 @@ CavityStatus Triangulation2D::find_cavity(int p, int hint, bool stop_at_constrai
     int c = stack_.back();
     stack_.pop_back();
     for (int e = 0; e < 3; ++e) {
-      int n = tri_adj_[3 * c + e] / 3;
-      uint32_t s = stamp_[n];
+      int n = slots_.adj[3 * c + e] / 3;
+      uint32_t s = slots_.stamp[n];
       if (s == IN || s == OUT) continue;
       if (stop_at_constraints && is_constraint(c, e)) continue;
       if (conflict(n, p)) {
-        stamp_[n] = IN;
+        slots_.stamp[n] = IN;
         cavity_.push_back(n);
         stack_.push_back(n);
       } else {
-        stamp_[n] = OUT;
+        slots_.stamp[n] = OUT;
       }
     }
   }
   for (int c : cavity_) {
     for (int e = 0; e < 3; ++e) {
       int slot = 3 * c + e;
-      int o = tri_adj_[slot];
-      if (stamp_[o / 3] == IN) {
+      int o = slots_.adj[slot];
+      if (slots_.stamp[o / 3] == IN) {
         if (is_constraint(c, e) && slot < o) crossed_.push_back(slot);
       } else {
         boundary_.push_back(slot);
@@ -353,22 +400,24 @@ void Triangulation2D::commit() {
   bedges_.clear();
   for (int slot : boundary_) {
     int c = slot / 3, e = slot % 3;
-    bedges_.push_back({tri_v_[3 * c + nxt(e)], tri_v_[3 * c + prv(e)], tri_adj_[slot],
+    bedges_.push_back({slots_.v[3 * c + nxt(e)], slots_.v[3 * c + prv(e)], slots_.adj[slot],
                        static_cast<uint8_t>(is_constraint(c, e) ? 1 : 0)});
   }
   for (int c : cavity_) free_triangle(c);
   created_.clear();
+  // (sized here, not with the vertices: most face meshes of a surface never get a commit)
+  if (link_.size() != vert_tri_.size() + 1) link_.resize(vert_tri_.size() + 1, -1);
   auto lk = [&](int v) -> int32_t& { return link_[v == INFINITE_VERTEX ? link_.size() - 1 : v]; };
   // link_ holds stale values from earlier calls; it is written for every boundary start vertex
   // before being read, since the boundary is one closed cycle.
   for (const BEdge& be : bedges_) {
     int n = new_triangle(p, be.a, be.b);
     created_.push_back(n);
-    tri_adj_[3 * n] = be.outside;
-    tri_adj_[be.outside] = 3 * n;
+    slots_.adj[3 * n] = be.outside;
+    slots_.adj[be.outside] = 3 * n;
     if (be.cons) {
-      tri_cons_[n] |= 1u;
-      tri_cons_[be.outside / 3] |= static_cast<uint8_t>(1u << (be.outside % 3));
+      slots_.cons[n] |= 1u;
+      slots_.cons[be.outside / 3] |= static_cast<uint8_t>(1u << (be.outside % 3));
     }
     lk(be.a) = n;
   }
@@ -377,8 +426,8 @@ void Triangulation2D::commit() {
     int b = bedges_[i].b;
     int m = lk(b);  // the new triangle (p, b, .)
     // edge 1 of n is (b, p); edge 2 of m is (p, b)
-    tri_adj_[3 * n + 1] = 3 * m + 2;
-    tri_adj_[3 * m + 2] = 3 * n + 1;
+    slots_.adj[3 * n + 1] = 3 * m + 2;
+    slots_.adj[3 * m + 2] = 3 * n + 1;
     if (bedges_[i].a != INFINITE_VERTEX && b != INFINITE_VERTEX) {
       vert_tri_[p] = n;
       vert_tri_[bedges_[i].a] = n;
@@ -406,20 +455,20 @@ bool Triangulation2D::is_valid(int level, std::string* why) const {
   int ghosts = 0, reals = 0;
   for (int t = 0; t < num_slots(); ++t) {
     if (!is_alive(t)) continue;
-    const int32_t* v = &tri_v_[3 * t];
+    const int32_t* v = &slots_.v[3 * t];
     int inf = 0;
     for (int i = 0; i < 3; ++i) inf += v[i] == INFINITE_VERTEX;
     if (inf > 1) return fail("triangle " + std::to_string(t) + " has two infinite vertices");
     if (inf) ++ghosts; else ++reals;
     for (int e = 0; e < 3; ++e) {
-      int o = tri_adj_[3 * t + e];
+      int o = slots_.adj[3 * t + e];
       if (o < 0 || o / 3 >= num_slots() || !is_alive(o / 3))
         return fail("triangle " + std::to_string(t) + " edge " + std::to_string(e) +
                     " has a dead or missing neighbour");
-      if (tri_adj_[o] != 3 * t + e)
+      if (slots_.adj[o] != 3 * t + e)
         return fail("adjacency not symmetric at triangle " + std::to_string(t));
       int u = o / 3, f = o % 3;
-      if (tri_v_[3 * u + nxt(f)] != v[prv(e)] || tri_v_[3 * u + prv(f)] != v[nxt(e)])
+      if (slots_.v[3 * u + nxt(f)] != v[prv(e)] || slots_.v[3 * u + prv(f)] != v[nxt(e)])
         return fail("neighbours " + std::to_string(t) + ", " + std::to_string(u) +
                     " disagree on their shared edge");
       if (is_constraint(t, e) != is_constraint(u, f))
@@ -433,8 +482,8 @@ bool Triangulation2D::is_valid(int level, std::string* why) const {
     for (int t = 0; t < num_slots(); ++t) {
       if (!is_alive(t)) continue;
       for (int e = 0; e < 3; ++e) {
-        int o = tri_adj_[3 * t + e];
-        int q = tri_v_[o];  // apex of the neighbour, opposite the shared edge
+        int o = slots_.adj[3 * t + e];
+        int q = slots_.v[o];  // apex of the neighbour, opposite the shared edge
         if (q == INFINITE_VERTEX) continue;
         if (conflict(t, q))
           return fail("vertex " + std::to_string(q) + " is strictly inside the open circle of "
@@ -449,31 +498,31 @@ bool Triangulation2D::debug_corrupt(int mode) {
   for (int t = 0; t < num_slots(); ++t) {
     if (!is_alive(t) || is_ghost(t)) continue;
     if (mode == 1) {
-      std::swap(tri_v_[3 * t + 1], tri_v_[3 * t + 2]);
+      std::swap(slots_.v[3 * t + 1], slots_.v[3 * t + 2]);
       return true;
     }
     for (int e = 0; e < 3; ++e) {
-      const int o = tri_adj_[3 * t + e], u = o / 3, f = o % 3;
+      const int o = slots_.adj[3 * t + e], u = o / 3, f = o % 3;
       if (is_ghost(u)) continue;
-      const int a = tri_v_[3 * t + e], b = tri_v_[3 * t + nxt(e)], c = tri_v_[3 * t + prv(e)];
-      const int d = tri_v_[3 * u + f];
+      const int a = slots_.v[3 * t + e], b = slots_.v[3 * t + nxt(e)], c = slots_.v[3 * t + prv(e)];
+      const int d = slots_.v[3 * u + f];
       if (geom_.orient(a, b, d) <= 0 || geom_.orient(d, c, a) <= 0) continue;
-      const int n_ca = tri_adj_[3 * t + nxt(e)], n_ab = tri_adj_[3 * t + prv(e)];
-      const int n_bd = tri_adj_[3 * u + nxt(f)], n_dc = tri_adj_[3 * u + prv(f)];
+      const int n_ca = slots_.adj[3 * t + nxt(e)], n_ab = slots_.adj[3 * t + prv(e)];
+      const int n_bd = slots_.adj[3 * u + nxt(f)], n_dc = slots_.adj[3 * u + prv(f)];
       auto set = [&](int x, int i, int v, int nb) {
-        tri_v_[3 * x + i] = v;
-        tri_adj_[3 * x + i] = nb;
-        if (nb >= 0) tri_adj_[nb] = 3 * x + i;
+        slots_.v[3 * x + i] = v;
+        slots_.adj[3 * x + i] = nb;
+        if (nb >= 0) slots_.adj[nb] = 3 * x + i;
       };
-      tri_cons_[t] = tri_cons_[u] = 0;
+      slots_.cons[t] = slots_.cons[u] = 0;
       set(t, 0, a, n_bd);
       set(t, 1, b, -1);
       set(t, 2, d, n_ab);
       set(u, 0, d, n_ca);
       set(u, 1, c, -1);
       set(u, 2, a, n_dc);
-      tri_adj_[3 * t + 1] = 3 * u + 1;
-      tri_adj_[3 * u + 1] = 3 * t + 1;
+      slots_.adj[3 * t + 1] = 3 * u + 1;
+      slots_.adj[3 * u + 1] = 3 * t + 1;
       vert_tri_[a] = vert_tri_[b] = vert_tri_[d] = t;
       vert_tri_[c] = u;
       return true;

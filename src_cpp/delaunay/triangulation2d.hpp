@@ -14,7 +14,7 @@
 //             v2
 //            /  \            edge e is opposite vertex e and runs v[e+1] -> v[e+2]
 //      e1   /    \   e0      (indices mod 3), with the triangle on its left;
-//          /      \          tri_adj_[3t+e] = 3t'+e' : edge e of t is edge e' of t'.
+//          /      \          adj[3t+e] = 3t'+e' : edge e of t is edge e' of t'.
 //        v0 ------ v1
 //             e2
 //
@@ -32,8 +32,11 @@
 // neighbor, neighbor_slot, vertex_simplex, cavity, cavity_boundary, created).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/point_store.hpp"
@@ -90,7 +93,7 @@ class PlaneGeometry {
 class Triangulation2D {
  public:
   static constexpr int32_t INFINITE_VERTEX = -1;
-  static constexpr int32_t DEAD = -2;  // tri_v_[3t] of a free slot
+  static constexpr int32_t DEAD = -2;  // v[3t] of a free slot
 
   explicit Triangulation2D(PlaneGeometry geometry);
 
@@ -125,21 +128,21 @@ class Triangulation2D {
   int num_slots() const { return num_slots_; }  // triangle slots in use (live or free)
   // Reserve storage for about n vertices (2n triangles).
   void reserve_vertices(int n);
-  bool is_alive(int t) const { return tri_v_[3 * t] != DEAD; }
+  bool is_alive(int t) const { return slots_.v[3 * t] != DEAD; }
   bool is_ghost(int t) const {
-    return tri_v_[3 * t] == INFINITE_VERTEX || tri_v_[3 * t + 1] == INFINITE_VERTEX ||
-           tri_v_[3 * t + 2] == INFINITE_VERTEX;
+    return slots_.v[3 * t] == INFINITE_VERTEX || slots_.v[3 * t + 1] == INFINITE_VERTEX ||
+           slots_.v[3 * t + 2] == INFINITE_VERTEX;
   }
-  int vertex(int t, int i) const { return tri_v_[3 * t + i]; }
+  int vertex(int t, int i) const { return slots_.v[3 * t + i]; }
   // Across edge e of t: the packed slot 3t'+e' (edge e of t is edge e' of t'), the
   // neighbour t' and its edge e'.
-  int neighbor_slot(int t, int e) const { return tri_adj_[3 * t + e]; }
-  int neighbor(int t, int e) const { return tri_adj_[3 * t + e] / 3; }
-  int neighbor_edge(int t, int e) const { return tri_adj_[3 * t + e] % 3; }
-  uint32_t generation(int t) const { return tri_gen_[t]; }
-  bool is_constraint(int t, int e) const { return (tri_cons_[t] >> e) & 1u; }
+  int neighbor_slot(int t, int e) const { return slots_.adj[3 * t + e]; }
+  int neighbor(int t, int e) const { return slots_.adj[3 * t + e] / 3; }
+  int neighbor_edge(int t, int e) const { return slots_.adj[3 * t + e] % 3; }
+  uint32_t generation(int t) const { return slots_.gen[t]; }
+  bool is_constraint(int t, int e) const { return (slots_.cons[t] >> e) & 1u; }
   // After find_cavity: is triangle t in the cavity?
-  bool in_cavity(int t) const { return cav_ok_ && stamp_[t] == 2 * epoch_; }
+  bool in_cavity(int t) const { return cav_ok_ && slots_.stamp[t] == 2 * epoch_; }
   // Mark / unmark the edge at slot 3t+e (and its twin) as a constraint.
   void set_constraint_slot(int slot, bool on);
   // Mark / unmark the edge (a, b) as a constraint on both its sides; false if not an edge.
@@ -174,11 +177,29 @@ class Triangulation2D {
   void ensure_vertex(int v);
 
   PlaneGeometry geom_;
-  std::vector<int32_t> tri_v_;
-  std::vector<int32_t> tri_adj_;
-  std::vector<uint32_t> tri_gen_;
-  std::vector<uint8_t> tri_cons_;   // bit e: edge e is a constraint
-  std::vector<uint32_t> stamp_;     // cavity search marks (2*epoch: in, 2*epoch+1: rejected)
+  // The per-slot arrays in one allocation, grown together (a face of a 3D input's surface has
+  // a mesh of its own, most of them one triangle: one allocation instead of five each).
+  class Slots {
+   public:
+    Slots() = default;
+    Slots(const Slots& o) { *this = o; }
+    Slots& operator=(const Slots& o);
+    Slots(Slots&& o) noexcept { *this = std::move(o); }
+    Slots& operator=(Slots&& o) noexcept;
+    size_t size() const { return n_; }
+    void resize(size_t n);  // n >= size(): new slots DEAD, no neighbours, generation 0, unmarked
+    int32_t* v = nullptr;      // 3 per slot: the vertices
+    int32_t* adj = nullptr;    // 3 per slot: 3t' + e' across each edge
+    uint32_t* gen = nullptr;   // generation
+    uint32_t* stamp = nullptr; // cavity search marks (2*epoch: in, 2*epoch+1: rejected)
+    uint8_t* cons = nullptr;   // bit e: edge e is a constraint
+
+   private:
+    void point(uint32_t* base, size_t n);  // (32-bit words: int32 and uint32 alias them, bytes any)
+    std::unique_ptr<uint32_t[]> buf_;
+    size_t n_ = 0;
+  };
+  Slots slots_;
   std::vector<int32_t> free_;
   std::vector<int32_t> vert_tri_;   // per vertex id: an incident triangle or -1
   uint32_t epoch_ = 1;
