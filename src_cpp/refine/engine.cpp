@@ -174,25 +174,9 @@ void Engine::run() {
       queued += queue_.pushes() - pushes;
     }
     if (round == 0 && dim_ == 3 && vol_ && vol_->initialized()) {
-      // Every tetrahedron of the domain decided again (exactly: certify_), in chunks of slots
-      // on one or two threads (bad_tet reads only), then the bad ones queued in slot order.
-      const Triangulation3D& T = vol_->tri();
+      // Every tetrahedron of the domain decided again (exactly: certify_).
       const int64_t pushes = queue_.pushes();
-      const size_t slots = static_cast<size_t>(T.num_slots());
-      constexpr size_t kChunk = 2048;
-      const size_t chunks = (slots + kChunk - 1) / kChunk;
-      std::vector<std::vector<std::pair<int32_t, double>>> bad(chunks);
-      std::atomic<size_t> next{0};
-      both([&] {
-        for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-          for (size_t i = c * kChunk; i < std::min(slots, (c + 1) * kChunk); ++i) {
-            const int32_t t = static_cast<int32_t>(i);
-            double key;
-            if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].emplace_back(t, key);
-          }
-      }, chunks);
-      for (const auto& list : bad)
-        for (const auto& [t, key] : list) push_tet_job(t, key);
+      push_domain_tets();
       queued += queue_.pushes() - pushes;
     }
     if (queued == 0) break;
@@ -226,8 +210,7 @@ void Engine::run() {
       if (T.is_finite(t) && (before[static_cast<size_t>(t)] >= 0) != (vol_->label(t) >= 0)) ++changed;
     st_.final_relabels += changed;
     if (changed == 0 || stopped_) break;
-    for (int32_t t = 0; t < T.num_slots(); ++t)
-      if (T.is_finite(t) && vol_->label(t) >= 0) push_tet(t);
+    push_domain_tets();
     drain();
   }
   if (stopped_ && dim_ == 3 && vol_->initialized() && !vol_->marked()) {
@@ -641,9 +624,7 @@ bool Engine::prepare_level(int level) {
   if (dim_ == 3 && level != 2 && queue_.lowest() != 1 && queue_.lowest() != 2 && vol_->initialized() && refining_) {
     if (!vol_->marked()) {
       vol_->mark();
-      const Triangulation3D& T = vol_->tri();
-      for (int32_t t = 0; t < T.num_slots(); ++t)
-        if (T.is_finite(t) && vol_->label(t) >= 0) push_tet(t);
+      push_domain_tets();
     } else if (vol_->has_unknown()) {
       scratch_.clear();
       vol_->relabel(&scratch_);
@@ -1126,6 +1107,27 @@ void Engine::push_triangle_job(int face, int t, double key) {
   j.slot = t;
   j.gen = fm.tri().generation(t);
   queue_.push_cell(2, j);
+}
+
+// push_tet for every tetrahedron of the domain, in slot order: decided in chunks of slots on
+// one or two threads (bad_tet reads only), then the bad ones queued in order.
+void Engine::push_domain_tets() {
+  const Triangulation3D& T = vol_->tri();
+  const size_t slots = static_cast<size_t>(T.num_slots());
+  constexpr size_t kChunk = 2048;
+  const size_t chunks = (slots + kChunk - 1) / kChunk;
+  std::vector<std::vector<std::pair<int32_t, double>>> bad(chunks);
+  std::atomic<size_t> next{0};
+  both([&] {
+    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+      for (size_t i = c * kChunk; i < std::min(slots, (c + 1) * kChunk); ++i) {
+        const int32_t t = static_cast<int32_t>(i);
+        double key;
+        if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].emplace_back(t, key);
+      }
+  }, chunks);
+  for (const auto& list : bad)
+    for (const auto& [t, key] : list) push_tet_job(t, key);
 }
 
 void Engine::push_tet(int32_t t) {

@@ -195,6 +195,7 @@ class Engine {
   void push_triangle_job(int face, int t, double key);  // t is bad_triangle with this key
   void push_tet(int32_t t);
   void push_tet_job(int32_t t, double key);  // t is bad_tet with this key: queue it
+  void push_domain_tets();
   uint64_t tet_where(int32_t t);
   double region_max_size(int label) const;
   bool shortest_edge_excused(const int32_t* v, int n) const;
