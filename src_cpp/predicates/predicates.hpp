@@ -153,11 +153,11 @@ void reset_pred_stats();
 // their cache lines back and forth on every predicate call, and the count of the first would
 // not be its own. Pauses nest (a counter per thread); other threads count on.
 void pause_pred_stats(bool paused);
-// A helper thread doing part of a counted computation (the input points' checks,
-// Engine::check_inputs): with aside non-null, the calling thread's counting pauses and its
-// calls are counted in aside[0 .. Pred::Count) instead; with nullptr, it resumes. The thread
-// that waits for the helper then adds them (add_pred_stats): the counts are those of the
-// computation on one thread.
+// A helper thread doing part of a counted computation (Engine::both: the input points'
+// checks, the certification's re-decisions): with aside non-null, the calling thread's
+// counting pauses and its calls are counted in aside[0 .. Pred::Count) instead; with nullptr,
+// it resumes. The thread that waits for the helper then adds them (add_pred_stats): the counts
+// are those of the computation on one thread.
 void count_pred_stats_aside(PredStats* aside);
 void add_pred_stats(const PredStats* aside);
 

@@ -133,7 +133,8 @@ class Features {
   bool small_pair(int32_t a, int32_t b) const;
   // u, w: the shortest edge. A function of the two vertices' features only (fixed once the
   // features are classified and the vertices exist), remembered per edge: a sliver's shortest
-  // edge is asked about again and again (on fandisk 13,306 calls, 3,449 edges).
+  // edge is asked about again and again (on fandisk 13,306 calls, 3,449 edges). The memo makes
+  // it a writer: one thread at a time (the engine's own).
   bool excused_edge(const VertexTable& vt, int u, int w) const;
   // Vertices from n on are gone (rejected points, Engine::truncate_store): their answers are
   // forgotten, as a later vertex of the same id may lie on other features.
