@@ -58,6 +58,8 @@ class BoxTree {
     int32_t left, right;  // children, -1 for a leaf
   };
   int32_t build(void* items, int32_t begin, int32_t end);  // items: the build's scratch array
+  template <bool Self, class F>
+  bool descend(const BoxTree& other, F& f) const;  // join (Self: other is this tree, self_join)
   std::vector<Box3> boxes_;
   std::vector<int32_t> order_;
   std::vector<Box3> leaf_boxes_;  // boxes_[order_[i]]: the leaves' boxes, contiguous
@@ -66,72 +68,55 @@ class BoxTree {
 
 template <class F>
 bool BoxTree::join(const BoxTree& other, F&& f) const {
+  return descend<false>(other, f);
+}
+
+template <class F>
+bool BoxTree::self_join(F&& f) const {
+  return descend<true>(*this, f);
+}
+
+template <bool Self, class F>
+bool BoxTree::descend(const BoxTree& other, F& f) const {
   if (nodes_.empty() || other.nodes_.empty()) return false;
+  // Self (other is this tree): (a, a) stands for the pairs inside subtree a, (a, b) with a != b
+  // for the pairs across two disjoint subtrees; each pair once, as (lower id, higher id).
+  auto report = [&](int32_t i, int32_t j) {
+    const int32_t x = order_[static_cast<size_t>(i)], y = other.order_[static_cast<size_t>(j)];
+    if constexpr (Self) return x < y ? f(x, y) : f(y, x);
+    return f(x, y);
+  };
   std::vector<std::pair<int32_t, int32_t>> stack{{0, 0}};
   while (!stack.empty()) {
     const auto [ia, ib] = stack.back();
     stack.pop_back();
     const Node& a = nodes_[static_cast<size_t>(ia)];
     const Node& b = other.nodes_[static_cast<size_t>(ib)];
-    if (!a.box.overlaps(b.box)) continue;
     const bool leaf_a = a.left < 0, leaf_b = b.left < 0;
+    if constexpr (Self) {
+      if (ia == ib) {
+        if (leaf_a) {
+          for (int32_t i = a.begin; i < a.end; ++i)
+            for (int32_t j = i + 1; j < a.end; ++j)
+              if (leaf_boxes_[static_cast<size_t>(i)].overlaps(leaf_boxes_[static_cast<size_t>(j)]) && report(i, j))
+                return true;
+        } else {
+          stack.emplace_back(a.left, a.right);
+          stack.emplace_back(a.right, a.right);
+          stack.emplace_back(a.left, a.left);
+        }
+        continue;
+      }
+    }
+    if (!a.box.overlaps(b.box)) continue;
     if (leaf_a && leaf_b) {
       for (int32_t i = a.begin; i < a.end; ++i) {
         const Box3& bi = leaf_boxes_[static_cast<size_t>(i)];
         if (!bi.overlaps(b.box)) continue;
         for (int32_t j = b.begin; j < b.end; ++j)
-          if (bi.overlaps(other.leaf_boxes_[static_cast<size_t>(j)]) &&
-              f(order_[static_cast<size_t>(i)], other.order_[static_cast<size_t>(j)]))
-            return true;
+          if (bi.overlaps(other.leaf_boxes_[static_cast<size_t>(j)]) && report(i, j)) return true;
       }
     } else if (leaf_b || (!leaf_a && a.end - a.begin >= b.end - b.begin)) {  // split the larger
-      stack.emplace_back(a.right, ib);
-      stack.emplace_back(a.left, ib);
-    } else {
-      stack.emplace_back(ia, b.right);
-      stack.emplace_back(ia, b.left);
-    }
-  }
-  return false;
-}
-
-template <class F>
-bool BoxTree::self_join(F&& f) const {
-  if (nodes_.empty()) return false;
-  // (a, a): the pairs inside subtree a; (a, b), a != b: disjoint subtrees, every pair across.
-  std::vector<std::pair<int32_t, int32_t>> stack{{0, 0}};
-  auto report = [&](int32_t i, int32_t j) {
-    const int32_t x = order_[static_cast<size_t>(i)], y = order_[static_cast<size_t>(j)];
-    return x < y ? f(x, y) : f(y, x);
-  };
-  while (!stack.empty()) {
-    const auto [ia, ib] = stack.back();
-    stack.pop_back();
-    const Node& a = nodes_[static_cast<size_t>(ia)];
-    const Node& b = nodes_[static_cast<size_t>(ib)];
-    const bool leaf_a = a.left < 0, leaf_b = b.left < 0;
-    if (ia == ib) {
-      if (leaf_a) {
-        for (int32_t i = a.begin; i < a.end; ++i)
-          for (int32_t j = i + 1; j < a.end; ++j)
-            if (leaf_boxes_[static_cast<size_t>(i)].overlaps(leaf_boxes_[static_cast<size_t>(j)]) && report(i, j))
-              return true;
-      } else {
-        stack.emplace_back(a.left, a.right);
-        stack.emplace_back(a.right, a.right);
-        stack.emplace_back(a.left, a.left);
-      }
-      continue;
-    }
-    if (!a.box.overlaps(b.box)) continue;
-    if (leaf_a && leaf_b) {
-      for (int32_t i = a.begin; i < a.end; ++i) {
-        const Box3& bi = leaf_boxes_[static_cast<size_t>(i)];
-        if (!bi.overlaps(b.box)) continue;
-        for (int32_t j = b.begin; j < b.end; ++j)
-          if (bi.overlaps(leaf_boxes_[static_cast<size_t>(j)]) && report(i, j)) return true;
-      }
-    } else if (leaf_b || (!leaf_a && a.end - a.begin >= b.end - b.begin)) {
       stack.emplace_back(a.right, ib);
       stack.emplace_back(a.left, ib);
     } else {
