@@ -88,7 +88,7 @@ void Triangulation2D::Slots::point(uint32_t* base, size_t n) {
 
 void Triangulation2D::Slots::resize(size_t n) {
   if (n <= n_) return;
-  std::unique_ptr<uint32_t[]> nb(new uint32_t[8 * n + (n + 3) / 4]);  // v, adj, gen, stamp; cons
+  std::unique_ptr<uint32_t[]> nb(new uint32_t[words(n)]);
   Slots old;
   old.point(buf_.get(), n_);
   point(nb.get(), n);
@@ -111,19 +111,12 @@ void Triangulation2D::Slots::resize(size_t n) {
 
 Triangulation2D::Slots& Triangulation2D::Slots::operator=(const Slots& o) {
   if (this == &o) return *this;
-  buf_.reset();
-  n_ = 0;
-  v = adj = nullptr;
-  gen = stamp = nullptr;
-  cons = nullptr;
-  resize(o.n_);
-  if (n_) {
-    std::copy(o.v, o.v + 3 * n_, v);
-    std::copy(o.adj, o.adj + 3 * n_, adj);
-    std::copy(o.gen, o.gen + n_, gen);
-    std::copy(o.stamp, o.stamp + n_, stamp);
-    std::copy(o.cons, o.cons + n_, cons);
-  }
+  // The same size, hence the same layout: the block word for word.
+  std::unique_ptr<uint32_t[]> nb(o.n_ ? new uint32_t[words(o.n_)] : nullptr);
+  if (o.n_) std::copy(o.buf_.get(), o.buf_.get() + words(o.n_), nb.get());
+  buf_ = std::move(nb);
+  n_ = o.n_;
+  point(buf_.get(), n_);
   return *this;
 }
 

@@ -195,7 +195,10 @@ class Triangulation2D {
     uint8_t* cons = nullptr;   // bit e: edge e is a constraint
 
    private:
-    void point(uint32_t* base, size_t n);  // (32-bit words: int32 and uint32 alias them, bytes any)
+    // v, adj, gen and stamp, then cons four to a word (int32 and uint32 alias the words, bytes
+    // any)
+    static size_t words(size_t n) { return 8 * n + (n + 3) / 4; }
+    void point(uint32_t* base, size_t n);
     std::unique_ptr<uint32_t[]> buf_;
     size_t n_ = 0;
   };

@@ -82,6 +82,26 @@ int main() {
     CHECK(w >= 0 && T.is_alive(w) && T.is_ghost(w));
     CHECK(s >= 0 && T.is_alive(s) && T.is_ghost(s));
   }
+  // A copy (and a copy assigned over another triangulation) holds the same triangles in the same
+  // slots, and owns them: inserting into it leaves the original as it was.
+  Triangulation2D C(T), D(PlaneGeometry::planar(ps));
+  D = T;
+  auto same = [&](const Triangulation2D& X) {
+    bool eq = X.num_slots() == T.num_slots();
+    for (int t = 0; eq && t < T.num_slots(); ++t) {
+      eq = X.is_alive(t) == T.is_alive(t) && X.generation(t) == T.generation(t);
+      for (int i = 0; eq && i < 3 && T.is_alive(t); ++i)
+        eq = X.vertex(t, i) == T.vertex(t, i) && X.neighbor_slot(t, i) == T.neighbor_slot(t, i) &&
+             X.is_constraint(t, i) == T.is_constraint(t, i);
+    }
+    return eq;
+  };
+  CHECK(same(C) && same(D));
+  CHECK(C.is_valid(1, &why) && D.is_valid(1, &why));
+  const int before = T.num_slots();
+  CHECK(C.insert(inside[0]) == InsertStatus::Inserted);
+  CHECK(C.is_valid(1, &why) && C.num_slots() > before);
+  CHECK(T.num_slots() == before && same(D) && T.is_valid(1, &why));
   if (failures == 0) std::printf("triangulation2d self-check: all checks passed (%zu queries)\n", inside.size() + outside.size());
   return failures != 0;
 }
