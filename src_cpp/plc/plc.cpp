@@ -273,11 +273,13 @@ void build_relations(const Plc& plc, PlcRelations* rel) {
   struct Side {
     int32_t a, b, segment, facet;  // one occurrence: a segment (facet -1) or a facet side (segment -1)
   };
-  std::vector<Side> sides;
+  std::vector<Side> listed;
   const int n_seg = static_cast<int>(plc.segments.size() / 2);
-  for (int s = 0; s < n_seg; ++s) {
+  // The segments from the last (so that, of the same edge twice, the later one comes first),
+  // then the facets' sides in facet order.
+  for (int s = n_seg - 1; s >= 0; --s) {
     const int32_t a = plc.segments[2 * s], b = plc.segments[2 * s + 1];
-    sides.push_back({std::min(a, b), std::max(a, b), s, -1});
+    listed.push_back({std::min(a, b), std::max(a, b), s, -1});
   }
   for (size_t f = 0; f < plc.facets.size(); ++f)
     for (const auto& poly : plc.facets[f].polygons) {
@@ -285,16 +287,25 @@ void build_relations(const Plc& plc, PlcRelations* rel) {
       const size_t n_edges = m >= 3 ? m : (m == 2 ? 1 : 0);
       for (size_t i = 0; i < n_edges; ++i) {
         const int32_t a = poly[i], b = poly[(i + 1) % m];
-        sides.push_back({std::min(a, b), std::max(a, b), -1, static_cast<int32_t>(f)});
+        listed.push_back({std::min(a, b), std::max(a, b), -1, static_cast<int32_t>(f)});
       }
     }
-  // By (a, b), segments first, then facets in order.
-  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    if (x.segment != y.segment) return x.segment > y.segment;
-    return x.facet < y.facet;
-  });
+  // By (a, b), segments first (the later first), then facets in order: two stable counting
+  // passes over the vertex ids (by b, then by a) keep the listing's order among equal edges.
+  // (The indices were checked to be vertex ids before the relations are built.)
+  std::vector<Side> sides(listed.size());
+  {
+    std::vector<int32_t> start(static_cast<size_t>(n) + 1);
+    auto pass = [&](const std::vector<Side>& from, std::vector<Side>& to, bool by_a) {
+      std::fill(start.begin(), start.end(), 0);
+      for (const Side& e : from) ++start[static_cast<size_t>(by_a ? e.a : e.b) + 1];
+      for (size_t v = 0; v < static_cast<size_t>(n); ++v) start[v + 1] += start[v];
+      for (const Side& e : from) to[static_cast<size_t>(start[static_cast<size_t>(by_a ? e.a : e.b)]++)] = e;
+    };
+    pass(listed, sides, false);
+    pass(sides, listed, true);
+    sides.swap(listed);
+  }
   std::vector<PlcEdge> merged;
   for (const Side& e : sides) {
     if (merged.empty() || merged.back().a != e.a || merged.back().b != e.b) merged.push_back({e.a, e.b, -1, {}});
