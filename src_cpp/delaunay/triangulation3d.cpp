@@ -81,6 +81,29 @@ void Triangulation3D::set_static_filter_extent(double max_coordinate_difference,
   static_bounds_ = static_bounds_for_extent(max_coordinate_difference, lattice_quantum);
 }
 
+void Triangulation3D::set_box_filter(const double* xyz, int64_t n) {
+  for (int k = 0; k < 3; ++k) {
+    box_lo_[k] = box_hi_[k] = xyz[k];
+    for (int64_t i = 1; i < n; ++i) {
+      box_lo_[k] = std::min(box_lo_[k], xyz[3 * i + k]);
+      box_hi_[k] = std::max(box_hi_[k], xyz[3 * i + k]);
+    }
+  }
+  box_bounds_ = static_bounds_for_extent(coordinate_extent(xyz, n));
+  in_box_.assign(static_cast<size_t>(ps_.size()), 0);  // the vertices already in (and the rest noted as they come)
+  for (int32_t v = 0; v < ps_.size(); ++v) note_in_box(v);
+}
+
+void Triangulation3D::note_in_box(int32_t v) {
+  if (!box_bounds_.valid) return;
+  const size_t i = static_cast<size_t>(v);
+  if (in_box_.size() <= i) in_box_.resize(std::max(i + 1, 2 * in_box_.size()), 0);
+  bool in = ps_.is_explicit(v);
+  const double* x = ps_.coords(v);
+  for (int k = 0; k < 3 && in; ++k) in = box_lo_[k] <= x[k] && x[k] <= box_hi_[k];  // (false for NaN)
+  in_box_[i] = in ? 1 : 0;
+}
+
 void Triangulation3D::reserve_vertices(int64_t n) {
   // About 6.7 tetrahedra per vertex for random points; reserve does not touch the pages,
   // so an over-estimate costs address space, not memory.
@@ -92,9 +115,11 @@ void Triangulation3D::reserve_vertices(int64_t n) {
 
 // --- geometry: every sign comes from the predicate layer -----------------------------
 //
-// Two views of the same predicates: RawGeom while every vertex is an input point (the
-// inlined raw-coordinate filters, no kind lookups), StoreGeom otherwise (the id-based
-// predicates, which evaluate implicit points exactly from their definitions). The search
+// Views of the same predicates: RawGeom while every vertex is an input point (the inlined
+// raw-coordinate filters, no kind lookups), StoreGeom otherwise (the id-based predicates,
+// which evaluate implicit points exactly from their definitions); StaticGeom and BoxGeom add
+// the static filters to them where their bounds hold (set_static_filter_extent,
+// set_box_filter). The search
 // routines are templates over the view so that the hot path is one inlined loop.
 
 namespace {
@@ -138,6 +163,28 @@ struct StoreGeom {
   const PointStore& ps;
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const { return orient3d(ps, a, b, c, d); }
   int in_sphere(int32_t a, int32_t b, int32_t c, int32_t d, int32_t e) const {
+    return insphere_pos(ps, a, b, c, d, e);
+  }
+  int in_circle_coplanar(int32_t a, int32_t b, int32_t c, int32_t p) const {
+    return encroaches_triangle(ps, a, b, c, p);
+  }
+};
+
+// StoreGeom with the static filters (set_box_filter) for the calls whose points are all
+// explicit and in the box: identical signs.
+struct BoxGeom {
+  const PointStore& ps;
+  const StaticBounds& sb;
+  const uint8_t* in_box;
+  const double* xyz = ps.coords(0);
+  const double* at(int32_t i) const { return xyz + 3 * static_cast<ptrdiff_t>(i); }
+  int orient(int32_t a, int32_t b, int32_t c, int32_t d) const {
+    if (in_box[a] & in_box[b] & in_box[c] & in_box[d]) return orient3d_static_hot(sb, at(a), at(b), at(c), at(d));
+    return orient3d(ps, a, b, c, d);
+  }
+  int in_sphere(int32_t a, int32_t b, int32_t c, int32_t d, int32_t e) const {
+    if (in_box[a] & in_box[b] & in_box[c] & in_box[d] & in_box[e])
+      return insphere_pos_static_simd(sb, at(a), at(b), at(c), at(d), at(e));
     return insphere_pos(ps, a, b, c, d, e);
   }
   int in_circle_coplanar(int32_t a, int32_t b, int32_t c, int32_t p) const {
@@ -344,6 +391,10 @@ int32_t Triangulation3D::locate(int32_t v, int32_t hint) {
   if (all_input_ && ps_.is_explicit(v) && static_bounds_.valid) {
     return locate_with(StaticGeom{ps_, static_bounds_}, v, hint);
   }
+  if (box_bounds_.valid) {
+    note_in_box(v);
+    return locate_with(BoxGeom{ps_, box_bounds_, in_box_.data()}, v, hint);
+  }
   if (all_input_ && ps_.is_explicit(v)) return locate_with(RawGeom{ps_}, v, hint);
   return locate_with(StoreGeom{ps_}, v, hint);
 }
@@ -483,6 +534,10 @@ CavityStatus Triangulation3D::find_cavity(int32_t v, int32_t hint, int32_t* dupl
   if (all_input_ && !ps_.is_explicit(v)) all_input_ = false;
   if (all_input_ && static_bounds_.valid) {
     return find_cavity_with(StaticGeom{ps_, static_bounds_}, v, hint, duplicate_of);
+  }
+  if (box_bounds_.valid) {
+    note_in_box(v);
+    return find_cavity_with(BoxGeom{ps_, box_bounds_, in_box_.data()}, v, hint, duplicate_of);
   }
   if (all_input_) return find_cavity_with(RawGeom{ps_}, v, hint, duplicate_of);
   return find_cavity_with(StoreGeom{ps_}, v, hint, duplicate_of);

@@ -117,6 +117,12 @@ class Triangulation3D {
   // Withdraws that promise (before a point beyond the extent, or off the lattice, comes): the
   // input-point predicates go back to the staged filters.
   void clear_static_filter() { static_bounds_ = StaticBounds(); }
+  // The static filters again, without a promise: a predicate whose points are all explicit
+  // and in the closed box spanned by the n points xyz[3 i .. 3 i + 2] (n >= 1; every coordinate
+  // difference among such points is at most the box's largest side) takes them; any other
+  // takes the store's staged path. Whether a vertex is such a point is decided as it is
+  // located or inserted. The same signs; while the static promise above holds, it goes first.
+  void set_box_filter(const double* xyz, int64_t n);
 
   // Starts with the single tetrahedron a, b, c, d (any orientation). Returns false if the
   // four points are coplanar (nothing is changed then).
@@ -254,6 +260,13 @@ class Triangulation3D {
   const PointStore& ps_;
   StaticBounds static_bounds_;  // valid once set_static_filter_extent was called
   bool all_input_ = true;  // every vertex so far is explicit (Input/Volume): raw-coordinate predicates
+  // set_box_filter: the bounds for its box, the box, and per vertex id whether it is an
+  // explicit point in the box (decided when the id is located or inserted: a store id can be
+  // reused by another point after a truncation, and it is located again then).
+  StaticBounds box_bounds_;
+  double box_lo_[3] = {0, 0, 0}, box_hi_[3] = {0, 0, 0};
+  std::vector<uint8_t> in_box_;
+  void note_in_box(int32_t v);
   bool track_vertices_ = false;
   std::vector<int32_t> vert_tet_;             // per vertex: an incident live tetrahedron
   mutable std::vector<int32_t> star_stack_;   // star searches: slots to visit ...

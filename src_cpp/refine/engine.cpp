@@ -262,7 +262,12 @@ void Engine::insert_inputs() {
     inserted_.push_back(v);
     inserted_hits_.push_back(deferred_hits_.size());
   }
-  if (dim_ == 3) vol_->tri().clear_static_filter();
+  if (dim_ == 3) {
+    vol_->tri().clear_static_filter();
+    // From here on the static filters serve the predicates on explicit points in the input's
+    // bounding box (the volume points of the refinement, mostly), each point checked.
+    if (nin_ > 0) vol_->tri().set_box_filter(ps_.coords(0), nin_);
+  }
 }
 
 void Engine::both(const std::function<void()>& work, size_t chunks) const {

@@ -170,6 +170,72 @@ void run(uint64_t seed, bool implicit_points) {
   check_queries(T, inserted);
 }
 
+// The box filter (set_box_filter) gives the same signs as the store's staged predicates: two
+// triangulations of one store, one with the filter set after the input points, take the same
+// insertions (explicit points inside, on and far outside the box, implicit points, and a store
+// id reused by a point outside the box after a truncation) and end with the same tetrahedra.
+void run_box_filter(uint64_t seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_int_distribution<int> I(0, 6);
+  std::uniform_real_distribution<double> U(-0.5, 6.5);
+  PointStore ps(3);
+  const double corners[4][3] = {{-1, -1, -1}, {9, -1, -1}, {-1, 9, -1}, {-1, -1, 9}};
+  for (const auto& c : corners) ps.add_input(c);
+  for (int k = 0; k < 40; ++k) {
+    const double x[3] = {double(I(g)), double(I(g)), double(I(g))};
+    ps.add_input(x);
+  }
+  const int nin = ps.size();
+  Triangulation3D A(ps), B(ps);
+  CHECK(A.init(0, 1, 2, 3) && B.init(0, 1, 2, 3));
+  auto insert_both = [&](int v) {
+    const InsertStatus a = A.insert(v), b = B.insert(v);
+    CHECK(a == b);
+  };
+  for (int v = 4; v < nin; ++v) insert_both(v);
+  B.set_box_filter(ps.coords(0), nin);
+  std::uniform_int_distribution<int> V(4, nin - 1);
+  for (int k = 0; k < 60; ++k) {
+    const double x[3] = {U(g), U(g), U(g)};  // inside the box of [-1, 9]^3, or near its faces
+    insert_both(ps.add_volume_point(x));
+    if (k % 10 == 0) {
+      const double far[3] = {U(g) * 1e6, -U(g) * 1e6, 4.0};  // far outside
+      insert_both(ps.add_volume_point(far));
+      const double face[3] = {9.0, U(g), -1.0};  // on the box's boundary
+      insert_both(ps.add_volume_point(face));
+    }
+    if (k % 3 == 0) {
+      const int a = V(g), b = V(g), c = V(g);
+      if (a != b && b != c && a != c) {
+        insert_both(ps.add_segment_point(a, b, 0.5));
+        insert_both(ps.add_face_point(a, b, c, 0.25, 0.25));
+      }
+    }
+  }
+  // A store id dropped and reused by a point far outside the box: located and found again.
+  const double inside[3] = {2.5, 3.25, 1.75};
+  const int w = ps.add_volume_point(inside);
+  CHECK(A.find_cavity(w) == B.find_cavity(w));  // (abandoned)
+  ps.truncate(w);
+  const double outside[3] = {3e7, 2e7, -1e7};
+  CHECK(ps.add_volume_point(outside) == w);
+  CHECK(A.locate(w) == B.locate(w));
+  insert_both(w);
+  CHECK(A.num_slots() == B.num_slots());
+  int differ = 0;
+  for (int32_t t = 0; t < A.num_slots() && t < B.num_slots(); ++t) {
+    if (A.is_alive(t) != B.is_alive(t)) {
+      ++differ;
+      continue;
+    }
+    if (!A.is_alive(t)) continue;
+    for (int k = 0; k < 4; ++k) differ += A.vertex(t, k) != B.vertex(t, k);
+  }
+  CHECK(differ == 0);
+  std::string why;
+  CHECK(B.is_valid(1, &why));
+}
+
 // Integer points on one sphere, then its centre: every tetrahedron is in the centre's cavity,
 // whose boundary (the hull, hundreds of triangles) is the largest a kernel buffer sees.
 void run_sphere_and_centre() {
@@ -302,6 +368,7 @@ int main() {
     run(seed + 100, true);
   }
   run_sphere_and_centre();
+  for (uint64_t seed = 1; seed <= 3; ++seed) run_box_filter(seed);
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return 1;
