@@ -223,24 +223,45 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
   out->tets = SharedArray<int64_t>(std::move(owner), data, static_cast<size_t>(4 * rows));
 }
 
+// The sides of each edge its facets' regions lie on (InputEdge::sides: dihedral angles,
+// refine/features.hpp), decided from the facets' regions.
+std::vector<std::vector<uint8_t>> edge_sides(const PlcRelations& rel, FacetRegions& regions) {
+  std::vector<std::vector<uint8_t>> sides(rel.edges.size());
+  for (size_t e = 0; e < rel.edges.size(); ++e) {
+    const PlcEdge& E = rel.edges[e];
+    if (E.facets.size() < 2) continue;
+    sides[e].reserve(E.facets.size());
+    for (const int32_t f : E.facets) {
+      bool left = false, right = false;
+      regions(f).edge_sides(E.a, E.b, &left, &right);
+      sides[e].push_back(static_cast<uint8_t>((left ? 1 : 0) | (right ? 2 : 0)));
+    }
+  }
+  return sides;
+}
+
 // What the second thread does (mesh3d below): the input's stage 4 (intersections) on its own
-// facet regions, then, if it passed, the engine's small-angle classification once the engine's
-// features have their structure (`ready`); their predicate calls are not counted. Then the
+// facet regions and, if `with_sides`, the edges' sides from the same regions; then, if stage 4
+// passed, the engine's small-angle classification once the engine's features have their
+// structure (`ready`), with those sides; their predicate calls are not counted. Then the
 // share of the input points' checks the engine gives it (`job`, Engine::set_beside), or none.
 struct InputCheck {
   PlcResult result;
   std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
   std::promise<void> job_done;
+  bool with_sides = false;
+  std::vector<std::vector<uint8_t>> sides;
   void stage4(const Plc& plc, const PlcRelations& rel) {
     FacetRegions regions(plc);
     result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
+    if (with_sides && result.status == PlcStatus::Ok) sides = edge_sides(rel, regions);
   }
   void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready,
                   std::future<std::function<void()>> job) {
     pause_pred_stats(true);
     try {
       stage4(plc, rel);
-      if (result.status == PlcStatus::Ok) ready.get()->classify_features(plc.xyz.data());
+      if (result.status == PlcStatus::Ok) ready.get()->classify_features(plc.xyz.data(), with_sides ? &sides : nullptr);
     } catch (...) {
       error = std::current_exception();
     }
@@ -292,9 +313,11 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   const bool two = opt.threads >= 2;
   PlcCheckOptions checks;
   checks.intersections = !two;
-  // The facet regions of this thread: built once for the checks, the angles and the sides
-  // below (then freed).
-  auto regions = std::make_unique<FacetRegions>(plc);
+  // The facet regions of this thread, built once for the intersection check, the angles and
+  // the edges' sides below (then freed); with two threads and no angle classification the
+  // second thread decides the sides on its own regions (InputCheck) and this one builds none.
+  std::unique_ptr<FacetRegions> regions;
+  if (!two || opt.classify_angles) regions = std::make_unique<FacetRegions>(plc);
   out->error = analyze_plc(plc, &rel, checks, regions.get());
   if (out->error.status != PlcStatus::Ok) return out->error.status;
   // (declared in this order so that, however the scope is left, the promise is broken before
@@ -309,29 +332,25 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
     if (!job_set) job.set_value(nullptr);
     job_set = true;
   };
+  check.with_sides = !regions;
   if (two) {
     try {
       second.t = std::thread([&, f = ready.get_future(), j = job.get_future()]() mutable {
         check(plc, rel, std::move(f), std::move(j));
       });
     } catch (const std::system_error&) {
-      check.stage4(plc, rel);  // no thread to be had: on this one (and the classification is the engine's)
+      // no thread to be had: on this one (and the classification is the engine's, with the
+      // sides the check decided)
+      check.stage4(plc, rel);
     }
   }
   const PlcAngles angles = opt.classify_angles ? classify_angles(plc, rel, regions.get()) : PlcAngles();
-  // The sides of each edge its facets' regions lie on (dihedral angles, refine/features.hpp),
-  // decided before the coordinates move to the engine.
-  std::vector<std::vector<uint8_t>> sides(rel.edges.size());
-  for (size_t e = 0; e < rel.edges.size(); ++e) {
-    const PlcEdge& E = rel.edges[e];
-    if (E.facets.size() < 2) continue;
-    sides[e].reserve(E.facets.size());
-    for (const int32_t f : E.facets) {
-      bool left = false, right = false;
-      (*regions)(f).edge_sides(E.a, E.b, &left, &right);
-      sides[e].push_back(static_cast<uint8_t>((left ? 1 : 0) | (right ? 2 : 0)));
-    }
-  }
+  // The edges' sides, decided before the coordinates move to the engine (or on the second
+  // thread, which hands them to the classification: check.with_sides).
+  std::vector<std::vector<uint8_t>> sides;
+  if (regions) sides = edge_sides(rel, *regions);
+  else if (!second.t.joinable()) sides = std::move(check.sides);
+  sides.resize(rel.edges.size());
   regions.reset();
   // The engine takes the checked input over: the coordinates, polygons, holes and edge-facet
   // lists move (write_output() reads only rel.edges[e].segment from here on); with a second

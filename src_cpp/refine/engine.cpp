@@ -46,7 +46,7 @@ void Engine::prepare(bool classify) {
     feat_.build_structure(ps_, dim_, nin_, std::move(pending_edges_), std::move(pending_facets_), opt_.small_angle_deg);
 }
 
-void Engine::classify_features(const double* xyz) { feat_.classify(xyz); }
+void Engine::classify_features(const double* xyz, std::vector<std::vector<uint8_t>>* sides) { feat_.classify(xyz, sides); }
 
 void Engine::run() {
   prepare();

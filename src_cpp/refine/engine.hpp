@@ -106,8 +106,8 @@ class Engine {
   void prepare(bool classify = true);
   // Features::classify on the input vertices' coordinates xyz (3 per vertex, the values given
   // to the engine), on the calling thread. Once prepare(false) has returned, it may run on
-  // another thread until the input gate below returns.
-  void classify_features(const double* xyz);
+  // another thread until the input gate below returns. sides: Features::classify's.
+  void classify_features(const double* xyz, std::vector<std::vector<uint8_t>>* sides = nullptr);
   // Called by run() once the input points are in, before anything reads the small-angle
   // classification: it waits for whatever runs beside the engine (the input's intersection
   // check, classify_features) and returns false when the input is refused; run() then stops.

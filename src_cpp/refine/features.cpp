@@ -133,7 +133,9 @@ void Features::build_structure(const PointStore& ps, int dim, int nverts, std::v
 // The input vertices' coordinates are read from xyz (3 per vertex, the values the point store
 // holds for them), never from the store: a second thread may classify while the engine adds
 // points to the store (Engine::classify_features).
-void Features::classify(const double* xyz) {
+void Features::classify(const double* xyz, std::vector<std::vector<uint8_t>>* sides) {
+  if (sides != nullptr)
+    for (size_t e = 0; e < edges_.size() && e < sides->size(); ++e) edges_[e].sides = std::move((*sides)[e]);
   const size_t nv = static_cast<size_t>(nverts_);
   const int dim = dim_;
   auto P = [&](int v) { return xyz + 3 * static_cast<size_t>(v); };

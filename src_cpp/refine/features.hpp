@@ -92,7 +92,9 @@ class Features {
   // while the meshes take the input points, as long as nothing asks the policy meanwhile.
   void build_structure(const PointStore& ps, int dim, int nverts, std::vector<InputEdge> edges,
                        std::vector<InputFacet> facets, double small_angle_deg);
-  void classify(const double* xyz);
+  // sides (if given, one list per edge): the edges' InputEdge::sides, taken over first when
+  // build_structure got the edges without them (only classify reads them).
+  void classify(const double* xyz, std::vector<std::vector<uint8_t>>* sides = nullptr);
   bool classified() const { return classified_; }
 
   int dim() const { return dim_; }
