@@ -800,37 +800,43 @@ void Triangulation3D::note_vertices(int32_t t) {
 // through the faces that hold a. f(t) returns false to stop. The visited slots carry MARK_STAR
 // in tet_mark_ (beside any cavity mark) until the search ends.
 template <class F>
-bool Triangulation3D::for_each_in_star(int32_t a, F&& f) const {
+bool Triangulation3D::for_each_in_star(int32_t a, F&& f, StarScratch* scratch) const {
   const int32_t t0 = vertex_simplex(a);
   if (t0 == NO_TET || !is_alive(t0)) return false;
-  star_stack_.clear();
-  star_seen_.clear();
+  // The triangulation's own scratch (the MARK_STAR bit of the slot marks), or the caller's.
+  std::vector<int32_t>& stack = scratch ? scratch->stack : star_stack_;
+  std::vector<int32_t>& seen = scratch ? scratch->seen : star_seen_;
+  if (scratch && scratch->mark.size() < static_cast<size_t>(num_slots())) scratch->mark.resize(static_cast<size_t>(num_slots()), 0);
+  uint8_t* const marks = scratch ? scratch->mark.data() : tet_mark_.data();
+  const uint8_t bit = scratch ? 1 : MARK_STAR;
+  stack.clear();
+  seen.clear();
   auto visit = [&](int32_t t) {
-    tet_mark_[static_cast<size_t>(t)] |= MARK_STAR;
-    star_seen_.push_back(t);
-    star_stack_.push_back(t);
+    marks[t] |= bit;
+    seen.push_back(t);
+    stack.push_back(t);
   };
   visit(t0);
-  while (!star_stack_.empty()) {
-    const int32_t t = star_stack_.back();
-    star_stack_.pop_back();
+  while (!stack.empty()) {
+    const int32_t t = stack.back();
+    stack.pop_back();
     if (!f(t)) break;
     const int32_t* tv = tet(t).v;
     for (int i = 0; i < 4; ++i) {
       if (tv[i] == a) continue;  // the face opposite a does not hold it
       const int32_t n = tet(t).adj[i] >> 2;
-      if ((tet_mark_[static_cast<size_t>(n)] & MARK_STAR) == 0) visit(n);
+      if ((marks[n] & bit) == 0) visit(n);
     }
   }
-  for (int32_t t : star_seen_) tet_mark_[static_cast<size_t>(t)] &= static_cast<uint8_t>(~MARK_STAR);
+  for (int32_t t : seen) marks[t] &= static_cast<uint8_t>(~bit);
   return true;
 }
 
-int32_t Triangulation3D::find_face(int32_t a, int32_t b, int32_t c) const {
+int32_t Triangulation3D::find_face(int32_t a, int32_t b, int32_t c, StarScratch* scratch) const {
   // A tetrahedron on the edge ab first (a search of a's star), then the ring of tetrahedra
   // around ab: the face abc, if it exists, is in that ring. The ring is a few tetrahedra; the
   // star search ends at its first one instead of at the face.
-  const int32_t t0 = find_edge(a, b);
+  const int32_t t0 = find_edge(a, b, scratch);
   if (t0 == NO_TET) return -1;
   int32_t found = -1;
   around_edge(t0, a, b, [&](int32_t t) {
@@ -847,7 +853,7 @@ int32_t Triangulation3D::find_face(int32_t a, int32_t b, int32_t c) const {
   return found;
 }
 
-int32_t Triangulation3D::find_edge(int32_t a, int32_t b) const {
+int32_t Triangulation3D::find_edge(int32_t a, int32_t b, StarScratch* scratch) const {
   int32_t found = NO_TET;
   for_each_in_star(a, [&](int32_t t) {
     const int32_t* tv = tet(t).v;
@@ -856,7 +862,7 @@ int32_t Triangulation3D::find_edge(int32_t a, int32_t b) const {
       return false;
     }
     return true;
-  });
+  }, scratch);
   return found;
 }
 

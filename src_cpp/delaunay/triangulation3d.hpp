@@ -166,8 +166,15 @@ class Triangulation3D {
   // Queries through the star of a vertex (vertex_simplex must be tracked). find_face: the
   // packed face 4t+f of a live tetrahedron t whose face f is the triangle (a, b, c), or -1;
   // find_edge: a live tetrahedron having the edge (a, b), or NO_TET.
-  int32_t find_face(int32_t a, int32_t b, int32_t c) const;
-  int32_t find_edge(int32_t a, int32_t b) const;
+  // With `scratch` (the star search's stack and marks, the caller's), the same answers without
+  // touching the triangulation's own scratch: calls on several threads may then run at once,
+  // each with its scratch, on a triangulation that nothing changes meanwhile.
+  struct StarScratch {
+    std::vector<int32_t> stack, seen;
+    std::vector<uint8_t> mark;  // per slot (grown to num_slots() when used; zero between searches)
+  };
+  int32_t find_face(int32_t a, int32_t b, int32_t c, StarScratch* scratch = nullptr) const;
+  int32_t find_edge(int32_t a, int32_t b, StarScratch* scratch = nullptr) const;
   // Calls f(t) for every live tetrahedron t around the edge (a, b) (ghosts included), starting
   // with `t0`, which must have both as vertices; stops early when f returns false.
   template <class F>
@@ -244,7 +251,7 @@ class Triangulation3D {
   template <class Geom>
   CavityStatus find_cavity_with(const Geom& g, int32_t v, int32_t hint, int32_t* duplicate_of);
   template <class F>
-  bool for_each_in_star(int32_t a, F&& f) const;
+  bool for_each_in_star(int32_t a, F&& f, StarScratch* scratch = nullptr) const;
   void note_vertices(int32_t t);
   bool conflict(int32_t t, int32_t v) const;
   int orient(int32_t a, int32_t b, int32_t c, int32_t d) const;

@@ -610,17 +610,45 @@ bool Engine::prepare_level(int level) {
     std::vector<int32_t> dirty;
     dirty.swap(dirty_faces_);
     std::sort(dirty.begin(), dirty.end());
-    for (const int32_t f : dirty) {
+    // Each mesh's labels decided again (a mesh's own), then, in 3D, every "in" facet triangle
+    // checked against the volume mesh (it must be, and stay, in it): read only, so for many
+    // meshes in chunks on one or two threads (each with its own star-search scratch), the hits
+    // kept per mesh; then, mesh by mesh in order, the hits queued and the triangles pushed.
+    // The same queue as taking the meshes one by one: the checks read neither the queue nor
+    // another mesh's labels.
+    for (const int32_t f : dirty)
+      if (faces_[static_cast<size_t>(f)]->initialized()) faces_[static_cast<size_t>(f)]->remark();
+    const bool check3 = dim_ == 3 && vol_->initialized();
+    std::vector<Hits> found(check3 ? dirty.size() : 0);
+    if (check3) {
+      constexpr size_t kChunk = 64;
+      const size_t chunks = (dirty.size() + kChunk - 1) / kChunk;
+      std::atomic<size_t> next{0};
+      auto run = [&](Triangulation3D::StarScratch* scratch) {
+        for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+          for (size_t k = c * kChunk; k < std::min(dirty.size(), (c + 1) * kChunk); ++k) {
+            const int32_t f = dirty[k];
+            const FaceMesh& fm = *faces_[static_cast<size_t>(f)];
+            if (!fm.initialized()) continue;
+            for (int t = 0; t < fm.tri().num_slots(); ++t)
+              if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0)
+                vol_->check_facet(f, t, &found[k], scratch);
+          }
+      };
+      if (chunks >= 8) {  // (a second thread only where it pays for its start)
+        both([&] {
+          Triangulation3D::StarScratch scratch;
+          run(&scratch);
+        }, chunks);
+      } else {
+        run(nullptr);  // (the triangulation's own scratch)
+      }
+    }
+    for (size_t k = 0; k < dirty.size(); ++k) {
+      const int32_t f = dirty[k];
       FaceMesh& fm = *faces_[static_cast<size_t>(f)];
       if (!fm.initialized()) continue;
-      fm.remark();
-      if (dim_ == 3 && vol_->initialized()) {
-        // Labels may have changed: every "in" facet must be (and stay) in the 3D mesh.
-        hits_.clear();
-        for (int t = 0; t < fm.tri().num_slots(); ++t)
-          if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0) vol_->check_facet(f, t, &hits_);
-        queue_hits(hits_);
-      }
+      if (check3) queue_hits(found[k]);
       if (refining_ && (dim_ == 2 || quality_face_))
         for (int t = 0; t < fm.tri().num_slots(); ++t)
           if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0) push_triangle(f, t);

@@ -52,12 +52,12 @@ bool VolumeMesh::facet_face(int32_t t, int f) const {
   return facet_of(a, b, c, &F, &s);
 }
 
-void VolumeMesh::check_facet(int face, int slot, Hits* hits) const {
+void VolumeMesh::check_facet(int face, int slot, Hits* hits, Triangulation3D::StarScratch* scratch) const {
   const FaceMesh& fm = *faces_[static_cast<size_t>(face)];
   const Triangulation2D& t2 = fm.tri();
   const int a = fm.store_of(t2.vertex(slot, 0)), b = fm.store_of(t2.vertex(slot, 1)), c = fm.store_of(t2.vertex(slot, 2));
   if (!vt_.in_top(a) || !vt_.in_top(b) || !vt_.in_top(c)) return;
-  check_facet_found(face, slot, a, b, c, tri_.find_face(a, b, c), hits);
+  check_facet_found(face, slot, a, b, c, tri_.find_face(a, b, c, scratch), hits);
 }
 
 void VolumeMesh::check_facet(int face, int slot, const PieceIndex& ix, Hits* hits) const {

@@ -76,7 +76,9 @@ class VolumeMesh {
   // Checks a facet / subsegment that is an element of the mesh against the vertices of the
   // tetrahedra around it (a Delaunay face or edge is encroached iff one of them is inside its
   // diametral ball) and reports it when one is. Used at the start and by self-checks.
-  void check_facet(int face, int slot, Hits* hits) const;
+  // (check_facet with `scratch`: the face's star search in it, Triangulation3D::find_face, so
+  // that checks on several threads may run at once on a mesh nothing changes meanwhile.)
+  void check_facet(int face, int slot, Hits* hits, Triangulation3D::StarScratch* scratch = nullptr) const;
   void check_subsegment(int id, Hits* hits) const;
   // Every piece at once, for a mesh that stays as it is while many pieces are looked up (the
   // input points' checks, the final count of missing pieces, the output): one scan of the
