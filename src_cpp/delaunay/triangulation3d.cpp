@@ -798,7 +798,8 @@ void Triangulation3D::note_vertices(int32_t t) {
 
 // Depth-first search of the live tetrahedra having vertex a (its star, ghosts included),
 // through the faces that hold a. f(t) returns false to stop. The visited slots carry MARK_STAR
-// in tet_mark_ (beside any cavity mark) until the search ends.
+// in tet_mark_ (beside any cavity mark) until the search ends, or, with `scratch`, a mark in
+// the scratch's own array (the triangulation is then only read).
 template <class F>
 bool Triangulation3D::for_each_in_star(int32_t a, F&& f, StarScratch* scratch) const {
   const int32_t t0 = vertex_simplex(a);
