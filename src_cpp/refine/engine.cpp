@@ -156,19 +156,17 @@ void Engine::run() {
         double key;
       };
       std::vector<std::vector<Bad>> bad(chunks);
-      std::atomic<size_t> next{0};
-      both([&] {
-        for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-          for (size_t f = c * kChunk; f < std::min(faces_.size(), (c + 1) * kChunk); ++f) {
-            const FaceMesh& fm = *faces_[f];
-            if (!fm.initialized()) continue;
-            for (int t = 0; t < fm.tri().num_slots(); ++t) {
-              double key;
-              if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0 && bad_triangle(fm, t, &key, false) != 0)
-                bad[c].push_back({static_cast<int32_t>(f), t, key});
-            }
+      both(chunks, [&](size_t c, int) {
+        for (size_t f = c * kChunk; f < std::min(faces_.size(), (c + 1) * kChunk); ++f) {
+          const FaceMesh& fm = *faces_[f];
+          if (!fm.initialized()) continue;
+          for (int t = 0; t < fm.tri().num_slots(); ++t) {
+            double key;
+            if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0 && bad_triangle(fm, t, &key, false) != 0)
+              bad[c].push_back({static_cast<int32_t>(f), t, key});
           }
-      }, chunks);
+        }
+      });
       for (const auto& list : bad)
         for (const Bad& b : list) push_triangle_job(b.face, b.t, b.key);
       queued += queue_.pushes() - pushes;
@@ -270,7 +268,11 @@ void Engine::insert_inputs() {
   }
 }
 
-void Engine::both(const std::function<void()>& work, size_t chunks) const {
+void Engine::both(size_t chunks, const std::function<void(size_t chunk, int thread)>& on_chunk) const {
+  std::atomic<size_t> next{0};
+  auto work = [&](int thread) {
+    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) on_chunk(c, thread);
+  };
   struct Helper {
     PredStats aside[static_cast<int>(Pred::Count)];
     std::exception_ptr error;
@@ -283,13 +285,13 @@ void Engine::both(const std::function<void()>& work, size_t chunks) const {
     helper.wait = beside_([&] {
       count_pred_stats_aside(helper.aside);
       try {
-        work();
+        work(1);
       } catch (...) {
         helper.error = std::current_exception();
       }
       count_pred_stats_aside(nullptr);
     });
-  work();
+  work(0);
   if (!helper.wait) return;
   helper.wait();
   helper.wait = nullptr;
@@ -354,18 +356,14 @@ void Engine::check_inputs() {
   const size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<Hits> chunk_hits(chunks);
   std::vector<uint32_t> ends(n);  // the end of point i's hits in its chunk's list
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    std::vector<int32_t> tris;
-    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
-      Hits& h = chunk_hits[c];
-      for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-        check(i, &tris, &h);
-        ends[i] = static_cast<uint32_t>(h.size());
-      }
+  std::vector<int32_t> tris[2];   // per thread
+  both(chunks, [&](size_t c, int thread) {
+    Hits& h = chunk_hits[c];
+    for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+      check(i, &tris[thread], &h);
+      ends[i] = static_cast<uint32_t>(h.size());
     }
-  };
-  both(work, chunks);
+  });
   size_t total = raw.size();
   for (const Hits& h : chunk_hits) total += h.size();
   deferred_hits_.reserve(total + total / 4);
@@ -623,25 +621,21 @@ bool Engine::prepare_level(int level) {
     if (check3) {
       constexpr size_t kChunk = 64;
       const size_t chunks = (dirty.size() + kChunk - 1) / kChunk;
-      std::atomic<size_t> next{0};
-      auto run = [&](Triangulation3D::StarScratch* scratch) {
-        for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-          for (size_t k = c * kChunk; k < std::min(dirty.size(), (c + 1) * kChunk); ++k) {
-            const int32_t f = dirty[k];
-            const FaceMesh& fm = *faces_[static_cast<size_t>(f)];
-            if (!fm.initialized()) continue;
-            for (int t = 0; t < fm.tri().num_slots(); ++t)
-              if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0)
-                vol_->check_facet(f, t, &found[k], scratch);
-          }
+      auto check_chunk = [&](size_t c, Triangulation3D::StarScratch* scratch) {
+        for (size_t k = c * kChunk; k < std::min(dirty.size(), (c + 1) * kChunk); ++k) {
+          const int32_t f = dirty[k];
+          const FaceMesh& fm = *faces_[static_cast<size_t>(f)];
+          if (!fm.initialized()) continue;
+          for (int t = 0; t < fm.tri().num_slots(); ++t)
+            if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0)
+              vol_->check_facet(f, t, &found[k], scratch);
+        }
       };
       if (chunks >= 8) {  // (a second thread only where it pays for its start)
-        both([&] {
-          Triangulation3D::StarScratch scratch;
-          run(&scratch);
-        }, chunks);
+        Triangulation3D::StarScratch scratch[2];  // per thread
+        both(chunks, [&](size_t c, int thread) { check_chunk(c, &scratch[thread]); });
       } else {
-        run(nullptr);  // (the triangulation's own scratch)
+        for (size_t c = 0; c < chunks; ++c) check_chunk(c, nullptr);  // (the triangulation's own scratch)
       }
     }
     for (size_t k = 0; k < dirty.size(); ++k) {
@@ -1150,15 +1144,13 @@ void Engine::push_domain_tets() {
   constexpr size_t kChunk = 2048;
   const size_t chunks = (slots + kChunk - 1) / kChunk;
   std::vector<std::vector<std::pair<int32_t, double>>> bad(chunks);
-  std::atomic<size_t> next{0};
-  both([&] {
-    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-      for (size_t i = c * kChunk; i < std::min(slots, (c + 1) * kChunk); ++i) {
-        const int32_t t = static_cast<int32_t>(i);
-        double key;
-        if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].emplace_back(t, key);
-      }
-  }, chunks);
+  both(chunks, [&](size_t c, int) {
+    for (size_t i = c * kChunk; i < std::min(slots, (c + 1) * kChunk); ++i) {
+      const int32_t t = static_cast<int32_t>(i);
+      double key;
+      if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].emplace_back(t, key);
+    }
+  });
   for (const auto& list : bad)
     for (const auto& [t, key] : list) push_tet_job(t, key);
 }

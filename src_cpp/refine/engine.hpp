@@ -207,12 +207,12 @@ class Engine {
   void add_hull_segments();
   void insert_inputs();
   void check_inputs();  // after insert_inputs in 3D: the pieces the input points need
-  // Runs work() on this thread and, if there is a second one (set_beside), on that one too at
-  // the same time: work takes its share itself (chunks claimed in turn) and keeps each chunk's
-  // result apart, so the result does not depend on who did what. The second thread's
+  // Runs on_chunk(c, thread) for every chunk c in [0, chunks), the chunks claimed in turn by
+  // this thread (thread 0) and, if there is a second one (set_beside) and more than one chunk,
+  // by that one (thread 1) at the same time. on_chunk keeps each chunk's result apart (and any
+  // scratch per thread), so the result does not depend on who did what. The second thread's
   // predicate calls are counted aside and added: the counts are one thread's.
-  // (chunks: how many there are; with one, this thread alone.)
-  void both(const std::function<void()>& work, size_t chunks) const;
+  void both(size_t chunks, const std::function<void(size_t chunk, int thread)>& on_chunk) const;
   bool over_budget();
   void progress();
   void run_self_check();
