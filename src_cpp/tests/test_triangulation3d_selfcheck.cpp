@@ -121,16 +121,22 @@ bool insert_checked(Triangulation3D& T, const PointStore& ps, int32_t v) {
   return true;
 }
 
-void run(uint64_t seed, bool implicit_points) {
-  std::mt19937_64 g(seed);
-  std::uniform_int_distribution<int> I(0, 6);  // a small grid: many degeneracies
-  PointStore ps(3);
+// The input points of the runs below: four corners of a big tetrahedron (the first four ids),
+// then n points of the small grid {0..6}^3 inside it (many degeneracies).
+void add_grid_inputs(PointStore& ps, std::mt19937_64& g, int n) {
+  std::uniform_int_distribution<int> I(0, 6);
   const double corners[4][3] = {{-1, -1, -1}, {9, -1, -1}, {-1, 9, -1}, {-1, -1, 9}};
   for (const auto& c : corners) ps.add_input(c);
-  for (int k = 0; k < 60; ++k) {
+  for (int k = 0; k < n; ++k) {
     const double x[3] = {double(I(g)), double(I(g)), double(I(g))};
     ps.add_input(x);
   }
+}
+
+void run(uint64_t seed, bool implicit_points) {
+  std::mt19937_64 g(seed);
+  PointStore ps(3);
+  add_grid_inputs(ps, g, 60);
   if (implicit_points) {
     std::uniform_int_distribution<int> V(4, ps.size() - 1);
     std::uniform_real_distribution<double> U(0.0, 1.0);
@@ -176,15 +182,9 @@ void run(uint64_t seed, bool implicit_points) {
 // id reused by a point outside the box after a truncation) and end with the same tetrahedra.
 void run_box_filter(uint64_t seed) {
   std::mt19937_64 g(seed);
-  std::uniform_int_distribution<int> I(0, 6);
   std::uniform_real_distribution<double> U(-0.5, 6.5);
   PointStore ps(3);
-  const double corners[4][3] = {{-1, -1, -1}, {9, -1, -1}, {-1, 9, -1}, {-1, -1, 9}};
-  for (const auto& c : corners) ps.add_input(c);
-  for (int k = 0; k < 40; ++k) {
-    const double x[3] = {double(I(g)), double(I(g)), double(I(g))};
-    ps.add_input(x);
-  }
+  add_grid_inputs(ps, g, 40);
   const int nin = ps.size();
   Triangulation3D A(ps), B(ps);
   CHECK(A.init(0, 1, 2, 3) && B.init(0, 1, 2, 3));
