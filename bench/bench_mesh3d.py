@@ -20,7 +20,9 @@ Usage: python bench/bench_mesh3d.py [--cases cube:1e-4,cube:1e-5,cube:1e-6,flang
 least CPU time is reported, and ours must give the same digest in every run.
 ``incremesh2``: ours with ``threads=2``; ``incremesh2-merge``: both; ``incremesh-merge``: ours on
 a surface case (fandisk, u_arch) after merging its exactly coplanar edge-adjacent triangles into
-polygonal facets (``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. TetGen merges
+polygonal facets (``incremesh.plc.merge_coplanar``), the merge timed with the meshing call. Ours gets
+a triangulated surface in the library's array form (vertices, (f, 3) triangles), made before the
+clock starts, as TetGen's ``MeshInfo`` is. TetGen merges
 coplanar facets itself unless given ``-M`` (within its tolerance ``-T``, 1e-8), inside the time
 measured here, so on a triangulated surface this row is the like-for-like one; ``incremesh``
 keeps every input triangle's edges, which a conforming mesh must then resolve. The ratios are
@@ -71,6 +73,24 @@ def _load(case: str) -> tuple[Any, float | None]:
     import harness.io as hio
 
     return hio.read(CORPUS_CASES[case]), None
+
+
+def _native(plc: Any) -> tuple[tuple[Any, ...], dict[str, Any]]:
+    """Ours' input in the library's array form, made before the clock starts (as TetGen's
+    ``MeshInfo`` is below): a triangulated surface with no segments, holes or regions (the
+    corpus surfaces) as ``(vertices, (f, 3) triangles)`` with its facet markers; any other
+    input as the PLC object itself (its conversion is then timed; the cube's six facets)."""
+    def count(x: Any) -> int:
+        return 0 if x is None else len(x)
+
+    facets = list(plc.facets)
+    surface = bool(facets) and all(len(f.polygons) == 1 and len(f.polygons[0]) == 3 and not count(f.holes)
+                                   for f in facets)
+    if not surface or count(plc.segments) or count(plc.holes) or count(plc.regions):
+        return (plc,), {}
+    V = np.ascontiguousarray(np.asarray(plc.vertices, dtype=np.float64).reshape(-1, 3))
+    F = np.ascontiguousarray(np.array([f.polygons[0] for f in facets], dtype=np.int64))
+    return (V, F), {"facet_markers": [int(f.marker) for f in facets]}
 
 
 def _quality(V: np.ndarray, C: np.ndarray) -> tuple[float, float]:
@@ -128,15 +148,16 @@ def child(engine: str, case: str) -> dict[str, Any]:
         kw: dict[str, Any] = {"max_radius_edge": 2.0, "threads": threads}
         if vol is not None:
             kw["max_volume"] = vol
+        args, akw = _native(plc)
         t0, c0 = time.perf_counter(), time.process_time()
         if merge:  # timed: TetGen's own merge is in its time
-            plc = incremesh.plc.merge_coplanar(plc)
-        res = incremesh.mesh3d(plc, **kw)
+            args, akw = (incremesh.plc.merge_coplanar(*args, **akw),), {}
+        res = incremesh.mesh3d(*args, **akw, **kw)
         dt, dc = time.perf_counter() - t0, time.process_time() - c0
         V, C = np.asarray(res.vertices), np.asarray(res.tetrahedra)
         extra = {
             "complete": bool(res.complete), "stop_reason": res.stop_reason, "mesh_sha256": _mesh_sha256(res),
-            "facets": len(plc.facets),
+            "facets": len(args[0].facets) if merge else len(plc.facets),
         }
     elif engine == "tetgen":
         from meshpy import tet

@@ -66,10 +66,12 @@ void read_facets(const char* fn, Plc* plc, const IntArray& facet_ptr, const IntA
     PlcFacet& F = plc->facets[static_cast<size_t>(f)];
     if (fp[f] < 0 || fp[f] > fp[f + 1] || fp[f + 1] > np_ || hp[f] < 0 || hp[f] > hp[f + 1] || 3 * hp[f + 1] > holes.size())
       throw py::value_error(name + ": inconsistent facet arrays at facet " + std::to_string(f));
+    F.polygons.reserve(static_cast<size_t>(fp[f + 1] - fp[f]));
     for (int64_t p = fp[f]; p < fp[f + 1]; ++p) {
       if (pp[p] < 0 || pp[p] > pp[p + 1] || pp[p + 1] > poly_verts.size())
         throw py::value_error(name + ": inconsistent polygon arrays at polygon " + std::to_string(p));
       F.polygons.emplace_back();
+      F.polygons.back().reserve(static_cast<size_t>(pp[p + 1] - pp[p]));
       for (int64_t k = pp[p]; k < pp[p + 1]; ++k) {
         if (strict_ids && (pv[k] < 0 || pv[k] >= nv))
           throw py::index_error("facet " + std::to_string(f) + ", polygon " + std::to_string(p - fp[f]) +

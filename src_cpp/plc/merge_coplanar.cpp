@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <optional>
 #include <utility>
 
@@ -47,8 +46,9 @@ int triangle_axis(const Plc& plc, const std::vector<int32_t>& t) {
   const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
   const double n[3] = {std::fabs(u[1] * w[2] - u[2] * w[1]), std::fabs(u[2] * w[0] - u[0] * w[2]),
                        std::fabs(u[0] * w[1] - u[1] * w[0])};
-  int order[3] = {0, 1, 2};
-  std::stable_sort(order, order + 3, [&](int i, int j) { return n[i] > n[j]; });
+  int order[3] = {0, 1, 2};  // (a stable insertion sort of three)
+  for (int i = 1; i < 3; ++i)
+    for (int j = i; j > 0 && n[order[j]] > n[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
   for (int ax : order)
     if (orient2d_projected(a, b, c, ax) != 0) return ax;
   return -1;
@@ -126,31 +126,45 @@ std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& 
     }
   }
   std::sort(edges.begin(), edges.end());
-  std::map<int32_t, std::vector<int32_t>> adj;  // boundary edges (used once), by vertex
+  // The boundary edges (used once), as both ends' half-edges sorted by vertex: every boundary
+  // vertex must have exactly two (else the loops are not unique: pinched).
+  std::vector<std::pair<int32_t, int32_t>> half;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j] == edges[i]) ++j;
     if (j - i == 1) {
-      adj[edges[i].first].push_back(edges[i].second);
-      adj[edges[i].second].push_back(edges[i].first);
+      half.emplace_back(edges[i].first, edges[i].second);
+      half.emplace_back(edges[i].second, edges[i].first);
     }
     i = j;
   }
-  for (const auto& kv : adj)
-    if (kv.second.size() != 2) return std::nullopt;  // pinched: loops not unique
+  std::sort(half.begin(), half.end());
+  const size_t nb = half.size() / 2;  // boundary vertices: key k has neighbours half[2k], half[2k + 1]
+  for (size_t k = 0; k < nb; ++k)
+    if (half[2 * k].first != half[2 * k + 1].first || (k + 1 < nb && half[2 * k + 2].first == half[2 * k].first))
+      return std::nullopt;
+  auto key_of = [&](int32_t v) {
+    size_t lo = 0, hi = nb;
+    while (lo < hi) {
+      const size_t mid = (lo + hi) / 2;
+      if (half[2 * mid].first < v) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
   std::vector<std::vector<int32_t>> loops;
-  std::map<int32_t, bool> seen;
-  for (const auto& kv : adj) {
-    const int32_t start = kv.first;
-    if (seen[start]) continue;
+  std::vector<uint8_t> seen(nb, 0);
+  for (size_t k0 = 0; k0 < nb; ++k0) {
+    if (seen[k0]) continue;
+    const int32_t start = half[2 * k0].first;
     std::vector<int32_t> loop{start};
-    seen[start] = true;
-    int32_t prev = start, cur = std::min(kv.second[0], kv.second[1]);
+    seen[k0] = 1;
+    int32_t prev = start, cur = std::min(half[2 * k0].second, half[2 * k0 + 1].second);
     while (cur != start) {
       loop.push_back(cur);
-      seen[cur] = true;
-      const std::vector<int32_t>& nb = adj[cur];
-      const int32_t next = nb[0] == prev ? nb[1] : nb[0];
+      const size_t k = key_of(cur);
+      seen[k] = 1;
+      const int32_t next = half[2 * k].second == prev ? half[2 * k + 1].second : half[2 * k].second;
       prev = cur;
       cur = next;
     }
@@ -177,8 +191,10 @@ std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& 
   }
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
-  for (int32_t v : used)
-    if (!adj.count(v)) out.polygons.push_back({v});
+  for (int32_t v : used) {
+    const size_t k = key_of(v);
+    if (k == nb || half[2 * k].first != v) out.polygons.push_back({v});
+  }
   out.marker = plc.facets[static_cast<size_t>(members[0])].marker;
   return out;
 }
