@@ -4,10 +4,15 @@
 #include "mesh3d/mesh3d.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <exception>
+#include <functional>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <system_error>
 #include <thread>
 
@@ -240,40 +245,119 @@ std::vector<std::vector<uint8_t>> edge_sides(const PlcRelations& rel, FacetRegio
   return sides;
 }
 
-// What the second thread does (mesh3d below): the input's stage 4 (intersections) on its own
-// facet regions and, if `with_sides`, the edges' sides from the same regions; then, if stage 4
-// passed, the engine's small-angle classification once the engine's features have their
-// structure (`ready`), with those sides; their predicate calls are not counted. Then the
-// share of the input points' checks the engine gives it (`job`, Engine::set_beside), or none.
+// The shares of the engine's work handed to the second thread (Engine::set_beside), run there
+// in the order given: while it waits for them (serve) and between the steps of its
+// intersection check (run_pending). Once closed, push() refuses (the caller runs the job).
+class Jobs {
+ public:
+  bool push(std::function<void()> f) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (closed_) return false;
+      queue_.push_back(std::move(f));
+    }
+    cv_.notify_one();
+    return true;
+  }
+  // Runs jobs as they come until released (or closed).
+  void serve_until_released() { serve([this] { return released_ || closed_; }); }
+  // Runs jobs as they come until closed (the jobs queued before close() included).
+  void serve_until_closed() { serve([this] { return closed_; }); }
+  // Runs the jobs queued now.
+  void run_pending() {
+    for (std::function<void()> f; take(&f);) f();
+  }
+  void release() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      released_ = true;
+    }
+    cv_.notify_all();
+  }
+  void close() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  bool take(std::function<void()>* f) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (queue_.empty()) return false;
+    *f = std::move(queue_.front());
+    queue_.pop_front();
+    return true;
+  }
+  template <class Done>
+  void serve(const Done& done) {
+    for (;;) {
+      std::function<void()> f;
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] { return done() || !queue_.empty(); });
+        if (queue_.empty()) return;
+        f = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      f();
+    }
+  }
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> queue_;
+  bool released_ = false, closed_ = false;
+};
+
+// What the second thread does (mesh3d below): the facet regions of stage 4 and, if
+// `with_sides`, the edges' sides from them; once the engine's features have their structure
+// (`ready`), the engine's small-angle classification with those sides (`classified`); then the
+// engine's shares of work before its input gate (`jobs`: the input points into the face
+// meshes, a share of their checks); then, released by the gate, the input's stage 4 (the
+// intersections) on those regions, running the engine's later shares between its steps, and
+// `refused` if it fails; then more shares until closed. The classification and stage 4 count no
+// predicate calls (the shares count theirs aside: Engine::in_parallel).
 struct InputCheck {
   PlcResult result;
-  std::exception_ptr error;  // an exception of the check (memory), rethrown by the caller
-  std::promise<void> job_done;
+  std::exception_ptr classify_error;  // of the regions, sides or classification (memory)
+  std::exception_ptr error;           // of stage 4 (memory); both rethrown by the caller
+  std::promise<void> classified;
+  std::atomic<bool> refused{false};
   bool with_sides = false;
   std::vector<std::vector<uint8_t>> sides;
+  // Stage 4 (and the sides) on the calling thread: no second thread to be had.
   void stage4(const Plc& plc, const PlcRelations& rel) {
     FacetRegions regions(plc);
     result = check_intersections(plc, rel, PlcCheckOptions().time_limit, &regions);
     if (with_sides && result.status == PlcStatus::Ok) sides = edge_sides(rel, regions);
   }
-  void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready,
-                  std::future<std::function<void()>> job) {
+  void operator()(const Plc& plc, const PlcRelations& rel, std::future<Engine*> ready, Jobs& jobs) {
+    std::unique_ptr<FacetRegions> regions;
     pause_pred_stats(true);
     try {
-      stage4(plc, rel);
-      if (result.status == PlcStatus::Ok) ready.get()->classify_features(plc.xyz.data(), with_sides ? &sides : nullptr);
-    } catch (...) {
-      error = std::current_exception();
+      regions = std::make_unique<FacetRegions>(plc);
+      if (with_sides) sides = edge_sides(rel, *regions);
+      ready.get()->classify_features(plc.xyz.data(), with_sides ? &sides : nullptr);
+    } catch (...) {  // (a broken promise: the caller is leaving)
+      classify_error = std::current_exception();
     }
+    classified.set_value();
+    jobs.serve_until_released();
+    if (!classify_error) {
+      try {
+        const std::function<void()> pause = [&jobs] { jobs.run_pending(); };
+        result = check_intersections(plc, rel, PlcCheckOptions().time_limit, regions.get(), &pause);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      if (error || result.status != PlcStatus::Ok) refused.store(true);
+    }
+    regions.reset();
     pause_pred_stats(false);
-    try {  // (the job keeps its own errors; a broken promise: the caller is leaving)
-      const std::function<void()> f = job.get();
-      if (f) f();
-    } catch (...) {
-    }
-    job_done.set_value();
+    jobs.serve_until_closed();
   }
-  bool passed() const { return !error && result.status == PlcStatus::Ok; }
+  bool passed() const { return !classify_error && !error && result.status == PlcStatus::Ok; }
 };
 
 // The second thread, joined however the scope is left.
@@ -299,17 +383,20 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   plc.dim = 3;
   PlcRelations rel;
   // With two threads, stage 4 of the checks (the improper intersections, by far the costliest)
-  // runs on the second thread while this one classifies the angles (if classify_angles), builds
-  // the engine and the structure of its features, and inserts the input points; the second
-  // thread then classifies the features' small angles (Engine::prepare(false)) and takes a share
-  // of the input points' checks (Engine::set_beside; later shares of the engine's work, in
-  // Engine::both, go to a thread started for each). Stage 4, the set-up and the insertion of
-  // the input points are pure functions of the input checked by stages 1-3
-  // (plc/facet_region.hpp; Delaunay insertion and the facets' 2D meshes need no more), and
-  // nothing reads the classification before Engine::run's input gate, where this thread waits
-  // for the second: the engine goes on only once stage 4 has passed, and a failing stage 4
-  // returns the error one thread returns. The second thread reads `plc` and `rel`, so the
-  // engine gets copies of what it would take over.
+  // runs on the second thread beside the refinement. First that thread builds the facet regions
+  // and decides the edges' sides, and classifies the features' small angles once the engine has
+  // built their structure (Engine::prepare(false)), while this one classifies the angles (if
+  // classify_angles) and builds the engine; then it inserts the input points into the facets'
+  // 2D meshes while this one inserts them into the volume mesh (Engine::insert_inputs_beside),
+  // and it takes a share of their checks (these shares, and every later one, through
+  // Engine::set_beside and Jobs). The set-up, the classification and the insertion of the input
+  // points are pure functions of the input checked by stages 1-3 (plc/facet_region.hpp;
+  // Delaunay insertion and the facets' 2D meshes need no more), and nothing reads the
+  // classification before Engine::run's input gate, where this thread waits for it. Then the
+  // second thread runs stage 4 while this one refines; a failing stage 4 stops the refinement
+  // (Engine::set_input_check), and after run() this thread waits for stage 4: the input is
+  // refused with the error one thread returns, or the mesh is written. The second thread reads
+  // `plc` and `rel`, so the engine gets copies of what it would take over.
   const bool two = opt.threads >= 2;
   PlcCheckOptions checks;
   checks.intersections = !two;
@@ -324,20 +411,17 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   // the second thread is joined, and the engine outlives the thread)
   std::unique_ptr<Engine> eng;
   InputCheck check;
+  Jobs jobs;
   Second second;
   std::promise<Engine*> ready;
-  std::promise<std::function<void()>> job;  // (set once: a share of the engine's checks, or none)
-  bool job_set = false;
-  auto no_job = [&] {
-    if (!job_set) job.set_value(nullptr);
-    job_set = true;
-  };
+  struct Closer {  // (closes the second thread's jobs before it is joined)
+    Jobs& jobs;
+    ~Closer() { jobs.close(); }
+  } closer{jobs};
   check.with_sides = !regions;
   if (two) {
     try {
-      second.t = std::thread([&, f = ready.get_future(), j = job.get_future()]() mutable {
-        check(plc, rel, std::move(f), std::move(j));
-      });
+      second.t = std::thread([&, f = ready.get_future()]() mutable { check(plc, rel, std::move(f), jobs); });
     } catch (const std::system_error&) {
       // no thread to be had: on this one (and the classification is the engine's, with the
       // sides the check decided)
@@ -400,33 +484,32 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   if (two) {
     ready.set_value(eng.get());
     if (beside) {
-      // The first share goes to the input check's thread (waiting for it after its own work);
-      // later ones, once that thread is done, to a thread of their own.
-      eng->set_beside([&, done = check.job_done.get_future().share()](std::function<void()> task) {
-        if (!job_set) {
-          job.set_value(std::move(task));
-          job_set = true;
-          return std::function<void()>([done] { done.wait(); });
-        }
-        std::shared_ptr<Second> t = std::make_shared<Second>();
-        try {
-          t->t = std::thread(task);
-        } catch (const std::system_error&) {
-          task();  // no thread to be had: on this one
+      // Every share of the engine's work goes to the second thread (Jobs); once it is closed,
+      // to this one.
+      eng->set_beside([&jobs](std::function<void()> task) {
+        auto done = std::make_shared<std::promise<void>>();
+        std::shared_future<void> finished = done->get_future().share();
+        if (!jobs.push([task, done] {
+              task();
+              done->set_value();
+            })) {
+          task();
           return std::function<void()>();
         }
-        return std::function<void()>([t] { t->join(); });
+        return std::function<void()>([finished] { finished.wait(); });
       });
+      // The gate waits for the classification only; stage 4 goes on beside the refinement, which
+      // stops if it fails (Engine::set_input_check), and this thread waits for it after run().
+      std::future<void> classified = check.classified.get_future();
+      eng->set_input_gate([&jobs, &check, classified = classified.share()] {
+        jobs.release();
+        classified.wait();
+        return !check.classify_error;
+      });
+      eng->set_input_check(&check.refused);
+    } else {
+      eng->set_input_gate([&check] { return check.passed(); });
     }
-    eng->set_input_gate([&] {
-      no_job();
-      second.join();
-      // the copies' originals, no longer read
-      std::vector<double>().swap(plc.xyz);
-      std::vector<PlcFacet>().swap(plc.facets);
-      for (PlcEdge& E : rel.edges) std::vector<int32_t>().swap(E.facets);
-      return check.passed();
-    });
   }
   out->angles = angles;
   // The predicate calls of the meshing proper (the input checks and the features' set-up not
@@ -434,9 +517,16 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
   Engine& engine = *eng;
   engine.run();
-  if (two) no_job();
+  jobs.close();
   second.join();
+  if (check.classify_error) std::rethrow_exception(check.classify_error);
   if (check.error) std::rethrow_exception(check.error);
+  if (two) {
+    // the copies' originals, no longer read
+    std::vector<double>().swap(plc.xyz);
+    std::vector<PlcFacet>().swap(plc.facets);
+    for (PlcEdge& E : rel.edges) std::vector<int32_t>().swap(E.facets);
+  }
   if (two && check.result.status != PlcStatus::Ok) {
     *out = Mesh3DOutput();
     out->error = check.result;

@@ -98,8 +98,9 @@ namespace {
 
 class IntersectionCheck {
  public:
-  IntersectionCheck(const Plc& plc, const PlcRelations& rel, double time_limit, FacetRegions* regions)
-      : plc_(plc), rel_(rel), dim_(plc.dim), n_(plc.n_vertices()) {
+  IntersectionCheck(const Plc& plc, const PlcRelations& rel, double time_limit, FacetRegions* regions,
+                    const std::function<void()>* pause)
+      : plc_(plc), rel_(rel), dim_(plc.dim), n_(plc.n_vertices()), pause_(pause) {
     if (!regions) own_regions_ = std::make_unique<FacetRegions>(plc);
     regions_ = regions ? regions : own_regions_.get();
     if (time_limit > 0) {
@@ -118,6 +119,7 @@ class IntersectionCheck {
       eboxes.push_back(Box3::of_points(p, 2, dim_));
     }
     etree_ = std::make_unique<BoxTree>(std::move(eboxes));
+    if (pause_) (*pause_)();
     PlcResult r = stage_vertex_in_edge();
     if (r.status != PlcStatus::Ok || !r.complete) return r;
     r = stage_edge_edge_joined();
@@ -132,6 +134,7 @@ class IntersectionCheck {
       fboxes.push_back(Box3::of_points(pts.data(), static_cast<int>(pts.size()), 3));
     }
     ftree_ = std::make_unique<BoxTree>(std::move(fboxes));
+    if (pause_) (*pause_)();
     r = stage_vertex_in_facet();
     if (r.status != PlcStatus::Ok || !r.complete) return r;
     r = stage_edge_facet_joined();
@@ -176,11 +179,12 @@ class IntersectionCheck {
   // Called before each feature's candidates are tested, with the number of pair tests done
   // since the last call: every few thousand tests, has the time limit passed?
   bool out_of_time(const char* stage, size_t done, size_t total, size_t work, PlcResult* r) {
-    if (!has_deadline_) return false;
+    if (!has_deadline_ && !pause_) return false;
     work_ += work + 1;
     if (work_ < 4096) return false;
     work_ = 0;
-    if (std::chrono::steady_clock::now() < deadline_) return false;
+    if (pause_) (*pause_)();
+    if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
     r->complete = false;
     r->message = std::string("the intersection check stopped at its time limit (") + plc_text::fmt(time_limit_) +
                  " s) in the " + stage + " stage, after " + str(done) + " of " + str(total) + " features";
@@ -278,7 +282,9 @@ class IntersectionCheck {
   // the failure reported is the first in the features' order, as without the join.
   // (every 4096 pairs)
   bool join_out_of_time(const char* stage, size_t pairs, PlcResult* r) {
-    if ((pairs & 4095) != 0 || !has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
+    if ((pairs & 4095) != 0) return false;
+    if (pause_) (*pause_)();
+    if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
     r->complete = false;
     r->message = std::string("the intersection check stopped at its time limit (") + plc_text::fmt(time_limit_) +
                  " s) in the " + stage + " stage, after " + str(static_cast<int64_t>(pairs)) + " candidate pairs";
@@ -420,12 +426,14 @@ class IntersectionCheck {
   std::chrono::steady_clock::time_point deadline_;
   double time_limit_ = 0;
   size_t work_ = 0;
+  const std::function<void()>* pause_;
 };
 
 }  // namespace
 
-PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit, FacetRegions* regions) {
-  IntersectionCheck check(plc, rel, time_limit, regions);
+PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit, FacetRegions* regions,
+                              const std::function<void()>* pause) {
+  IntersectionCheck check(plc, rel, time_limit, regions, pause);
   return check.run();
 }
 

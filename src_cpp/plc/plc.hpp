@@ -32,6 +32,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -123,7 +124,10 @@ PlcResult analyze_plc(Plc& plc, PlcRelations* rel, const PlcCheckOptions& opt, F
 inline PlcResult analyze_plc(Plc& plc, PlcRelations* rel) { return analyze_plc(plc, rel, PlcCheckOptions()); }
 
 // Stage 4 alone, on a PLC that passed stages 1-3 (frames and axes filled) with its relations.
+// `pause` (optional) is called between the tree builds and every few thousand pair tests: a
+// caller's chance to do other work on the same thread (mesh3d serves the engine's shares of
+// work there); it must not touch `plc`, `rel` or `regions`.
 PlcResult check_intersections(const Plc& plc, const PlcRelations& rel, double time_limit = -1,
-                              FacetRegions* regions = nullptr);
+                              FacetRegions* regions = nullptr, const std::function<void()>* pause = nullptr);
 
 }  // namespace incremesh

@@ -254,11 +254,15 @@ void Engine::insert_inputs() {
   }
   inserted_.clear();
   inserted_hits_.clear();
-  for (const int32_t v : order) {
-    if ((++ops_ & 255) == 0 && over_budget()) break;
-    insert_everywhere(v, -1);
-    inserted_.push_back(v);
-    inserted_hits_.push_back(deferred_hits_.size());
+  if (dim_ == 3 && beside_ && vol_->bulk()) {
+    insert_inputs_beside(order);
+  } else {
+    for (const int32_t v : order) {
+      if ((++ops_ & 255) == 0 && over_budget()) break;
+      insert_everywhere(v, -1);
+      inserted_.push_back(v);
+      inserted_hits_.push_back(deferred_hits_.size());
+    }
   }
   if (dim_ == 3) {
     vol_->tri().clear_static_filter();
@@ -268,11 +272,75 @@ void Engine::insert_inputs() {
   }
 }
 
+// The input points into the face meshes on the second thread and into the volume mesh on this
+// one, each side in the order given. The result is insert_everywhere's for each point in turn:
+// the volume mesh in bulk (VolumeMesh::set_bulk) reads nothing of the face meshes (its find,
+// start and commit return before the constraint steps) and no face mesh reads the volume's
+// state, the input points add nothing to the store, and each side keeps what it writes apart
+// (the face meshes: their own state, their local ids in the vertex table, the facet triangle
+// table, hits_, deferred_hits_ and inserted_hits_; the volume: its triangulation, in_top, and
+// an InsertCtx for what it meets). What the volume meets (nothing, in bulk) follows each point's
+// face hits, as in insert_everywhere. A budget stop on this thread stops the other at the same
+// point (or, where that one went further, this one inserts up to it: both meshes hold the same
+// points).
+void Engine::insert_inputs_beside(const std::vector<int32_t>& order) {
+  const size_t total = order.size();
+  std::atomic<size_t> limit{total};
+  size_t nvol = 0, nface = 0;
+  InsertCtx ctx;
+  std::vector<size_t> vol_ends;  // ctx.met.size() after each point
+  vol_ends.reserve(total);
+  auto volume = [&](size_t i) {
+    add_point(*vol_, order[i], Mode::Force, Triangulation3D::NO_TET, &ctx);
+    vol_ends.push_back(ctx.met.size());
+  };
+  auto faces = [&](size_t i) {
+    insert_into_faces(order[i], -1);
+    inserted_hits_.push_back(deferred_hits_.size());
+  };
+  in_parallel(
+      [&] {
+        for (; nvol < total; ++nvol) {
+          if ((++ops_ & 255) == 0 && over_budget()) {
+            limit.store(nvol, std::memory_order_relaxed);
+            break;
+          }
+          volume(nvol);
+        }
+      },
+      [&] {
+        for (; nface < limit.load(std::memory_order_relaxed); ++nface) faces(nface);
+      });
+  const size_t n = std::max(nvol, nface);
+  for (; nface < n; ++nface) faces(nface);
+  for (; nvol < n; ++nvol) volume(nvol);
+  inserted_.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n));
+  st_.duplicates += ctx.duplicates;
+  if (ctx.met.empty()) return;
+  Hits merged;
+  merged.reserve(deferred_hits_.size() + ctx.met.size());
+  for (size_t i = 0, f = 0, v = 0; i < n; ++i) {
+    merged.insert(merged.end(), deferred_hits_.begin() + static_cast<std::ptrdiff_t>(f),
+                  deferred_hits_.begin() + static_cast<std::ptrdiff_t>(inserted_hits_[i]));
+    merged.insert(merged.end(), ctx.met.begin() + static_cast<std::ptrdiff_t>(v),
+                  ctx.met.begin() + static_cast<std::ptrdiff_t>(vol_ends[i]));
+    f = inserted_hits_[i];
+    v = vol_ends[i];
+    inserted_hits_[i] = merged.size();
+  }
+  deferred_hits_.swap(merged);
+}
+
 void Engine::both(size_t chunks, const std::function<void(size_t chunk, int thread)>& on_chunk) const {
   std::atomic<size_t> next{0};
   auto work = [&](int thread) {
     for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) on_chunk(c, thread);
   };
+  if (chunks > 1) in_parallel([&] { work(0); }, [&] { work(1); });
+  else work(0);
+}
+
+void Engine::in_parallel(const std::function<void()>& here, const std::function<void()>& there) const {
   struct Helper {
     PredStats aside[static_cast<int>(Pred::Count)];
     std::exception_ptr error;
@@ -281,20 +349,28 @@ void Engine::both(size_t chunks, const std::function<void(size_t chunk, int thre
       if (wait) wait();
     }
   } helper;
-  if (beside_ && chunks > 1)
+  bool started = false;
+  if (beside_) {
     helper.wait = beside_([&] {
       count_pred_stats_aside(helper.aside);
       try {
-        work(1);
+        there();
       } catch (...) {
         helper.error = std::current_exception();
       }
       count_pred_stats_aside(nullptr);
     });
-  work(0);
-  if (!helper.wait) return;
-  helper.wait();
-  helper.wait = nullptr;
+    started = true;
+  }
+  here();
+  if (!started) {
+    there();
+    return;
+  }
+  if (helper.wait) {  // (empty: the task ran at once, on this thread)
+    helper.wait();
+    helper.wait = nullptr;
+  }
   add_pred_stats(helper.aside);
   if (helper.error) std::rethrow_exception(helper.error);
 }
@@ -384,10 +460,7 @@ void Engine::check_inputs() {
 // dimension (its edge's 1D mesh already has it), in one step, so that every mesh sees the
 // common points in the same order.
 void Engine::insert_everywhere(int p, int hint_vertex) {
-  int32_t faces[64];
-  int nf = 0;
-  for (int k = 0, n = vt_.nfaces(p); k < n && nf < 64; ++k) faces[nf++] = vt_.faces(p)[k].face;
-  for (int k = 0; k < nf; ++k) add_point(*faces_[static_cast<size_t>(faces[k])], p, Mode::Force, hint_vertex);
+  insert_into_faces(p, hint_vertex);
   if (dim_ == 2) {
     add_point(*top_face_, p, Mode::Force, hint_vertex);
     vt_.set_in_top(p);
@@ -396,38 +469,50 @@ void Engine::insert_everywhere(int p, int hint_vertex) {
   }
 }
 
+void Engine::insert_into_faces(int p, int hint_vertex) {
+  int32_t faces[64];
+  int nf = 0;
+  for (int k = 0, n = vt_.nfaces(p); k < n && nf < 64; ++k) faces[nf++] = vt_.faces(p)[k].face;
+  for (int k = 0; k < nf; ++k) add_point(*faces_[static_cast<size_t>(faces[k])], p, Mode::Force, hint_vertex);
+}
+
 // add-point (Figure 2 for face meshes, Figure 6 for the volume): one routine for Force and
 // Provisional, for every mesh.
 template <class M>
-Engine::Added Engine::add_point(M& mesh, int p, Mode mode, int hint) {
-  hits_.clear();
-  const CavityStatus cs = mesh.find(p, hint, &hits_);
+Engine::Added Engine::add_point(M& mesh, int p, Mode mode, int hint, InsertCtx* ctx) {
+  Hits& hits = ctx ? ctx->scratch : hits_;
+  auto meet = [&](const Hits& h) {  // queue_hits, or kept in ctx
+    if (ctx) ctx->met.insert(ctx->met.end(), h.begin(), h.end());
+    else queue_hits(h);
+  };
+  hits.clear();
+  const CavityStatus cs = mesh.find(p, hint, &hits);
   if (cs == CavityStatus::NotInitialized) {  // fewer points than a first simplex needs
     if (mesh.buffer(p)) {
-      hits_.clear();
-      const std::vector<int32_t> rest = mesh.start(&hits_);
-      queue_hits(hits_);
-      for (const int32_t q : rest) add_point(mesh, q, Mode::Force, -1);
+      hits.clear();
+      const std::vector<int32_t> rest = mesh.start(&hits);
+      meet(hits);
+      for (const int32_t q : rest) add_point(mesh, q, Mode::Force, -1, ctx);
     }
     return Added::Waiting;
   }
   if (cs == CavityStatus::Duplicate) {
     mesh.abandon();
-    ++st_.duplicates;
+    ++(ctx ? ctx->duplicates : st_.duplicates);
     return Added::Duplicate;
   }
   if (mode == Mode::Provisional && provisional_cell_ >= 0 && !mesh.tri().in_cavity(provisional_cell_)) {
     mesh.abandon();
     return Added::Misplaced;
   }
-  if (mode == Mode::Provisional && !hits_.empty()) {
+  if (mode == Mode::Provisional && !hits.empty()) {
     mesh.abandon();
     return Added::Rejected;  // hits_ tells the caller what to do first
   }
-  queue_hits(hits_);  // Force: the deleted and encroached simplices wait for annihilation
-  hits_.clear();
-  mesh.commit(&hits_);
-  queue_hits(hits_);
+  meet(hits);  // Force: the deleted and encroached simplices wait for annihilation
+  hits.clear();
+  mesh.commit(&hits);
+  meet(hits);
   after_commit(mesh);
   return Added::Inserted;
 }
@@ -1263,7 +1348,10 @@ void Engine::add_hull_segments() {
 
 bool Engine::over_budget() {
   if (stopped_) return true;
-  if (opt_.max_steiner >= 0 && steiner_ >= opt_.max_steiner) {
+  if (input_refused_ && input_refused_->load(std::memory_order_relaxed)) {
+    stopped_ = true;
+    stop_reason_ = "input refused";
+  } else if (opt_.max_steiner >= 0 && steiner_ >= opt_.max_steiner) {
     stopped_ = true;
     stop_reason_ = "max_steiner";
   } else if ((opt_.time_limit > 0 || opt_.verbose > 0) && (ops_ & 255) == 0) {

@@ -26,6 +26,7 @@
 // Small input angles are protected by the policy of features.hpp.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -109,12 +110,18 @@ class Engine {
   // another thread until the input gate below returns. sides: Features::classify's.
   void classify_features(const double* xyz, std::vector<std::vector<uint8_t>>* sides = nullptr);
   // Called by run() once the input points are in, before anything reads the small-angle
-  // classification: it waits for whatever runs beside the engine (the input's intersection
-  // check, classify_features) and returns false when the input is refused; run() then stops.
+  // classification: it waits for whatever runs beside the engine before that (classify_features)
+  // and returns false when the input is refused; run() then stops.
   void set_input_gate(std::function<bool()> gate) { input_gate_ = std::move(gate); }
-  // A second thread for a share of the input points' checks (check_inputs, before the input
-  // gate): beside(task) has task run there and returns a function that waits until it has
-  // run. Unset, run() does them all on its own thread; the hits and the counts are the same.
+  // A check of the input still under way beside the engine after the input gate (the
+  // intersection check, mesh3d.cpp): *refused becomes true if it fails, and the refinement then
+  // stops ("input refused") at its next budget check.
+  void set_input_check(const std::atomic<bool>* refused) { input_refused_ = refused; }
+  // A second thread for shares of the engine's work (the input points' insertion into the face
+  // meshes and their checks, the shares of both() and in_parallel()): beside(task) has task run
+  // there and returns a function that waits until it has run (or, having run it at once on
+  // the calling thread, an empty one). Unset, run() does everything on its own thread; the
+  // meshes, the hits and the counts are the same.
   using Beside = std::function<std::function<void()>(std::function<void()>)>;
   void set_beside(Beside beside) { beside_ = std::move(beside); }
   void run();
@@ -159,15 +166,25 @@ class Engine {
   // (provisional_cell_): its circumcentre, rounded, fell outside its circumsphere.
   enum class Added { Inserted, Rejected, Duplicate, Waiting, Misplaced };
 
-  // add-point (Figures 2 and 6) for any mesh M (FaceMesh or VolumeMesh).
+  // Where an insertion of the input points keeps what it met when it runs beside another
+  // (insert_inputs): its own scratch, list (in the order met) and duplicate count, instead of
+  // the engine's hits_, deferred_hits_ and stats.
+  struct InsertCtx {
+    Hits scratch;
+    Hits met;
+    int64_t duplicates = 0;
+  };
+  // add-point (Figures 2 and 6) for any mesh M (FaceMesh or VolumeMesh); ctx: see InsertCtx
+  // (Force, while the hits are deferred, only).
   template <class M>
-  Added add_point(M& mesh, int p, Mode mode, int hint);
+  Added add_point(M& mesh, int p, Mode mode, int hint, InsertCtx* ctx = nullptr);
   // The cell whose refinement point add_point is inserting (rm-tet), or -1: a point whose
   // cavity misses it is Misplaced, not inserted.
   int32_t provisional_cell_ = -1;
   template <class M>
   void after_commit(M& mesh);
   void insert_everywhere(int p, int hint_vertex);
+  void insert_into_faces(int p, int hint_vertex);  // insert_everywhere's face meshes
   int queue_hits(const Hits& hits);
   int queue_rejection(const int32_t* cell, int n);  // cell: n store ids (0: never excused)
 
@@ -206,6 +223,7 @@ class Engine {
   void offcenter(const FaceMesh& fm, int t, double* cc) const;
   void add_hull_segments();
   void insert_inputs();
+  void insert_inputs_beside(const std::vector<int32_t>& order);  // (with a second thread)
   void check_inputs();  // after insert_inputs in 3D: the pieces the input points need
   // Runs on_chunk(c, thread) for every chunk c in [0, chunks), the chunks claimed in turn by
   // this thread (thread 0) and, if there is a second one (set_beside) and more than one chunk,
@@ -213,6 +231,10 @@ class Engine {
   // scratch per thread), so the result does not depend on who did what. The second thread's
   // predicate calls are counted aside and added: the counts are one thread's.
   void both(size_t chunks, const std::function<void(size_t chunk, int thread)>& on_chunk) const;
+  // Runs here() on this thread and there() on the second (set_beside) at the same time, or
+  // both here in turn without one; returns when both have run. there()'s predicate calls are
+  // counted aside and added (as both's), and an exception of either is rethrown.
+  void in_parallel(const std::function<void()>& here, const std::function<void()>& there) const;
   bool over_budget();
   void progress();
   void run_self_check();
@@ -252,6 +274,7 @@ class Engine {
   std::vector<size_t> inserted_hits_;
   bool defer_hits_ = false;  // while the input points go in
   std::function<bool()> input_gate_;
+  const std::atomic<bool>* input_refused_ = nullptr;
   Beside beside_;
   std::vector<int32_t> dirty_faces_, scratch_;
   std::vector<std::vector<uint32_t>> face_stuck_;  // per face mesh: slot -> generation + 1

@@ -109,6 +109,7 @@ class VolumeMesh {
   // labels, with no hits; the caller checks the subsegments and facets afterwards, once, with
   // check_subsegment and check_facet (Engine::check_inputs).
   void set_bulk(bool bulk) { bulk_ = bulk; }
+  bool bulk() const { return bulk_; }
 
   // --- marking ------------------------------------------------------------------------------------
   void set_seeds(std::vector<int32_t> holes, std::vector<int32_t> regions) {
