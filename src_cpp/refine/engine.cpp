@@ -397,7 +397,10 @@ void Engine::check_inputs() {
   // an input point inserted before v, or a point that is not an input (no piece has one yet)
   auto before = [&](int w, int32_t rv) { return w >= nin_ || rank[static_cast<size_t>(w)] < rv; };
   VolumeMesh::PieceIndex ix;  // (the mesh does not change while its pieces are checked)
-  if (vol_->initialized()) vol_->index_pieces(&ix, true);
+  const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
+    in_parallel(a, b);
+  };
+  if (vol_->initialized()) vol_->index_pieces(&ix, true, &par);
   // The pieces whose last input point is the i-th inserted: its subsegments and facet
   // triangles, checked against the mesh (read only: the index spares the star searches).
   auto check = [&](size_t i, std::vector<int32_t>* tris, Hits* hits) {
@@ -1452,7 +1455,10 @@ void Engine::run_self_check() {
 
 const VolumeMesh::PieceIndex& Engine::piece_index() const {
   if (piece_index_at_ != steiner_) {
-    vol_->index_pieces(&piece_index_);
+    const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
+      in_parallel(a, b);
+    };
+    vol_->index_pieces(&piece_index_, false, &par);
     piece_index_at_ = steiner_;
   }
   return piece_index_;

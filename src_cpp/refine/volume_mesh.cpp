@@ -130,7 +130,7 @@ int32_t VolumeMesh::piece_edge(const PieceIndex& ix, int id) const {
   return tri_.find_edge(s.a, s.b);
 }
 
-void VolumeMesh::index_pieces(PieceIndex* ix, bool always) const {
+void VolumeMesh::index_pieces(PieceIndex* ix, bool always, const InParallel* in_parallel) const {
   ix->built = false;
   int64_t pieces = em_.size();
   for (const auto& fm : faces_) pieces += fm->tri().num_slots();
@@ -142,31 +142,47 @@ void VolumeMesh::index_pieces(PieceIndex* ix, bool always) const {
   ix->tri_face.assign(static_cast<size_t>(ix->face_base.back()), -1);
   ix->sub_tet.assign(static_cast<size_t>(em_.size()), Triangulation3D::NO_TET);
   if (!tri_.initialized()) return;
-  for (int32_t t = 0; t < tri_.num_slots(); ++t) {
-    if (!tri_.is_finite(t)) continue;
-    const int32_t tv[4] = {tri_.vertex(t, 0), tri_.vertex(t, 1), tri_.vertex(t, 2), tri_.vertex(t, 3)};
-    uint32_t m[4];
-    for (int i = 0; i < 4; ++i) m[i] = vt_.face_mask(tv[i]);
-    if (((m[0] & m[1]) | (m[2] & m[3])) == 0) continue;  // no three vertices share a face mesh
-    for (int f = 0; f < 4; ++f) {
-      if ((m[FACE_VERTEX[f][0]] & m[FACE_VERTEX[f][1]] & m[FACE_VERTEX[f][2]]) == 0) continue;  // may_be_facet
-      const int32_t n = tri_.neighbor(t, f);
-      if (n < t && tri_.is_finite(n)) continue;  // each face once, from its lowest finite tetrahedron
-      const int a = tv[FACE_VERTEX[f][0]], b = tv[FACE_VERTEX[f][1]], c = tv[FACE_VERTEX[f][2]];
-      bool found = false;
-      facet_tris_.for_each(a, b, c, [&](int32_t face, int32_t slot) {
-        int32_t& x = ix->tri_face[static_cast<size_t>(ix->face_base[static_cast<size_t>(face)] + slot)];
-        if (x < 0) x = 4 * t + f;
-        found = true;
-      });
-      if (!found) continue;
-      // Its sides' subsegments are edges of t.
-      const int w[3] = {a, b, c};
-      for (int k = 0; k < 3; ++k) {
-        const int id = em_.find(w[k], w[(k + 1) % 3]);
-        if (id >= 0 && ix->sub_tet[static_cast<size_t>(id)] == Triangulation3D::NO_TET) ix->sub_tet[static_cast<size_t>(id)] = t;
+  // Each piece gets the first tetrahedron (in slot order) holding it: the scan of [lo, hi)
+  // writes into tri_face and sub_tet where nothing lower has.
+  auto scan = [&](int32_t lo, int32_t hi, std::vector<int32_t>& tri_face, std::vector<int32_t>& sub_tet) {
+    for (int32_t t = lo; t < hi; ++t) {
+      if (!tri_.is_finite(t)) continue;
+      const int32_t tv[4] = {tri_.vertex(t, 0), tri_.vertex(t, 1), tri_.vertex(t, 2), tri_.vertex(t, 3)};
+      uint32_t m[4];
+      for (int i = 0; i < 4; ++i) m[i] = vt_.face_mask(tv[i]);
+      if (((m[0] & m[1]) | (m[2] & m[3])) == 0) continue;  // no three vertices share a face mesh
+      for (int f = 0; f < 4; ++f) {
+        if ((m[FACE_VERTEX[f][0]] & m[FACE_VERTEX[f][1]] & m[FACE_VERTEX[f][2]]) == 0) continue;  // may_be_facet
+        const int32_t n = tri_.neighbor(t, f);
+        if (n < t && tri_.is_finite(n)) continue;  // each face once, from its lowest finite tetrahedron
+        const int a = tv[FACE_VERTEX[f][0]], b = tv[FACE_VERTEX[f][1]], c = tv[FACE_VERTEX[f][2]];
+        bool found = false;
+        facet_tris_.for_each(a, b, c, [&](int32_t face, int32_t slot) {
+          int32_t& x = tri_face[static_cast<size_t>(ix->face_base[static_cast<size_t>(face)] + slot)];
+          if (x < 0) x = 4 * t + f;
+          found = true;
+        });
+        if (!found) continue;
+        // Its sides' subsegments are edges of t.
+        const int w[3] = {a, b, c};
+        for (int k = 0; k < 3; ++k) {
+          const int id = em_.find(w[k], w[(k + 1) % 3]);
+          if (id >= 0 && sub_tet[static_cast<size_t>(id)] == Triangulation3D::NO_TET) sub_tet[static_cast<size_t>(id)] = t;
+        }
       }
     }
+  };
+  const int32_t n = tri_.num_slots();
+  if (in_parallel == nullptr || n < 4096) {
+    scan(0, n, ix->tri_face, ix->sub_tet);
+  } else {
+    const int32_t mid = n / 2;
+    std::vector<int32_t> tri_face_hi(ix->tri_face.size(), -1), sub_tet_hi(ix->sub_tet.size(), Triangulation3D::NO_TET);
+    (*in_parallel)([&] { scan(0, mid, ix->tri_face, ix->sub_tet); }, [&] { scan(mid, n, tri_face_hi, sub_tet_hi); });
+    for (size_t i = 0; i < tri_face_hi.size(); ++i)
+      if (ix->tri_face[i] < 0) ix->tri_face[i] = tri_face_hi[i];
+    for (size_t i = 0; i < sub_tet_hi.size(); ++i)
+      if (ix->sub_tet[i] == Triangulation3D::NO_TET) ix->sub_tet[i] = sub_tet_hi[i];
   }
   // The subsegments on no facet triangle of the mesh: a search of a vertex's star each.
   for (int id = 0; id < em_.size(); ++id) {

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -97,7 +98,10 @@ class VolumeMesh {
     std::vector<int32_t> tri_face;   // per face-mesh slot: 4t + f, or -1
     std::vector<int32_t> sub_tet;    // per subsegment id: t, or NO_TET
   };
-  void index_pieces(PieceIndex* ix, bool always = false) const;
+  // index_pieces's scan over the tetrahedra may run in two halves at once: in_parallel(a, b)
+  // runs a and b, on two threads or in turn (Engine::in_parallel); the index is the same.
+  using InParallel = std::function<void(const std::function<void()>&, const std::function<void()>&)>;
+  void index_pieces(PieceIndex* ix, bool always = false, const InParallel* in_parallel = nullptr) const;
   // The face 4t + f of the 3D mesh that is triangle `slot` of face mesh `face`, or -1; a
   // tetrahedron on subsegment id, or NO_TET.
   int32_t piece_face(const PieceIndex& ix, int face, int slot) const;
