@@ -177,11 +177,12 @@ class IntersectionCheck {
     return false;
   }
   // Called before each feature's candidates are tested, with the number of pair tests done
-  // since the last call: every few thousand tests, has the time limit passed?
+  // since the last call: every few thousand tests (some hundreds with a pause hook, so that
+  // the caller's other work waits less), has the time limit passed?
   bool out_of_time(const char* stage, size_t done, size_t total, size_t work, PlcResult* r) {
     if (!has_deadline_ && !pause_) return false;
     work_ += work + 1;
-    if (work_ < 4096) return false;
+    if (work_ < (pause_ ? 512u : 4096u)) return false;
     work_ = 0;
     if (pause_) (*pause_)();
     if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
@@ -280,9 +281,9 @@ class IntersectionCheck {
   // join's order, which shares the trees' descent among the features. Only when a pair fails
   // does the stage run again feature by feature (stage_edge_edge, stage_edge_facet), so that
   // the failure reported is the first in the features' order, as without the join.
-  // (every 4096 pairs)
+  // (every 4096 pairs; 512 with a pause hook)
   bool join_out_of_time(const char* stage, size_t pairs, PlcResult* r) {
-    if ((pairs & 4095) != 0) return false;
+    if ((pairs & (pause_ ? 511 : 4095)) != 0) return false;
     if (pause_) (*pause_)();
     if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
     r->complete = false;
