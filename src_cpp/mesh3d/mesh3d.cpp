@@ -81,98 +81,105 @@ void write_output(Engine& eng, const Mesh3DInput& in, const PlcRelations& rel, M
     out->vface_frame.reserve(3 * n);
     out->vface_uv.reserve(2 * n);
   }
-  const auto& edges = eng.features().edges();
-  // Facets: each face mesh's "in" triangles, and those of them that are faces of the 3D mesh
-  // next to the domain (every one of them, when the run completed). A facet none of whose
-  // triangles is next to the domain lies outside it, with the exterior (or a volume hole) on
-  // both sides: a dangling facet that the carving (Section 6) removed with the cells around
-  // it. Its own mesh is not part of the result; the facet is listed in exterior_facets. (Only
-  // once the volume is marked: a run stopped before that has no domain cells at all.)
-  const auto next_to_domain = [&](int32_t t3, int32_t n3) {
-    return (T.is_finite(t3) && vm.label(t3) >= 0) || (T.is_finite(n3) && vm.label(n3) >= 0);
-  };
-  std::vector<int32_t> tris;
-  std::vector<uint8_t> kept;
-  const VolumeMesh::PieceIndex& ix = eng.piece_index();  // the facets' triangles and subsegments
-  for (int f = 0; f < eng.num_faces(); ++f) {
-    const FaceMesh& fm = eng.face(f);
-    const Triangulation2D& F = fm.tri();
-    if (!fm.initialized()) continue;
-    tris.clear();
-    kept.clear();
-    bool any_inside = false, any_outside = false;
-    for (int t = 0; t < F.num_slots(); ++t) {
-      if (!F.is_alive(t) || F.is_ghost(t) || fm.label(t) < 0) continue;
-      const int a = fm.store_of(F.vertex(t, 0)), b = fm.store_of(F.vertex(t, 1)), c = fm.store_of(F.vertex(t, 2));
-      const int32_t tri[3] = {newid[static_cast<size_t>(a)], newid[static_cast<size_t>(b)], newid[static_cast<size_t>(c)]};
-      tris.insert(tris.end(), tri, tri + 3);
-      const int32_t packed = vm.piece_face(ix, f, t);
-      const bool inside = packed >= 0 && next_to_domain(packed >> 2, T.neighbor(packed >> 2, packed & 3));
-      kept.push_back(inside ? 1 : 0);
-      any_inside |= inside;
-      any_outside |= packed >= 0 && !inside;
-    }
-    if (vm.marked() && !any_inside && any_outside) {
-      out->exterior_facets.push_back(f);
-      continue;
-    }
-    for (size_t i = 0; i < kept.size(); ++i) {
-      out->facet_triangles.insert(out->facet_triangles.end(), &tris[3 * i], &tris[3 * i] + 3);
-      out->facet_triangle_facet.push_back(f);
-      if (!kept[i]) continue;
-      out->triangles.insert(out->triangles.end(), &tris[3 * i], &tris[3 * i] + 3);
-      out->triangle_facet.push_back(f);
-      out->triangle_marker.push_back(eng.features().facets()[static_cast<size_t>(f)].marker);
-    }
-  }
-  for (size_t e = 0; e < edges.size(); ++e) {
-    out->edges.push_back(edges[e].v0);
-    out->edges.push_back(edges[e].v1);
-    out->edge_segment.push_back(rel.edges[e].segment);
-  }
-  // The pieces of the input edges, except those that are edges of the 3D mesh with no cell of
-  // the domain around them (the pieces of an input edge outside the domain: of an exterior
-  // facet, or a free segment outside the volume). A piece that is not an edge of the 3D mesh
-  // (an incomplete run's encroached subsegment) is reported as it is. Only the edges that can
-  // be outside are looked at: free segments, and edges all of whose facets are exterior (an
-  // edge on a facet next to the domain is in its closure); none before the volume is marked.
-  std::vector<uint8_t> may_be_outside(edges.size(), 0);
-  for (size_t e = 0; e < edges.size() && vm.marked(); ++e) {
-    bool all_out = true;
-    for (const int32_t f : edges[e].facets)
-      all_out = all_out && std::binary_search(out->exterior_facets.begin(), out->exterior_facets.end(), f);
-    may_be_outside[e] = all_out ? 1 : 0;
-  }
-  const EdgeMeshes& em = eng.edge_meshes();
-  for (int id = 0; id < em.size(); ++id) {
-    if (!em.alive(id)) continue;
-    const int sa = em.sub(id).a, sb = em.sub(id).b;
-    const int a = newid[static_cast<size_t>(sa)], b = newid[static_cast<size_t>(sb)];
-    if (a < 0 || b < 0) continue;
-    const int32_t t0 = may_be_outside[static_cast<size_t>(em.sub(id).edge)] ? vm.piece_edge(ix, id) : Triangulation3D::NO_TET;
-    if (t0 != Triangulation3D::NO_TET) {
-      bool inside = false;
-      T.around_edge(t0, sa, sb, [&](int32_t t) {
-        inside = T.is_finite(t) && vm.label(t) >= 0;
-        return !inside;
+  // The boundary here and, beside it (on the second thread, if any: Engine::in_parallel), the
+  // list of cells over a bound; neither writes what the other reads.
+  eng.in_parallel(
+      [&] {
+        const auto& edges = eng.features().edges();
+        // Facets: each face mesh's "in" triangles, and those of them that are faces of the 3D mesh
+        // next to the domain (every one of them, when the run completed). A facet none of whose
+        // triangles is next to the domain lies outside it, with the exterior (or a volume hole) on
+        // both sides: a dangling facet that the carving (Section 6) removed with the cells around
+        // it. Its own mesh is not part of the result; the facet is listed in exterior_facets. (Only
+        // once the volume is marked: a run stopped before that has no domain cells at all.)
+        const auto next_to_domain = [&](int32_t t3, int32_t n3) {
+          return (T.is_finite(t3) && vm.label(t3) >= 0) || (T.is_finite(n3) && vm.label(n3) >= 0);
+        };
+        std::vector<int32_t> tris;
+        std::vector<uint8_t> kept;
+        const VolumeMesh::PieceIndex& ix = eng.piece_index();  // the facets' triangles and subsegments
+        for (int f = 0; f < eng.num_faces(); ++f) {
+          const FaceMesh& fm = eng.face(f);
+          const Triangulation2D& F = fm.tri();
+          if (!fm.initialized()) continue;
+          tris.clear();
+          kept.clear();
+          bool any_inside = false, any_outside = false;
+          for (int t = 0; t < F.num_slots(); ++t) {
+            if (!F.is_alive(t) || F.is_ghost(t) || fm.label(t) < 0) continue;
+            const int a = fm.store_of(F.vertex(t, 0)), b = fm.store_of(F.vertex(t, 1)), c = fm.store_of(F.vertex(t, 2));
+            const int32_t tri[3] = {newid[static_cast<size_t>(a)], newid[static_cast<size_t>(b)], newid[static_cast<size_t>(c)]};
+            tris.insert(tris.end(), tri, tri + 3);
+            const int32_t packed = vm.piece_face(ix, f, t);
+            const bool inside = packed >= 0 && next_to_domain(packed >> 2, T.neighbor(packed >> 2, packed & 3));
+            kept.push_back(inside ? 1 : 0);
+            any_inside |= inside;
+            any_outside |= packed >= 0 && !inside;
+          }
+          if (vm.marked() && !any_inside && any_outside) {
+            out->exterior_facets.push_back(f);
+            continue;
+          }
+          for (size_t i = 0; i < kept.size(); ++i) {
+            out->facet_triangles.insert(out->facet_triangles.end(), &tris[3 * i], &tris[3 * i] + 3);
+            out->facet_triangle_facet.push_back(f);
+            if (!kept[i]) continue;
+            out->triangles.insert(out->triangles.end(), &tris[3 * i], &tris[3 * i] + 3);
+            out->triangle_facet.push_back(f);
+            out->triangle_marker.push_back(eng.features().facets()[static_cast<size_t>(f)].marker);
+          }
+        }
+        for (size_t e = 0; e < edges.size(); ++e) {
+          out->edges.push_back(edges[e].v0);
+          out->edges.push_back(edges[e].v1);
+          out->edge_segment.push_back(rel.edges[e].segment);
+        }
+        // The pieces of the input edges, except those that are edges of the 3D mesh with no cell of
+        // the domain around them (the pieces of an input edge outside the domain: of an exterior
+        // facet, or a free segment outside the volume). A piece that is not an edge of the 3D mesh
+        // (an incomplete run's encroached subsegment) is reported as it is. Only the edges that can
+        // be outside are looked at: free segments, and edges all of whose facets are exterior (an
+        // edge on a facet next to the domain is in its closure); none before the volume is marked.
+        std::vector<uint8_t> may_be_outside(edges.size(), 0);
+        for (size_t e = 0; e < edges.size() && vm.marked(); ++e) {
+          bool all_out = true;
+          for (const int32_t f : edges[e].facets)
+            all_out = all_out && std::binary_search(out->exterior_facets.begin(), out->exterior_facets.end(), f);
+          may_be_outside[e] = all_out ? 1 : 0;
+        }
+        const EdgeMeshes& em = eng.edge_meshes();
+        for (int id = 0; id < em.size(); ++id) {
+          if (!em.alive(id)) continue;
+          const int sa = em.sub(id).a, sb = em.sub(id).b;
+          const int a = newid[static_cast<size_t>(sa)], b = newid[static_cast<size_t>(sb)];
+          if (a < 0 || b < 0) continue;
+          const int32_t t0 = may_be_outside[static_cast<size_t>(em.sub(id).edge)] ? vm.piece_edge(ix, id) : Triangulation3D::NO_TET;
+          if (t0 != Triangulation3D::NO_TET) {
+            bool inside = false;
+            T.around_edge(t0, sa, sb, [&](int32_t t) {
+              inside = T.is_finite(t) && vm.label(t) >= 0;
+              return !inside;
+            });
+            if (!inside) continue;
+          }
+          out->subsegments.push_back(a);
+          out->subsegments.push_back(b);
+          out->subsegment_edge.push_back(em.sub(id).edge);
+        }
+      },
+      [&] {
+        // The cells over a bound (row numbers: the tetrahedra's order below).
+        int64_t row = 0;
+        for (int32_t t = 0; t < T.num_slots(); ++t) {
+          if (!T.is_finite(t) || vm.label(t) < 0) continue;
+          const int why = eng.unrefined_reason_top(t);
+          if (why != 0) {
+            out->unrefined.push_back(row);
+            out->unrefined_reason.push_back(static_cast<int8_t>(why));
+          }
+          ++row;
+        }
       });
-      if (!inside) continue;
-    }
-    out->subsegments.push_back(a);
-    out->subsegments.push_back(b);
-    out->subsegment_edge.push_back(em.sub(id).edge);
-  }
-  // The cells over a bound (row numbers: the tetrahedra's order below).
-  int64_t row = 0;
-  for (int32_t t = 0; t < T.num_slots(); ++t) {
-    if (!T.is_finite(t) || vm.label(t) < 0) continue;
-    const int why = eng.unrefined_reason_top(t);
-    if (why != 0) {
-      out->unrefined.push_back(row);
-      out->unrefined_reason.push_back(static_cast<int8_t>(why));
-    }
-    ++row;
-  }
   // The vertices, with the engine down to its store, vertex table, tetrahedra and labels ...
   eng.release_for_output();
   return_free_pages();
@@ -250,7 +257,10 @@ std::vector<std::vector<uint8_t>> edge_sides(const PlcRelations& rel, FacetRegio
 // intersection check (run_pending). Once closed, push() refuses (the caller runs the job).
 class Jobs {
  public:
+  // Queues f, or returns false (the caller then runs it): closed, or called from the serving
+  // thread itself (a share asking for a share).
   bool push(std::function<void()> f) {
+    if (std::this_thread::get_id() == server_.load()) return false;
     {
       std::lock_guard<std::mutex> lock(mu_);
       if (closed_) return false;
@@ -265,6 +275,7 @@ class Jobs {
   void serve_until_closed() { serve([this] { return closed_; }); }
   // Runs the jobs queued now.
   void run_pending() {
+    server_.store(std::this_thread::get_id());
     for (std::function<void()> f; take(&f);) f();
   }
   void release() {
@@ -292,6 +303,7 @@ class Jobs {
   }
   template <class Done>
   void serve(const Done& done) {
+    server_.store(std::this_thread::get_id());
     for (;;) {
       std::function<void()> f;
       {
@@ -308,6 +320,7 @@ class Jobs {
   std::condition_variable cv_;
   std::deque<std::function<void()>> queue_;
   bool released_ = false, closed_ = false;
+  std::atomic<std::thread::id> server_{};
 };
 
 // What the second thread does (mesh3d below): the facet regions of stage 4 and, if
@@ -323,6 +336,7 @@ struct InputCheck {
   std::exception_ptr classify_error;  // of the regions, sides or classification (memory)
   std::exception_ptr error;           // of stage 4 (memory); both rethrown by the caller
   std::promise<void> classified;
+  std::promise<void> checked;  // stage 4 done (or left out): result, error and refused are set
   std::atomic<bool> refused{false};
   bool with_sides = false;
   std::vector<std::vector<uint8_t>> sides;
@@ -355,6 +369,7 @@ struct InputCheck {
     }
     regions.reset();
     pause_pred_stats(false);
+    checked.set_value();
     jobs.serve_until_closed();
   }
   bool passed() const { return !classify_error && !error && result.status == PlcStatus::Ok; }
@@ -410,6 +425,7 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   // (declared in this order so that, however the scope is left, the promise is broken before
   // the second thread is joined, and the engine outlives the thread)
   std::unique_ptr<Engine> eng;
+  bool beside_thread = false;  // the second thread started (InputCheck)
   InputCheck check;
   Jobs jobs;
   Second second;
@@ -480,6 +496,7 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   eo.rounded_points = opt.rounded_points;
   eng = std::make_unique<Engine>(std::move(ein), eo);
   const bool beside = second.t.joinable();  // the classification on the second thread
+  beside_thread = beside;
   eng->prepare(!beside);
   if (two) {
     ready.set_value(eng.get());
@@ -517,8 +534,9 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   const uint64_t calls0 = predicate_total(false), exact0 = predicate_total(true);
   Engine& engine = *eng;
   engine.run();
-  jobs.close();
-  second.join();
+  // Stage 4's verdict (the second thread goes on serving the engine's shares: the output's)
+  if (beside_thread) check.checked.get_future().wait();
+  else second.join();
   if (check.classify_error) std::rethrow_exception(check.classify_error);
   if (check.error) std::rethrow_exception(check.error);
   if (two) {
@@ -537,6 +555,8 @@ PlcStatus mesh3d(Mesh3DInput&& in, const Mesh3DOptions& opt, Mesh3DOutput* out) 
   const int64_t small_pairs = engine.features().num_small_pairs(), acute = engine.features().num_acute();
   const int64_t inexact_steiner = engine.store().inexact_steiner();
   write_output(engine, in, rel, out);
+  jobs.close();
+  second.join();
   out->complete = engine.complete();
   out->stop_reason = engine.complete() ? "complete" : engine.stop_reason();
   const EngineStats& es = engine.stats();

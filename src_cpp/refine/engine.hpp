@@ -124,6 +124,11 @@ class Engine {
   // meshes, the hits and the counts are the same.
   using Beside = std::function<std::function<void()>(std::function<void()>)>;
   void set_beside(Beside beside) { beside_ = std::move(beside); }
+  // Runs here() on this thread and there() on the second (set_beside) at the same time, or
+  // both here in turn without one; returns when both have run. there()'s predicate calls are
+  // counted aside and added (as both's), and an exception of either is rethrown. The two must
+  // not write what the other reads (the output's writer: mesh3d.cpp).
+  void in_parallel(const std::function<void()>& here, const std::function<void()>& there) const;
   void run();
 
   // --- results ------------------------------------------------------------------------------
@@ -231,10 +236,7 @@ class Engine {
   // scratch per thread), so the result does not depend on who did what. The second thread's
   // predicate calls are counted aside and added: the counts are one thread's.
   void both(size_t chunks, const std::function<void(size_t chunk, int thread)>& on_chunk) const;
-  // Runs here() on this thread and there() on the second (set_beside) at the same time, or
-  // both here in turn without one; returns when both have run. there()'s predicate calls are
-  // counted aside and added (as both's), and an exception of either is rethrown.
-  void in_parallel(const std::function<void()>& here, const std::function<void()>& there) const;
+
   bool over_budget();
   void progress();
   void run_self_check();
