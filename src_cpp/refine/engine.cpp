@@ -199,8 +199,13 @@ void Engine::run() {
     const Triangulation3D& T = vol_->tri();
     std::vector<int32_t> before(static_cast<size_t>(T.num_slots()));
     for (int32_t t = 0; t < T.num_slots(); ++t) before[static_cast<size_t>(t)] = T.is_finite(t) ? vol_->label(t) : -1;
-    for (const auto& fm : faces_)
-      if (fm->initialized()) fm->remark();
+    {  // (each mesh's own labels: in chunks, on one or two threads)
+      constexpr size_t kChunk = 256;
+      both((faces_.size() + kChunk - 1) / kChunk, [&](size_t c, int) {
+        for (size_t f = c * kChunk; f < std::min(faces_.size(), (c + 1) * kChunk); ++f)
+          if (faces_[f]->initialized()) faces_[f]->remark();
+      });
+    }
     dirty_faces_.clear();
     vol_->mark();
     int64_t changed = 0;
@@ -697,14 +702,16 @@ bool Engine::prepare_level(int level) {
     dirty.swap(dirty_faces_);
     std::sort(dirty.begin(), dirty.end());
     // Each mesh's labels decided again (a mesh's own), then, in 3D, every "in" facet triangle
-    // checked against the volume mesh (it must be, and stay, in it): read only, so for many
-    // meshes in chunks on one or two threads (each with its own star-search scratch), the hits
-    // kept per mesh; then, mesh by mesh in order, the hits queued and the triangles pushed.
-    // The same queue as taking the meshes one by one: the checks read neither the queue nor
-    // another mesh's labels.
-    for (const int32_t f : dirty)
-      if (faces_[static_cast<size_t>(f)]->initialized()) faces_[static_cast<size_t>(f)]->remark();
+    // checked against the volume mesh (it must be, and stay, in it): the relabelling writes
+    // only the mesh's own labels and the checks read only the mesh's own triangles and the
+    // volume mesh, so for many meshes in chunks on one or two threads (each with its own
+    // star-search scratch), the hits kept per mesh; then, mesh by mesh in order, the hits
+    // queued and the triangles pushed. The same queue as taking the meshes one by one: the
+    // checks read neither the queue nor another mesh's labels.
     const bool check3 = dim_ == 3 && vol_->initialized();
+    if (!check3)
+      for (const int32_t f : dirty)
+        if (faces_[static_cast<size_t>(f)]->initialized()) faces_[static_cast<size_t>(f)]->remark();
     std::vector<Hits> found(check3 ? dirty.size() : 0);
     if (check3) {
       constexpr size_t kChunk = 64;
@@ -712,8 +719,9 @@ bool Engine::prepare_level(int level) {
       auto check_chunk = [&](size_t c, Triangulation3D::StarScratch* scratch) {
         for (size_t k = c * kChunk; k < std::min(dirty.size(), (c + 1) * kChunk); ++k) {
           const int32_t f = dirty[k];
-          const FaceMesh& fm = *faces_[static_cast<size_t>(f)];
+          FaceMesh& fm = *faces_[static_cast<size_t>(f)];
           if (!fm.initialized()) continue;
+          fm.remark();
           for (int t = 0; t < fm.tri().num_slots(); ++t)
             if (fm.tri().is_alive(t) && !fm.tri().is_ghost(t) && fm.label(t) >= 0)
               vol_->check_facet(f, t, &found[k], scratch);
