@@ -156,6 +156,64 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
   return d;
 }
 
+// Whether the flattened facets are a triangulated surface: facet f is polygon f, polygon p is
+// poly_verts[3p .. 3p + 3), no hole points.
+bool triangles_only(const IntArray& facet_ptr, const IntArray& poly_ptr, const IntArray& poly_verts,
+                    const IntArray& hole_ptr, const RealArray& holes) {
+  const py::ssize_t nf = facet_ptr.size() - 1;
+  if (nf < 1 || poly_ptr.size() != nf + 1 || poly_verts.size() != 3 * nf || hole_ptr.size() != nf + 1 || holes.size() != 0)
+    return false;
+  const int64_t *fp = facet_ptr.data(), *pp = poly_ptr.data(), *hp = hole_ptr.data();
+  for (py::ssize_t f = 0; f <= nf; ++f)
+    if (fp[f] != f || pp[f] != 3 * f || hp[f] != 0) return false;
+  return true;
+}
+
+// merge_coplanar's triangulated surface (triangles_only), merged from the arrays themselves
+// (merge_coplanar_triangles): the same rows, errors and checks as through the Plc below.
+py::dict merge_triangle_rows(const RealArray& vertices, const IntArray& poly_verts, const IntArray& markers) {
+  const py::ssize_t nf = poly_verts.size() / 3;
+  const int64_t nv = vertices.shape(0);
+  const int64_t* pv = poly_verts.data();
+  std::vector<int32_t> tri(static_cast<size_t>(3 * nf)), mk(static_cast<size_t>(nf));
+  for (py::ssize_t k = 0; k < 3 * nf; ++k) {
+    if (pv[k] < 0 || pv[k] >= nv)
+      throw py::index_error("facet " + std::to_string(k / 3) + ", polygon 0: vertex index " + std::to_string(pv[k]) +
+                            " out of range (" + std::to_string(nv) + " vertices)");
+    tri[static_cast<size_t>(k)] = static_cast<int32_t>(pv[k]);
+  }
+  if (markers.size() != nf) throw py::value_error("merge_coplanar: one marker per facet");
+  for (py::ssize_t f = 0; f < nf; ++f) {
+    const int64_t m = markers.data()[f];
+    if (m < std::numeric_limits<int32_t>::min() || m > std::numeric_limits<int32_t>::max())
+      throw py::value_error("merge_coplanar: facet " + std::to_string(f) + " has marker " + std::to_string(m) +
+                            ", outside the 32-bit range of facet markers");
+    mk[static_cast<size_t>(f)] = static_cast<int32_t>(m);
+  }
+  CoplanarRows r;
+  {
+    py::gil_scoped_release release;
+    r = merge_coplanar_triangles(vertices.data(), static_cast<int>(nv), tri.data(), mk.data(), static_cast<int>(nf));
+  }
+  auto arr = [](const std::vector<int64_t>& v) {
+    py::array_t<int64_t> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  };
+  py::array_t<double> ha({static_cast<py::ssize_t>(r.holes.size() / 3), static_cast<py::ssize_t>(3)});
+  std::copy(r.holes.begin(), r.holes.end(), ha.mutable_data());
+  py::dict d;
+  d["facet_ptr"] = arr(r.facet_ptr);
+  d["poly_ptr"] = arr(r.poly_ptr);
+  d["poly_verts"] = arr(r.poly_verts);
+  d["hole_ptr"] = arr(r.hole_ptr);
+  d["holes"] = ha;
+  d["markers"] = arr(r.markers);
+  d["group_ptr"] = arr(r.group_ptr);
+  d["group_facets"] = arr(r.group_facets);
+  return d;
+}
+
 // merge_coplanar (plc/merge_coplanar.hpp) on flattened facets (as analyze_plc's, plus one
 // marker per facet); the merged facets come back flattened the same way, with their markers
 // and the input facets of each (group_ptr, group_facets). An index out of range raises
@@ -163,6 +221,8 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
 py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly_ptr, IntArray poly_verts,
                            IntArray hole_ptr, RealArray holes, IntArray markers) {
   if (vertices.ndim() != 2 || vertices.shape(1) != 3) throw py::value_error("merge_coplanar: vertices must be an (n, 3) array");
+  if (triangles_only(facet_ptr, poly_ptr, poly_verts, hole_ptr, holes))
+    return merge_triangle_rows(vertices, poly_verts, markers);
   Plc plc;
   plc.dim = 3;
   plc.xyz.assign(vertices.data(), vertices.data() + vertices.size());

@@ -31,16 +31,28 @@ struct Dsu {
   }
 };
 
-bool is_triangle(const PlcFacet& f) {
-  if (f.polygons.size() != 1 || !f.holes.empty() || f.polygons[0].size() != 3) return false;
-  const std::vector<int32_t>& t = f.polygons[0];
-  return t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
-}
+// The input as the merge reads it: the coordinates (3 per vertex), and per facet its three
+// vertices if it is a triangle facet (one polygon of three distinct vertices, no hole points),
+// else -1s, and its marker.
+struct View {
+  const double* xyz = nullptr;
+  int nv = 0;
+  std::vector<int32_t> tri;
+  std::vector<int32_t> marker;
+  const double* point(int32_t v) const { return xyz + 3 * static_cast<size_t>(v); }
+  const int32_t* t(int32_t f) const { return &tri[3 * static_cast<size_t>(f)]; }
+  int nf() const { return static_cast<int>(marker.size()); }
+  void add(const int32_t* v, int32_t mk, bool triangle) {
+    triangle = triangle && v[0] != v[1] && v[1] != v[2] && v[0] != v[2];
+    for (int k = 0; k < 3; ++k) tri.push_back(triangle ? v[k] : -1);
+    marker.push_back(mk);
+  }
+};
 
 // An axis along which triangle t projects non-degenerately, or -1: the axes by decreasing
 // |normal component| in doubles (ties by axis), the first whose exact projected orientation
 // is not 0. (Any such axis gives the same merge; this order is the Python merge's.)
-int triangle_axis(const Plc& plc, const std::vector<int32_t>& t) {
+int triangle_axis(const View& plc, const int32_t* t) {
   const double *a = plc.point(t[0]), *b = plc.point(t[1]), *c = plc.point(t[2]);
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
@@ -55,7 +67,7 @@ int triangle_axis(const Plc& plc, const std::vector<int32_t>& t) {
 }
 
 // Twice the signed area of a loop projected along ax, exactly (the shoelace sum in BigFloat).
-BigFloat loop_area2(const Plc& plc, const std::vector<int32_t>& loop, int ax) {
+BigFloat loop_area2(const View& plc, const std::vector<int32_t>& loop, int ax) {
   const int i0 = ax == 0 ? 1 : 0, i1 = ax == 2 ? 1 : 2;
   BigFloat s;
   const size_t m = loop.size();
@@ -78,7 +90,7 @@ BigFloat corner_area2(const double* a, const double* b, const double* c, int ax)
 }
 
 // A point strictly inside the loop (merge_coplanar.hpp: its ear of largest area), or none.
-std::optional<std::vector<double>> point_inside(const Plc& plc, const std::vector<int32_t>& loop, int ax) {
+std::optional<std::vector<double>> point_inside(const View& plc, const std::vector<int32_t>& loop, int ax) {
   const int orient = loop_area2(plc, loop, ax).sign() > 0 ? 1 : -1;
   const int m = static_cast<int>(loop.size());
   auto P = [&](int k) { return plc.point(loop[static_cast<size_t>(k)]); };
@@ -114,13 +126,13 @@ std::optional<std::vector<double>> point_inside(const Plc& plc, const std::vecto
 }
 
 // The merged facet of a group of at least two triangles, or none (merge_coplanar.hpp).
-std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& members, int ax) {
+std::optional<PlcFacet> group_facet(const View& plc, const std::vector<int32_t>& members, int ax) {
   std::vector<std::pair<int32_t, int32_t>> edges;
   std::vector<int32_t> used;
   for (int32_t f : members) {
-    const std::vector<int32_t>& t = plc.facets[static_cast<size_t>(f)].polygons[0];
+    const int32_t* t = plc.t(f);
     for (int k = 0; k < 3; ++k) {
-      const int32_t a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
+      const int32_t a = t[k], b = t[(k + 1) % 3];
       edges.emplace_back(std::min(a, b), std::max(a, b));
       used.push_back(a);
     }
@@ -195,27 +207,22 @@ std::optional<PlcFacet> group_facet(const Plc& plc, const std::vector<int32_t>& 
     const size_t k = key_of(v);
     if (k == nb || half[2 * k].first != v) out.polygons.push_back({v});
   }
-  out.marker = plc.facets[static_cast<size_t>(members[0])].marker;
+  out.marker = plc.marker[static_cast<size_t>(members[0])];
   return out;
 }
 
-}  // namespace
-
-CoplanarMerge merge_coplanar(const Plc& plc) {
-  Plc copy = plc;
-  return merge_coplanar(std::move(copy));
-}
-
-CoplanarMerge merge_coplanar(Plc&& plc) {
-  const int nf = static_cast<int>(plc.facets.size());
-  CoplanarMerge out;
+// The merge of the view (merge_coplanar.hpp): on_merged(facet, members) for each merged group
+// and on_kept(f) for each input facet kept as it is, in the order of their first input facet.
+template <class Merged, class Kept>
+void merge_view(const View& plc, const Merged& on_merged, const Kept& on_kept) {
+  const int nf = plc.nf();
   bool finite = true;
-  for (double x : plc.xyz) finite = finite && std::isfinite(x) && std::fabs(x) <= 0x1p100;
+  for (size_t i = 0; i < 3 * static_cast<size_t>(plc.nv); ++i)
+    finite = finite && std::isfinite(plc.xyz[i]) && std::fabs(plc.xyz[i]) <= 0x1p100;
   std::vector<int> axis(static_cast<size_t>(nf), -1);
-  if (finite && plc.dim == 3)
+  if (finite)
     for (int f = 0; f < nf; ++f)
-      if (is_triangle(plc.facets[static_cast<size_t>(f)]))
-        axis[static_cast<size_t>(f)] = triangle_axis(plc, plc.facets[static_cast<size_t>(f)].polygons[0]);
+      if (plc.t(f)[0] >= 0) axis[static_cast<size_t>(f)] = triangle_axis(plc, plc.t(f));
   // Every edge of a triangle with an axis, with its triangle and that triangle's third vertex.
   struct Use {
     int32_t lo, hi, facet, third;
@@ -223,16 +230,16 @@ CoplanarMerge merge_coplanar(Plc&& plc) {
   std::vector<Use> uses;
   for (int f = 0; f < nf; ++f) {
     if (axis[static_cast<size_t>(f)] < 0) continue;
-    const std::vector<int32_t>& t = plc.facets[static_cast<size_t>(f)].polygons[0];
+    const int32_t* t = plc.t(f);
     for (int k = 0; k < 3; ++k) {
-      const int32_t a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
-      uses.push_back({std::min(a, b), std::max(a, b), f, t[static_cast<size_t>((k + 2) % 3)]});
+      const int32_t a = t[k], b = t[(k + 1) % 3];
+      uses.push_back({std::min(a, b), std::max(a, b), f, t[(k + 2) % 3]});
     }
   }
   // Sorted by (lo, hi), stably (uses of one edge in facet order): counting passes by hi, then
   // by lo, over the vertex ids.
   {
-    const size_t nv = static_cast<size_t>(plc.n_vertices());
+    const size_t nv = static_cast<size_t>(plc.nv);
     std::vector<Use> tmp(uses.size());
     std::vector<int32_t> start(nv + 1);
     auto pass = [&](const std::vector<Use>& in, std::vector<Use>* to, bool by_lo) {
@@ -250,10 +257,10 @@ CoplanarMerge merge_coplanar(Plc&& plc) {
     while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
     if (j - i == 2) {
       const Use &u0 = uses[i], &u1 = uses[i + 1];
-      const PlcFacet &f0 = plc.facets[static_cast<size_t>(u0.facet)], &f1 = plc.facets[static_cast<size_t>(u1.facet)];
       const double *a = plc.point(u0.lo), *b = plc.point(u0.hi);
       const double *c = plc.point(u0.third), *d = plc.point(u1.third);
-      if (f0.marker == f1.marker && orient3d(a, b, c, d) == 0) {
+      if (plc.marker[static_cast<size_t>(u0.facet)] == plc.marker[static_cast<size_t>(u1.facet)] &&
+          orient3d(a, b, c, d) == 0) {
         const int ax = axis[static_cast<size_t>(u0.facet)];
         if (orient2d_projected(a, b, c, ax) * orient2d_projected(a, b, d, ax) < 0) dsu.unite(u0.facet, u1.facet);
       }
@@ -268,8 +275,6 @@ CoplanarMerge merge_coplanar(Plc&& plc) {
     std::vector<int32_t> at(first.begin(), first.end() - 1);
     for (int f = 0; f < nf; ++f) members[static_cast<size_t>(at[static_cast<size_t>(root[static_cast<size_t>(f)])]++)] = f;
   }
-  out.facets.reserve(static_cast<size_t>(nf));
-  out.group_facets.reserve(static_cast<size_t>(nf));
   std::vector<int32_t> m;
   for (int r = 0; r < nf; ++r) {
     const int32_t* const b = members.data() + first[static_cast<size_t>(r)];
@@ -281,22 +286,94 @@ CoplanarMerge merge_coplanar(Plc&& plc) {
       merged = group_facet(plc, m, axis[static_cast<size_t>(*b)]);
     }
     if (merged) {
-      out.facets.push_back(std::move(*merged));
-      out.group_facets.insert(out.group_facets.end(), b, e);
-      out.group_ptr.push_back(static_cast<int32_t>(out.group_facets.size()));
+      on_merged(std::move(*merged), b, e);
       continue;
     }
-    for (const int32_t* f = b; f != e; ++f) {  // kept as they are (their group is done: moved)
-      PlcFacet& F = plc.facets[static_cast<size_t>(*f)];
-      PlcFacet kept;
-      kept.polygons = std::move(F.polygons);
-      kept.holes = std::move(F.holes);
-      kept.marker = F.marker;
-      out.facets.push_back(std::move(kept));
-      out.group_facets.push_back(*f);
-      out.group_ptr.push_back(static_cast<int32_t>(out.group_facets.size()));
-    }
+    for (const int32_t* f = b; f != e; ++f) on_kept(*f);  // kept as they are
   }
+}
+
+}  // namespace
+
+CoplanarMerge merge_coplanar(const Plc& plc) {
+  Plc copy = plc;
+  return merge_coplanar(std::move(copy));
+}
+
+CoplanarMerge merge_coplanar(Plc&& plc) {
+  View view;
+  view.xyz = plc.xyz.data();
+  view.nv = plc.dim == 3 ? plc.n_vertices() : 0;  // (2D: nothing merges)
+  const size_t nf = plc.facets.size();
+  view.tri.reserve(3 * nf);
+  view.marker.reserve(nf);
+  const int32_t none[3] = {-1, -1, -1};
+  for (const PlcFacet& F : plc.facets) {
+    const bool triangle = plc.dim == 3 && F.polygons.size() == 1 && F.holes.empty() && F.polygons[0].size() == 3;
+    view.add(triangle ? F.polygons[0].data() : none, F.marker, triangle);
+  }
+  CoplanarMerge out;
+  out.facets.reserve(nf);
+  out.group_facets.reserve(nf);
+  merge_view(
+      view,
+      [&](PlcFacet&& merged, const int32_t* b, const int32_t* e) {
+        out.facets.push_back(std::move(merged));
+        out.group_facets.insert(out.group_facets.end(), b, e);
+        out.group_ptr.push_back(static_cast<int32_t>(out.group_facets.size()));
+      },
+      [&](int32_t f) {  // (its group is done: moved)
+        PlcFacet& F = plc.facets[static_cast<size_t>(f)];
+        PlcFacet kept;
+        kept.polygons = std::move(F.polygons);
+        kept.holes = std::move(F.holes);
+        kept.marker = F.marker;
+        out.facets.push_back(std::move(kept));
+        out.group_facets.push_back(f);
+        out.group_ptr.push_back(static_cast<int32_t>(out.group_facets.size()));
+      });
+  return out;
+}
+
+CoplanarRows merge_coplanar_triangles(const double* xyz, int nv, const int32_t* tri, const int32_t* markers, int nf) {
+  View view;
+  view.xyz = xyz;
+  view.nv = nv;
+  view.tri.reserve(3 * static_cast<size_t>(nf));
+  view.marker.reserve(static_cast<size_t>(nf));
+  for (int f = 0; f < nf; ++f) view.add(tri + 3 * static_cast<size_t>(f), markers[f], true);
+  CoplanarRows out;
+  out.facet_ptr.reserve(static_cast<size_t>(nf) + 1);
+  out.poly_ptr.reserve(static_cast<size_t>(nf) + 1);
+  out.poly_verts.reserve(3 * static_cast<size_t>(nf));
+  out.hole_ptr.reserve(static_cast<size_t>(nf) + 1);
+  out.markers.reserve(static_cast<size_t>(nf));
+  out.group_ptr.reserve(static_cast<size_t>(nf) + 1);
+  out.group_facets.reserve(static_cast<size_t>(nf));
+  auto close = [&](int32_t marker) {
+    out.facet_ptr.push_back(static_cast<int64_t>(out.poly_ptr.size()) - 1);
+    out.hole_ptr.push_back(static_cast<int64_t>(out.holes.size() / 3));
+    out.markers.push_back(marker);
+    out.group_ptr.push_back(static_cast<int64_t>(out.group_facets.size()));
+  };
+  merge_view(
+      view,
+      [&](PlcFacet&& merged, const int32_t* b, const int32_t* e) {
+        for (const std::vector<int32_t>& poly : merged.polygons) {
+          out.poly_verts.insert(out.poly_verts.end(), poly.begin(), poly.end());
+          out.poly_ptr.push_back(static_cast<int64_t>(out.poly_verts.size()));
+        }
+        out.holes.insert(out.holes.end(), merged.holes.begin(), merged.holes.end());
+        out.group_facets.insert(out.group_facets.end(), b, e);
+        close(merged.marker);
+      },
+      [&](int32_t f) {
+        const int32_t* t = tri + 3 * static_cast<size_t>(f);
+        out.poly_verts.insert(out.poly_verts.end(), t, t + 3);
+        out.poly_ptr.push_back(static_cast<int64_t>(out.poly_verts.size()));
+        out.group_facets.push_back(f);
+        close(markers[f]);
+      });
   return out;
 }
 

@@ -46,4 +46,15 @@ struct CoplanarMerge {
 CoplanarMerge merge_coplanar(const Plc& plc);
 CoplanarMerge merge_coplanar(Plc&& plc);
 
+// The same merge of a triangulated surface given as arrays (nv vertices, 3 coordinates each;
+// nf facets of one triangle each, 3 vertex ids each, valid, and a marker each), written
+// straight into compressed rows (facet f's polygons poly_ptr[facet_ptr[f] .. facet_ptr[f + 1]],
+// ... as analyze_plc's): the same facets, in the same order, as merge_coplanar on the Plc of
+// those triangles, without a Plc's per-facet lists.
+struct CoplanarRows {
+  std::vector<int64_t> facet_ptr{0}, poly_ptr{0}, poly_verts, hole_ptr{0}, markers, group_ptr{0}, group_facets;
+  std::vector<double> holes;  // 3 per hole point
+};
+CoplanarRows merge_coplanar_triangles(const double* xyz, int nv, const int32_t* tri, const int32_t* markers, int nf);
+
 }  // namespace incremesh
