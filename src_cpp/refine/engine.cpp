@@ -1239,16 +1239,22 @@ void Engine::push_domain_tets() {
   const size_t slots = static_cast<size_t>(T.num_slots());
   constexpr size_t kChunk = 2048;
   const size_t chunks = (slots + kChunk - 1) / kChunk;
-  std::vector<std::vector<std::pair<int32_t, double>>> bad(chunks);
+  struct Bad {
+    int32_t t;
+    double key;
+    uint64_t where;
+  };
+  std::vector<std::vector<Bad>> bad(chunks);
+  set_where_grid();  // (then tet_where only reads)
   both(chunks, [&](size_t c, int) {
     for (size_t i = c * kChunk; i < std::min(slots, (c + 1) * kChunk); ++i) {
       const int32_t t = static_cast<int32_t>(i);
       double key;
-      if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].emplace_back(t, key);
+      if (T.is_finite(t) && vol_->label(t) >= 0 && bad_tet(t, &key, false) != 0) bad[c].push_back({t, key, tet_where(t)});
     }
   });
   for (const auto& list : bad)
-    for (const auto& [t, key] : list) push_tet_job(t, key);
+    for (const Bad& b : list) push_tet_job(b.t, b.key, b.where);
 }
 
 void Engine::push_tet(int32_t t) {
@@ -1257,12 +1263,17 @@ void Engine::push_tet(int32_t t) {
 }
 
 void Engine::push_tet_job(int32_t t, double key) {
+  set_where_grid();
+  push_tet_job(t, key, tet_where(t));
+}
+
+void Engine::push_tet_job(int32_t t, double key, uint64_t where) {
   CellJob j;
   j.key = key;
   j.mesh = 0;
   j.slot = t;
   j.gen = vol_->tri().generation(t);
-  j.where = tet_where(t);
+  j.where = where;
   queue_.push_cell(3, j);
 }
 
@@ -1271,7 +1282,19 @@ void Engine::push_tet_job(int32_t t, double key) {
 // heuristic only (no geometric decision is taken from it). Hilbert indices cost 24.6 M
 // instructions on the cube at max volume 1e-4 (a tenth of the run) and sped the refinement up
 // no more (at 1e-6: 0.75x against Morton's 0.76x).
-uint64_t Engine::tet_where(int32_t t) {
+uint64_t Engine::tet_where(int32_t t) const {
+  const Triangulation3D& T = vol_->tri();
+  uint32_t q[3];
+  for (int k = 0; k < 3; ++k) {
+    double c = 0;
+    for (int i = 0; i < 4; ++i) c += ps_.coords(T.vertex(t, i))[k];
+    const double x = (0.25 * c - where_lo_[k]) * where_scale_;
+    q[k] = x >= 0 ? (x < 0x1p21 ? static_cast<uint32_t>(x) : (1u << 21) - 1) : 0;  // NaN: 0
+  }
+  return morton_index3(q);
+}
+
+void Engine::set_where_grid() {
   if (!(where_scale_ >= 0)) {
     double hi[3];
     for (int k = 0; k < 3; ++k) where_lo_[k] = hi[k] = nin_ > 0 ? ps_.coords(0)[k] : 0.0;
@@ -1283,15 +1306,6 @@ uint64_t Engine::tet_where(int32_t t) {
     const double extent = std::max({hi[0] - where_lo_[0], hi[1] - where_lo_[1], hi[2] - where_lo_[2]});
     where_scale_ = extent > 0 && std::isfinite(extent) ? 0x1p21 / extent : 0.0;
   }
-  const Triangulation3D& T = vol_->tri();
-  uint32_t q[3];
-  for (int k = 0; k < 3; ++k) {
-    double c = 0;
-    for (int i = 0; i < 4; ++i) c += ps_.coords(T.vertex(t, i))[k];
-    const double x = (0.25 * c - where_lo_[k]) * where_scale_;
-    q[k] = x >= 0 ? (x < 0x1p21 ? static_cast<uint32_t>(x) : (1u << 21) - 1) : 0;  // NaN: 0
-  }
-  return morton_index3(q);
 }
 
 int Engine::unrefined_reason_top(int t) const {

@@ -217,8 +217,10 @@ class Engine {
   void push_triangle_job(int face, int t, double key);  // t is bad_triangle with this key
   void push_tet(int32_t t);
   void push_tet_job(int32_t t, double key);  // t is bad_tet with this key: queue it
+  void push_tet_job(int32_t t, double key, uint64_t where);  // ... at tet_where(t)
   void push_domain_tets();
-  uint64_t tet_where(int32_t t);
+  uint64_t tet_where(int32_t t) const;  // (after set_where_grid)
+  void set_where_grid();              // tet_where's grid, once
   double region_max_size(int label) const;
   bool shortest_edge_excused(const int32_t* v, int n) const;
   bool shortest_edge_excused_tri(const FaceMesh& fm, int t) const;
