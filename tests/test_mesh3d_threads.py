@@ -1,9 +1,10 @@
-"""``incremesh.mesh3d(..., threads=2)``: the input's intersection check runs on a second
-thread while the first classifies the angles and sets the refinement up
-(src_cpp/mesh3d/mesh3d.cpp), whose small-angle classification runs in two halves
-(src_cpp/refine/features.cpp; fandisk has enough vertices for it). The promise is that the number of threads changes nothing: the
-same result, every array and statistic bit for bit, and on a bad input the same named error
-with the same message."""
+"""``incremesh.mesh3d(..., threads=2)``: a second thread builds the facet regions and
+classifies the small angles while the first sets the refinement up, inserts the input points
+into the facets' 2D meshes while the first inserts them into the volume mesh, shares their
+checks, and then runs the input's intersection check beside the refinement, which stops if the
+check fails (src_cpp/mesh3d/mesh3d.cpp, Engine::insert_inputs_beside). The promise is that the
+number of threads changes nothing: the same result, every array and statistic bit for bit, and
+on a bad input the same named error with the same message."""
 
 from __future__ import annotations
 
@@ -35,6 +36,10 @@ REFUSED = [
     "real/trimesh__soup.stl",
     "regressions/plcval_inner_loop_repeated.poly",
     "real/cgal__mpi.off",
+    # (large surfaces refused by the intersection check: the second thread finds it while the
+    # first refines)
+    "real/trimesh__featuretype.STL",
+    "real/trimesh__octagonal_pocket.stl",
 ]
 
 
@@ -130,3 +135,18 @@ def test_concurrent_calls_with_two_threads_each() -> None:
     for t in ts:
         t.join()
     assert got == [want, want]
+
+
+def test_a_time_limit_while_the_input_points_go_in() -> None:
+    """A budget that runs out while the input points go in (on two threads: the volume mesh on
+    the first, the facet meshes on the second, which stops where the first did) gives what it
+    gives with one thread: an incomplete result with every input vertex and, the volume not
+    being marked, no tetrahedra or boundary triangles."""
+    plc = hio.read(CORPUS / "real/cgal__fandisk.off")
+    got = []
+    for threads in (1, 2):
+        res = incremesh.mesh3d(plc, time_limit=1e-9, threads=threads)
+        assert not res.complete and res.stop_reason == "time_limit", threads
+        assert len(res.vertices) == len(plc.vertices) and len(res.tetrahedra) == 0, threads
+        got.append([np.asarray(getattr(res, k)).tobytes() for k in ("vertices", "tetrahedra", "triangles")])
+    assert got[0] == got[1]
