@@ -6,8 +6,8 @@ properties checked per target, and the findings written to ``--out``
 
 Targets (``harness fuzz --list``): ``delaunay3d``, ``delaunay2d``, ``in-plane`` (Delaunay
 triangulation of coplanar 3D points inside their plane), ``mesh2d`` (20.7 degrees),
-``mesh2d-q30`` (30 degrees), ``mesh3d`` (radius-edge 2), ``angles3d``, ``angles2d`` (the
-small-angle classification). A target whose library function is
+``mesh2d-q30`` (30 degrees), ``mesh3d`` (radius-edge 2), ``threads3d`` (the 3D mesher with
+two threads against one), ``angles3d``, ``angles2d`` (the small-angle classification). A target whose library function is
 missing is skipped with a message. Findings go to ``OUT/MANIFEST.tsv`` with the expected
 outcome ``mesh``; a row already listed there (e.g. corrected by hand to a known limitation)
 is kept as it is.
@@ -48,6 +48,10 @@ agreement of each facet's own mesh (when the mesher reports one) pass, and the c
 overrun its budget (:func:`budget_problems`). ``cmp-tetgen3d`` is the same target with TetGen
 as the engine under test (judged by the checks TetGen promises), which proves the machinery
 on a real engine.
+
+The target ``threads3d`` meshes each input with one thread and with two (radius-edge 2, the
+same budgets) and asks for the same result bit for bit, or the same named error with the same
+message (:func:`threads_problems`); runs stopped by their time limit are not compared.
 
 The small-angle targets ``angles3d`` and ``angles2d`` compare the meshers' classification of
 the input's feature pairs meeting below a threshold (60, 45, 37.5 and 70 degrees; the
@@ -631,6 +635,47 @@ def call_small_angles(plc: PLC) -> dict[float, int] | None:
     return out
 
 
+def call_mesh3d_threads(plc: PLC, budget: float) -> dict[int, tuple[Any, ...]]:
+    """Worker side: ``incremesh.mesh3d`` (radius-edge 2, a Steiner budget of
+    :data:`FUZZ_MAX_STEINER`, ``budget`` seconds each) with one and with two threads. Per thread
+    count: ``("ok", digest, stop_reason)``, the digest over every output array and every
+    statistic but the timings, or ``("error", exception type, message)``."""
+    import hashlib
+
+    import incremesh
+
+    out: dict[int, tuple[Any, ...]] = {}
+    for threads in (1, 2):
+        try:
+            r = incremesh.mesh3d(plc, max_radius_edge=2.0, max_steiner=FUZZ_MAX_STEINER,
+                                 time_limit=budget, threads=threads)
+        except incremesh.PLCError as exc:
+            out[threads] = ("error", type(exc).__name__, str(exc))
+            continue
+        h = hashlib.sha256()
+        for name in sorted(vars(r)):
+            x = getattr(r, name)
+            if isinstance(x, np.ndarray):
+                h.update(name.encode() + str(x.dtype).encode() + repr(x.shape).encode())
+                h.update(np.ascontiguousarray(x).tobytes())
+            elif isinstance(x, dict):
+                h.update(repr(sorted((k, v) for k, v in x.items() if not k.startswith("seconds"))).encode())
+        out[threads] = ("ok", h.hexdigest(), str(r.stop_reason))
+    return out
+
+
+def threads_problems(plc: PLC, runs: dict[int, tuple[Any, ...]]) -> list[str]:
+    """The two-thread promise (``incremesh.mesh3d(threads=2)``): the same result as one
+    thread, bit for bit, or the same named error with the same message. Runs stopped by their
+    time limit are not compared (where they stop depends on the machine)."""
+    one, two = runs[1], runs[2]
+    if "time_limit" in (one[-1], two[-1]):
+        return []
+    if one == two:
+        return []
+    return [f"threads=2 differs from threads=1: {two[:2]} against {one[:2]}"]
+
+
 def small_angle_problems(plc: PLC, counts: dict[float, int] | None) -> list[str]:
     """The library's small-angle pairs against the harness's exact classification
     (:class:`harness.checks.excuses.InputFeatures`, rationals): the counts must be equal."""
@@ -749,6 +794,10 @@ def _targets() -> dict[str, Target]:
                mesh_problems, _lib("mesh2d"), options="-pq30",
                description="incremesh.mesh2d at 30 degrees (radius-edge 1): termination"),
         _mesher3d_target("mesh3d", "incremesh3d"),
+        Target("threads3d", 3, _plc3_degenerate, f"{me}:call_mesh3d_threads",
+               lambda plc, t: (plc, 0.2 * t), threads_problems, _lib("mesh3d"), options="-pq2.0",
+               description="incremesh.mesh3d with two threads against one on degenerate 3D PLCs: "
+                           "the same result bit for bit"),
         Target("angles3d", 3, _plc3_degenerate, f"{me}:call_small_angles",
                lambda plc, _t: (plc,), small_angle_problems, _lib("mesh3d"), options="-p",
                description="the 3D mesher's small-angle classification (feature pairs below "

@@ -303,7 +303,7 @@ def test_default_targets_are_the_library_ones(tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
     defaults = [n for n, t in fuzz.TARGETS.items() if not (t.probe or t.comparator)]
     assert set(defaults) == {"delaunay3d", "delaunay2d", "in-plane", "mesh2d", "mesh2d-q30",
-                             "mesh3d", "angles3d", "angles2d"}
+                             "mesh3d", "threads3d", "angles3d", "angles2d"}
     assert all(fuzz.TARGETS[n].func.startswith("harness.fuzz:call_") for n in defaults)
 
 
@@ -390,6 +390,26 @@ def test_report_counts_examples_distinct_inputs_and_calls(tmp_path: Path) -> Non
     assert not res.findings
     assert res.examples == 20 and 0 < res.distinct <= 20 and res.calls == res.distinct
     assert f"20 examples ({res.distinct} distinct inputs, {res.calls} calls)" in lines[-1]
+
+
+def test_threads3d_compares_two_threads_with_one(tmp_path: Path) -> None:
+    """The two-thread target: the same digest on a real input, a finding when the two differ
+    (a changed digest, an error on one side only), none for runs stopped by their time limit;
+    and a short campaign with no finding."""
+    pytest.importorskip("incremesh")
+    plc = hio.read(Path(__file__).resolve().parent.parent / "corpus" / "families" / "fam3d_cube.poly")
+    runs = fuzz.call_mesh3d_threads(plc, 30.0)
+    assert runs[1][0] == "ok" and runs[1] == runs[2]
+    assert fuzz.threads_problems(plc, runs) == []
+    changed = {1: runs[1], 2: ("ok", "0" * 64, runs[2][2])}
+    assert len(fuzz.threads_problems(plc, changed)) == 1
+    refused = {1: runs[1], 2: ("error", "FacetsIntersect", "mesh3d: facets 0 and 1 intersect")}
+    assert "FacetsIntersect" in fuzz.threads_problems(plc, refused)[0]
+    timed = {1: ("ok", "a" * 64, "time_limit"), 2: ("ok", "b" * 64, "complete")}
+    assert fuzz.threads_problems(plc, timed) == []
+    res = fuzz.run_campaign(fuzz.TARGETS["threads3d"], examples=8, seed=0, out=tmp_path,
+                            timeout=30, shrink=False)
+    assert res.calls > 0 and not res.findings, res.findings
 
 
 def test_small_angle_targets_compare_with_the_exact_classification(tmp_path: Path) -> None:
