@@ -405,7 +405,7 @@ void Engine::check_inputs() {
   const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
     in_parallel(a, b);
   };
-  if (vol_->initialized()) vol_->index_pieces(&ix, true, &par);
+  if (vol_->initialized()) vol_->index_pieces(&ix, true, beside_ ? &par : nullptr);
   // The pieces whose last input point is the i-th inserted: its subsegments and facet
   // triangles, checked against the mesh (read only: the index spares the star searches).
   auto check = [&](size_t i, std::vector<int32_t>* tris, Hits* hits) {
@@ -1480,7 +1480,7 @@ const VolumeMesh::PieceIndex& Engine::piece_index() const {
     const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
       in_parallel(a, b);
     };
-    vol_->index_pieces(&piece_index_, false, &par);
+    vol_->index_pieces(&piece_index_, false, beside_ ? &par : nullptr);  // (halves with a second thread)
     piece_index_at_ = steiner_;
   }
   return piece_index_;
