@@ -373,9 +373,10 @@ def merge_coplanar(plc: Any, facets: Any = None, *, facet_markers: Sequence[int]
     ``facets`` as :func:`incremesh.mesh3d` takes them, with ``facet_markers`` and
     ``facet_holes``. A vertex index out of range raises :class:`BadIndexError` naming the
     facet. On the 24,726 triangles of ``corpus/real/cgal__u_arch.off`` (600 facets after it)
-    it takes about 0.035 s (the C++ merge 0.026 s, the rest reading the input's facets;
-    fandisk, 12,946 triangles: 0.017 s); the result's ``facets`` list is built when first read
-    (0.004 s and 0.019 s), which :func:`incremesh.mesh3d` does not need.
+    it takes about 0.025 s from the PLC object and 0.0125 s from ``(vertices, (f, 3)
+    triangles)`` arrays (the rest is reading the objects' facets; fandisk, 12,946 triangles:
+    0.011 s and 0.0044 s); the result's ``facets`` list is built when first read (0.0055 s and
+    0.027 s), which :func:`incremesh.mesh3d` does not need.
     """
     if not isinstance(plc, np.ndarray) and hasattr(plc, "vertices") and hasattr(plc, "facets"):
         if int(getattr(plc, "dim", 3)) != 3:
