@@ -245,7 +245,7 @@ std::vector<std::vector<uint8_t>> edge_sides(const PlcRelations& rel, FacetRegio
     sides[e].reserve(E.facets.size());
     for (const int32_t f : E.facets) {
       bool left = false, right = false;
-      regions(f).edge_sides(E.a, E.b, &left, &right);
+      regions.edge_sides(f, E.a, E.b, &left, &right);
       sides[e].push_back(static_cast<uint8_t>((left ? 1 : 0) | (right ? 2 : 0)));
     }
   }

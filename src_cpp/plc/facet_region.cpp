@@ -232,4 +232,24 @@ void FacetRegion::edge_sides(int32_t a, int32_t b, bool* left, bool* right) cons
   *right = best_r >= 0 && !loops_[static_cast<size_t>(best_r)].carved;
 }
 
+void FacetRegions::edge_sides(int32_t f, int32_t a, int32_t b, bool* left, bool* right) {
+  const PlcFacet& F = plc_->facets[static_cast<size_t>(f)];
+  if (!regions_[static_cast<size_t>(f)] && F.polygons.size() == 1 && F.holes.empty() && F.polygons[0].size() == 3) {
+    const std::vector<int32_t>& t = F.polygons[0];
+    if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+      for (int k = 0; k < 3; ++k) {
+        const int32_t x = t[static_cast<size_t>(k)], y = t[static_cast<size_t>((k + 1) % 3)];
+        if (!((x == a && y == b) || (x == b && y == a))) continue;
+        // The loop's orientation as FacetRegion's (its sign at any corner of a triangle; 0,
+        // an improper loop, counts as counterclockwise), and the side its interior is on.
+        int o = orient2d_projected(plc_->point(t[0]), plc_->point(t[1]), plc_->point(t[2]), F.axis);
+        if (o == 0) o = 1;
+        *left = (x == a) == (o > 0);
+        *right = !*left;
+        return;
+      }
+  }
+  (*this)(f).edge_sides(a, b, left, right);
+}
+
 }  // namespace incremesh

@@ -99,6 +99,10 @@ class FacetRegions {
     return *r;
   }
   const Plc& plc() const { return *plc_; }
+  // FacetRegion::edge_sides of facet f; a facet that is one triangle (no holes) with ab a side
+  // is answered from the triangle's orientation, without building its region: the same answer
+  // (its region is one loop, at depth 0, not carved), from the same predicate.
+  void edge_sides(int32_t f, int32_t a, int32_t b, bool* left, bool* right);
 
  private:
   const Plc* plc_;

@@ -322,6 +322,44 @@ static void test_shared_regions() {
   CHECK(e1.status == PlcStatus::VertexInFacet && e1.status == e2.status && e1.message == e2.message);
 }
 
+// FacetRegions::edge_sides's answer for a triangle facet, from its orientation, against the
+// facet's region's (FacetRegion::edge_sides), for every side in both directions: triangles of
+// both orientations in each of the three projections (a slanted closed surface), and a
+// triangle collinear in its projection (orientation 0, taken as counterclockwise).
+static void test_triangle_edge_sides() {
+  Plc t;
+  t.dim = 3;
+  t.xyz = {0, 0, 0, 3, 1, 0.5, 1, 2, 0.25, 0.5, 0.75, 4};
+  for (auto tri : {std::vector<int32_t>{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}}) {
+    PlcFacet F;
+    F.polygons = {tri};
+    t.facets.push_back(F);
+  }
+  PlcRelations rel;
+  CHECK(analyze_plc(t, &rel).status == PlcStatus::Ok);
+  Plc flat = t;  // (a facet's projection made degenerate on purpose: only edge_sides reads it)
+  for (PlcFacet& F : flat.facets) F.axis = 2;
+  flat.xyz = {0, 0, 0, 1, 1, 0, 2, 2, 1, 0, 1, 1};
+  int checked = 0;
+  for (const Plc* plc : {&t, &flat}) {
+    for (int32_t f = 0; f < static_cast<int32_t>(plc->facets.size()); ++f) {
+      const std::vector<int32_t>& v = plc->facets[static_cast<size_t>(f)].polygons[0];
+      const FacetRegion region(*plc, f);
+      for (int k = 0; k < 3; ++k)
+        for (int dir = 0; dir < 2; ++dir) {
+          const int32_t a = v[static_cast<size_t>(dir ? (k + 1) % 3 : k)], b = v[static_cast<size_t>(dir ? k : (k + 1) % 3)];
+          bool l0 = false, r0 = false, l1 = false, r1 = false;
+          region.edge_sides(a, b, &l0, &r0);
+          FacetRegions fresh(*plc);
+          fresh.edge_sides(f, a, b, &l1, &r1);
+          CHECK(l0 == l1 && r0 == r1 && l0 != r0);
+          ++checked;
+        }
+    }
+  }
+  CHECK(checked == 48);
+}
+
 // The box tree's joins against every pair tested directly: boxes on a coarse integer grid (many
 // share a face, an edge or a corner exactly, and some are single points), several hundred of
 // them (trees of many levels), the same pair sets from join, self_join and queries, and a
@@ -379,6 +417,7 @@ int main() {
   test_statuses();
   test_angles();
   test_shared_regions();
+  test_triangle_edge_sides();
   if (failures) {
     std::fprintf(stderr, "%d check(s) failed\n", failures);
     return EXIT_FAILURE;
