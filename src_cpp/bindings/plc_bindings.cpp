@@ -156,6 +156,35 @@ py::dict py_analyze_plc(RealArray vertices, IntArray segments, IntArray facet_pt
   return d;
 }
 
+// A facet marker, which must fit in 32 bits.
+int32_t facet_marker(int64_t m, py::ssize_t f) {
+  if (m < std::numeric_limits<int32_t>::min() || m > std::numeric_limits<int32_t>::max())
+    throw py::value_error("merge_coplanar: facet " + std::to_string(f) + " has marker " + std::to_string(m) +
+                          ", outside the 32-bit range of facet markers");
+  return static_cast<int32_t>(m);
+}
+
+// merge_coplanar's result, as the Python wrapper reads it.
+py::dict rows_dict(const CoplanarRows& r) {
+  auto arr = [](const std::vector<int64_t>& v) {
+    py::array_t<int64_t> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  };
+  py::array_t<double> ha({static_cast<py::ssize_t>(r.holes.size() / 3), static_cast<py::ssize_t>(3)});
+  std::copy(r.holes.begin(), r.holes.end(), ha.mutable_data());
+  py::dict d;
+  d["facet_ptr"] = arr(r.facet_ptr);
+  d["poly_ptr"] = arr(r.poly_ptr);
+  d["poly_verts"] = arr(r.poly_verts);
+  d["hole_ptr"] = arr(r.hole_ptr);
+  d["holes"] = ha;
+  d["markers"] = arr(r.markers);
+  d["group_ptr"] = arr(r.group_ptr);
+  d["group_facets"] = arr(r.group_facets);
+  return d;
+}
+
 // Whether the flattened facets are a triangulated surface: facet f is polygon f, polygon p is
 // poly_verts[3p .. 3p + 3), no hole points.
 bool triangles_only(const IntArray& facet_ptr, const IntArray& poly_ptr, const IntArray& poly_verts,
@@ -183,35 +212,13 @@ py::dict merge_triangle_rows(const RealArray& vertices, const IntArray& poly_ver
     tri[static_cast<size_t>(k)] = static_cast<int32_t>(pv[k]);
   }
   if (markers.size() != nf) throw py::value_error("merge_coplanar: one marker per facet");
-  for (py::ssize_t f = 0; f < nf; ++f) {
-    const int64_t m = markers.data()[f];
-    if (m < std::numeric_limits<int32_t>::min() || m > std::numeric_limits<int32_t>::max())
-      throw py::value_error("merge_coplanar: facet " + std::to_string(f) + " has marker " + std::to_string(m) +
-                            ", outside the 32-bit range of facet markers");
-    mk[static_cast<size_t>(f)] = static_cast<int32_t>(m);
-  }
+  for (py::ssize_t f = 0; f < nf; ++f) mk[static_cast<size_t>(f)] = facet_marker(markers.data()[f], f);
   CoplanarRows r;
   {
     py::gil_scoped_release release;
     r = merge_coplanar_triangles(vertices.data(), static_cast<int>(nv), tri.data(), mk.data(), static_cast<int>(nf));
   }
-  auto arr = [](const std::vector<int64_t>& v) {
-    py::array_t<int64_t> a(static_cast<py::ssize_t>(v.size()));
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    return a;
-  };
-  py::array_t<double> ha({static_cast<py::ssize_t>(r.holes.size() / 3), static_cast<py::ssize_t>(3)});
-  std::copy(r.holes.begin(), r.holes.end(), ha.mutable_data());
-  py::dict d;
-  d["facet_ptr"] = arr(r.facet_ptr);
-  d["poly_ptr"] = arr(r.poly_ptr);
-  d["poly_verts"] = arr(r.poly_verts);
-  d["hole_ptr"] = arr(r.hole_ptr);
-  d["holes"] = ha;
-  d["markers"] = arr(r.markers);
-  d["group_ptr"] = arr(r.group_ptr);
-  d["group_facets"] = arr(r.group_facets);
-  return d;
+  return rows_dict(r);
 }
 
 // merge_coplanar (plc/merge_coplanar.hpp) on flattened facets (as analyze_plc's, plus one
@@ -229,50 +236,14 @@ py::dict py_merge_coplanar(RealArray vertices, IntArray facet_ptr, IntArray poly
   read_facets("merge_coplanar", &plc, facet_ptr, poly_ptr, poly_verts, hole_ptr, holes, true);
   if (markers.size() != static_cast<py::ssize_t>(plc.facets.size()))
     throw py::value_error("merge_coplanar: one marker per facet");
-  for (size_t f = 0; f < plc.facets.size(); ++f) {
-    const int64_t mk = markers.data()[f];
-    if (mk < std::numeric_limits<int32_t>::min() || mk > std::numeric_limits<int32_t>::max())
-      throw py::value_error("merge_coplanar: facet " + std::to_string(f) + " has marker " + std::to_string(mk) +
-                            ", outside the 32-bit range of facet markers");
-    plc.facets[f].marker = static_cast<int32_t>(mk);
-  }
+  for (size_t f = 0; f < plc.facets.size(); ++f)
+    plc.facets[f].marker = facet_marker(markers.data()[f], static_cast<py::ssize_t>(f));
   CoplanarMerge r;
   {
     py::gil_scoped_release release;
     r = merge_coplanar(std::move(plc));
   }
-  std::vector<int64_t> ofp{0}, opp{0}, opv, ohp{0}, omark, ogp{0}, ogf;
-  std::vector<double> oh;
-  for (size_t f = 0; f < r.facets.size(); ++f) {
-    const PlcFacet& F = r.facets[f];
-    for (const std::vector<int32_t>& poly : F.polygons) {
-      opv.insert(opv.end(), poly.begin(), poly.end());
-      opp.push_back(static_cast<int64_t>(opv.size()));
-    }
-    ofp.push_back(static_cast<int64_t>(opp.size()) - 1);
-    oh.insert(oh.end(), F.holes.begin(), F.holes.end());
-    ohp.push_back(static_cast<int64_t>(oh.size() / 3));
-    omark.push_back(F.marker);
-    ogf.insert(ogf.end(), r.group_facets.begin() + r.group_ptr[f], r.group_facets.begin() + r.group_ptr[f + 1]);
-    ogp.push_back(static_cast<int64_t>(ogf.size()));
-  }
-  auto arr = [](const std::vector<int64_t>& v) {
-    py::array_t<int64_t> a(static_cast<py::ssize_t>(v.size()));
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    return a;
-  };
-  py::array_t<double> ha({static_cast<py::ssize_t>(oh.size() / 3), static_cast<py::ssize_t>(3)});
-  std::copy(oh.begin(), oh.end(), ha.mutable_data());
-  py::dict d;
-  d["facet_ptr"] = arr(ofp);
-  d["poly_ptr"] = arr(opp);
-  d["poly_verts"] = arr(opv);
-  d["hole_ptr"] = arr(ohp);
-  d["holes"] = ha;
-  d["markers"] = arr(omark);
-  d["group_ptr"] = arr(ogp);
-  d["group_facets"] = arr(ogf);
-  return d;
+  return rows_dict(coplanar_rows(r));
 }
 
 void register_plc(py::module_& m) {

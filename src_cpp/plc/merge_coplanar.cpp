@@ -350,30 +350,46 @@ CoplanarRows merge_coplanar_triangles(const double* xyz, int nv, const int32_t* 
   out.markers.reserve(static_cast<size_t>(nf));
   out.group_ptr.reserve(static_cast<size_t>(nf) + 1);
   out.group_facets.reserve(static_cast<size_t>(nf));
-  auto close = [&](int32_t marker) {
-    out.facet_ptr.push_back(static_cast<int64_t>(out.poly_ptr.size()) - 1);
-    out.hole_ptr.push_back(static_cast<int64_t>(out.holes.size() / 3));
-    out.markers.push_back(marker);
-    out.group_ptr.push_back(static_cast<int64_t>(out.group_facets.size()));
-  };
   merge_view(
       view,
       [&](PlcFacet&& merged, const int32_t* b, const int32_t* e) {
-        for (const std::vector<int32_t>& poly : merged.polygons) {
-          out.poly_verts.insert(out.poly_verts.end(), poly.begin(), poly.end());
-          out.poly_ptr.push_back(static_cast<int64_t>(out.poly_verts.size()));
-        }
-        out.holes.insert(out.holes.end(), merged.holes.begin(), merged.holes.end());
-        out.group_facets.insert(out.group_facets.end(), b, e);
-        close(merged.marker);
+        out.add(merged.polygons, merged.holes, merged.marker, b, e);
       },
-      [&](int32_t f) {
-        const int32_t* t = tri + 3 * static_cast<size_t>(f);
-        out.poly_verts.insert(out.poly_verts.end(), t, t + 3);
-        out.poly_ptr.push_back(static_cast<int64_t>(out.poly_verts.size()));
-        out.group_facets.push_back(f);
-        close(markers[f]);
-      });
+      [&](int32_t f) { out.add(tri + 3 * static_cast<size_t>(f), 3, markers[f], f); });
+  return out;
+}
+
+void CoplanarRows::add(const std::vector<std::vector<int32_t>>& polygons, const std::vector<double>& hole_xyz,
+                       int32_t marker, const int32_t* members, const int32_t* members_end) {
+  for (const std::vector<int32_t>& poly : polygons) {
+    poly_verts.insert(poly_verts.end(), poly.begin(), poly.end());
+    poly_ptr.push_back(static_cast<int64_t>(poly_verts.size()));
+  }
+  facet_ptr.push_back(static_cast<int64_t>(poly_ptr.size()) - 1);
+  holes.insert(holes.end(), hole_xyz.begin(), hole_xyz.end());
+  hole_ptr.push_back(static_cast<int64_t>(holes.size() / 3));
+  markers.push_back(marker);
+  group_facets.insert(group_facets.end(), members, members_end);
+  group_ptr.push_back(static_cast<int64_t>(group_facets.size()));
+}
+
+void CoplanarRows::add(const int32_t* polygon, size_t n, int32_t marker, int32_t member) {
+  poly_verts.insert(poly_verts.end(), polygon, polygon + n);
+  poly_ptr.push_back(static_cast<int64_t>(poly_verts.size()));
+  facet_ptr.push_back(static_cast<int64_t>(poly_ptr.size()) - 1);
+  hole_ptr.push_back(static_cast<int64_t>(holes.size() / 3));
+  markers.push_back(marker);
+  group_facets.push_back(member);
+  group_ptr.push_back(static_cast<int64_t>(group_facets.size()));
+}
+
+CoplanarRows coplanar_rows(const CoplanarMerge& m) {
+  CoplanarRows out;
+  for (size_t f = 0; f < m.facets.size(); ++f) {
+    const PlcFacet& F = m.facets[f];
+    out.add(F.polygons, F.holes, F.marker, m.group_facets.data() + m.group_ptr[f],
+            m.group_facets.data() + m.group_ptr[f + 1]);
+  }
   return out;
 }
 

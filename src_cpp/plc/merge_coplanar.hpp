@@ -54,7 +54,14 @@ CoplanarMerge merge_coplanar(Plc&& plc);
 struct CoplanarRows {
   std::vector<int64_t> facet_ptr{0}, poly_ptr{0}, poly_verts, hole_ptr{0}, markers, group_ptr{0}, group_facets;
   std::vector<double> holes;  // 3 per hole point
+  // Appends one output facet: its polygons, hole points (3 per point), marker and input facets.
+  void add(const std::vector<std::vector<int32_t>>& polygons, const std::vector<double>& hole_xyz, int32_t marker,
+           const int32_t* members, const int32_t* members_end);
+  // ... a facet of one polygon and no holes, without the lists.
+  void add(const int32_t* polygon, size_t n, int32_t marker, int32_t member);
 };
 CoplanarRows merge_coplanar_triangles(const double* xyz, int nv, const int32_t* tri, const int32_t* markers, int nf);
+// A CoplanarMerge as rows (the binding's form of the Plc path).
+CoplanarRows coplanar_rows(const CoplanarMerge& m);
 
 }  // namespace incremesh
