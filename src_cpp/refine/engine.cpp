@@ -727,7 +727,7 @@ bool Engine::prepare_level(int level) {
               vol_->check_facet(f, t, &found[k], scratch);
         }
       };
-      if (chunks >= 8) {  // (a second thread only where it pays for its start)
+      if (chunks >= 8) {  // (a second thread only where its share pays for the handing over)
         Triangulation3D::StarScratch scratch[2];  // per thread
         both(chunks, [&](size_t c, int thread) { check_chunk(c, &scratch[thread]); });
       } else {

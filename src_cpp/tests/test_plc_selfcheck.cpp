@@ -107,6 +107,19 @@ static void test_facet_region() {
   }
 }
 
+// A surface of triangle facets on the given coordinates (3 per vertex).
+static Plc triangle_surface(std::vector<double> xyz, const std::vector<std::vector<int32_t>>& tris) {
+  Plc plc;
+  plc.dim = 3;
+  plc.xyz = std::move(xyz);
+  for (const auto& tri : tris) {
+    PlcFacet F;
+    F.polygons = {tri};
+    plc.facets.push_back(F);
+  }
+  return plc;
+}
+
 static Plc cube() {
   Plc plc;
   plc.dim = 3;
@@ -266,14 +279,7 @@ static void test_angles() {
   CHECK(std::isnan(a.facet_facet.degrees));  // facets of a cube meeting at a corner share an edge there
   CHECK(a.meets_hypotheses);
   // A tetrahedron with a sharp apex breaks the hypotheses (small face angles).
-  Plc t;
-  t.dim = 3;
-  t.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.0625, 0.0625, 8};
-  for (auto tri : {std::vector<int32_t>{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}}) {
-    PlcFacet F;
-    F.polygons = {tri};
-    t.facets.push_back(F);
-  }
+  Plc t = triangle_surface({0, 0, 0, 1, 0, 0, 0, 1, 0, 0.0625, 0.0625, 8}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}});
   PlcRelations rt;
   CHECK(analyze_plc(t, &rt).status == PlcStatus::Ok);
   const PlcAngles b = classify_angles(t, rt);
@@ -290,14 +296,8 @@ static bool same_angle(const PlcAngle& x, const PlcAngle& y) {
 // One FacetRegions shared by analyze_plc and classify_angles (as mesh3d does) gives the same
 // answers, bit for bit, as each building its own regions; a region is built once.
 static void test_shared_regions() {
-  Plc t;
-  t.dim = 3;
-  t.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.0625, 0.0625, 8, 0.25, 0.25, -1};
-  for (auto tri : {std::vector<int32_t>{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 1, 4}, {1, 2, 4}, {2, 0, 4}}) {
-    PlcFacet F;
-    F.polygons = {tri};
-    t.facets.push_back(F);
-  }
+  Plc t = triangle_surface({0, 0, 0, 1, 0, 0, 0, 1, 0, 0.0625, 0.0625, 8, 0.25, 0.25, -1},
+                           {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 1, 4}, {1, 2, 4}, {2, 0, 4}});
   for (const Plc& base : {cube(), t}) {
     Plc own = base, shared = base;
     PlcRelations r_own, r_shared;
@@ -323,18 +323,11 @@ static void test_shared_regions() {
 }
 
 // FacetRegions::edge_sides's answer for a triangle facet, from its orientation, against the
-// facet's region's (FacetRegion::edge_sides), for every side in both directions: triangles of
-// both orientations in each of the three projections (a slanted closed surface), and a
-// triangle collinear in its projection (orientation 0, taken as counterclockwise).
+// facet's region's (FacetRegion::edge_sides), for every side in both directions: the facets of
+// a slanted closed surface (projected along each of the three axes), and triangles in one
+// projection, one of them collinear there (orientation 0, taken as counterclockwise).
 static void test_triangle_edge_sides() {
-  Plc t;
-  t.dim = 3;
-  t.xyz = {0, 0, 0, 3, 1, 0.5, 1, 2, 0.25, 0.5, 0.75, 4};
-  for (auto tri : {std::vector<int32_t>{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}}) {
-    PlcFacet F;
-    F.polygons = {tri};
-    t.facets.push_back(F);
-  }
+  Plc t = triangle_surface({0, 0, 0, 3, 1, 0.5, 1, 2, 0.25, 0.5, 0.75, 4}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}});
   PlcRelations rel;
   CHECK(analyze_plc(t, &rel).status == PlcStatus::Ok);
   Plc flat = t;  // (a facet's projection made degenerate on purpose: only edge_sides reads it)
