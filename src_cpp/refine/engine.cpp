@@ -402,10 +402,7 @@ void Engine::check_inputs() {
   // an input point inserted before v, or a point that is not an input (no piece has one yet)
   auto before = [&](int w, int32_t rv) { return w >= nin_ || rank[static_cast<size_t>(w)] < rv; };
   VolumeMesh::PieceIndex ix;  // (the mesh does not change while its pieces are checked)
-  const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
-    in_parallel(a, b);
-  };
-  if (vol_->initialized()) vol_->index_pieces(&ix, true, beside_ ? &par : nullptr);
+  if (vol_->initialized()) index_pieces(&ix, true);
   // The pieces whose last input point is the i-th inserted: its subsegments and facet
   // triangles, checked against the mesh (read only: the index spares the star searches).
   auto check = [&](size_t i, std::vector<int32_t>* tris, Hits* hits) {
@@ -1475,12 +1472,17 @@ void Engine::run_self_check() {
 // ---------------------------------------------------------------------------------------------
 // output
 
+void Engine::index_pieces(VolumeMesh::PieceIndex* ix, bool always) const {
+  // (its scan in halves with a second thread)
+  const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
+    in_parallel(a, b);
+  };
+  vol_->index_pieces(ix, always, beside_ ? &par : nullptr);
+}
+
 const VolumeMesh::PieceIndex& Engine::piece_index() const {
   if (piece_index_at_ != steiner_) {
-    const VolumeMesh::InParallel par = [this](const std::function<void()>& a, const std::function<void()>& b) {
-      in_parallel(a, b);
-    };
-    vol_->index_pieces(&piece_index_, false, beside_ ? &par : nullptr);  // (halves with a second thread)
+    index_pieces(&piece_index_, false);
     piece_index_at_ = steiner_;
   }
   return piece_index_;

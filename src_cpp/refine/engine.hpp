@@ -232,6 +232,7 @@ class Engine {
   void insert_inputs();
   void insert_inputs_beside(const std::vector<int32_t>& order);  // (with a second thread)
   void check_inputs();  // after insert_inputs in 3D: the pieces the input points need
+  void index_pieces(VolumeMesh::PieceIndex* ix, bool always) const;  // VolumeMesh::index_pieces
   // Runs on_chunk(c, thread) for every chunk c in [0, chunks), the chunks claimed in turn by
   // this thread (thread 0) and, if there is a second one (set_beside) and more than one chunk,
   // by that one (thread 1) at the same time. on_chunk keeps each chunk's result apart (and any
